@@ -1,0 +1,92 @@
+"""Pinhole pan-tilt camera: projection of world points and pixel margins (pure numpy).
+
+Frames (DESIGN.md): world z up; pan psi = world yaw of the optical axis; tilt tau =
+elevation of the optical axis (positive up), no roll. Camera frame: Z forward, X right,
+Y down. u = cx + fx X/Z, v = cy + fy Y/Z in px, u from the left edge, v from the top.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+
+from fovgym.scenario import CameraSpec
+
+BEHIND_PX = -1.0e6
+"""Pixel coordinate given to points behind (or on) the camera plane: margins become
+very negative instead of NaN or inf."""
+
+_MIN_DEPTH = 1e-9
+
+
+class Margins(NamedTuple):
+    """Pixel distances of the extreme points to the image edges (px); >= 0 means inside."""
+
+    left: np.ndarray
+    right: np.ndarray
+    top: np.ndarray
+    bottom: np.ndarray
+
+    def smallest(self) -> np.ndarray:
+        return np.minimum(np.minimum(self.left, self.right), np.minimum(self.top, self.bottom))
+
+
+def camera_axes(pan: np.ndarray | float, tilt: np.ndarray | float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """World-frame unit vectors (X right, Y down, Z forward) of the camera, shape (..., 3)."""
+    pan = np.asarray(pan, dtype=np.float64)
+    tilt = np.asarray(tilt, dtype=np.float64)
+    cp, sp, ct, st = np.cos(pan), np.sin(pan), np.cos(tilt), np.sin(tilt)
+    zero = np.zeros(np.broadcast(pan, tilt).shape)
+    forward = np.stack([ct * cp, ct * sp, st + zero], axis=-1)
+    right = np.stack([sp + zero, -cp + zero, zero], axis=-1)
+    down = np.stack([st * cp, st * sp, -ct + zero], axis=-1)
+    return right, down, forward
+
+
+def to_camera_frame(points: np.ndarray, centre: np.ndarray, pan, tilt) -> np.ndarray:
+    """Points (N, 3) in the camera frame (X, Y, Z) for one or many poses.
+
+    ``centre`` is (3,) or (M, 3); ``pan``/``tilt`` scalars or (M,). Returns (N, 3) or (M, N, 3).
+    """
+    points = np.asarray(points, dtype=np.float64)
+    centre = np.asarray(centre, dtype=np.float64)
+    right, down, forward = camera_axes(pan, tilt)
+    rel = points - centre[..., None, :]                       # (..., N, 3)
+    rot = np.stack([right, down, forward], axis=-2)            # (..., 3, 3) rows = axes
+    return np.einsum("...nk,...jk->...nj", rel, rot)
+
+
+def project(camera: CameraSpec, points: np.ndarray, centre: np.ndarray, pan, tilt) -> np.ndarray:
+    """Pixel coordinates (N, 2) of world points (N, 3) seen from optical centre ``centre``.
+
+    Vectorised over poses too: with ``centre`` (M, 3) and ``pan``/``tilt`` (M,) the result
+    is (M, N, 2). Points with depth Z <= 0 get ``BEHIND_PX`` in both coordinates.
+    """
+    cam = to_camera_frame(points, centre, pan, tilt)
+    depth = cam[..., 2]
+    front = depth > _MIN_DEPTH
+    safe = np.where(front, depth, 1.0)
+    u = np.where(front, camera.cx + camera.fx * cam[..., 0] / safe, BEHIND_PX)
+    v = np.where(front, camera.cy + camera.fy * cam[..., 1] / safe, BEHIND_PX)
+    return np.stack([u, v], axis=-1)
+
+
+def margins(camera: CameraSpec, uv: np.ndarray) -> Margins:
+    """The paper's pixel distances: left = min u, right = W - max u, top = min v,
+    bottom = H - max v, over the points of ``uv`` (..., N, 2). A point behind the
+    camera (``BEHIND_PX``) makes all four margins very negative (about -1e6 px)."""
+    uv = np.asarray(uv, dtype=np.float64)
+    u, v = uv[..., 0], uv[..., 1]
+    behind = u <= BEHIND_PX / 2
+    u_max = np.where(behind, -BEHIND_PX, u).max(axis=-1)
+    v_max = np.where(behind, -BEHIND_PX, v).max(axis=-1)
+    return Margins(left=u.min(axis=-1), right=camera.width - u_max,
+                   top=v.min(axis=-1), bottom=camera.height - v_max)
+
+
+def visible_fraction(camera: CameraSpec, uv: np.ndarray) -> np.ndarray:
+    """Share of the points of ``uv`` (..., N, 2) that lie inside the image."""
+    u, v = uv[..., 0], uv[..., 1]
+    inside = (u >= 0) & (u <= camera.width) & (v >= 0) & (v <= camera.height)
+    return inside.mean(axis=-1)

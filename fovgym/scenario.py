@@ -1,0 +1,338 @@
+"""Scenario dataclasses and YAML loading with full validation.
+
+A scenario is one layout: the camera, the planar markers with their feature points,
+the start pose, the goal, the workspace and optional box obstacles. World frame: z up,
+ground z = 0, yaw from +x towards +y; metres and radians. See ``configs/scenarios/``.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Any, Mapping
+
+import numpy as np
+import yaml
+
+from fovgym.errors import ScenarioError
+from fovgym.schema import Section, check_vector
+
+SCENARIO_DIR = Path(__file__).resolve().parent.parent / "configs" / "scenarios"
+"""Folder of the shipped scenarios (``load_scenario("paper_sim")``)."""
+
+POINT_LAYOUTS = (4, 5, 9)
+
+
+@dataclass(frozen=True)
+class CameraSpec:
+    """Pinhole pan-tilt camera.
+
+    Attributes:
+        h_fov: full horizontal aperture theta, rad, in (0, pi).
+        v_fov: full vertical aperture phi, rad, in (0, pi).
+        width, height: image size, px.
+        mount_height: optical centre above the ground h_c, m.
+        tilt_limits: (min, max) elevation of the optical axis, rad, within [-pi/2, pi/2].
+        planning_fov: optional (theta, phi) used for planning (RNA) instead of the real
+            apertures; smaller values add tolerance, as in the paper's experiment.
+    """
+
+    h_fov: float
+    v_fov: float
+    width: int
+    height: int
+    mount_height: float
+    tilt_limits: tuple[float, float] = (-math.pi / 2, math.pi / 2)
+    planning_fov: tuple[float, float] | None = None
+
+    @property
+    def fx(self) -> float:
+        return (self.width / 2) / math.tan(self.h_fov / 2)
+
+    @property
+    def fy(self) -> float:
+        return (self.height / 2) / math.tan(self.v_fov / 2)
+
+    @property
+    def cx(self) -> float:
+        return self.width / 2
+
+    @property
+    def cy(self) -> float:
+        return self.height / 2
+
+    def for_planning(self) -> "CameraSpec":
+        """This camera with the planning apertures (itself when none are set)."""
+        if self.planning_fov is None:
+            return self
+        return replace(self, h_fov=self.planning_fov[0], v_fov=self.planning_fov[1], planning_fov=None)
+
+
+@dataclass(frozen=True)
+class Marker:
+    """A square planar marker.
+
+    Attributes:
+        center: (3,) world position of the square's centre, m.
+        normal: (3,) unit normal (the side the marker faces).
+        size: side length, m.
+        points: 4 (corners), 5 (centre + corners), 9 (3x3 grid), or an explicit
+            (K, 3) array of world points.
+    """
+
+    center: np.ndarray
+    normal: np.ndarray
+    size: float
+    points: int | np.ndarray = 5
+
+    def axes(self) -> tuple[np.ndarray, np.ndarray]:
+        """In-plane unit axes (u, w): u = normalize(z x n) (x when n || z), w = n x u."""
+        n = self.normal
+        u = np.cross([0.0, 0.0, 1.0], n)
+        norm = np.linalg.norm(u)
+        u = np.array([1.0, 0.0, 0.0]) if norm < 1e-9 else u / norm
+        w = np.cross(n, u)
+        return u, w
+
+    def feature_points(self) -> np.ndarray:
+        """(K, 3) float64 feature points in the world frame."""
+        if isinstance(self.points, np.ndarray):
+            return self.points.copy()
+        u, w = self.axes()
+        h = self.size / 2
+        corners = [(-1, -1), (1, -1), (1, 1), (-1, 1)]
+        if self.points == 4:
+            offsets = corners
+        elif self.points == 5:
+            offsets = [(0, 0)] + corners
+        else:
+            offsets = [(i, j) for j in (-1, 0, 1) for i in (-1, 0, 1)]
+        return np.array([self.center + h * (a * u + b * w) for a, b in offsets], dtype=np.float64)
+
+    def corners(self) -> np.ndarray:
+        """(4, 3) corners of the square (for drawing and the simulator)."""
+        return replace(self, points=4).feature_points()
+
+    @property
+    def inclination(self) -> float:
+        """Inclination alpha of the marker plane to the ground plane, rad in [0, pi].
+
+        alpha = acos(n_z): pi/2 for a vertical marker, acute when the marker leans back
+        (its normal points upwards), obtuse when it leans forward (normal points down).
+        """
+        return float(math.acos(float(np.clip(self.normal[2], -1.0, 1.0))))
+
+
+@dataclass(frozen=True)
+class Obstacle:
+    """A box obstacle standing on the ground: centre (x, y), m; size (sx, sy), m; yaw, rad."""
+
+    center: np.ndarray
+    size: np.ndarray
+    yaw: float = 0.0
+    height: float = 0.5
+
+    def footprint(self) -> np.ndarray:
+        """(4, 2) corners of the footprint, counter-clockwise."""
+        c, s = math.cos(self.yaw), math.sin(self.yaw)
+        hx, hy = self.size / 2
+        local = np.array([[-hx, -hy], [hx, -hy], [hx, hy], [-hx, hy]])
+        rot = np.array([[c, -s], [s, c]])
+        return local @ rot.T + self.center
+
+    def contains(self, xy: np.ndarray) -> bool:
+        c, s = math.cos(self.yaw), math.sin(self.yaw)
+        d = np.asarray(xy, dtype=float) - self.center
+        local = np.array([c * d[0] + s * d[1], -s * d[0] + c * d[1]])
+        return bool(np.all(np.abs(local) <= self.size / 2))
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """One layout. ``start`` = (x, y, yaw); ``goal`` = (x, y); ``workspace`` = (xmin, ymin, xmax, ymax)."""
+
+    name: str
+    camera: CameraSpec
+    markers: tuple[Marker, ...]
+    start: tuple[float, float, float]
+    goal: tuple[float, float]
+    goal_tolerance: float = 0.15
+    workspace: tuple[float, float, float, float] = (-5.0, -5.0, 5.0, 5.0)
+    obstacles: tuple[Obstacle, ...] = ()
+    description: str = ""
+    source: str = "<dict>"
+
+    def feature_points(self) -> np.ndarray:
+        """(N, 3) float64: the feature points of every marker, world frame."""
+        return np.concatenate([m.feature_points() for m in self.markers], axis=0)
+
+    def to_dict(self) -> dict[str, Any]:
+        """A plain dict of the schema (round-trips through :func:`load_scenario`)."""
+        cam = self.camera
+        camera: dict[str, Any] = {
+            "h_fov": cam.h_fov, "v_fov": cam.v_fov, "width": cam.width, "height": cam.height,
+            "mount_height": cam.mount_height, "tilt_limits": list(cam.tilt_limits)}
+        if cam.planning_fov is not None:
+            camera["planning_fov"] = list(cam.planning_fov)
+        markers = []
+        for m in self.markers:
+            pts = m.points.tolist() if isinstance(m.points, np.ndarray) else m.points
+            markers.append({"center": m.center.tolist(), "normal": m.normal.tolist(),
+                            "size": m.size, "points": pts})
+        return {
+            "name": self.name, "description": self.description, "camera": camera, "markers": markers,
+            "start": list(self.start), "goal": list(self.goal), "goal_tolerance": self.goal_tolerance,
+            "workspace": list(self.workspace),
+            "obstacles": [{"center": o.center.tolist(), "size": o.size.tolist(), "yaw": o.yaw,
+                           "height": o.height} for o in self.obstacles],
+        }
+
+    def content_hash(self, keys: tuple[str, ...] = ("camera", "markers", "workspace")) -> str:
+        """Stable hash of the parts of the layout named in ``keys`` (for caches)."""
+        d = self.to_dict()
+        blob = json.dumps({k: d[k] for k in keys}, sort_keys=True, default=float)
+        return hashlib.sha256(blob.encode()).hexdigest()[:20]
+
+
+# ---------------------------------------------------------------------------- loading
+def load_scenario(src: "str | Path | Mapping[str, Any] | Scenario") -> Scenario:
+    """Load a scenario from a shipped name, a YAML path or a dict of the schema.
+
+    Raises:
+        ScenarioError: naming the file, the key path and what is allowed.
+    """
+    if isinstance(src, Scenario):
+        return src
+    if isinstance(src, Mapping):
+        return parse_scenario(src, "<dict>")
+    if not isinstance(src, (str, Path)):
+        raise ScenarioError("<argument>", "src",
+                            f"expected a scenario name, a YAML path or a dict, got {type(src).__name__}")
+    path = Path(src)
+    if not path.suffix and not path.exists():
+        candidate = SCENARIO_DIR / f"{src}.yaml"
+        if not candidate.exists():
+            raise ScenarioError(str(src), "", f"no such shipped scenario; shipped: {', '.join(shipped_scenarios())}")
+        path = candidate
+    if not path.exists():
+        raise ScenarioError(str(path), "", "file not found")
+    try:
+        data = yaml.safe_load(path.read_text())
+    except yaml.YAMLError as exc:
+        raise ScenarioError(str(path), "", f"not valid YAML: {exc}") from None
+    return parse_scenario(data, str(path))
+
+
+def shipped_scenarios() -> list[str]:
+    """Names of the scenarios in ``configs/scenarios``."""
+    return sorted(p.stem for p in SCENARIO_DIR.glob("*.yaml"))
+
+
+def parse_scenario(data: Any, source: str = "<dict>") -> Scenario:
+    """Validate a scenario document and build the :class:`Scenario`."""
+    root = Section(data, source)
+    name = root.string("name", Path(source).stem if source != "<dict>" else "custom")
+    description = root.string("description", "")
+    camera = _parse_camera(root.section("camera"))
+    marker_list = root.sequence("markers")
+    if not marker_list:
+        raise root.fail("markers", "expected at least one marker")
+    markers = tuple(_parse_marker(Section(m, source, f"markers[{i}]")) for i, m in enumerate(marker_list))
+    _check_duplicate_markers(markers, root)
+    workspace = root.vector("workspace", 4, (-5.0, -5.0, 5.0, 5.0))
+    if workspace[0] >= workspace[2] or workspace[1] >= workspace[3]:
+        raise root.fail("workspace", f"expected xmin < xmax and ymin < ymax, got {workspace.tolist()}")
+    start = root.vector("start", 3)
+    goal = root.vector("goal", 2)
+    for key, xy in (("start", start[:2]), ("goal", goal)):
+        if not _inside(xy, workspace):
+            raise root.fail(key, f"position {xy.tolist()} lies outside the workspace {workspace.tolist()}")
+    goal_tolerance = root.number("goal_tolerance", 0.15, lo=0.0, lo_open=True)
+    obstacles = tuple(_parse_obstacle(Section(o, source, f"obstacles[{i}]"))
+                      for i, o in enumerate(root.sequence("obstacles", [])))
+    for i, obs in enumerate(obstacles):
+        for key, xy in (("start", start[:2]), ("goal", goal)):
+            if obs.contains(xy):
+                raise root.fail(f"obstacles[{i}]", f"the obstacle covers the {key} {xy.tolist()}; "
+                                                   f"move it or the {key}")
+    root.done()
+    return Scenario(name=name, camera=camera, markers=markers, start=tuple(start.tolist()),
+                    goal=tuple(goal.tolist()), goal_tolerance=goal_tolerance,
+                    workspace=tuple(workspace.tolist()), obstacles=obstacles,
+                    description=description, source=source)
+
+
+def _inside(xy: np.ndarray, ws: np.ndarray) -> bool:
+    return bool(ws[0] <= xy[0] <= ws[2] and ws[1] <= xy[1] <= ws[3])
+
+
+def _parse_camera(sec: Section) -> CameraSpec:
+    aperture = dict(lo=0.0, hi=math.pi, lo_open=True, hi_open=True)
+    h_fov = sec.number("h_fov", **aperture)
+    v_fov = sec.number("v_fov", **aperture)
+    width = sec.integer("width", lo=1, hi=1 << 15)
+    height = sec.integer("height", lo=1, hi=1 << 15)
+    mount_height = sec.number("mount_height", lo=0.0, lo_open=True)
+    tilt = sec.vector("tilt_limits", 2, [-math.pi / 2, math.pi / 2], lo=-math.pi / 2 - 1e-9,
+                      hi=math.pi / 2 + 1e-9)
+    if tilt[0] > tilt[1]:
+        raise sec.fail("tilt_limits", f"expected [min, max] with min <= max, got {tilt.tolist()}")
+    planning = None
+    if sec.has("planning_fov"):
+        planning = tuple(sec.vector("planning_fov", 2, **aperture).tolist())
+    else:
+        sec.raw("planning_fov", None)
+    sec.done()
+    tilt = np.clip(tilt, -math.pi / 2, math.pi / 2)
+    return CameraSpec(h_fov=h_fov, v_fov=v_fov, width=width, height=height, mount_height=mount_height,
+                      tilt_limits=(float(tilt[0]), float(tilt[1])), planning_fov=planning)
+
+
+def _parse_marker(sec: Section) -> Marker:
+    center = sec.vector("center", 3)
+    normal = sec.vector("normal", 3)
+    norm = float(np.linalg.norm(normal))
+    if norm < 1e-9:
+        raise sec.fail("normal", f"expected a non-zero vector, got {normal.tolist()}")
+    normal = normal / norm
+    size = sec.number("size", lo=0.0, lo_open=True)
+    points_raw = sec.raw("points", 5)
+    if isinstance(points_raw, bool) or not isinstance(points_raw, (int, list, tuple)):
+        raise sec.fail("points", f"expected one of {POINT_LAYOUTS} or a list of [x, y, z], got {points_raw!r}")
+    if isinstance(points_raw, int):
+        if points_raw not in POINT_LAYOUTS:
+            raise sec.fail("points", f"expected one of {POINT_LAYOUTS} or a list of [x, y, z], got {points_raw}")
+        points: int | np.ndarray = points_raw
+    else:
+        if not points_raw:
+            raise sec.fail("points", "expected at least one [x, y, z] point")
+        points = np.stack([check_vector(p, 3, sec.source, f"{sec.key_path('points')}[{i}]")
+                           for i, p in enumerate(points_raw)])
+    sec.done()
+    marker = Marker(center=center, normal=normal, size=size, points=points)
+    low = marker.feature_points()[:, 2].min()
+    if low < 0.0:
+        raise sec.fail("center", f"the marker reaches below the ground (lowest feature point z = {low:.3f} m); "
+                                 "all feature points must have z >= 0")
+    return marker
+
+
+def _check_duplicate_markers(markers: tuple[Marker, ...], root: Section) -> None:
+    for j in range(len(markers)):
+        for i in range(j):
+            a, b = markers[i], markers[j]
+            if np.allclose(a.center, b.center, atol=1e-6) and np.allclose(a.normal, b.normal, atol=1e-6):
+                raise root.fail(f"markers[{j}]", f"duplicates markers[{i}] (same centre and normal); "
+                                                 "remove one or move it")
+
+
+def _parse_obstacle(sec: Section) -> Obstacle:
+    center = sec.vector("center", 2)
+    size = sec.vector("size", 2, lo=0.0, lo_open=True)
+    yaw = sec.number("yaw", 0.0)
+    height = sec.number("height", 0.5, lo=0.0, lo_open=True)
+    sec.done()
+    return Obstacle(center=center, size=size, yaw=yaw, height=height)
