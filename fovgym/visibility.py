@@ -1,0 +1,189 @@
+"""Best pan/tilt for a set of points: maximise the smallest pixel margin (pure numpy).
+
+Method (exact up to the bisection tolerances, no grid guess):
+
+For a fixed pan psi, write each point's offset from the optical centre in the vertical
+plane of the optical axis: forward f = h cos(beta - psi), lateral l = h sin(beta - psi),
+height z, with h the horizontal distance and beta the point's azimuth. With
+eta = atan2(z, f) (elevation in that plane) and R = hypot(f, z), the tilt tau gives
+
+    u - cx = -fx * l / (R cos(eta - tau)),      v - cy = -fy * tan(eta - tau),
+
+so the point's smallest margin is
+``m(tau) = min(cx - fx q sec(eta - tau), cy - fy |tan(eta - tau)|)`` with q = |l| / R.
+Both terms are concave in tau wherever cos(eta - tau) > 0 (sec and |tan| are convex
+there), hence ``min_i m_i(tau)`` is concave and its maximum over the tilt limits is found
+by bisection on the sign of a supergradient (22 halvings: ~1e-6 rad). The outer problem
+over the pan is one-dimensional: a coarse scan of 20 pans over the whole circle
+(under a steep tilt the pan acts almost like a roll of the image, so the best pan can
+lie far from the points' azimuths), then golden-section refinement around the best
+sample (22 steps: the 0.63 rad bracket shrinks to ~2e-5 rad). An error of e rad moves the margin by at most ~fx * sec^2 * e px
+(~0.01 px here), far inside the 0.5 px tolerance
+(checked against a dense brute-force search in tests/test_visibility.py).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from fovgym.camera import margins, project
+from fovgym.scenario import CameraSpec
+
+VERY_NEGATIVE_PX = -1.0e6
+"""Margin reported where no tilt can put every point in front of the camera."""
+
+_TILT_BISECTIONS = 22
+_PAN_SCAN = 20
+_SCAN_BISECTIONS = 14
+_PAN_GOLDEN = 22
+_GOLDEN = (np.sqrt(5.0) - 1.0) / 2.0
+_EPS = 1e-12
+
+
+@dataclass
+class BestView:
+    """Per optical centre (arrays of length M): world pan psi and tilt tau (rad) of the
+    best view, its smallest pixel margin (px) and ``feasible = margin >= 0``."""
+
+    pan: np.ndarray
+    tilt: np.ndarray
+    margin: np.ndarray
+    feasible: np.ndarray
+
+
+class _PointsFromCentres:
+    """Point offsets from each optical centre, in cylindrical form (M, N arrays)."""
+
+    def __init__(self, points: np.ndarray, centres: np.ndarray):
+        rel = points[None, :, :] - centres[:, None, :]
+        self.h = np.hypot(rel[..., 0], rel[..., 1])
+        self.beta = np.arctan2(rel[..., 1], rel[..., 0])
+        self.z = rel[..., 2]
+
+    def mean_azimuth(self) -> np.ndarray:
+        """(M,) mean azimuth of the points seen from each centre, rad (0 if undefined)."""
+        return np.arctan2(np.sin(self.beta).sum(axis=1), np.cos(self.beta).sum(axis=1))
+
+
+class _TiltProblem:
+    """For one pan per centre: the concave tilt problem max_tau min_i m_i(tau)."""
+
+    def __init__(self, cam: CameraSpec, pts: _PointsFromCentres, pan: np.ndarray):
+        delta = pts.beta - pan[:, None]
+        forward = pts.h * np.cos(delta)
+        lateral = pts.h * np.sin(delta)
+        self.eta = np.arctan2(pts.z, forward)
+        radius = np.hypot(forward, pts.z)
+        self.q = np.abs(lateral) / np.maximum(radius, _EPS)
+        self.q = np.where(radius > _EPS, self.q, 1e12)
+        self.eta_lo = self.eta.min(axis=1)
+        self.eta_hi = self.eta.max(axis=1)
+        self.cam = cam
+
+    def value_and_slope(self, tau: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Smallest margin (px) at tilt ``tau`` (M,) and a supergradient d/dtau (px/rad)."""
+        cam = self.cam
+        t = self.eta - tau[:, None]
+        sec_q = self.q / np.maximum(np.cos(t), 1e-12)
+        worst = np.argmax(sec_q, axis=1)[:, None]
+        sec_w = np.take_along_axis(sec_q, worst, axis=1)[:, 0]
+        h_min = cam.cx - cam.fx * sec_w
+        h_slope = cam.fx * sec_w * np.tan(np.take_along_axis(t, worst, axis=1)[:, 0])
+        up = self.eta_hi - tau                                     # > 0: a point above the axis
+        down = tau - self.eta_lo
+        t_v = np.maximum(up, down)
+        v_min = cam.cy - cam.fy * np.tan(np.clip(t_v, -1.5707963, 1.5707963))
+        v_slope = np.where(up >= down, 1.0, -1.0) * cam.fy / np.cos(np.clip(t_v, -1.5707963, 1.5707963)) ** 2
+        use_h = h_min < v_min
+        return np.where(use_h, h_min, v_min), np.where(use_h, h_slope, v_slope)
+
+    def solve(self, bisections: int) -> tuple[np.ndarray, np.ndarray]:
+        """Best tilt (M,) within the tilt limits and where all points are in front, and its margin."""
+        lo_lim, hi_lim = self.cam.tilt_limits
+        lo = np.maximum(self.eta_hi - np.pi / 2 + 1e-9, lo_lim)
+        hi = np.minimum(self.eta_lo + np.pi / 2 - 1e-9, hi_lim)
+        reachable = lo <= hi
+        # Where no tilt puts every point in front, aim at the middle of the spread.
+        lo = np.where(reachable, lo, np.clip(0.5 * (self.eta_lo + self.eta_hi), lo_lim, hi_lim))
+        hi = np.where(reachable, hi, lo)
+        for _ in range(bisections):
+            mid = 0.5 * (lo + hi)
+            _, slope = self.value_and_slope(mid)
+            rising = slope > 0
+            lo = np.where(rising, mid, lo)
+            hi = np.where(rising, hi, mid)
+        tau = 0.5 * (lo + hi)
+        value, _ = self.value_and_slope(tau)
+        spread_penalty = VERY_NEGATIVE_PX * (1.0 + (self.eta_hi - self.eta_lo))
+        value = np.where(reachable, np.maximum(value, VERY_NEGATIVE_PX), spread_penalty)
+        return tau, value
+
+
+def _best_tilt(cam: CameraSpec, pts: _PointsFromCentres, pan: np.ndarray,
+               bisections: int = _TILT_BISECTIONS) -> tuple[np.ndarray, np.ndarray]:
+    return _TiltProblem(cam, pts, pan).solve(bisections)
+
+
+def best_view(camera: CameraSpec, points: np.ndarray, centres: np.ndarray) -> BestView:
+    """Pan and tilt that maximise the smallest of the four pixel margins.
+
+    Args:
+        camera: the camera (apertures, image size, tilt limits; pan is unlimited).
+        points: (N, 3) world feature points, m.
+        centres: (M, 3) world optical centres, m (a single (3,) centre is accepted).
+
+    Returns:
+        :class:`BestView` with arrays of length M.
+    """
+    points = np.asarray(points, dtype=np.float64).reshape(-1, 3)
+    centres = np.asarray(centres, dtype=np.float64)
+    if centres.ndim == 1:
+        centres = centres[None, :]
+    if points.shape[0] == 0:
+        raise ValueError("points: expected at least one feature point, got an empty array")
+    if not (np.all(np.isfinite(points)) and np.all(np.isfinite(centres))):
+        raise ValueError("points/centres: expected finite coordinates, got NaN or inf")
+    m = centres.shape[0]
+    if m == 0:
+        empty = np.zeros(0)
+        return BestView(empty, empty, empty, np.zeros(0, dtype=bool))
+    pts = _PointsFromCentres(points, centres)
+    centre_pan = pts.mean_azimuth()
+
+    # Coarse scan over the whole circle of pans (under a steep tilt the pan acts almost
+    # like a roll of the image, so the best pan can lie far from the points' azimuths).
+    offsets = np.linspace(-np.pi, np.pi, _PAN_SCAN, endpoint=False)
+    scan_values = np.empty((m, _PAN_SCAN))
+    for k, offset in enumerate(offsets):
+        scan_values[:, k] = _best_tilt(camera, pts, centre_pan + offset, _SCAN_BISECTIONS)[1]
+    best_k = np.argmax(scan_values, axis=1)
+    step = 2 * np.pi / _PAN_SCAN
+    a = centre_pan + offsets[best_k] - step
+    b = centre_pan + offsets[best_k] + step
+
+    # Golden-section refinement around the best scan sample.
+    x1 = b - _GOLDEN * (b - a)
+    x2 = a + _GOLDEN * (b - a)
+    f1 = _best_tilt(camera, pts, x1)[1]
+    f2 = _best_tilt(camera, pts, x2)[1]
+    for _ in range(_PAN_GOLDEN):
+        left = f1 >= f2                      # the maximum lies in [a, x2]
+        a, b = np.where(left, a, x1), np.where(left, x2, b)
+        new_x = np.where(left, b - _GOLDEN * (b - a), a + _GOLDEN * (b - a))
+        new_f = _best_tilt(camera, pts, new_x)[1]
+        x1, x2 = np.where(left, new_x, x2), np.where(left, x1, new_x)
+        f1, f2 = np.where(left, new_f, f2), np.where(left, f1, new_f)
+    pan = 0.5 * (a + b)
+    tilt, _ = _best_tilt(camera, pts, pan)
+    pan = np.angle(np.exp(1j * pan))
+    margin = _margin_at(camera, points, centres, pan, tilt)
+    return BestView(pan=pan, tilt=tilt, margin=margin, feasible=margin >= 0.0)
+
+
+def _margin_at(camera: CameraSpec, points: np.ndarray, centres: np.ndarray,
+               pan: np.ndarray, tilt: np.ndarray) -> np.ndarray:
+    """Smallest margin (px) from the projection itself, floored at VERY_NEGATIVE_PX."""
+    uv = project(camera, points, centres, pan, tilt)
+    return np.maximum(margins(camera, uv).smallest(), VERY_NEGATIVE_PX)

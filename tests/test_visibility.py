@@ -1,0 +1,150 @@
+"""best_view against a dense brute-force search, and its edge cases."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from fovgym.camera import margins, project
+from fovgym.scenario import CameraSpec
+from fovgym.visibility import VERY_NEGATIVE_PX, best_view
+
+
+def brute_force_margin(cam: CameraSpec, points: np.ndarray, centre: np.ndarray) -> float:
+    """Best smallest margin by a dense pan/tilt grid, then repeated local zooms."""
+
+    def evaluate(pan: np.ndarray, tilt: np.ndarray) -> np.ndarray:
+        centres = np.repeat(centre[None], pan.size, axis=0)
+        return margins(cam, project(cam, points, centres, pan.ravel(), tilt.ravel())).smallest()
+
+    lo, hi = cam.tilt_limits
+    pans, tilts = np.meshgrid(np.linspace(-math.pi, math.pi, 361), np.linspace(lo, hi, 121))
+    values = evaluate(pans.ravel(), tilts.ravel())
+    best = float(values.max())
+    starts = np.argsort(values)[-6:]
+    for k in starts:
+        pan0, tilt0 = pans.ravel()[k], tilts.ravel()[k]
+        half_pan, half_tilt = 2 * math.pi / 360, max((hi - lo) / 120, 1e-4)
+        for _ in range(9):
+            p, t = np.meshgrid(np.linspace(pan0 - half_pan, pan0 + half_pan, 31),
+                               np.clip(np.linspace(tilt0 - half_tilt, tilt0 + half_tilt, 31), lo, hi))
+            v = evaluate(p.ravel(), t.ravel())
+            j = int(np.argmax(v))
+            pan0, tilt0 = p.ravel()[j], t.ravel()[j]
+            best = max(best, float(v[j]))
+            half_pan, half_tilt = half_pan / 4, half_tilt / 4
+    return best
+
+
+def random_case(rng: np.random.Generator) -> tuple[CameraSpec, np.ndarray, np.ndarray]:
+    kind = rng.integers(3)
+    if kind == 0:
+        limits = (-math.pi / 2, math.pi / 2)
+    elif kind == 1:
+        low = rng.uniform(-1.3, 1.0)
+        limits = (low, low + rng.uniform(0.02, 0.5))       # the optimum often sits at a limit
+    else:
+        half = rng.uniform(0.2, 1.4)
+        limits = (-half, half)
+    cam = CameraSpec(h_fov=rng.uniform(0.4, 2.4), v_fov=rng.uniform(0.4, 2.4),
+                     width=int(rng.integers(64, 2048)), height=int(rng.integers(64, 2048)),
+                     mount_height=0.4, tilt_limits=limits)
+    centre = np.array([0.0, 0.0, 0.4])
+    n = int(rng.integers(3, 11))
+    distance = rng.choice([rng.uniform(0.3, 1.5), rng.uniform(1.5, 6.0), rng.uniform(6.0, 30.0)])
+    direction = rng.uniform(-math.pi, math.pi)
+    spread = rng.uniform(0.05, 1.0) * distance
+    cloud_centre = centre + np.array([distance * math.cos(direction), distance * math.sin(direction),
+                                      rng.uniform(-0.4, 2.5)])
+    points = cloud_centre + rng.uniform(-spread, spread, size=(n, 3)) * np.array([1.0, 1.0, 0.6])
+    if rng.random() < 0.15:                                   # a point straight above the camera
+        points[0] = centre + np.array([0.0, 0.0, rng.uniform(0.3, 3.0)])
+    return cam, points, centre
+
+
+CASES = 220
+
+
+@pytest.fixture(scope="module")
+def random_results():
+    rng = np.random.default_rng(20261213)
+    out = []
+    for _ in range(CASES):
+        cam, points, centre = random_case(rng)
+        bv = best_view(cam, points, centre[None])
+        out.append((cam, points, centre, bv, brute_force_margin(cam, points, centre)))
+    return out
+
+
+def test_best_view_matches_brute_force_within_half_pixel(random_results):
+    compared = 0
+    at_limit = 0
+    for cam, points, centre, bv, brute in random_results:
+        if brute < -max(cam.width, cam.height):
+            continue            # hopeless views: the margin is then only a (valid) lower bound
+        compared += 1
+        assert bv.margin[0] >= brute - 0.5, (cam, points, bv, brute)
+        lo, hi = cam.tilt_limits
+        at_limit += bool(min(abs(bv.tilt[0] - lo), abs(bv.tilt[0] - hi)) < 1e-4)
+    assert compared >= 190
+    assert at_limit >= 20, "the random cases must exercise optima at a tilt limit"
+
+
+def test_best_view_margin_is_achieved_at_the_returned_pose(random_results):
+    for cam, points, centre, bv, _ in random_results:
+        lo, hi = cam.tilt_limits
+        assert lo - 1e-12 <= bv.tilt[0] <= hi + 1e-12
+        achieved = margins(cam, project(cam, points, centre, bv.pan[0], bv.tilt[0])).smallest()
+        assert bv.margin[0] == pytest.approx(max(achieved, VERY_NEGATIVE_PX), abs=1e-6)
+        assert np.isfinite(bv.margin[0]) and np.isfinite(bv.pan[0]) and np.isfinite(bv.tilt[0])
+
+
+def test_vectorised_over_centres_equals_one_by_one():
+    cam = CameraSpec(1.13, 1.13, 1024, 1024, 0.4)
+    points = np.array([[0.0, 2.0, 1.0], [0.0, 2.25, 1.25], [0.0, 1.75, 0.75], [0.0, -0.5, 1.0]])
+    rng = np.random.default_rng(1)
+    centres = np.c_[rng.uniform(0.5, 5, 30), rng.uniform(-3, 5, 30), np.full(30, 0.4)]
+    together = best_view(cam, points, centres)
+    for i, c in enumerate(centres):
+        alone = best_view(cam, points, c)
+        assert alone.margin[0] == pytest.approx(together.margin[i], abs=1e-6)
+
+
+def test_symmetric_target_straight_ahead_is_centred():
+    cam = CameraSpec(1.0, 0.8, 640, 480, 0.5)
+    points = np.array([[3.0, -0.2, 0.3], [3.0, 0.2, 0.3], [3.0, -0.2, 0.7], [3.0, 0.2, 0.7]])
+    bv = best_view(cam, points, np.array([0.0, 0.0, 0.5]))
+    assert bv.pan[0] == pytest.approx(0.0, abs=1e-5)
+    assert bv.tilt[0] == pytest.approx(0.0, abs=1e-5)
+    assert bv.feasible[0]
+
+
+def test_target_too_wide_is_infeasible():
+    cam = CameraSpec(0.5, 0.5, 640, 480, 0.5)
+    points = np.array([[1.0, -2.0, 0.5], [1.0, 2.0, 0.5]])
+    bv = best_view(cam, points, np.array([0.0, 0.0, 0.5]))
+    assert not bv.feasible[0] and bv.margin[0] < 0
+
+
+def test_points_around_the_camera_give_a_very_negative_finite_margin():
+    cam = CameraSpec(1.0, 1.0, 100, 100, 0.5)
+    points = np.array([[1.0, 0, 0.5], [-1.0, 0, 0.5], [0, 1.0, 0.5], [0, -1.0, 0.5]])
+    bv = best_view(cam, points, np.array([0.0, 0.0, 0.5]))
+    assert np.isfinite(bv.margin[0]) and bv.margin[0] <= -1e5
+
+
+def test_point_straight_above_needs_the_tilt():
+    cam = CameraSpec(1.0, 1.0, 100, 100, 0.5)
+    bv = best_view(cam, np.array([[0.0, 0.0, 2.0]]), np.array([0.0, 0.0, 0.5]))
+    assert bv.tilt[0] == pytest.approx(math.pi / 2, abs=1e-4)
+    assert bv.margin[0] == pytest.approx(50.0, abs=0.5)
+
+
+def test_bad_input_is_rejected_with_the_argument_name():
+    cam = CameraSpec(1.0, 1.0, 100, 100, 0.5)
+    with pytest.raises(ValueError, match="points"):
+        best_view(cam, np.zeros((0, 3)), np.zeros(3))
+    with pytest.raises(ValueError, match="finite"):
+        best_view(cam, np.array([[np.nan, 0, 0]]), np.zeros(3))
