@@ -78,7 +78,9 @@ def margins(camera: CameraSpec, uv: np.ndarray) -> Margins:
     camera (``BEHIND_PX``) makes all four margins very negative (about -1e6 px)."""
     uv = np.asarray(uv, dtype=np.float64)
     u, v = uv[..., 0], uv[..., 1]
-    behind = u <= BEHIND_PX / 2
+    # Behind points carry the exact sentinel in both coordinates; a point in front that is
+    # merely far off to the left must still count in max u (right = W - max u).
+    behind = (u == BEHIND_PX) & (v == BEHIND_PX)
     u_max = np.where(behind, -BEHIND_PX, u).max(axis=-1)
     v_max = np.where(behind, -BEHIND_PX, v).max(axis=-1)
     return Margins(left=u.min(axis=-1), right=camera.width - u_max,

@@ -10,6 +10,7 @@ from __future__ import annotations
 import hashlib
 import json
 import math
+import re
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any, Mapping
@@ -24,6 +25,24 @@ SCENARIO_DIR = Path(__file__).resolve().parent.parent / "configs" / "scenarios"
 """Folder of the shipped scenarios (``load_scenario("paper_sim")``)."""
 
 POINT_LAYOUTS = (4, 5, 9)
+
+
+class _YamlLoader(yaml.SafeLoader):
+    """SafeLoader that also reads ``1e-3`` and ``2.5e3`` as floats.
+
+    PyYAML follows YAML 1.1, where a float needs a dot and a signed exponent, so
+    ``size: 5e-1`` used to arrive as the string ``'5e-1'`` and fail as "not a number".
+    """
+
+
+_YamlLoader.add_implicit_resolver(
+    "tag:yaml.org,2002:float",
+    re.compile(r"^[-+]?(?:[0-9][0-9_]*(?:\.[0-9_]*)?|\.[0-9][0-9_]*)[eE][-+]?[0-9]+$"),
+    list("-+0123456789."))
+
+
+def _points_key(points: "int | np.ndarray") -> Any:
+    return tuple(map(tuple, points.tolist())) if isinstance(points, np.ndarray) else points
 
 
 @dataclass(frozen=True)
@@ -88,6 +107,19 @@ class Marker:
     size: float
     points: int | np.ndarray = 5
 
+    # The fields hold arrays, so the generated __eq__/__hash__ would raise; compare values.
+    def _key(self) -> tuple:
+        return (tuple(self.center.tolist()), tuple(self.normal.tolist()), self.size,
+                _points_key(self.points))
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, Marker):
+            return NotImplemented
+        return self._key() == other._key()
+
+    def __hash__(self) -> int:
+        return hash(self._key())
+
     def axes(self) -> tuple[np.ndarray, np.ndarray]:
         """In-plane unit axes (u, w): u = normalize(z x n) (x when n || z), w = n x u."""
         n = self.normal
@@ -135,6 +167,17 @@ class Obstacle:
     yaw: float = 0.0
     height: float = 0.5
 
+    def _key(self) -> tuple:
+        return (tuple(self.center.tolist()), tuple(self.size.tolist()), self.yaw, self.height)
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, Obstacle):
+            return NotImplemented
+        return self._key() == other._key()
+
+    def __hash__(self) -> int:
+        return hash(self._key())
+
     def footprint(self) -> np.ndarray:
         """(4, 2) corners of the footprint, counter-clockwise."""
         c, s = math.cos(self.yaw), math.sin(self.yaw)
@@ -163,7 +206,7 @@ class Scenario:
     workspace: tuple[float, float, float, float] = (-5.0, -5.0, 5.0, 5.0)
     obstacles: tuple[Obstacle, ...] = ()
     description: str = ""
-    source: str = "<dict>"
+    source: str = field(default="<dict>", compare=False)  # where it came from, not content
 
     def feature_points(self) -> np.ndarray:
         """(N, 3) float64: the feature points of every marker, world frame."""
@@ -220,7 +263,7 @@ def load_scenario(src: "str | Path | Mapping[str, Any] | Scenario") -> Scenario:
     if not path.exists():
         raise ScenarioError(str(path), "", "file not found")
     try:
-        data = yaml.safe_load(path.read_text())
+        data = yaml.load(path.read_text(), Loader=_YamlLoader)
     except yaml.YAMLError as exc:
         raise ScenarioError(str(path), "", f"not valid YAML: {exc}") from None
     return parse_scenario(data, str(path))
@@ -297,7 +340,8 @@ def _parse_marker(sec: Section) -> Marker:
     norm = float(np.linalg.norm(normal))
     if norm < 1e-9:
         raise sec.fail("normal", f"expected a non-zero vector, got {normal.tolist()}")
-    normal = normal / norm
+    if abs(norm - 1.0) > 1e-12:  # leave unit normals bit-exact, so to_dict() round-trips
+        normal = normal / norm
     size = sec.number("size", lo=0.0, lo_open=True)
     points_raw = sec.raw("points", 5)
     if isinstance(points_raw, bool) or not isinstance(points_raw, (int, list, tuple)):

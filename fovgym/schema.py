@@ -124,8 +124,8 @@ def check_number(value: Any, source: str, path: str, *, lo: float | None = None,
     below = lo is not None and (value <= lo if lo_open else value < lo)
     above = hi is not None and (value >= hi if hi_open else value > hi)
     if below or above:
-        left = "(" if lo_open else "["
-        right = ")" if hi_open else "]"
+        left = "(" if lo_open or lo is None else "["  # infinite ends are never included
+        right = ")" if hi_open or hi is None else "]"
         lo_s = "-inf" if lo is None else f"{lo:g}"
         hi_s = "inf" if hi is None else f"{hi:g}"
         raise ScenarioError(source, path, f"expected a number in {left}{lo_s}, {hi_s}{right}, got {value:g}")
