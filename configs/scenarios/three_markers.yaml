@@ -1,0 +1,27 @@
+# Three markers along one wall (x = 0, facing +x) at different heights and spacings.
+name: three_markers
+description: "Three markers along one wall at different heights"
+camera:
+  h_fov: 1.13
+  v_fov: 0.9
+  width: 800
+  height: 600
+  mount_height: 0.4
+  tilt_limits: [-1.2, 1.2]
+markers:
+  - center: [0.0, -1.0, 0.5]
+    normal: [1.0, 0.0, 0.0]
+    size: 0.4
+    points: 5
+  - center: [0.0, 0.4, 0.9]
+    normal: [1.0, 0.0, 0.0]
+    size: 0.4
+    points: 5
+  - center: [0.0, 1.8, 0.6]
+    normal: [1.0, 0.0, 0.0]
+    size: 0.4
+    points: 4
+start: [3.5, -2.5, 1.57]
+goal: [1.0, 3.8]
+goal_tolerance: 0.15
+workspace: [-1.0, -3.0, 5.0, 5.0]

@@ -1,0 +1,189 @@
+"""The exact regions RNA, RNH, RNV from best_view over the workspace grid.
+
+RNA is where no pan/tilt keeps every feature point in the image (best margin < 0);
+RNH where the horizontal constraint alone fails (the vertical aperture opened to
+almost pi), RNV likewise for the vertical constraint. Optical centres lie at
+z = camera.mount_height; the planning apertures are used when the scenario has them.
+
+The margin field is computed coarse-to-fine: exactly on a grid ``COARSE`` times
+coarser, then exactly on the fine grid inside every coarse cell near a sign change
+or a small margin (dilated by one coarse cell); elsewhere the fine field is
+interpolated (its sign cannot change there). The boundary is the zero contour of
+the fine field (marching squares with linear interpolation along the grid edges),
+so it follows the true boundary to well within one cell instead of a staircase.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, replace
+
+import contourpy
+import numpy as np
+import shapely
+from scipy import ndimage
+from scipy.interpolate import RegularGridInterpolator
+
+from fovgym.rna import cache
+from fovgym.rna.region import RNARegion
+from fovgym.scenario import CameraSpec, Scenario
+from fovgym.visibility import best_view
+
+COARSE = 4
+"""Fine cells per coarse cell along each axis."""
+
+_OPEN_APERTURE = np.pi - 1e-6
+_CACHE_VERSION = "exact-v1"
+
+
+@dataclass
+class MarginField:
+    """Best-view margin (px) on the grid nodes ``xs`` x ``ys`` (m, world frame); ``value``
+    has shape (len(ys), len(xs)). ``exact`` marks the nodes computed with best_view."""
+
+    xs: np.ndarray
+    ys: np.ndarray
+    value: np.ndarray
+    exact: np.ndarray
+
+
+def constraint_cameras(camera: CameraSpec) -> dict[str, CameraSpec]:
+    """The camera for each region: both constraints, horizontal only, vertical only."""
+    return {
+        "rna": camera,
+        "rnh": replace(camera, v_fov=_OPEN_APERTURE),
+        "rnv": replace(camera, h_fov=_OPEN_APERTURE),
+    }
+
+
+def grid_axes(workspace: tuple[float, float, float, float], resolution: float) -> tuple[np.ndarray, np.ndarray]:
+    """Node coordinates (m) covering the workspace with spacing ``resolution``."""
+    xmin, ymin, xmax, ymax = workspace
+    nx = int(np.ceil((xmax - xmin) / resolution - 1e-9)) + 1
+    ny = int(np.ceil((ymax - ymin) / resolution - 1e-9)) + 1
+    return xmin + resolution * np.arange(nx), ymin + resolution * np.arange(ny)
+
+
+def _margins_at(camera: CameraSpec, points: np.ndarray, xs: np.ndarray, ys: np.ndarray) -> np.ndarray:
+    gx, gy = np.meshgrid(xs, ys)
+    centres = np.column_stack([gx.ravel(), gy.ravel(), np.full(gx.size, camera.mount_height)])
+    return best_view(camera, points, centres).margin.reshape(gx.shape)
+
+
+def margin_field(camera: CameraSpec, points: np.ndarray, xs: np.ndarray, ys: np.ndarray) -> MarginField:
+    """Best-view margin on the fine grid, exact wherever the sign could change."""
+    clip = float(max(camera.width, camera.height))
+    ci = np.unique(np.r_[np.arange(0, len(xs), COARSE), len(xs) - 1])
+    cj = np.unique(np.r_[np.arange(0, len(ys), COARSE), len(ys) - 1])
+    coarse = np.clip(_margins_at(camera, points, xs[ci], ys[cj]), -clip, clip)
+
+    corners = np.stack([coarse[:-1, :-1], coarse[1:, :-1], coarse[:-1, 1:], coarse[1:, 1:]])
+    mixed = (corners.min(axis=0) < 0) & (corners.max(axis=0) >= 0)
+    small = np.abs(corners).min(axis=0) < 0.1 * min(camera.width, camera.height)
+    flagged = ndimage.binary_dilation(mixed | small, structure=np.ones((3, 3), bool))
+
+    interp = RegularGridInterpolator((ys[cj], xs[ci]), coarse)
+    gy, gx = np.meshgrid(ys, xs, indexing="ij")
+    value = interp(np.column_stack([gy.ravel(), gx.ravel()])).reshape(gy.shape)
+
+    # Map each fine node to the coarse cells around it; refine if any is flagged.
+    cell_i = np.clip(np.searchsorted(ci, np.arange(len(xs)), side="right") - 1, 0, len(ci) - 2)
+    cell_j = np.clip(np.searchsorted(cj, np.arange(len(ys)), side="right") - 1, 0, len(cj) - 2)
+    exact = flagged[cell_j][:, cell_i]
+    # nodes on a coarse line also touch the neighbouring cell
+    on_x = np.isin(np.arange(len(xs)), ci)
+    on_y = np.isin(np.arange(len(ys)), cj)
+    left_i = np.clip(cell_i - 1, 0, len(ci) - 2)
+    low_j = np.clip(cell_j - 1, 0, len(cj) - 2)
+    exact |= on_x[None, :] & flagged[cell_j][:, left_i]
+    exact |= on_y[:, None] & flagged[low_j][:, cell_i]
+    exact |= on_x[None, :] & on_y[:, None] & flagged[low_j][:, left_i]
+
+    rows, cols = np.nonzero(exact)
+    if rows.size:
+        centres = np.column_stack([xs[cols], ys[rows], np.full(rows.size, camera.mount_height)])
+        value[rows, cols] = np.clip(best_view(camera, points, centres).margin, -clip, clip)
+    return MarginField(xs=xs, ys=ys, value=value, exact=exact)
+
+
+def negative_region(field: MarginField) -> shapely.Geometry:
+    """Polygon(s) where the margin field is negative (zero contour, linear interpolation)."""
+    value = field.value
+    if not np.any(value < 0):
+        return shapely.Polygon()
+    low = float(value.min()) - 1.0
+    gen = contourpy.contour_generator(field.xs, field.ys, value, name="serial",
+                                      fill_type=contourpy.FillType.OuterOffset)
+    points_list, offsets_list = gen.filled(low, 0.0)
+    polygons = []
+    for pts, offsets in zip(points_list, offsets_list):
+        rings = [pts[offsets[k]:offsets[k + 1]] for k in range(len(offsets) - 1)]
+        rings = [r for r in rings if len(r) >= 4]
+        if rings:
+            polygons.append(shapely.Polygon(rings[0], rings[1:]))
+    geom = shapely.make_valid(shapely.union_all(polygons)) if polygons else shapely.Polygon()
+    return _polygonal(geom)
+
+
+def _polygonal(geom: shapely.Geometry) -> shapely.Geometry:
+    """Keep only the areal parts (make_valid can add stray lines)."""
+    if isinstance(geom, shapely.GeometryCollection) and not isinstance(
+            geom, (shapely.MultiPolygon,)):
+        parts = [g for g in shapely.get_parts(geom) if isinstance(g, (shapely.Polygon, shapely.MultiPolygon))]
+        return shapely.union_all(parts) if parts else shapely.Polygon()
+    return geom
+
+
+def exact_rna(scenario: Scenario, resolution: float = 0.05, use_cache: bool = True) -> RNARegion:
+    """Exact RNA, RNH and RNV of ``scenario`` over its workspace at ``resolution`` m.
+
+    Results are cached in memory and on disk (see :mod:`fovgym.rna.cache`) by a hash of
+    the camera, markers, workspace and resolution.
+    """
+    if not (isinstance(resolution, (int, float)) and np.isfinite(resolution) and resolution > 0):
+        raise ValueError(f"resolution: expected a positive number of metres, got {resolution!r}")
+    start = time.perf_counter()
+    key = f"{scenario.content_hash()}-{resolution:.6g}-{_CACHE_VERSION}"
+    if use_cache:
+        hit = _MEMORY.get(key)
+        if hit is None:
+            stored = cache.load("rna", key)
+            hit = _region_from_arrays(stored, scenario) if stored is not None else None
+        if hit is not None:
+            _MEMORY[key] = hit
+            hit.timings = {"cached_s": time.perf_counter() - start}
+            return hit
+    camera = scenario.camera.for_planning()
+    points = scenario.feature_points()
+    xs, ys = grid_axes(scenario.workspace, resolution)
+    fields = {name: margin_field(cam, points, xs, ys) for name, cam in constraint_cameras(camera).items()}
+    geoms = {name: negative_region(f) for name, f in fields.items()}
+    region = RNARegion(rna=geoms["rna"], rnh=geoms["rnh"], rnv=geoms["rnv"],
+                       workspace=scenario.workspace, method="exact",
+                       margin_grid=(fields["rna"].xs, fields["rna"].ys, fields["rna"].value))
+    region.timings = {"compute_s": time.perf_counter() - start,
+                      "exact_nodes": int(sum(f.exact.sum() for f in fields.values()))}
+    if use_cache:
+        cache.store("rna", key, _region_to_arrays(region))
+        _MEMORY[key] = region
+    return region
+
+
+_MEMORY: dict[str, RNARegion] = {}
+
+
+def _region_to_arrays(region: RNARegion) -> dict[str, np.ndarray]:
+    arrays = {name: np.frombuffer(shapely.to_wkb(getattr(region, name)), dtype=np.uint8)
+              for name in ("rna", "rnh", "rnv")}
+    xs, ys, value = region.margin_grid
+    arrays.update(xs=xs, ys=ys, margin=value)
+    return arrays
+
+
+def _region_from_arrays(arrays: dict[str, np.ndarray], scenario: Scenario) -> RNARegion | None:
+    try:
+        geoms = {name: shapely.from_wkb(arrays[name].tobytes()) for name in ("rna", "rnh", "rnv")}
+        grid = (arrays["xs"], arrays["ys"], arrays["margin"])
+    except (KeyError, shapely.errors.GEOSException):
+        return None
+    return RNARegion(workspace=scenario.workspace, method="exact", margin_grid=grid, **geoms)
