@@ -28,6 +28,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from scipy.spatial import ConvexHull, QhullError
+
 from fovgym.camera import margins, project
 from fovgym.scenario import CameraSpec
 
@@ -72,32 +74,39 @@ class _TiltProblem:
 
     def __init__(self, cam: CameraSpec, pts: _PointsFromCentres, pan: np.ndarray):
         delta = pts.beta - pan[:, None]
-        forward = pts.h * np.cos(delta)
-        lateral = pts.h * np.sin(delta)
-        self.eta = np.arctan2(pts.z, forward)
-        radius = np.hypot(forward, pts.z)
-        self.q = np.abs(lateral) / np.maximum(radius, _EPS)
-        self.q = np.where(radius > _EPS, self.q, 1e12)
+        self.forward = pts.h * np.cos(delta)
+        self.abs_lateral = np.abs(pts.h * np.sin(delta))
+        self.height = pts.z
+        self.eta = np.arctan2(pts.z, self.forward)
+        self.radius = np.hypot(self.forward, pts.z)
+        # a point at the optical centre, or beside it at its height, can never be imaged
+        self.abs_lateral = np.where(self.radius > _EPS, self.abs_lateral, 1e12)
+        self.radius = np.maximum(self.radius, _EPS)
         self.eta_lo = self.eta.min(axis=1)
         self.eta_hi = self.eta.max(axis=1)
         self.cam = cam
 
-    def value_and_slope(self, tau: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Smallest margin (px) at tilt ``tau`` (M,) and a supergradient d/dtau (px/rad)."""
+    def value_and_rising(self, tau: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Smallest margin (px) at tilt ``tau`` (M,) and whether it rises with tau (the
+        sign of a supergradient: the active term's point lies above the axis).
+
+        Uses q sec(eta - tau) = |l| / (f cos tau + z sin tau): no trigonometry on (M, N)."""
         cam = self.cam
-        t = self.eta - tau[:, None]
-        sec_q = self.q / np.maximum(np.cos(t), 1e-12)
+        cos_tau, sin_tau = np.cos(tau)[:, None], np.sin(tau)[:, None]
+        depth = self.forward * cos_tau
+        depth += self.height * sin_tau
+        np.maximum(depth, 1e-12 * self.radius, out=depth)
+        sec_q = np.divide(self.abs_lateral, depth, out=depth)
         worst = np.argmax(sec_q, axis=1)[:, None]
-        sec_w = np.take_along_axis(sec_q, worst, axis=1)[:, 0]
-        h_min = cam.cx - cam.fx * sec_w
-        h_slope = cam.fx * sec_w * np.tan(np.take_along_axis(t, worst, axis=1)[:, 0])
+        h_min = cam.cx - cam.fx * np.take_along_axis(sec_q, worst, axis=1)[:, 0]
+        f_w = np.take_along_axis(self.forward, worst, axis=1)[:, 0]
+        z_w = np.take_along_axis(self.height, worst, axis=1)[:, 0]
+        h_rising = z_w * cos_tau[:, 0] - f_w * sin_tau[:, 0] > 0     # worst point above the axis
         up = self.eta_hi - tau                                     # > 0: a point above the axis
         down = tau - self.eta_lo
-        t_v = np.maximum(up, down)
-        v_min = cam.cy - cam.fy * np.tan(np.clip(t_v, -1.5707963, 1.5707963))
-        v_slope = np.where(up >= down, 1.0, -1.0) * cam.fy / np.cos(np.clip(t_v, -1.5707963, 1.5707963)) ** 2
+        v_min = cam.cy - cam.fy * np.tan(np.clip(np.maximum(up, down), -1.5707963, 1.5707963))
         use_h = h_min < v_min
-        return np.where(use_h, h_min, v_min), np.where(use_h, h_slope, v_slope)
+        return np.where(use_h, h_min, v_min), np.where(use_h, h_rising, up >= down)
 
     def solve(self, bisections: int) -> tuple[np.ndarray, np.ndarray]:
         """Best tilt (M,) within the tilt limits and where all points are in front, and its margin."""
@@ -110,15 +119,36 @@ class _TiltProblem:
         hi = np.where(reachable, hi, lo)
         for _ in range(bisections):
             mid = 0.5 * (lo + hi)
-            _, slope = self.value_and_slope(mid)
-            rising = slope > 0
+            _, rising = self.value_and_rising(mid)
             lo = np.where(rising, mid, lo)
             hi = np.where(rising, hi, mid)
         tau = 0.5 * (lo + hi)
-        value, _ = self.value_and_slope(tau)
+        value, _ = self.value_and_rising(tau)
         spread_penalty = VERY_NEGATIVE_PX * (1.0 + (self.eta_hi - self.eta_lo))
         value = np.where(reachable, np.maximum(value, VERY_NEGATIVE_PX), spread_penalty)
         return tau, value
+
+
+def hull_vertices(points: np.ndarray) -> np.ndarray:
+    """The points that are vertices of their convex hull (all of them if in doubt).
+
+    Margins are ratios of linear functions of a point's coordinates (X/Z, Y/Z), so over a
+    convex set their extremes sit at vertices: interior points, such as a marker's centre
+    or the middle of its 3x3 grid, can never be the binding ones and are dropped.
+    """
+    if len(points) <= 4:
+        return points
+    centred = points - points.mean(axis=0)
+    _, sing, vt = np.linalg.svd(centred, full_matrices=False)
+    rank = int(np.sum(sing > 1e-9 * max(sing[0], 1e-300)))
+    if rank <= 1:
+        along = centred @ vt[0]
+        return points[[int(np.argmin(along)), int(np.argmax(along))]]
+    try:
+        hull = ConvexHull(centred @ vt[:rank].T)
+    except QhullError:
+        return points
+    return points[np.sort(hull.vertices)]
 
 
 def _best_tilt(cam: CameraSpec, pts: _PointsFromCentres, pan: np.ndarray,
@@ -149,7 +179,7 @@ def best_view(camera: CameraSpec, points: np.ndarray, centres: np.ndarray) -> Be
     if m == 0:
         empty = np.zeros(0)
         return BestView(empty, empty, empty, np.zeros(0, dtype=bool))
-    pts = _PointsFromCentres(points, centres)
+    pts = _PointsFromCentres(hull_vertices(points), centres)
     centre_pan = pts.mean_azimuth()
 
     # Coarse scan over the whole circle of pans (under a steep tilt the pan acts almost

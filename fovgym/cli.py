@@ -1,0 +1,103 @@
+"""The ``fovgym`` command: demo, rna, bench."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+from typing import Callable
+
+import numpy as np
+
+from fovgym.errors import ScenarioError
+
+DEFAULT_SCENARIO = "paper_sim"
+
+
+def cmd_demo(args: argparse.Namespace) -> None:
+    """Default scenario: feature points, the best view from the start, and both regions."""
+    from fovgym.camera import margins, project
+    from fovgym.scenario import load_scenario
+    from fovgym.visibility import best_view
+
+    sc = load_scenario(args.scenario)
+    cam = sc.camera
+    points = sc.feature_points()
+    print(f"scenario {sc.name}: {sc.description}")
+    print(f"camera: theta {cam.h_fov} rad, phi {cam.v_fov} rad, {cam.width}x{cam.height} px, "
+          f"h_c {cam.mount_height} m, tilt limits {cam.tilt_limits}")
+    print(f"{len(points)} feature points (world, m):")
+    for p in points:
+        print(f"  ({p[0]: .3f}, {p[1]: .3f}, {p[2]: .3f})")
+    centre = np.array([sc.start[0], sc.start[1], cam.mount_height])
+    bv = best_view(cam, points, centre)
+    m = margins(cam, project(cam, points, centre, bv.pan[0], bv.tilt[0]))
+    print(f"best view from the start {sc.start[:2]}: pan {bv.pan[0]:.4f} rad, tilt {bv.tilt[0]:.4f} rad, "
+          f"margins left {m.left:.1f} right {m.right:.1f} top {m.top:.1f} bottom {m.bottom:.1f} px")
+    _region_outputs(sc, Path(args.out), args.resolution)
+
+
+def _region_outputs(sc, out: Path, resolution: float) -> None:
+    from fovgym.plots import rna_map
+    from fovgym.report import RegionReport, compare_regions, report_dict, write_json_atomic
+
+    report, exact, analytic = compare_regions(sc, resolution)
+    print()
+    print(RegionReport.ROW_HEADER)
+    print(report.row())
+    print(f"straight start-goal line inside the exact RNA: {report.straight_in_exact_rna_m:.2f} m")
+    line = np.array([sc.start[:2], sc.goal])
+    figure = rna_map(sc, exact, analytic, out / f"rna_{sc.name}.png", paths={"straight line": line})
+    write_json_atomic(out / f"rna_{sc.name}.json", report_dict(report))
+    print(f"wrote {figure} and {out / f'rna_{sc.name}.json'}")
+
+
+def cmd_rna(args: argparse.Namespace) -> None:
+    """Accuracy report: analytic against exact RNA, with the Fig. 8(a)-like map."""
+    from fovgym.scenario import load_scenario, shipped_scenarios
+
+    names = shipped_scenarios() if args.scenario == "all" else [args.scenario]
+    for name in names:
+        _region_outputs(load_scenario(name), Path(args.out), args.resolution)
+
+
+def cmd_bench(args: argparse.Namespace) -> None:
+    from fovgym.bench import run
+
+    run(args.names)
+
+
+COMMANDS: dict[str, tuple[Callable[[argparse.Namespace], None], str]] = {
+    "demo": (cmd_demo, "summary, regions and figure for the default scenario"),
+    "rna": (cmd_rna, "analytic vs exact RNA report and figure"),
+    "bench": (cmd_bench, "benchmarks: geometry, rna"),
+}
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="fovgym", description=__doc__)
+    sub = parser.add_subparsers(dest="command", required=True)
+    for name, (_, help_text) in COMMANDS.items():
+        p = sub.add_parser(name, help=help_text)
+        if name in ("demo", "rna"):
+            p.add_argument("--scenario", default=DEFAULT_SCENARIO,
+                           help="shipped name, YAML path" + (", or 'all'" if name == "rna" else ""))
+            p.add_argument("--out", default=f"runs/{name}", help="output folder")
+            p.add_argument("--resolution", type=float, default=0.05, help="exact-region grid, m")
+        if name == "bench":
+            p.add_argument("names", nargs="*", default=["geometry", "rna"])
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        COMMANDS[args.command][0](args)
+    except ScenarioError as exc:
+        print(f"fovgym: {exc}", file=sys.stderr)
+        return 2
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

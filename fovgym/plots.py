@@ -1,0 +1,85 @@
+"""Figures: top-view RNA maps (like the paper's Fig. 8(a)). matplotlib, Agg backend."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import shapely  # noqa: E402
+from matplotlib.colors import TwoSlopeNorm  # noqa: E402
+
+from fovgym.rna.region import RNARegion  # noqa: E402
+from fovgym.scenario import Scenario  # noqa: E402
+
+REGION_STYLE = {
+    "rnh": dict(color="tab:blue", label="RNH"),
+    "rnv": dict(color="tab:orange", label="RNV"),
+    "rna": dict(color="black", label="RNA"),
+}
+
+
+def _rings(geom: shapely.Geometry):
+    for poly in shapely.get_parts(geom):
+        if isinstance(poly, shapely.Polygon) and not poly.is_empty:
+            yield np.asarray(poly.exterior.coords)
+            for hole in poly.interiors:
+                yield np.asarray(hole.coords)
+
+
+def draw_scene(ax, scenario: Scenario) -> None:
+    """Markers (top view, thick blue segments with their feature points), start, goal."""
+    for k, marker in enumerate(scenario.markers):
+        corners = marker.corners()
+        ax.plot(corners[[0, 1, 2, 3, 0], 0], corners[[0, 1, 2, 3, 0], 1], color="navy", lw=3,
+                solid_capstyle="butt", label="markers" if k == 0 else None)
+    pts = scenario.feature_points()
+    ax.plot(pts[:, 0], pts[:, 1], "o", color="red", ms=3, label="feature points")
+    for obstacle in scenario.obstacles:
+        fp = obstacle.footprint()
+        ax.fill(fp[:, 0], fp[:, 1], color="0.4", alpha=0.8)
+    ax.plot(*scenario.start[:2], marker="*", color="green", ms=14, ls="", label="start")
+    ax.plot(*scenario.goal, marker="*", color="crimson", ms=14, ls="", label="goal")
+
+
+def rna_map(scenario: Scenario, exact: RNARegion, analytic: RNARegion | None, path: Path,
+            paths: dict[str, np.ndarray] | None = None) -> Path:
+    """Write the top-view map: margin field (colour), exact regions (filled), analytic
+    outlines (dashed), markers, start, goal and optional trajectories {label: (K, 2)}."""
+    fig, ax = plt.subplots(figsize=(7.5, 8.0), dpi=110)
+    if exact.margin_grid is not None:
+        xs, ys, value = exact.margin_grid
+        limit = max(float(np.abs(value).max()), 1.0)
+        mesh = ax.pcolormesh(xs, ys, value, cmap="RdYlGn", shading="auto",
+                             norm=TwoSlopeNorm(vcenter=0.0, vmin=-limit, vmax=limit))
+        fig.colorbar(mesh, ax=ax, shrink=0.7, label="best-view smallest margin (px)")
+    for name in ("rnh", "rnv", "rna"):
+        style = REGION_STYLE[name]
+        for k, ring in enumerate(_rings(getattr(exact, name))):
+            ax.plot(ring[:, 0], ring[:, 1], color=style["color"], lw=1.8,
+                    label=f"exact {style['label']}" if k == 0 else None)
+        if analytic is not None:
+            for k, ring in enumerate(_rings(getattr(analytic, name))):
+                ax.plot(ring[:, 0], ring[:, 1], color=style["color"], lw=1.3, ls="--",
+                        label=f"analytic {style['label']}" if k == 0 else None)
+    for label, xy in (paths or {}).items():
+        ax.plot(xy[:, 0], xy[:, 1], lw=2, label=label)
+    draw_scene(ax, scenario)
+    xmin, ymin, xmax, ymax = scenario.workspace
+    ax.set_xlim(xmin, xmax)
+    ax.set_ylim(ymin, ymax)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_title(f"{scenario.name}: RNA on the plane z = {scenario.camera.mount_height:g} m")
+    ax.legend(loc="upper right", fontsize=7, framealpha=0.85)
+    fig.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.name}.tmp.png")
+    fig.savefig(tmp)
+    plt.close(fig)
+    tmp.replace(path)
+    return path

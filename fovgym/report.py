@@ -1,0 +1,93 @@
+"""Accuracy report: the paper's analytic RNA against the exact region, per scenario."""
+
+from __future__ import annotations
+
+import json
+import os
+import time
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import shapely
+
+from fovgym.rna import analytic_rna, exact_rna
+from fovgym.scenario import Scenario
+
+
+@dataclass
+class RegionReport:
+    """Areas in m^2, ratios in [0, 1], times in ms (all over the scenario's workspace)."""
+
+    scenario: str
+    exact_rna: float
+    exact_rnh: float
+    exact_rnv: float
+    analytic_rna: float
+    analytic_rnh: float
+    analytic_rnv: float
+    iou: float
+    exact_covered: float
+    coupling_area: float
+    straight_in_exact_rna_m: float
+    analytic_ms: float
+    exact_cold_s: float
+    exact_cached_ms: float
+
+    ROW_HEADER = ("| scenario | RNA exact | RNA analytic | RNH exact / analytic | RNV exact / analytic "
+                  "| IoU | exact covered | coupling | analytic ms | exact cold s | cached ms |\n"
+                  "|---|---|---|---|---|---|---|---|---|---|---|")
+
+    def row(self) -> str:
+        return (f"| {self.scenario} | {self.exact_rna:.2f} | {self.analytic_rna:.2f} "
+                f"| {self.exact_rnh:.2f} / {self.analytic_rnh:.2f} | {self.exact_rnv:.2f} / {self.analytic_rnv:.2f} "
+                f"| {self.iou:.2f} | {self.exact_covered:.0%} | {self.coupling_area:.2f} "
+                f"| {self.analytic_ms:.2f} | {self.exact_cold_s:.2f} | {self.exact_cached_ms:.2f} |")
+
+
+def _median_ms(fn, repeats: int = 15) -> float:
+    times = []
+    for _ in range(repeats):
+        t = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t)
+    return 1000 * sorted(times)[len(times) // 2]
+
+
+def compare_regions(scenario: Scenario, resolution: float = 0.05):
+    """(report, exact region, analytic region) for one scenario; the exact region is
+    computed cold (cache bypassed) once for the timing, then read back from the cache."""
+    analytic = analytic_rna(scenario)
+    analytic_ms = _median_ms(lambda: analytic_rna(scenario))
+    start = time.perf_counter()
+    exact = exact_rna(scenario, resolution=resolution, use_cache=False)
+    cold = time.perf_counter() - start
+    exact_rna(scenario, resolution=resolution)                # fills the cache
+    cached_ms = _median_ms(lambda: exact_rna(scenario, resolution=resolution))
+    ws = shapely.box(*scenario.workspace)
+    a_rna = analytic.rna.intersection(ws)
+    inter = a_rna.intersection(exact.rna).area
+    union = a_rna.union(exact.rna).area
+    line = shapely.LineString([scenario.start[:2], scenario.goal])
+    report = RegionReport(
+        scenario=scenario.name,
+        exact_rna=exact.rna.area, exact_rnh=exact.rnh.area, exact_rnv=exact.rnv.area,
+        analytic_rna=a_rna.area, analytic_rnh=analytic.rnh.intersection(ws).area,
+        analytic_rnv=analytic.rnv.intersection(ws).area,
+        iou=inter / union if union > 0 else 1.0,
+        exact_covered=inter / exact.rna.area if exact.rna.area > 0 else 1.0,
+        coupling_area=exact.rna.difference(exact.rnh.union(exact.rnv)).area,
+        straight_in_exact_rna_m=line.intersection(exact.rna).length,
+        analytic_ms=analytic_ms, exact_cold_s=cold, exact_cached_ms=cached_ms)
+    return report, exact, analytic
+
+
+def write_json_atomic(path: Path, payload) -> None:
+    """Write JSON to ``path`` via a temporary file and os.replace (never half-written)."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.name}.tmp")
+    tmp.write_text(json.dumps(payload, indent=2, default=float))
+    os.replace(tmp, path)
+
+
+def report_dict(report: RegionReport) -> dict:
+    return asdict(report)
