@@ -60,7 +60,7 @@ def test_load_shipped_name():
     assert sc.camera.width == 1024 and sc.camera.height == 1024
     assert sc.camera.h_fov == pytest.approx(1.13) and sc.camera.v_fov == pytest.approx(1.13)
     assert sc.camera.mount_height == pytest.approx(0.4)
-    assert sc.camera.tilt_limits == (-math.pi / 2, math.pi / 2)  # the default
+    assert sc.camera.tilt_limits == (-1.2, 1.2)
     assert sc.start == (2.2, -1.8, 1.57) and sc.goal == (0.2, 3.65)
     assert sc.workspace == (-1.0, -3.0, 5.0, 5.0)
     assert len(sc.markers) == 2
