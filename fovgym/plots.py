@@ -22,6 +22,9 @@ REGION_STYLE = {
 }
 
 
+PATH_COLOURS = ("magenta", "tab:purple", "tab:brown", "tab:cyan", "tab:olive", "tab:pink")
+
+
 def _rings(geom: shapely.Geometry):
     for poly in shapely.get_parts(geom):
         if isinstance(poly, shapely.Polygon) and not poly.is_empty:
@@ -65,8 +68,8 @@ def rna_map(scenario: Scenario, exact: RNARegion, analytic: RNARegion | None, pa
             for k, ring in enumerate(_rings(getattr(analytic, name))):
                 ax.plot(ring[:, 0], ring[:, 1], color=style["color"], lw=1.3, ls="--",
                         label=f"analytic {style['label']}" if k == 0 else None)
-    for label, xy in (paths or {}).items():
-        ax.plot(xy[:, 0], xy[:, 1], lw=2, label=label)
+    for (label, xy), colour in zip((paths or {}).items(), PATH_COLOURS):
+        ax.plot(xy[:, 0], xy[:, 1], lw=2, color=colour, label=label)
     draw_scene(ax, scenario)
     xmin, ymin, xmax, ymax = scenario.workspace
     ax.set_xlim(xmin, xmax)
