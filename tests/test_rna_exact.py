@@ -157,3 +157,33 @@ def test_egocentric_raster_is_heading_aligned(single_region):
 def test_bad_resolution_is_rejected():
     with pytest.raises(ValueError, match="resolution"):
         exact_rna(single_marker(), resolution=0)
+
+
+def _store_many(folder: str, seed: int) -> None:
+    import os
+
+    os.environ["FOVGYM_CACHE"] = folder
+    rng = np.random.default_rng(seed)
+    for _ in range(40):
+        cache.store("race", "same-key", {"a": rng.random(20000)})
+
+
+def test_two_processes_racing_on_one_key_leave_a_valid_entry(tmp_path, monkeypatch):
+    import multiprocessing as mp
+
+    ctx = mp.get_context("spawn")
+    procs = [ctx.Process(target=_store_many, args=(str(tmp_path), seed)) for seed in (1, 2)]
+    for p in procs:
+        p.start()
+    monkeypatch.setenv("FOVGYM_CACHE", str(tmp_path))
+    seen = 0
+    while any(p.is_alive() for p in procs):
+        if (tmp_path / "race" / "same-key.npz").exists():
+            entry = cache.load("race", "same-key")        # never torn: whole or absent
+            assert entry is not None and entry["a"].shape == (20000,)
+            seen += 1
+    for p in procs:
+        p.join()
+        assert p.exitcode == 0
+    assert cache.load("race", "same-key") is not None
+    assert not list((tmp_path / "race").glob("*.tmp"))
