@@ -11,3 +11,7 @@ __version__ = "0.1.0"
 
 __all__ = ["CameraSpec", "Marker", "Obstacle", "Scenario", "ScenarioError", "load_scenario",
            "shipped_scenarios", "__version__"]
+
+from fovgym.envs import register_envs  # noqa: E402  (registers "fovgym/FovNav-v0" with Gymnasium)
+
+register_envs()

@@ -1,0 +1,216 @@
+"""The documented default config of FovNav and its checked merging.
+
+The config is one nested dict; every key has a default (see :func:`default_config`).
+``gym.make("fovgym/FovNav-v0", config={...})`` and ``reset(options={"config": {...}})``
+override parts of it. Reading goes through :class:`fovgym.schema.Section`, so an unknown
+or misspelled key raises :class:`fovgym.ScenarioError` naming its key path and the
+allowed keys, and a wrong type or out-of-range value names what is allowed.
+
+Default config (units in brackets)::
+
+    observation:
+      rna: both                  # "raster" | "sdf" | "both" | "none" (ablation without RNA)
+      raster_cells: 32           # cells per side of the egocentric RNA raster
+      raster_cell_size: 0.1      # [m] side of one raster cell
+    rna:
+      method: exact              # "exact" | "analytic" (the paper's construction)
+      resolution: 0.05           # [m] grid step of the exact region
+    reward:                      # weights >= 0; the sign of each term is fixed
+      progress: 10.0             # + per metre of distance to the goal gained
+      out_of_view: 1.0           # - times the fraction of feature points outside the image
+      low_margin: 0.2            # - times (threshold - smallest margin) / threshold, in [0, 1]
+      margin_threshold_px: 50.0  # [px] smallest margin below which low_margin starts
+      in_rna: 0.5                # - per step with the robot inside RNA
+      time: 0.01                 # - per step
+      success: 10.0              # + once, on reaching the goal
+      collision: 10.0            # - once, on a collision or on leaving the workspace
+    termination:
+      max_consecutive_out_of_view: 0   # end after k steps in a row with a point out of view; 0 = off
+    world:
+      physics_hz: 60             # [Hz]
+      control_hz: 10             # [Hz] one env step lasts 1/control_hz s
+    reset:
+      start_xy_noise: 0.1        # [m] uniform noise on the scenario's start x and y
+      start_yaw_noise: 0.2       # [rad] uniform noise on the start heading
+"""
+
+from __future__ import annotations
+
+from dataclasses import MISSING, asdict, dataclass, field, fields, replace
+from enum import Enum
+from typing import Any, Callable, Mapping
+
+from fovgym.errors import ScenarioError
+from fovgym.schema import Section
+from fovgym.sim.config import WorldConfig
+
+SOURCE = "FovNav config"
+"""Source name used in the error messages of config problems."""
+
+
+class RnaObservation(str, Enum):
+    """Which RNA channels the observation carries."""
+
+    RASTER = "raster"
+    SDF = "sdf"
+    BOTH = "both"
+    NONE = "none"
+
+    @property
+    def raster(self) -> bool:
+        return self in (RnaObservation.RASTER, RnaObservation.BOTH)
+
+    @property
+    def sdf(self) -> bool:
+        return self in (RnaObservation.SDF, RnaObservation.BOTH)
+
+
+class RegionMethod(str, Enum):
+    """How the RNA shown to the agent is computed."""
+
+    EXACT = "exact"
+    ANALYTIC = "analytic"
+
+
+def _opt(default: Any, doc: str, **check: Any) -> Any:
+    """A config field: its default, a one-line doc and the reader's checks (lo, hi, ...)."""
+    return field(default=default, metadata={"doc": doc, **check})
+
+
+@dataclass(frozen=True)
+class ObservationConfig:
+    """Observation channels (fixed at construction: they define the observation space)."""
+
+    rna: RnaObservation = _opt(RnaObservation.BOTH, "RNA channels: raster, sdf, both or none")
+    raster_cells: int = _opt(32, "cells per side of the egocentric RNA raster", lo=2, hi=256)
+    raster_cell_size: float = _opt(0.1, "m, side of one raster cell", lo=0.0, lo_open=True, hi=5.0)
+
+
+@dataclass(frozen=True)
+class RegionConfig:
+    """Which RNA region the env uses for observations, the in_rna reward and the map."""
+
+    method: RegionMethod = _opt(RegionMethod.EXACT, "exact or analytic")
+    resolution: float = _opt(0.05, "m, grid step of the exact region", lo=0.01, hi=1.0)
+
+
+@dataclass(frozen=True)
+class RewardConfig:
+    """Reward weights (>= 0); each term's sign is fixed (see the module doc)."""
+
+    progress: float = _opt(10.0, "per metre gained towards the goal", lo=0.0)
+    out_of_view: float = _opt(1.0, "times the fraction of points out of view", lo=0.0)
+    low_margin: float = _opt(0.2, "times the normalised margin shortfall", lo=0.0)
+    margin_threshold_px: float = _opt(50.0, "px, margin below which low_margin applies",
+                                      lo=0.0, lo_open=True)
+    in_rna: float = _opt(0.5, "per step inside RNA", lo=0.0)
+    time: float = _opt(0.01, "per step", lo=0.0)
+    success: float = _opt(10.0, "once on success", lo=0.0)
+    collision: float = _opt(10.0, "once on collision or leaving the workspace", lo=0.0)
+
+
+@dataclass(frozen=True)
+class TerminationConfig:
+    """Optional extra termination conditions."""
+
+    max_consecutive_out_of_view: int = _opt(0, "steps in a row with a point out of view; 0 = off", lo=0)
+
+
+@dataclass(frozen=True)
+class WorldSettings:
+    """Simulation rates.
+
+    physics_hz defaults to 60 (not PyBullet's usual 240): one control step of the world
+    costs ~175 us at 60 Hz against ~400 us at 240 Hz (measured on the project machine),
+    and the world step dominates the env step; set 240 for accuracy checks.
+    """
+
+    physics_hz: int = _opt(60, "Hz, physics rate (a multiple of control_hz)", lo=1, hi=2000)
+    control_hz: int = _opt(10, "Hz, env step rate", lo=1, hi=1000)
+
+
+@dataclass(frozen=True)
+class ResetConfig:
+    """Randomisation of the start pose (drawn from the env's ``np_random``)."""
+
+    start_xy_noise: float = _opt(0.1, "m, uniform noise on the start x and y", lo=0.0, hi=2.0)
+    start_yaw_noise: float = _opt(0.2, "rad, uniform noise on the start heading", lo=0.0, hi=3.15)
+
+
+@dataclass(frozen=True)
+class FovNavConfig:
+    """The whole FovNav config; build it with :func:`parse_config`."""
+
+    observation: ObservationConfig = field(default_factory=ObservationConfig)
+    rna: RegionConfig = field(default_factory=RegionConfig)
+    reward: RewardConfig = field(default_factory=RewardConfig)
+    termination: TerminationConfig = field(default_factory=TerminationConfig)
+    world: WorldSettings = field(default_factory=WorldSettings)
+    reset: ResetConfig = field(default_factory=ResetConfig)
+
+    def world_config(self) -> WorldConfig:
+        """The :class:`WorldConfig` of these settings (robot limits at their defaults)."""
+        return WorldConfig(physics_hz=self.world.physics_hz, control_hz=self.world.control_hz)
+
+    def to_dict(self) -> dict[str, dict[str, Any]]:
+        """Plain nested dict (enums as their strings); ``parse_config`` accepts it back."""
+        return {name: {k: (v.value if isinstance(v, Enum) else v) for k, v in sec.items()}
+                for name, sec in asdict(self).items()}
+
+
+def default_config() -> dict[str, dict[str, Any]]:
+    """The documented default config as a fresh nested dict."""
+    return FovNavConfig().to_dict()
+
+
+# ---------------------------------------------------------------------------- reading
+def _read_enum(sec: Section, key: str, default: Enum, meta: Mapping[str, Any]) -> Enum:
+    kind = type(default)
+    return kind(sec.string(key, default.value, choices=[m.value for m in kind]))
+
+
+def _read_float(sec: Section, key: str, default: float, meta: Mapping[str, Any]) -> float:
+    return sec.number(key, default, lo=meta.get("lo"), hi=meta.get("hi"),
+                      lo_open=meta.get("lo_open", False), hi_open=meta.get("hi_open", False))
+
+
+def _read_int(sec: Section, key: str, default: int, meta: Mapping[str, Any]) -> int:
+    return sec.integer(key, default, lo=meta.get("lo"), hi=meta.get("hi"))
+
+
+_READERS: dict[type, Callable[[Section, str, Any, Mapping[str, Any]], Any]] = {
+    float: _read_float, int: _read_int, RnaObservation: _read_enum, RegionMethod: _read_enum}
+
+
+def _read_section(sec: Section, base: Any) -> Any:
+    """A copy of dataclass ``base`` with the keys present in ``sec`` read and checked."""
+    values = {f.name: _READERS[type(getattr(base, f.name))](sec, f.name, getattr(base, f.name), f.metadata)
+              for f in fields(base)}
+    sec.done()
+    return replace(base, **values)
+
+
+def parse_config(overrides: Mapping[str, Any] | None = None, base: FovNavConfig | None = None,
+                 source: str = SOURCE) -> FovNavConfig:
+    """``base`` (default: the documented defaults) with ``overrides`` merged in.
+
+    Raises:
+        ScenarioError: for an unknown key (naming its path and the allowed keys), a wrong
+            type or a value out of range.
+    """
+    base = base if base is not None else FovNavConfig()
+    root = Section({} if overrides is None else overrides, source)
+    parts = {f.name: _read_section(root.section(f.name, {}), getattr(base, f.name)) for f in fields(base)}
+    root.done()
+    config = FovNavConfig(**parts)
+    try:
+        config.world_config()
+    except ValueError as err:
+        raise ScenarioError(source, "world", str(err).replace("WorldConfig.", "world.")) from None
+    return config
+
+
+def config_docs() -> dict[str, dict[str, str]]:
+    """One-line doc of every key, by section (for help texts)."""
+    return {f.name: {g.name: g.metadata.get("doc", "") for g in fields(f.default_factory())}
+            for f in fields(FovNavConfig) if f.default_factory is not MISSING}
