@@ -170,3 +170,81 @@ def test_close_is_idempotent():
     e.close()
     with pytest.raises(RuntimeError, match="closed"):
         e.unwrapped.step(np.zeros(2, np.float32))
+
+
+def _place(env: gym.Env, x: float, y: float, yaw: float, pan_offset: float = 0.0) -> None:
+    """Teleport the robot (after a reset), the head at the best view plus ``pan_offset`` rad."""
+    inner = env.unwrapped
+    pan, tilt = inner._tracker.initial(x, y)
+    inner.world.reset(x, y, yaw, pan + pan_offset, tilt)
+    inner._reset_episode_state(inner.world.state())
+
+
+def test_success_terminates_with_bonus(env):
+    env.reset(seed=0)
+    gx, gy = env.unwrapped.scenario.goal
+    _place(env, gx, gy - 0.05, 1.57)
+    _, reward, terminated, truncated, info = env.step(np.zeros(2, np.float32))
+    assert terminated and not truncated and info["is_success"]
+    assert info["rewards"]["success"] > 0 and reward > 0
+
+
+def test_leaving_the_workspace_terminates(env):
+    env.reset(seed=0)
+    xmin, ymin, xmax, ymax = env.unwrapped.scenario.workspace
+    _place(env, xmax - 0.02, 0.0, 0.0)
+    _, _, terminated, _, info = env.step(np.array([1.0, 0.0], np.float32))
+    assert terminated and info["out_of_workspace"] and info["rewards"]["collision"] < 0
+
+
+def test_consecutive_out_of_view_terminates_when_enabled():
+    e = make(termination={"max_consecutive_out_of_view": 1})
+    try:
+        e.reset(seed=0)
+        x, y, yaw = e.unwrapped.scenario.start
+        _place(e, x, y, yaw, pan_offset=np.pi)      # head looking away from the markers
+        _, _, terminated, _, info = e.step(np.zeros(2, np.float32))
+        assert info["cost"] == 1.0 and info["visible_fraction"] < 1.0
+        assert terminated and info["lost_view"]
+    finally:
+        e.close()
+
+
+def test_registered_time_limit_truncates(env):
+    env.reset(seed=0)
+    for k in range(MAX_EPISODE_STEPS):
+        _, _, terminated, truncated, _ = env.step(np.zeros(2, np.float32))
+        assert not terminated
+    assert truncated
+
+
+def test_wrapped_env_runs_without_warnings():
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        e = make()
+        try:
+            e.reset(seed=0)
+            e.step(e.action_space.sample())
+            e.render()
+        finally:
+            e.close()
+
+
+def test_tracker_field_is_close_to_best_view(env):
+    """The interpolated best-view field loses at most a few px of margin against best_view."""
+    from fovgym.camera import margins, project
+    from fovgym.visibility import best_view
+
+    inner = env.unwrapped
+    sc = inner.scenario
+    rng = np.random.default_rng(0)
+    xmin, ymin, xmax, ymax = sc.workspace
+    xy = np.column_stack([rng.uniform(xmin, xmax, 40), rng.uniform(ymin, ymax, 40)])
+    centres = np.column_stack([xy, np.full(len(xy), sc.camera.mount_height)])
+    best = best_view(sc.camera, sc.feature_points(), centres)
+    for (x, y), centre, m_best in zip(xy, centres, best.margin):
+        if m_best < 20.0:        # near or inside RNA the best view is ill-conditioned
+            continue
+        pan, tilt = inner._tracker.initial(x, y)
+        m = margins(sc.camera, project(sc.camera, sc.feature_points(), centre, pan, tilt)).smallest()
+        assert m >= m_best - 10.0, (x, y, m, m_best)

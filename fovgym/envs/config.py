@@ -120,9 +120,10 @@ class TerminationConfig:
 class WorldSettings:
     """Simulation rates.
 
-    physics_hz defaults to 60 (not PyBullet's usual 240): one control step of the world
-    costs ~175 us at 60 Hz against ~400 us at 240 Hz (measured on the project machine),
-    and the world step dominates the env step; set 240 for accuracy checks.
+    physics_hz defaults to 60, not PyBullet's usual 240, for speed: one 0.1 s control step
+    of the world costs ~175 us at 60 Hz against ~400 us at 240 Hz (the sim benchmark; on
+    a loaded 2-core machine 280 vs 1210 us), and the world step is the largest part of an
+    env step. Set 240 where accuracy matters more than speed.
     """
 
     physics_hz: int = _opt(60, "Hz, physics rate (a multiple of control_hz)", lo=1, hi=2000)

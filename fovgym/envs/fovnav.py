@@ -25,6 +25,7 @@ The ``observation.rna`` config selects raster / sdf / both / none.
 from __future__ import annotations
 
 import math
+from collections import deque
 from typing import Any, Callable, Mapping
 
 import gymnasium as gym
@@ -46,8 +47,12 @@ STATE_FIELDS = ("goal_forward", "goal_left", "distance", "heading_error", "v", "
                 "pan", "tilt", "margin_left", "margin_right", "margin_top", "margin_bottom",
                 "visible_fraction")
 """Names of the entries of ``obs["state"]``, in order."""
+REWARD_TERMS = ("progress", "out_of_view", "low_margin", "in_rna", "time", "success", "collision")
+"""Keys of ``info["rewards"]``; the reward is their sum."""
 CAMERA_VIEW_PX = 160
 """Width of the camera view in ``render()``, px (height keeps the camera's aspect)."""
+TRAIL_LENGTH = 1000
+"""Poses kept for the trail drawn by ``render()``."""
 _START_TRIES = 20
 
 _REGIONS: dict[RegionMethod, Callable[[Scenario, float], RNARegion]] = {
@@ -86,7 +91,7 @@ class FovNavEnv(gym.Env):
         self._offsets = raster_offsets(obs_cfg.raster_cells, obs_cfg.raster_cell_size)
         self.action_space = spaces.Box(-1.0, 1.0, shape=(2,), dtype=np.float32)
         self.observation_space = self._build_observation_space()
-        self._trail: list[tuple[float, float]] = []
+        self._trail: deque[tuple[float, float]] = deque(maxlen=TRAIL_LENGTH)
         self._map_base: np.ndarray | None = None
         self._reset_episode_state(self._world.state())
 
@@ -138,13 +143,14 @@ class FovNavEnv(gym.Env):
         state = world.reset(x, y, yaw, pan, tilt)
         self._reset_episode_state(state)
         obs, view = self._observe(state)
-        info = self._info(state, view, rewards={}, success=False)
-        return obs, info
+        return obs, self._info(state, view, dict.fromkeys(REWARD_TERMS, 0.0), success=False)
 
     def step(self, action: np.ndarray) -> tuple[dict[str, np.ndarray], float, bool, bool, dict[str, Any]]:
+        """One control step (1/control_hz s): drive with ``action`` = (v, omega) in [-1, 1]
+        (scaled to the speed limits), the head following the best-view tracker."""
         world = self._world_or_fail()
-        a = np.clip(np.nan_to_num(np.asarray(action, dtype=np.float64).reshape(2)), -1.0, 1.0)
-        v, omega = float(a[0]) * self._limits[0], float(a[1]) * self._limits[1]
+        a = np.asarray(action, dtype=np.float64).reshape(2)
+        v, omega = _unit(float(a[0])) * self._limits[0], _unit(float(a[1])) * self._limits[1]
         before = world.state()
         pan_rate, tilt_rate = self._tracker.command(before.x, before.y, before.yaw, 0.5 * (before.v + v),
                                                     omega, before.pan, before.tilt_joint)
@@ -163,8 +169,8 @@ class FovNavEnv(gym.Env):
         rewards = self._rewards(view, success, collision or outside)
         self._distance = distance
         terminated = bool(success or collision or outside or lost)
-        info = self._info(state, view, rewards, success)
-        info.update(collision=collision, out_of_workspace=outside, lost_view=lost)
+        info = self._info(state, view, rewards, success, collision=collision, out_of_workspace=outside,
+                          lost_view=lost)
         return obs, float(sum(rewards.values())), terminated, False, info
 
     def render(self) -> np.ndarray | None:
@@ -236,7 +242,8 @@ class FovNavEnv(gym.Env):
         gx, gy = self.scenario.goal
         self._distance = math.hypot(gx - state.x, gy - state.y)
         self._out_of_view_steps = 0
-        self._trail = [(state.x, state.y)]
+        self._trail.clear()
+        self._trail.append((state.x, state.y))
 
     def _observe(self, state: RobotState) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
         """Observation dict and the per-step quantities behind it (distance, margins, ...)."""
@@ -269,8 +276,11 @@ class FovNavEnv(gym.Env):
     def _fit(self, key: str, values: np.ndarray) -> np.ndarray:
         """float32 values clipped into the bounds of ``observation_space[key]``, NaN -> 0."""
         box = self.observation_space[key]
-        out = np.nan_to_num(np.asarray(values, dtype=np.float64)).astype(np.float32)
-        return np.clip(out, box.low, box.high)
+        out = np.asarray(values, dtype=np.float32)
+        if not np.isfinite(out).all():
+            out = np.nan_to_num(out, nan=0.0, posinf=np.inf, neginf=-np.inf)
+        np.maximum(out, box.low, out=out)
+        return np.minimum(out, box.high, out=out)
 
     def _rewards(self, view: Mapping[str, Any], success: bool, crashed: bool) -> dict[str, float]:
         w = self.config.reward
@@ -286,7 +296,11 @@ class FovNavEnv(gym.Env):
         }
 
     def _info(self, state: RobotState, view: Mapping[str, Any], rewards: dict[str, float],
-              success: bool) -> dict[str, Any]:
+              success: bool, collision: bool = False, out_of_workspace: bool = False,
+              lost_view: bool = False) -> dict[str, Any]:
+        """The info dict: pose (x m, y m, yaw rad), pan_tilt (world pan, tilt; rad), margins
+        (left, right, top, bottom; px), visible_fraction, in_rna, cost, is_success, rewards,
+        and why an episode ended (collision, out_of_workspace, lost_view)."""
         return {
             "pose": np.array([state.x, state.y, state.yaw]),
             "pan_tilt": np.array([state.pan, state.tilt]),
@@ -296,6 +310,9 @@ class FovNavEnv(gym.Env):
             "cost": view["cost"],
             "is_success": bool(success),
             "rewards": rewards,
+            "collision": bool(collision),
+            "out_of_workspace": bool(out_of_workspace),
+            "lost_view": bool(lost_view),
         }
 
     # ------------------------------------------------------------------ drawing
@@ -311,7 +328,7 @@ class FovNavEnv(gym.Env):
         def to_px(x: float, y: float) -> tuple[float, float]:
             return (x - xmin) * scale, (ymax - y) * scale
 
-        for x, y in self._trail[-400:]:
+        for x, y in self._trail:
             _disc(img, *to_px(x, y), 1.0, (140, 140, 140))
         _disc(img, *to_px(*self.scenario.goal), max(2.0, self.scenario.goal_tolerance * scale), (40, 170, 60))
         state = self._world_or_fail().state()
@@ -330,10 +347,18 @@ class FovNavEnv(gym.Env):
         img = np.full((height, width, 3), 245, dtype=np.uint8)
         img[grid.inside[r, c] & valid] = (240, 150, 150)
         for o in self.scenario.obstacles:
-            img[np.array([[o.contains(p) for p in row] for row in xy])] = (90, 110, 170)
+            c, s = math.cos(o.yaw), math.sin(o.yaw)
+            d = xy - o.center
+            fwd, left = c * d[..., 0] + s * d[..., 1], -s * d[..., 0] + c * d[..., 1]
+            img[(np.abs(fwd) <= o.size[0] / 2) & (np.abs(left) <= o.size[1] / 2)] = (90, 110, 170)
         for x, y, _ in self._points:
             _disc(img, (x - xmin) * scale, (ymax - y) * scale, 1.5, (0, 0, 0))
         return img
+
+
+def _unit(value: float) -> float:
+    """``value`` clipped to [-1, 1]; NaN becomes 0."""
+    return min(max(value, -1.0), 1.0) if value == value else 0.0
 
 
 def _forget_contacts(world: World) -> None:
