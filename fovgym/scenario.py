@@ -35,6 +35,19 @@ class _YamlLoader(yaml.SafeLoader):
     """
 
 
+def _mapping_without_duplicates(loader: yaml.SafeLoader, node: yaml.MappingNode, deep: bool = False):
+    """Build a mapping, refusing a key written twice (YAML would keep the last silently)."""
+    seen: set = set()
+    for key_node, _ in node.value:
+        key = loader.construct_object(key_node, deep=deep)
+        if key in seen:
+            raise yaml.constructor.ConstructorError(
+                None, None, f"duplicate key {key!r} (each key may appear once)", key_node.start_mark)
+        seen.add(key)
+    return loader.construct_mapping(node, deep=deep)
+
+
+_YamlLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _mapping_without_duplicates)
 _YamlLoader.add_implicit_resolver(
     "tag:yaml.org,2002:float",
     re.compile(r"^[-+]?(?:[0-9][0-9_]*(?:\.[0-9_]*)?|\.[0-9][0-9_]*)[eE][-+]?[0-9]+$"),
@@ -255,17 +268,20 @@ def load_scenario(src: "str | Path | Mapping[str, Any] | Scenario") -> Scenario:
         raise ScenarioError("<argument>", "src",
                             f"expected a scenario name, a YAML path or a dict, got {type(src).__name__}")
     path = Path(src)
-    if not path.suffix and not path.exists():
+    if not path.is_file() and not path.suffix:
         candidate = SCENARIO_DIR / f"{src}.yaml"
-        if not candidate.exists():
-            raise ScenarioError(str(src), "", f"no such shipped scenario; shipped: {', '.join(shipped_scenarios())}")
+        if not candidate.is_file():
+            raise ScenarioError(str(src), "", f"no such shipped scenario or YAML file; shipped: "
+                                              f"{', '.join(shipped_scenarios())}")
         path = candidate
-    if not path.exists():
-        raise ScenarioError(str(path), "", "file not found")
+    if not path.is_file():
+        raise ScenarioError(str(path), "", "file not found (expected a YAML scenario file)")
     try:
-        data = yaml.load(path.read_text(), Loader=_YamlLoader)
+        data = yaml.load(path.read_text(encoding="utf-8"), Loader=_YamlLoader)
     except yaml.YAMLError as exc:
         raise ScenarioError(str(path), "", f"not valid YAML: {exc}") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ScenarioError(str(path), "", f"cannot read the file as UTF-8 text: {exc}") from None
     return parse_scenario(data, str(path))
 
 

@@ -39,7 +39,7 @@ VERY_NEGATIVE_PX = -1.0e6
 _TILT_BISECTIONS = 22
 _PAN_SCAN = 20
 _SCAN_BISECTIONS = 14
-_PAN_GOLDEN = 22
+_PAN_GOLDEN = 20
 _GOLDEN = (np.sqrt(5.0) - 1.0) / 2.0
 _EPS = 1e-12
 
@@ -63,6 +63,12 @@ class _PointsFromCentres:
         self.h = np.hypot(rel[..., 0], rel[..., 1])
         self.beta = np.arctan2(rel[..., 1], rel[..., 0])
         self.z = rel[..., 2]
+
+    def take(self, rows: np.ndarray) -> "_PointsFromCentres":
+        """The same points seen from a subset of the centres."""
+        sub = object.__new__(_PointsFromCentres)
+        sub.h, sub.beta, sub.z = self.h[rows], self.beta[rows], self.z[rows]
+        return sub
 
     def mean_azimuth(self) -> np.ndarray:
         """(M,) mean azimuth of the points seen from each centre, rad (0 if undefined)."""
@@ -108,15 +114,34 @@ class _TiltProblem:
         use_h = h_min < v_min
         return np.where(use_h, h_min, v_min), np.where(use_h, h_rising, up >= down)
 
-    def solve(self, bisections: int) -> tuple[np.ndarray, np.ndarray]:
-        """Best tilt (M,) within the tilt limits and where all points are in front, and its margin."""
+    def limits(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(lo, hi, reachable): the tilts within the limits that keep every point in front."""
         lo_lim, hi_lim = self.cam.tilt_limits
         lo = np.maximum(self.eta_hi - np.pi / 2 + 1e-9, lo_lim)
         hi = np.minimum(self.eta_lo + np.pi / 2 - 1e-9, hi_lim)
         reachable = lo <= hi
         # Where no tilt puts every point in front, aim at the middle of the spread.
         lo = np.where(reachable, lo, np.clip(0.5 * (self.eta_lo + self.eta_hi), lo_lim, hi_lim))
-        hi = np.where(reachable, hi, lo)
+        return lo, np.where(reachable, hi, lo), reachable
+
+    def solve(self, bisections: int, guess: np.ndarray | None = None,
+              halfwidth: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+        """Best tilt (M,) and its margin (px).
+
+        With a ``guess``, the bisection starts from [guess - halfwidth, guess + halfwidth]
+        wherever the margin rises at its lower end and falls at its upper end: the concave
+        maximum then lies inside, so the narrow bracket is exact and needs fewer halvings.
+        Elsewhere it starts from the whole admissible interval.
+        """
+        lo, hi, reachable = self.limits()
+        if guess is not None:
+            g_lo = np.clip(guess - halfwidth, lo, hi)
+            g_hi = np.clip(guess + halfwidth, lo, hi)
+            inside = ((self.value_and_rising(g_lo)[1] | (g_lo <= lo))
+                      & (~self.value_and_rising(g_hi)[1] | (g_hi >= hi)))
+            lo, hi = np.where(inside, g_lo, lo), np.where(inside, g_hi, hi)
+            if np.all(inside):
+                bisections = int(np.clip(np.ceil(np.log2(2 * halfwidth / 2e-7)), 1, bisections))
         for _ in range(bisections):
             mid = 0.5 * (lo + hi)
             _, rising = self.value_and_rising(mid)
@@ -152,8 +177,9 @@ def hull_vertices(points: np.ndarray) -> np.ndarray:
 
 
 def _best_tilt(cam: CameraSpec, pts: _PointsFromCentres, pan: np.ndarray,
-               bisections: int = _TILT_BISECTIONS) -> tuple[np.ndarray, np.ndarray]:
-    return _TiltProblem(cam, pts, pan).solve(bisections)
+               bisections: int = _TILT_BISECTIONS, guess: np.ndarray | None = None,
+               halfwidth: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+    return _TiltProblem(cam, pts, pan).solve(bisections, guess, halfwidth)
 
 
 def best_view(camera: CameraSpec, points: np.ndarray, centres: np.ndarray) -> BestView:
@@ -167,10 +193,14 @@ def best_view(camera: CameraSpec, points: np.ndarray, centres: np.ndarray) -> Be
     Returns:
         :class:`BestView` with arrays of length M.
     """
-    points = np.asarray(points, dtype=np.float64).reshape(-1, 3)
+    points = np.asarray(points, dtype=np.float64)
     centres = np.asarray(centres, dtype=np.float64)
     if centres.ndim == 1:
         centres = centres[None, :]
+    if points.ndim != 2 or points.shape[1] != 3:
+        raise ValueError(f"points: expected an (N, 3) array of world points, got shape {points.shape}")
+    if centres.ndim != 2 or centres.shape[1] != 3:
+        raise ValueError(f"centres: expected an (M, 3) array of optical centres, got shape {centres.shape}")
     if points.shape[0] == 0:
         raise ValueError("points: expected at least one feature point, got an empty array")
     if not (np.all(np.isfinite(points)) and np.all(np.isfinite(centres))):
@@ -188,28 +218,63 @@ def best_view(camera: CameraSpec, points: np.ndarray, centres: np.ndarray) -> Be
     scan_values = np.empty((m, _PAN_SCAN))
     for k, offset in enumerate(offsets):
         scan_values[:, k] = _best_tilt(camera, pts, centre_pan + offset, _SCAN_BISECTIONS)[1]
-    best_k = np.argmax(scan_values, axis=1)
     step = 2 * np.pi / _PAN_SCAN
-    a = centre_pan + offsets[best_k] - step
-    b = centre_pan + offsets[best_k] + step
+    best_k = np.argmax(scan_values, axis=1)
+    pan, value = _refine_around(camera, pts, centre_pan + offsets[best_k], step)
 
-    # Golden-section refinement around the best scan sample.
-    x1 = b - _GOLDEN * (b - a)
-    x2 = a + _GOLDEN * (b - a)
-    f1 = _best_tilt(camera, pts, x1)[1]
-    f2 = _best_tilt(camera, pts, x2)[1]
-    for _ in range(_PAN_GOLDEN):
-        left = f1 >= f2                      # the maximum lies in [a, x2]
-        a, b = np.where(left, a, x1), np.where(left, x2, b)
-        new_x = np.where(left, b - _GOLDEN * (b - a), a + _GOLDEN * (b - a))
-        new_f = _best_tilt(camera, pts, new_x)[1]
-        x1, x2 = np.where(left, new_x, x2), np.where(left, x1, new_x)
-        f1, f2 = np.where(left, new_f, f2), np.where(left, f1, new_f)
-    pan = 0.5 * (a + b)
+    # A second basin: the best other local maximum of the scan. Where there is one,
+    # refine it as well and keep the better of the two optima.
+    rows = np.arange(m)
+    is_peak = (scan_values >= np.roll(scan_values, 1, axis=1)) & (scan_values >= np.roll(scan_values, -1, axis=1))
+    distance = np.abs((np.arange(_PAN_SCAN)[None, :] - best_k[:, None] + _PAN_SCAN // 2) % _PAN_SCAN - _PAN_SCAN // 2)
+    others = np.where(is_peak & (distance > 1), scan_values, -np.inf)
+    second_k = np.argmax(others, axis=1)
+    has_second = np.isfinite(others[rows, second_k])
+    if np.any(has_second):
+        sub = np.nonzero(has_second)[0]
+        pan2, value2 = _refine_around(camera, pts.take(sub), centre_pan[sub] + offsets[second_k[sub]], step)
+        better = value2 > value[sub]
+        pan[sub[better]] = pan2[better]
     tilt, _ = _best_tilt(camera, pts, pan)
     pan = np.angle(np.exp(1j * pan))
     margin = _margin_at(camera, points, centres, pan, tilt)
     return BestView(pan=pan, tilt=tilt, margin=margin, feasible=margin >= 0.0)
+
+
+def _golden_pan(camera: CameraSpec, pts: "_PointsFromCentres", a: np.ndarray,
+                b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Golden-section search of the best pan in [a, b] per centre: (pan, best margin).
+
+    Every tilt is solved exactly; from the third evaluation on, the tilt bracket is
+    warm-started around the tilts of the two inner points (see _TiltProblem.solve)."""
+    x1 = b - _GOLDEN * (b - a)
+    x2 = a + _GOLDEN * (b - a)
+    t1, f1 = _best_tilt(camera, pts, x1)
+    t2, f2 = _best_tilt(camera, pts, x2)
+    for _ in range(_PAN_GOLDEN):
+        left = f1 >= f2                      # the maximum lies in [a, x2]
+        a, b = np.where(left, a, x1), np.where(left, x2, b)
+        new_x = np.where(left, b - _GOLDEN * (b - a), a + _GOLDEN * (b - a))
+        guess = 0.5 * (t1 + t2)
+        spread = float(np.max(np.abs(t1 - t2)))
+        new_t, new_f = _best_tilt(camera, pts, new_x, _TILT_BISECTIONS, guess, 2 * spread + 1e-4)
+        x1, x2 = np.where(left, new_x, x2), np.where(left, x1, new_x)
+        f1, f2 = np.where(left, new_f, f2), np.where(left, f1, new_f)
+        t1, t2 = np.where(left, new_t, t2), np.where(left, t1, new_t)
+    pan = 0.5 * (a + b)
+    return pan, _best_tilt(camera, pts, pan, _TILT_BISECTIONS, 0.5 * (t1 + t2),
+                           2 * float(np.max(np.abs(t1 - t2))) + 1e-4)[1]
+
+
+def _refine_around(camera: CameraSpec, pts: "_PointsFromCentres", sample: np.ndarray,
+                   step: float) -> tuple[np.ndarray, np.ndarray]:
+    """Best pan within one scan step either side of ``sample``: each half is searched
+    on its own, since two close optima can share one bracket (seen with points almost
+    straight above the camera)."""
+    pan_lo, val_lo = _golden_pan(camera, pts, sample - step, sample)
+    pan_hi, val_hi = _golden_pan(camera, pts, sample, sample + step)
+    upper = val_hi > val_lo
+    return np.where(upper, pan_hi, pan_lo), np.where(upper, val_hi, val_lo)
 
 
 def _margin_at(camera: CameraSpec, points: np.ndarray, centres: np.ndarray,

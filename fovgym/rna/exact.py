@@ -140,8 +140,10 @@ def exact_rna(scenario: Scenario, resolution: float = 0.05, use_cache: bool = Tr
     Results are cached in memory and on disk (see :mod:`fovgym.rna.cache`) by a hash of
     the camera, markers, workspace and resolution.
     """
-    if not (isinstance(resolution, (int, float)) and np.isfinite(resolution) and resolution > 0):
+    if (isinstance(resolution, (bool, np.bool_)) or not isinstance(resolution, (int, float, np.integer, np.floating))
+            or not np.isfinite(resolution) or resolution <= 0):
         raise ValueError(f"resolution: expected a positive number of metres, got {resolution!r}")
+    resolution = float(resolution)
     start = time.perf_counter()
     key = f"{scenario.content_hash()}-{resolution:.6g}-{_CACHE_VERSION}"
     if use_cache:
@@ -151,8 +153,7 @@ def exact_rna(scenario: Scenario, resolution: float = 0.05, use_cache: bool = Tr
             hit = _region_from_arrays(stored, scenario) if stored is not None else None
         if hit is not None:
             _MEMORY[key] = hit
-            hit.timings = {"cached_s": time.perf_counter() - start}
-            return hit
+            return hit.with_timings(cached_s=time.perf_counter() - start)
     camera = scenario.camera.for_planning()
     points = scenario.feature_points()
     xs, ys = grid_axes(scenario.workspace, resolution)
@@ -160,9 +161,9 @@ def exact_rna(scenario: Scenario, resolution: float = 0.05, use_cache: bool = Tr
     geoms = {name: negative_region(f) for name, f in fields.items()}
     region = RNARegion(rna=geoms["rna"], rnh=geoms["rnh"], rnv=geoms["rnv"],
                        workspace=scenario.workspace, method="exact",
-                       margin_grid=(fields["rna"].xs, fields["rna"].ys, fields["rna"].value))
-    region.timings = {"compute_s": time.perf_counter() - start,
-                      "exact_nodes": int(sum(f.exact.sum() for f in fields.values()))}
+                       margin_grid=(fields["rna"].xs, fields["rna"].ys, fields["rna"].value),
+                       timings={"compute_s": time.perf_counter() - start,
+                                "exact_nodes": int(sum(f.exact.sum() for f in fields.values()))})
     if use_cache:
         cache.store("rna", key, _region_to_arrays(region))
         _MEMORY[key] = region

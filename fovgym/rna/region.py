@@ -7,8 +7,7 @@ occupancy grid and signed-distance transform instead: a few array look-ups, no s
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-from functools import cached_property
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 import shapely
@@ -74,7 +73,7 @@ class DistanceGrid:
         return np.clip(ij[..., 1], 0, ny - 1), np.clip(ij[..., 0], 0, nx - 1), valid
 
 
-@dataclass
+@dataclass(frozen=True)
 class RNARegion:
     """Regions on the ground plane (world x, y in m) where the camera cannot keep all
     feature points in view: ``rnh`` (horizontal constraint), ``rnv`` (vertical) and ``rna``
@@ -88,32 +87,42 @@ class RNARegion:
     method: str
     margin_grid: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
     timings: dict[str, float] = field(default_factory=dict)
+    _shared: dict = field(default_factory=dict, compare=False, repr=False)
+    """Lazily built data shared by the copies of one region (the distance grid)."""
+
+    def with_timings(self, **timings: float) -> "RNARegion":
+        """A copy reporting other timings; it shares this region's grid."""
+        return replace(self, timings=dict(timings))
 
     def contains(self, xy: np.ndarray) -> np.ndarray:
         """(K, 2) world points, m -> (K,) bool: inside RNA (exact, shapely)."""
-        xy = np.asarray(xy, dtype=np.float64).reshape(-1, 2)
+        xy = as_points_2d(xy)
         return shapely.contains_xy(self.rna, xy[:, 0], xy[:, 1])
 
     def signed_distance(self, xy: np.ndarray) -> np.ndarray:
         """(K, 2) world points -> (K,) distance to the RNA boundary, m, negative inside.
         Empty RNA gives ``FAR`` everywhere."""
-        xy = np.asarray(xy, dtype=np.float64).reshape(-1, 2)
+        xy = as_points_2d(xy)
         if self.rna.is_empty:
             return np.full(len(xy), FAR)
         d = shapely.distance(self.rna.boundary, shapely.points(xy))
         return np.where(self.contains(xy), -d, d)
 
     # ------------------------------------------------------------------ fast grid queries
-    @cached_property
+    @property
     def grid(self) -> DistanceGrid:
         """The fine occupancy / signed-distance grid (built once, on first use)."""
-        xmin, ymin, xmax, ymax = self.workspace
-        pad = GRID_PADDING
-        return DistanceGrid.build(self.rna, (xmin - pad, ymin - pad, xmax + pad, ymax + pad))
+        if "grid" not in self._shared:
+            xmin, ymin, xmax, ymax = self.workspace
+            pad = GRID_PADDING
+            self._shared["grid"] = DistanceGrid.build(self.rna, (xmin - pad, ymin - pad, xmax + pad, ymax + pad))
+        return self._shared["grid"]
 
     def lookup(self, x: float, y: float) -> tuple[bool, float, np.ndarray]:
         """Grid look-up at one world point: (inside RNA, signed distance m, unit world
         direction towards the nearest boundary point). Outside the grid: (False, FAR, 0)."""
+        if not (np.isfinite(x) and np.isfinite(y)):
+            raise ValueError(f"x, y: expected finite coordinates, got ({x}, {y})")
         g = self.grid
         i = int((x - g.origin[0]) // g.resolution)
         j = int((y - g.origin[1]) // g.resolution)
@@ -141,6 +150,18 @@ class RNARegion:
             out = np.empty(offsets.shape[:-1], dtype=np.float32)
         np.logical_and(self.grid.inside[rows, cols], valid, out=out, casting="unsafe")
         return out
+
+
+def as_points_2d(xy) -> np.ndarray:
+    """(K, 2) float64 world points from (K, 2) or (2,) input; anything else is an error."""
+    xy = np.asarray(xy, dtype=np.float64)
+    if xy.ndim == 1 and xy.shape == (2,):
+        xy = xy[None, :]
+    if xy.ndim != 2 or xy.shape[1] != 2:
+        raise ValueError(f"xy: expected a (K, 2) array of ground points, got shape {xy.shape}")
+    if not np.all(np.isfinite(xy)):
+        raise ValueError("xy: expected finite coordinates, got NaN or inf")
+    return xy
 
 
 def raster_offsets(cells: int, cell_size: float) -> np.ndarray:
