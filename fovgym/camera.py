@@ -77,6 +77,8 @@ def margins(camera: CameraSpec, uv: np.ndarray) -> Margins:
     bottom = H - max v, over the points of ``uv`` (..., N, 2). A point behind the
     camera (``BEHIND_PX``) makes all four margins very negative (about -1e6 px)."""
     uv = np.asarray(uv, dtype=np.float64)
+    if uv.ndim < 2 or uv.shape[-1] != 2 or uv.shape[-2] == 0:
+        raise ValueError(f"uv: expected (..., N, 2) pixel coordinates with N >= 1, got shape {uv.shape}")
     u, v = uv[..., 0], uv[..., 1]
     # Behind points carry the exact sentinel in both coordinates; a point in front that is
     # merely far off to the left must still count in max u (right = W - max u).

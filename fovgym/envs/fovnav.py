@@ -35,7 +35,7 @@ from gymnasium import spaces
 
 from fovgym.camera import margins, project, visible_fraction
 from fovgym.envs.config import SOURCE, FovNavConfig, RegionMethod, parse_config
-from fovgym.envs.tracker import BestViewField, HeadTracker, wrap
+from fovgym.tracking import PanTiltTracker, wrap
 from fovgym.errors import ScenarioError
 from fovgym.rna import RNARegion, analytic_rna, exact_rna, raster_offsets
 from fovgym.rna.region import FAR
@@ -84,7 +84,6 @@ class FovNavEnv(gym.Env):
         self.metadata = {**type(self).metadata, "render_fps": self.config.world.control_hz}
         self._points = self.scenario.feature_points()
         self._camera = self.scenario.camera
-        self._field = BestViewField.for_scenario(self.scenario)
         self._region = self._build_region()
         self._open_world()
         obs_cfg = self.config.observation
@@ -106,7 +105,10 @@ class FovNavEnv(gym.Env):
         world_cfg = self.config.world_config()
         self._world = World(self.scenario, world_cfg)
         self._limits = (world_cfg.max_linear_speed, world_cfg.max_yaw_rate)
-        self._tracker = HeadTracker(self._field, world_cfg.control_dt, self._camera.tilt_limits)
+        self._dt = world_cfg.control_dt
+        self._tracker = PanTiltTracker.for_scenario(self.scenario, world_cfg.max_pan_speed,
+                                                    world_cfg.max_tilt_speed)
+        self._lead = np.array([0.0, 0.0, self._camera.mount_height])
 
     def _build_observation_space(self) -> spaces.Dict:
         xmin, ymin, xmax, ymax = self.scenario.workspace
@@ -137,7 +139,8 @@ class FovNavEnv(gym.Env):
         if options is not None:
             self._apply_options(options)
         x, y, yaw = self._draw_start()
-        pan, tilt = self._tracker.initial(x, y)
+        self._lead[:2] = x, y
+        pan, tilt = self._tracker.target(self._lead)
         world = self._world_or_fail()
         _forget_contacts(world)
         state = world.reset(x, y, yaw, pan, tilt)
@@ -152,8 +155,12 @@ class FovNavEnv(gym.Env):
         a = np.asarray(action, dtype=np.float64).reshape(2)
         v, omega = _unit(float(a[0])) * self._limits[0], _unit(float(a[1])) * self._limits[1]
         before = world.state()
-        pan_rate, tilt_rate = self._tracker.command(before.x, before.y, before.yaw, 0.5 * (before.v + v),
-                                                    omega, before.pan, before.tilt_joint)
+        # aim from the optical centre expected half-way through the step (lead)
+        heading = before.yaw + 0.5 * omega * self._dt
+        travel = 0.5 * (before.v + v) * self._dt
+        self._lead[0] = before.x + travel * math.cos(heading)
+        self._lead[1] = before.y + travel * math.sin(heading)
+        pan_rate, tilt_rate = self._tracker.rates(self._lead, before.pan, before.tilt_joint, omega, self._dt)
         world.apply(v, omega, pan_rate, tilt_rate)
         world.step()
         state = world.state()

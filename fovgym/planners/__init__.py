@@ -7,7 +7,7 @@ The geometric core (no Gymnasium): :func:`plan_path` / :func:`plan` (visibility 
 
 from fovgym.planners.follower import PurePursuit, PursuitSettings
 from fovgym.planners.path import FreeSpace, NoPathError, PathPlan, PathSettings, path_length, plan, plan_path
-from fovgym.planners.tracker import PanTiltTracker
+from fovgym.tracking import PanTiltTracker
 
 __all__ = ["FreeSpace", "NoPathError", "PanTiltTracker", "PathPlan", "PathSettings", "PurePursuit",
            "PursuitSettings", "path_length", "plan", "plan_path"]

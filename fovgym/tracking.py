@@ -1,31 +1,101 @@
-"""Pan-tilt head tracker: rate commands that move the head towards the best view.
+"""The pan-tilt head tracker (one implementation for the env and the planners).
 
 Angles in rad, rates in rad/s, world frame. Pan psi is the world yaw of the optical axis;
 the pan *joint* angle is psi minus the robot yaw, so the pan joint rate is the world pan
 rate minus the base yaw rate. Tilt is the elevation of the optical axis (positive up) and
 equals the tilt joint angle.
 
-The target comes from :func:`fovgym.visibility.best_view` (about 40 ms for one optical
-centre). For per-step use, ``refresh_distance`` reuses the last target while the centre
-has moved less than that, and ``view`` lets a caller plug in a faster look-up (for
-instance a precomputed best-view grid) with the same meaning.
+The target is the best view of the feature points. :func:`fovgym.visibility.best_view`
+costs tens of ms for a single optical centre, far too slow for every env step. On level
+ground the optical centre is always ``mount_height`` above the robot's reference point,
+so the best view depends on the ground position (x, y) alone: :class:`BestViewField`
+evaluates ``best_view`` once per layout on a grid (one vectorised call, cached in memory
+and on disk) and interpolates it bilinearly (pan as a unit vector, so the wrap at +-pi is
+harmless). :meth:`PanTiltTracker.for_scenario` builds a tracker on that field.
 """
 
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 from typing import Callable
 
 import numpy as np
 
-from fovgym.scenario import CameraSpec
+from fovgym.rna import cache
+from fovgym.scenario import CameraSpec, Scenario
 from fovgym.visibility import best_view
 
 ViewFunction = Callable[[np.ndarray], "tuple[float, float]"]
 """Optical centre (3,) world m -> best (world pan, tilt), rad."""
 
+FIELD_RESOLUTION = 0.1
+"""Grid step of the best-view field, m."""
+FIELD_PADDING = 0.5
+"""How far the field reaches beyond the workspace, m."""
+_CACHE_VERSION = "bv1"  # bump when best_view changes its answers
+_MEMORY: dict[str, "BestViewField"] = {}
 
-def _wrap(angle: float) -> float:
+
+@dataclass
+class BestViewField:
+    """Best-view pan psi and tilt tau (rad, world) for optical centres above a ground grid.
+
+    Node (row j, column i) lies at ``origin + resolution * (i, j)``.
+    """
+
+    origin: np.ndarray          # (2,) m
+    resolution: float           # m
+    cos_pan: np.ndarray         # (ny, nx)
+    sin_pan: np.ndarray         # (ny, nx)
+    tilt: np.ndarray            # (ny, nx) rad
+
+    @classmethod
+    def for_scenario(cls, scenario: Scenario, resolution: float = FIELD_RESOLUTION) -> "BestViewField":
+        """The field of ``scenario`` (camera and markers), cached by their content hash."""
+        key = f"{scenario.content_hash()}-{resolution:.6g}-{_CACHE_VERSION}"
+        hit = _MEMORY.get(key)
+        if hit is None:
+            stored = cache.load("bestview", key)
+            hit = cls(**stored, resolution=resolution) if stored is not None else None
+        if hit is None:
+            hit = cls.compute(scenario, resolution)
+            cache.store("bestview", key, {"origin": hit.origin, "cos_pan": hit.cos_pan,
+                                          "sin_pan": hit.sin_pan, "tilt": hit.tilt})
+        _MEMORY[key] = hit
+        return hit
+
+    @classmethod
+    def compute(cls, scenario: Scenario, resolution: float) -> "BestViewField":
+        xmin, ymin, xmax, ymax = scenario.workspace
+        pad = FIELD_PADDING
+        xs = np.arange(xmin - pad, xmax + pad + 0.5 * resolution, resolution)
+        ys = np.arange(ymin - pad, ymax + pad + 0.5 * resolution, resolution)
+        gx, gy = np.meshgrid(xs, ys)
+        centres = np.stack([gx.ravel(), gy.ravel(), np.full(gx.size, scenario.camera.mount_height)], axis=1)
+        bv = best_view(scenario.camera, scenario.feature_points(), centres)
+        shape = gx.shape
+        return cls(origin=np.array([xs[0], ys[0]]), resolution=float(resolution),
+                   cos_pan=np.cos(bv.pan).reshape(shape), sin_pan=np.sin(bv.pan).reshape(shape),
+                   tilt=bv.tilt.reshape(shape))
+
+    def target(self, x: float, y: float) -> tuple[float, float]:
+        """Interpolated best (pan, tilt), rad, for the optical centre above ground point (x, y), m.
+        Points outside the grid take the nearest edge value."""
+        ny, nx = self.tilt.shape
+        fx = min(max((x - self.origin[0]) / self.resolution, 0.0), nx - 1.0)
+        fy = min(max((y - self.origin[1]) / self.resolution, 0.0), ny - 1.0)
+        i, j = min(int(fx), nx - 2), min(int(fy), ny - 2)
+        ax, ay = fx - i, fy - j
+        w = ((1 - ax) * (1 - ay), ax * (1 - ay), (1 - ax) * ay, ax * ay)
+
+        def lerp(a: np.ndarray) -> float:
+            return w[0] * a[j, i] + w[1] * a[j, i + 1] + w[2] * a[j + 1, i] + w[3] * a[j + 1, i + 1]
+
+        return math.atan2(lerp(self.sin_pan), lerp(self.cos_pan)), float(lerp(self.tilt))
+
+
+def wrap(angle: float) -> float:
     """Angle wrapped to [-pi, pi), rad."""
     return (angle + math.pi) % (2.0 * math.pi) - math.pi
 
@@ -67,6 +137,15 @@ class PanTiltTracker:
         self.last_margin: float = float("nan")
         """Smallest pixel margin of the last computed best view (NaN with a custom ``view``)."""
 
+    @classmethod
+    def for_scenario(cls, scenario: Scenario, max_pan_speed: float, max_tilt_speed: float,
+                     resolution: float = FIELD_RESOLUTION) -> "PanTiltTracker":
+        """A tracker whose targets come from the scenario's cached :class:`BestViewField`
+        (a few microseconds per call)."""
+        field = BestViewField.for_scenario(scenario, resolution)
+        return cls(scenario.camera, scenario.feature_points(), max_pan_speed, max_tilt_speed,
+                   refresh_distance=0.0, view=lambda c: field.target(c[0], c[1]))
+
     def reset(self) -> None:
         """Forget the cached target (call when the layout or the robot jumps)."""
         self._last_centre[:] = np.nan
@@ -81,12 +160,12 @@ class PanTiltTracker:
                 math.dist((c[0], c[1], c[2]), (last[0], last[1], last[2])) <= self.refresh_distance:
             return self._last
         if self._view is not None:
-            pan, tilt = self._view(c.copy())
+            pan, tilt = self._view(c)
         else:
             bv = best_view(self.camera, self.points, self._centre)
             pan, tilt = float(bv.pan[0]), float(bv.tilt[0])
             self.last_margin = float(bv.margin[0])
-        self._last = (_wrap(float(pan)), min(max(float(tilt), self._tilt_lo), self._tilt_hi))
+        self._last = (wrap(float(pan)), min(max(float(tilt), self._tilt_lo), self._tilt_hi))
         last[:] = c
         return self._last
 
@@ -107,7 +186,7 @@ class PanTiltTracker:
         if not dt > 0:
             raise ValueError(f"dt: expected a control step > 0 s, got {dt!r}")
         target_pan, target_tilt = self.target(centre)
-        pan_rate = _wrap(target_pan - pan) / dt - base_yaw_rate
+        pan_rate = wrap(target_pan - pan) / dt - base_yaw_rate
         tilt_rate = (target_tilt - tilt) / dt
         limit_p, limit_t = self.max_pan_speed, self.max_tilt_speed
         return (min(max(pan_rate, -limit_p), limit_p), min(max(tilt_rate, -limit_t), limit_t))
