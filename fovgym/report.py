@@ -11,12 +11,14 @@ from pathlib import Path
 import shapely
 
 from fovgym.rna import analytic_rna, exact_rna
+from fovgym.rna import exact as exact_module
 from fovgym.scenario import Scenario
 
 
 @dataclass
 class RegionReport:
-    """Areas in m^2, ratios in [0, 1], times in ms (all over the scenario's workspace)."""
+    """Areas in m^2, ratios in [0, 1], times in ms (all over the scenario's workspace).
+    ``exact_cached_ms`` is a load from the on-disk cache (the in-process cache is faster)."""
 
     scenario: str
     exact_rna: float
@@ -34,7 +36,7 @@ class RegionReport:
     exact_cached_ms: float
 
     ROW_HEADER = ("| scenario | RNA exact | RNA analytic | RNH exact / analytic | RNV exact / analytic "
-                  "| IoU | exact covered | coupling | analytic ms | exact cold s | cached ms |\n"
+                  "| IoU | exact covered | coupling | analytic ms | exact cold s | disk cache ms |\n"
                   "|---|---|---|---|---|---|---|---|---|---|---|")
 
     def row(self) -> str:
@@ -62,7 +64,12 @@ def compare_regions(scenario: Scenario, resolution: float = 0.05):
     exact = exact_rna(scenario, resolution=resolution, use_cache=False)
     cold = time.perf_counter() - start
     exact_rna(scenario, resolution=resolution)                # fills the cache
-    cached_ms = _median_ms(lambda: exact_rna(scenario, resolution=resolution))
+
+    def from_disk() -> None:
+        exact_module._MEMORY.clear()                          # time the on-disk cache
+        exact_rna(scenario, resolution=resolution)
+
+    cached_ms = _median_ms(from_disk)
     ws = shapely.box(*scenario.workspace)
     a_rna = analytic.rna.intersection(ws)
     inter = a_rna.intersection(exact.rna).area

@@ -1,7 +1,8 @@
-# One marker high up, leaning forward: normal 35 deg below the horizontal, so its
-# inclination is alpha = acos(n_z) = 125 deg (the paper's obtuse case, Fig. 4(b)).
+# One marker above the camera, leaning forward: normal 35 deg below the horizontal, so
+# its inclination is alpha = acos(n_z) = 125 deg (the paper's obtuse case, Fig. 4(b)).
+# Its centre is 0.6 m above the optical centre, so both RNH and RNV are non-empty.
 name: tilted_obtuse
-description: "One high marker leaning forward, obtuse inclination alpha = 125 deg"
+description: "One marker above the camera leaning forward, obtuse inclination alpha = 125 deg"
 camera:
   h_fov: 1.0
   v_fov: 0.8
@@ -10,7 +11,7 @@ camera:
   mount_height: 0.4
   tilt_limits: [-1.2, 1.2]
 markers:
-  - center: [0.0, 1.0, 1.6]
+  - center: [0.0, 1.0, 1.0]
     normal: [0.8192, 0.0, -0.5736]
     size: 0.8
     points: 9

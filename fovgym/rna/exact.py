@@ -6,9 +6,12 @@ almost pi), RNV likewise for the vertical constraint. Optical centres lie at
 z = camera.mount_height; the planning apertures are used when the scenario has them.
 
 The margin field is computed coarse-to-fine: exactly on a grid ``COARSE`` times
-coarser, then exactly on the fine grid inside every coarse cell near a sign change
-or a small margin (dilated by one coarse cell); elsewhere the fine field is
-interpolated (its sign cannot change there). The boundary is the zero contour of
+coarser, then exactly on the fine grid inside every coarse cell near a sign change,
+a small margin, or a steep one (corners differing by more than their smallest
+|margin|), dilated by one coarse cell; elsewhere the fine field is interpolated. This
+is a heuristic, not a proof: a region that fits between the nodes of a cell whose
+corners all show large, similar margins would be missed (none is in the shipped
+scenarios: there the field agrees in sign with a full fine best-view grid at every node). The boundary is the zero contour of
 the fine field (marching squares with linear interpolation along the grid edges),
 so it follows the true boundary to well within one cell instead of a staircase.
 """
@@ -79,8 +82,12 @@ def margin_field(camera: CameraSpec, points: np.ndarray, xs: np.ndarray, ys: np.
 
     corners = np.stack([coarse[:-1, :-1], coarse[1:, :-1], coarse[:-1, 1:], coarse[1:, 1:]])
     mixed = (corners.min(axis=0) < 0) & (corners.max(axis=0) >= 0)
-    small = np.abs(corners).min(axis=0) < 0.1 * min(camera.width, camera.height)
-    flagged = ndimage.binary_dilation(mixed | small, structure=np.ones((3, 3), bool))
+    smallest = np.abs(corners).min(axis=0)
+    small = smallest < 0.1 * min(camera.width, camera.height)
+    # a steep cell (corners differing by more than the smallest |margin|) could hide a
+    # sign change between its corners: refine it too
+    steep = smallest < corners.max(axis=0) - corners.min(axis=0)
+    flagged = ndimage.binary_dilation(mixed | small | steep, structure=np.ones((3, 3), bool))
 
     interp = RegularGridInterpolator((ys[cj], xs[ci]), coarse)
     gy, gx = np.meshgrid(ys, xs, indexing="ij")
