@@ -2,12 +2,16 @@
 
 The geometric core (no Gymnasium): :func:`plan_path` / :func:`plan` (visibility graph),
 :class:`PurePursuit` (follower) and :class:`PanTiltTracker` (head). The env adapters
-``RNAPlanner`` and ``StraightLinePlanner`` build on these.
+:class:`RNAPlanner` and :class:`StraightLinePlanner` (:mod:`fovgym.planners.agents`)
+build on these and turn them into env policies: ``planner.act(obs) -> action``.
 """
 
+from fovgym.planners.agents import (PLANNERS, EnvPlanner, RNAPlanner, RNAPlannerSettings, StraightLinePlanner,
+                                    make_planner, marker_footprint, with_marker_obstacles)
 from fovgym.planners.follower import PurePursuit, PursuitSettings
 from fovgym.planners.path import FreeSpace, NoPathError, PathPlan, PathSettings, path_length, plan, plan_path
 from fovgym.tracking import PanTiltTracker
 
-__all__ = ["FreeSpace", "NoPathError", "PanTiltTracker", "PathPlan", "PathSettings", "PurePursuit",
-           "PursuitSettings", "path_length", "plan", "plan_path"]
+__all__ = ["EnvPlanner", "FreeSpace", "NoPathError", "PLANNERS", "PanTiltTracker", "PathPlan", "PathSettings",
+           "PurePursuit", "PursuitSettings", "RNAPlanner", "RNAPlannerSettings", "StraightLinePlanner",
+           "make_planner", "marker_footprint", "path_length", "plan", "plan_path", "with_marker_obstacles"]

@@ -1,0 +1,339 @@
+"""Env adapters: the RNA-guided planner and the straight-line baseline as env policies.
+
+Both take the *unwrapped* FovNav env (``env.unwrapped``) and turn an observation into an
+env action with :meth:`act`. They read the robot pose from the env's PyBullet world
+(``env.world.state()``, world frame, m and rad), not from the observation, so they work
+with every observation setting (``observation.rna: none`` included).
+
+Actions are the env's normalised ones: ``(v / max_linear_speed, omega / max_yaw_rate)``
+in [-1, 1], the limits taken from the env's world config. When the env's action space
+has shape (4,) (``FovNavPanTilt-v0``: the head is commanded by the agent) the planners
+append ``(pan joint rate / max_pan_speed, tilt rate / max_tilt_speed)`` from a
+:class:`~fovgym.tracking.PanTiltTracker` aimed at the best view.
+
+Episode detection. The planners plan on every new episode without a call from the user:
+before each action they compare the world's clock (``RobotState.time``, s since the last
+``World.reset``) and the robot pose with what they saw on the previous call. A new
+episode has begun when the world object changed (the env rebuilt it), when its clock went
+backwards (a reset after some steps), or when the clock did not advance but the pose
+moved (a reset without any step in between). A reset that lands exactly on the last
+pose without a step in between goes unnoticed, which is harmless: the plan from that
+pose is the same. :meth:`reset` forces a new plan explicitly.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, replace
+from typing import Any, Callable, Mapping
+
+import numpy as np
+
+from fovgym.planners.follower import PurePursuit, PursuitSettings
+from fovgym.planners.path import FreeSpace, NoPathError, PathPlan, PathSettings
+from fovgym.rna.region import RNARegion
+from fovgym.scenario import Marker, Obstacle, Scenario
+from fovgym.sim.markers import THICKNESS as PLATE_THICKNESS
+from fovgym.sim.world import RobotState
+from fovgym.tracking import PanTiltTracker
+
+SCALAR_SETTINGS = ("safety_margin", "robot_radius", "robot_height", "lookahead", "goal_fraction")
+"""The fields of :class:`RNAPlannerSettings` that plain dicts (configs, CLI) may set."""
+HEAD_ACTION_DIM = 4
+"""Action size of envs whose head is commanded by the agent: (v, omega, pan rate, tilt rate)."""
+_POSE_JUMP = 1e-6
+"""Pose change (m, rad) that counts as a teleport when the world clock did not advance."""
+
+
+@dataclass(frozen=True)
+class RNAPlannerSettings:
+    """Tuning of :class:`RNAPlanner`.
+
+    Attributes:
+        safety_margin: RNA is inflated by this much before planning, m.
+        robot_radius: obstacles are inflated and the workspace shrunk by this much, m.
+        robot_height: a marker plate whose lowest point is below this height (m above
+            the ground) blocks the robot (the world gives plates collision boxes), so its
+            ground footprint is planned around as an obstacle; higher ones are passed under.
+        lookahead: pure-pursuit lookahead distance along the path, m.
+        goal_fraction: the follower stops within this fraction of the scenario's goal
+            tolerance (the env counts success at the full tolerance), in (0, 1].
+        path: technical settings of the visibility-graph planner.
+        pursuit: technical settings of the path follower.
+    """
+
+    safety_margin: float = 0.15
+    robot_radius: float = 0.3
+    robot_height: float = 0.5
+    lookahead: float = 0.3
+    goal_fraction: float = 0.5
+    path: PathSettings = field(default_factory=PathSettings)
+    pursuit: PursuitSettings = field(default_factory=PursuitSettings)
+
+    def __post_init__(self) -> None:
+        for name in ("safety_margin", "robot_radius", "robot_height"):
+            value = getattr(self, name)
+            if not (math.isfinite(value) and value >= 0):
+                raise ValueError(f"RNAPlannerSettings.{name}: expected a finite value >= 0 m, got {value!r}")
+        if not (math.isfinite(self.lookahead) and self.lookahead > 0):
+            raise ValueError(f"RNAPlannerSettings.lookahead: expected a finite value > 0 m, got {self.lookahead!r}")
+        if not 0 < self.goal_fraction <= 1:
+            raise ValueError(f"RNAPlannerSettings.goal_fraction: expected a value in (0, 1], "
+                             f"got {self.goal_fraction!r}")
+
+    def with_overrides(self, values: Mapping[str, Any] | None) -> "RNAPlannerSettings":
+        """A copy with some scalar fields replaced (a plain dict, e.g. from YAML); an
+        unknown key is an error naming the allowed ones."""
+        values = dict(values or {})
+        unknown = sorted(set(values) - set(SCALAR_SETTINGS))
+        if unknown:
+            raise ValueError(f"RNAPlannerSettings: unknown key(s) {unknown}; allowed: {list(SCALAR_SETTINGS)}")
+        return replace(self, **{k: float(v) for k, v in values.items()})
+
+
+class EnvPlanner:
+    """Base of the env adapters: episode detection, action scaling and the head command.
+
+    Args:
+        env: the unwrapped FovNav env (a wrapped env is unwrapped here).
+
+    Subclasses implement :meth:`_plan` (called on each new episode with the start state)
+    and :meth:`_drive` (``(v m/s, omega rad/s)`` for the current state).
+    """
+
+    name = "planner"
+
+    def __init__(self, env: Any) -> None:
+        self.env = getattr(env, "unwrapped", env)
+        for attr in ("world", "scenario", "config", "action_space"):
+            if not hasattr(self.env, attr):
+                raise TypeError(f"{type(self).__name__}: expected a FovNav env (with .{attr}), "
+                                f"got {type(self.env).__name__}")
+        shape = tuple(self.env.action_space.shape)
+        if shape not in ((2,), (HEAD_ACTION_DIM,)):
+            raise ValueError(f"{type(self).__name__}: expected an action space of shape (2,) or "
+                             f"({HEAD_ACTION_DIM},), got {shape}")
+        self.commands_head = shape == (HEAD_ACTION_DIM,)
+        self._world: Any = None
+        self._time = -1.0
+        self._pose = (math.nan, math.nan, math.nan)
+        self._tracker: PanTiltTracker | None = None
+        self._tracker_scenario: Any = None
+        self.episodes = 0
+        """Number of episodes planned so far."""
+
+    # ------------------------------------------------------------------ API
+    def reset(self) -> None:
+        """Plan again before the next action (episodes are also detected automatically)."""
+        self._world = None
+
+    def act(self, obs: Any = None) -> np.ndarray:
+        """The env action (float32 in [-1, 1]) for the current state; ``obs`` is not needed
+        (the pose comes from the env's world) and accepted for the usual policy signature."""
+        world = self.env.world
+        state = world.state()
+        if self._new_episode(world, state):
+            self._start_episode(state)
+        v, omega = self._drive(state)
+        limits = self._limits
+        action = [v / limits.max_linear_speed, omega / limits.max_yaw_rate]
+        if self.commands_head:
+            action.extend(self._head(state, v, omega))
+        return np.clip(np.asarray(action, dtype=np.float32), -1.0, 1.0)
+
+    __call__ = act
+
+    # ------------------------------------------------------------------ helpers
+    @property
+    def _limits(self):
+        return self.env.config.world_config()
+
+    def _new_episode(self, world: Any, state: RobotState) -> bool:
+        pose = (state.x, state.y, state.yaw)
+        new = (world is not self._world or state.time < self._time - 1e-9
+               or (abs(state.time - self._time) <= 1e-9
+                   and max(abs(a - b) for a, b in zip(pose, self._pose)) > _POSE_JUMP))
+        self._world, self._time, self._pose = world, state.time, pose
+        return new
+
+    def _start_episode(self, state: RobotState) -> None:
+        self.episodes += 1
+        scenario = self.env.scenario
+        if self.commands_head and self._tracker_scenario is not scenario:
+            limits = self._limits
+            self._tracker = PanTiltTracker.for_scenario(scenario, limits.max_pan_speed, limits.max_tilt_speed)
+            self._tracker_scenario = scenario
+        if self._tracker is not None:
+            self._tracker.reset()
+        self._plan(state)
+
+    def _head(self, state: RobotState, v: float, omega: float) -> list[float]:
+        """Normalised (pan joint rate, tilt rate) towards the best view from the optical centre
+        expected half-way through the next step (the env's auto mode does the same)."""
+        limits = self._limits
+        dt = limits.control_dt
+        heading = state.yaw + 0.5 * omega * dt
+        travel = 0.5 * (state.v + v) * dt
+        lead = np.array([state.x + travel * math.cos(heading), state.y + travel * math.sin(heading),
+                         self.env.scenario.camera.mount_height])
+        pan_rate, tilt_rate = self._tracker.rates(lead, state.pan, state.tilt_joint, omega, dt)
+        return [pan_rate / limits.max_pan_speed, tilt_rate / limits.max_tilt_speed]
+
+    def _plan(self, state: RobotState) -> None:
+        raise NotImplementedError
+
+    def _drive(self, state: RobotState) -> tuple[float, float]:
+        raise NotImplementedError
+
+
+class RNAPlanner(EnvPlanner):
+    """Shortest path around the env's RNA (inflated by ``safety_margin``) tracked by pure pursuit.
+
+    On each new episode it plans from the robot's actual start (x, y) to the scenario's
+    goal on the env's own region (``env.region``: exact or analytic, whatever the env's
+    ``rna.method`` says), inside the workspace and around the obstacles, then follows the
+    path within the robot's speed limits. A start or goal in the inflation zone is joined
+    to the free space by its shortest way out (see :mod:`fovgym.planners.path`).
+
+    Args:
+        env: the FovNav env (wrapped or not).
+        settings: see :class:`RNAPlannerSettings`; keyword overrides of its scalar
+            fields (``safety_margin=0.2``) are accepted too.
+        region: plan on this region instead of the env's (e.g. the analytic one while
+            the env measures the exact one).
+
+    Raises (from :meth:`act`, at the start of an episode):
+        NoPathError: when no path exists; the message says why (start or goal enclosed,
+            inside an obstacle, start and goal disconnected).
+    """
+
+    name = "rna_planner"
+
+    def __init__(self, env: Any, settings: RNAPlannerSettings | None = None, *,
+                 region: RNARegion | None = None, **overrides: float) -> None:
+        super().__init__(env)
+        base = settings if settings is not None else RNAPlannerSettings()
+        self.settings = base.with_overrides(overrides) if overrides else base
+        self._fixed_region = region
+        self._space: FreeSpace | None = None
+        self._space_key: tuple[int, int] | None = None
+        self.plan: PathPlan | None = None
+        """The current episode's plan (waypoints, length, connectors, notes)."""
+        self.follower: PurePursuit | None = None
+
+    @property
+    def region(self) -> RNARegion:
+        """The region planned around."""
+        return self._fixed_region if self._fixed_region is not None else self.env.region
+
+    @property
+    def path(self) -> np.ndarray | None:
+        """(K, 2) waypoints of the current plan, world m (None before the first action)."""
+        return None if self.plan is None else self.plan.points
+
+    def free_space(self) -> FreeSpace:
+        """The free space of the current layout (rebuilt when the scenario or region changes)."""
+        region, scenario = self.region, self.env.scenario
+        key = (id(region), id(scenario))
+        if self._space is None or key != self._space_key:
+            s = self.settings
+            blocked = with_marker_obstacles(scenario, s.robot_height)
+            self._space = FreeSpace.build(blocked, region, s.safety_margin, s.robot_radius, s.path)
+            self._space_key = key
+            self._space_refs = (region, scenario)       # keep them alive so ids stay unique
+        return self._space
+
+    def _plan(self, state: RobotState) -> None:
+        scenario = self.env.scenario
+        self.plan = self.free_space().plan((state.x, state.y), scenario.goal)
+        limits = self._limits
+        self.follower = PurePursuit(self.plan.points, limits.max_linear_speed, limits.max_yaw_rate,
+                                    lookahead=self.settings.lookahead,
+                                    goal_tolerance=self.settings.goal_fraction * scenario.goal_tolerance,
+                                    settings=self.settings.pursuit)
+
+    def _drive(self, state: RobotState) -> tuple[float, float]:
+        return self.follower.command(state.x, state.y, state.yaw)
+
+
+def marker_footprint(marker: Marker, thickness: float = PLATE_THICKNESS) -> Obstacle:
+    """The ground footprint of a marker plate as a box obstacle (world frame, m).
+
+    The plate is the square of side ``size`` spanned by the marker axes (u horizontal,
+    w = n x u) plus ``thickness`` behind the marker plane (along -n). Its orthographic
+    projection on the ground is a rectangle: ``size`` along u, and ``size * |w_xy|`` plus
+    the projected thickness across it.
+    """
+    u, w = marker.axes()
+    n = marker.normal / np.linalg.norm(marker.normal)
+    across = np.array([-u[1], u[0]])                        # ground direction across u
+    w_xy, n_xy = float(abs(w[:2] @ across)), float(n[:2] @ across)
+    depth = marker.size * w_xy + thickness * abs(n_xy)
+    centre = marker.center[:2] - 0.5 * thickness * n[:2]
+    return Obstacle(center=np.asarray(centre, dtype=np.float64),
+                    size=np.array([marker.size, max(depth, thickness)], dtype=np.float64),
+                    yaw=math.atan2(u[1], u[0]), height=float(marker.center[2] + 0.5 * marker.size))
+
+
+def with_marker_obstacles(scenario: Scenario, robot_height: float) -> Scenario:
+    """``scenario`` with the footprints of the marker plates that reach below
+    ``robot_height`` (m) added to its obstacles (for planning only)."""
+    low = [m for m in scenario.markers if float(m.corners()[:, 2].min()) < robot_height]
+    if not low:
+        return scenario
+    return replace(scenario, obstacles=tuple(scenario.obstacles) + tuple(marker_footprint(m) for m in low))
+
+
+STRAIGHT_PURSUIT = PursuitSettings(turn_in_place_angle=0.15, resume_angle=0.05)
+"""Follower settings of the straight line: turn in place until facing the goal, then drive."""
+
+
+class StraightLinePlanner(EnvPlanner):
+    """The paper's comparison: turn in place towards the goal, then drive straight to it.
+
+    Args:
+        env: the FovNav env (wrapped or not).
+        goal_fraction: stop within this fraction of the scenario's goal tolerance.
+    """
+
+    name = "straight"
+
+    def __init__(self, env: Any, goal_fraction: float = 0.5) -> None:
+        super().__init__(env)
+        if not 0 < goal_fraction <= 1:
+            raise ValueError(f"goal_fraction: expected a value in (0, 1], got {goal_fraction!r}")
+        self.goal_fraction = float(goal_fraction)
+        self.path: np.ndarray | None = None
+        """(2, 2) start and goal of the current episode, world m."""
+        self.follower: PurePursuit | None = None
+
+    def _plan(self, state: RobotState) -> None:
+        scenario = self.env.scenario
+        self.path = np.array([[state.x, state.y], list(scenario.goal)], dtype=np.float64)
+        limits = self._limits
+        self.follower = PurePursuit(self.path, limits.max_linear_speed, limits.max_yaw_rate, lookahead=0.3,
+                                    goal_tolerance=self.goal_fraction * scenario.goal_tolerance,
+                                    settings=STRAIGHT_PURSUIT)
+
+    def _drive(self, state: RobotState) -> tuple[float, float]:
+        return self.follower.command(state.x, state.y, state.yaw)
+
+
+PLANNERS: dict[str, Callable[..., EnvPlanner]] = {
+    RNAPlanner.name: RNAPlanner,
+    StraightLinePlanner.name: StraightLinePlanner,
+}
+"""Planner policies by name (the names ``fovgym eval`` accepts)."""
+
+
+def make_planner(name: str, env: Any, **kwargs: Any) -> EnvPlanner:
+    """The planner called ``name`` (see :data:`PLANNERS`) for ``env``."""
+    try:
+        factory = PLANNERS[name]
+    except KeyError:
+        raise ValueError(f"unknown planner {name!r}; expected one of {sorted(PLANNERS)}") from None
+    return factory(env, **kwargs)
+
+
+__all__ = ["EnvPlanner", "NoPathError", "PLANNERS", "RNAPlanner", "RNAPlannerSettings", "StraightLinePlanner",
+           "make_planner"]
