@@ -12,6 +12,6 @@ __version__ = "0.1.0"
 __all__ = ["CameraSpec", "Marker", "Obstacle", "Scenario", "ScenarioError", "load_scenario",
            "shipped_scenarios", "__version__"]
 
-from fovgym.envs import register_envs  # noqa: E402  (registers "fovgym/FovNav-v0" with Gymnasium)
+from fovgym.envs import register_envs  # noqa: E402  (registers the fovgym/FovNav* ids with Gymnasium)
 
 register_envs()

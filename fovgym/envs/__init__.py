@@ -1,8 +1,13 @@
 """Gymnasium envs of fovgym, registered on ``import fovgym``.
 
-``fovgym/FovNav-v0``: :class:`fovgym.envs.fovnav.FovNavEnv` (actions (v, omega), the
-pan-tilt head driven by the best-view tracker). The env module (PyBullet) is imported
-only when an env is made.
+- ``fovgym/FovNav-v0``: :class:`fovgym.envs.fovnav.FovNavEnv`, actions (v, omega), the
+  pan-tilt head driven by the best-view tracker.
+- ``fovgym/FovNavPanTilt-v0``: :class:`fovgym.envs.fovnav.FovNavPanTiltEnv`, actions
+  (v, omega, pan rate, tilt rate), the agent drives the head.
+- ``fovgym/FovNavRandom-v0``: :class:`fovgym.envs.fovnav.FovNavRandomEnv`, FovNav-v0 on a
+  random layout (:mod:`fovgym.layouts`) each reset.
+
+The env module (PyBullet) is imported only when an env is made.
 """
 
 from __future__ import annotations
@@ -12,22 +17,35 @@ from typing import Any
 import gymnasium
 
 FOVNAV_ID = "fovgym/FovNav-v0"
+FOVNAV_PANTILT_ID = "fovgym/FovNavPanTilt-v0"
+FOVNAV_RANDOM_ID = "fovgym/FovNavRandom-v0"
 MAX_EPISODE_STEPS = 600
-"""Time limit of FovNav-v0: 600 steps = 60 s at the default 10 Hz control rate."""
+"""Time limit of every id: 600 steps = 60 s at the default 10 Hz control rate."""
+
+ENV_IDS: dict[str, str] = {
+    FOVNAV_ID: "fovgym.envs.fovnav:FovNavEnv",
+    FOVNAV_PANTILT_ID: "fovgym.envs.fovnav:FovNavPanTiltEnv",
+    FOVNAV_RANDOM_ID: "fovgym.envs.fovnav:FovNavRandomEnv",
+}
+"""Registered ids and their entry points."""
 
 
 def register_envs() -> None:
     """Register the fovgym env ids with Gymnasium (harmless when already registered)."""
-    if FOVNAV_ID not in gymnasium.registry:
-        gymnasium.register(id=FOVNAV_ID, entry_point="fovgym.envs.fovnav:FovNavEnv",
-                           max_episode_steps=MAX_EPISODE_STEPS)
+    for env_id, entry_point in ENV_IDS.items():
+        if env_id not in gymnasium.registry:
+            gymnasium.register(id=env_id, entry_point=entry_point, max_episode_steps=MAX_EPISODE_STEPS)
+
+
+_LAZY = ("FovNavEnv", "FovNavPanTiltEnv", "FovNavRandomEnv")
 
 
 def __getattr__(name: str) -> Any:
-    if name == "FovNavEnv":
-        from fovgym.envs.fovnav import FovNavEnv
-        return FovNavEnv
+    if name in _LAZY:
+        from fovgym.envs import fovnav
+        return getattr(fovnav, name)
     raise AttributeError(f"module 'fovgym.envs' has no attribute {name!r}")
 
 
-__all__ = ["FOVNAV_ID", "MAX_EPISODE_STEPS", "FovNavEnv", "register_envs"]
+__all__ = ["ENV_IDS", "FOVNAV_ID", "FOVNAV_PANTILT_ID", "FOVNAV_RANDOM_ID", "MAX_EPISODE_STEPS",
+           "register_envs", *_LAZY]

@@ -12,6 +12,9 @@ Default config (units in brackets)::
       rna: both                  # "raster" | "sdf" | "both" | "none" (ablation without RNA)
       raster_cells: 32           # cells per side of the egocentric RNA raster
       raster_cell_size: 0.1      # [m] side of one raster cell
+      image: false               # add the camera image obs["image"], uint8 (H, W, 3)
+      image_width: 64            # [px] width W of the image observation
+      image_height: 64           # [px] height H of the image observation
     rna:
       method: exact              # "exact" | "analytic" (the paper's construction)
       resolution: 0.05           # [m] grid step of the exact region
@@ -32,6 +35,20 @@ Default config (units in brackets)::
     reset:
       start_xy_noise: 0.1        # [m] uniform noise on the scenario's start x and y
       start_yaw_noise: 0.2       # [rad] uniform noise on the start heading
+
+Only in ``fovgym/FovNavPanTilt-v0`` (the agent drives the head)::
+
+    action:
+      max_pan_rate: 2.0          # [rad/s] pan joint rate of action[2] = +-1
+      max_tilt_rate: 2.0         # [rad/s] tilt joint rate of action[3] = +-1
+
+Only with random layouts (``fovgym/FovNavRandom-v0``, or ``scenario="random"``)::
+
+    layout: {...}                # fovgym.layouts.LayoutSettings keys (LayoutSettings.from_dict);
+                                 # the env's default sets pool_size: 100, resolution: 0.1
+
+A section given to an env that does not use it (``action`` for FovNav-v0, ``layout`` for
+a fixed scenario) raises :class:`fovgym.ScenarioError` naming the key and the env id.
 """
 
 from __future__ import annotations
@@ -41,11 +58,17 @@ from enum import Enum
 from typing import Any, Callable, Mapping
 
 from fovgym.errors import ScenarioError
+from fovgym.layouts import LayoutSettings
 from fovgym.schema import Section
 from fovgym.sim.config import WorldConfig
 
 SOURCE = "FovNav config"
-"""Source name used in the error messages of config problems."""
+"""Source name used in the error messages of config problems (the env uses
+``"<env id> config"``)."""
+
+RANDOM_LAYOUT_DEFAULTS = {"pool_size": 100, "resolution": 0.1}
+"""LayoutSettings overrides of the env's default layout section: a pool of 100 layouts
+whose regions and best-view fields are computed once (about 1-3 s each) and cached."""
 
 
 class RnaObservation(str, Enum):
@@ -84,6 +107,9 @@ class ObservationConfig:
     rna: RnaObservation = _opt(RnaObservation.BOTH, "RNA channels: raster, sdf, both or none")
     raster_cells: int = _opt(32, "cells per side of the egocentric RNA raster", lo=2, hi=256)
     raster_cell_size: float = _opt(0.1, "m, side of one raster cell", lo=0.0, lo_open=True, hi=5.0)
+    image: bool = _opt(False, "add the camera image obs['image'], uint8 (H, W, 3)")
+    image_width: int = _opt(64, "px, width of the image observation", lo=8, hi=1024)
+    image_height: int = _opt(64, "px, height of the image observation", lo=8, hi=1024)
 
 
 @dataclass(frozen=True)
@@ -131,6 +157,14 @@ class WorldSettings:
 
 
 @dataclass(frozen=True)
+class ActionConfig:
+    """Scaling of the head actions of FovNavPanTilt-v0 (also the head's joint speed limits)."""
+
+    max_pan_rate: float = _opt(2.0, "rad/s, pan joint rate of action[2] = +-1", lo=0.0, lo_open=True, hi=20.0)
+    max_tilt_rate: float = _opt(2.0, "rad/s, tilt joint rate of action[3] = +-1", lo=0.0, lo_open=True, hi=20.0)
+
+
+@dataclass(frozen=True)
 class ResetConfig:
     """Randomisation of the start pose (drawn from the env's ``np_random``)."""
 
@@ -148,20 +182,70 @@ class FovNavConfig:
     termination: TerminationConfig = field(default_factory=TerminationConfig)
     world: WorldSettings = field(default_factory=WorldSettings)
     reset: ResetConfig = field(default_factory=ResetConfig)
+    action: ActionConfig | None = None
+    """Head action scaling; set only for envs whose agent drives the head."""
+    layout: LayoutSettings | None = None
+    """Random layout settings; set only for envs with random layouts."""
 
     def world_config(self) -> WorldConfig:
-        """The :class:`WorldConfig` of these settings (robot limits at their defaults)."""
-        return WorldConfig(physics_hz=self.world.physics_hz, control_hz=self.world.control_hz)
+        """The :class:`WorldConfig` of these settings (other robot limits at their defaults)."""
+        head = {} if self.action is None else {"max_pan_speed": self.action.max_pan_rate,
+                                               "max_tilt_speed": self.action.max_tilt_rate}
+        return WorldConfig(physics_hz=self.world.physics_hz, control_hz=self.world.control_hz, **head)
 
     def to_dict(self) -> dict[str, dict[str, Any]]:
         """Plain nested dict (enums as their strings); ``parse_config`` accepts it back."""
-        return {name: {k: (v.value if isinstance(v, Enum) else v) for k, v in sec.items()}
-                for name, sec in asdict(self).items()}
+        out: dict[str, dict[str, Any]] = {}
+        for f in fields(self):
+            value = getattr(self, f.name)
+            if value is None:
+                continue
+            if isinstance(value, LayoutSettings):
+                out[f.name] = value.to_dict()
+            else:
+                out[f.name] = {k: (v.value if isinstance(v, Enum) else v) for k, v in asdict(value).items()}
+        return out
 
 
-def default_config() -> dict[str, dict[str, Any]]:
-    """The documented default config as a fresh nested dict."""
-    return FovNavConfig().to_dict()
+@dataclass(frozen=True)
+class EnvVariant:
+    """What one env id uses beyond the common sections.
+
+    Attributes:
+        env_id: the Gymnasium id, for error messages.
+        head_actions: the agent drives the head (the ``action`` section applies).
+        random_layout: layouts are drawn each reset (the ``layout`` section applies).
+    """
+
+    env_id: str = "fovgym/FovNav-v0"
+    head_actions: bool = False
+    random_layout: bool = False
+
+    @property
+    def source(self) -> str:
+        return f"{self.env_id} config"
+
+
+_SECTION_OWNERS = {
+    "action": "fovgym/FovNavPanTilt-v0 (the agent drives the pan-tilt head)",
+    "layout": "fovgym/FovNavRandom-v0 or scenario='random' (random layouts)",
+}
+
+
+def base_config(variant: EnvVariant = EnvVariant()) -> FovNavConfig:
+    """The documented defaults of ``variant``'s env id."""
+    config = FovNavConfig()
+    if variant.head_actions:
+        config = replace(config, action=ActionConfig())
+    if variant.random_layout:
+        config = replace(config, layout=LayoutSettings(**RANDOM_LAYOUT_DEFAULTS),
+                         rna=replace(config.rna, resolution=RANDOM_LAYOUT_DEFAULTS["resolution"]))
+    return config
+
+
+def default_config(variant: EnvVariant = EnvVariant()) -> dict[str, dict[str, Any]]:
+    """The documented default config of ``variant``'s env id as a fresh nested dict."""
+    return base_config(variant).to_dict()
 
 
 # ---------------------------------------------------------------------------- reading
@@ -179,8 +263,13 @@ def _read_int(sec: Section, key: str, default: int, meta: Mapping[str, Any]) -> 
     return sec.integer(key, default, lo=meta.get("lo"), hi=meta.get("hi"))
 
 
+def _read_bool(sec: Section, key: str, default: bool, meta: Mapping[str, Any]) -> bool:
+    return sec.boolean(key, default)
+
+
 _READERS: dict[type, Callable[[Section, str, Any, Mapping[str, Any]], Any]] = {
-    float: _read_float, int: _read_int, RnaObservation: _read_enum, RegionMethod: _read_enum}
+    float: _read_float, int: _read_int, bool: _read_bool, RnaObservation: _read_enum,
+    RegionMethod: _read_enum}
 
 
 def _read_section(sec: Section, base: Any) -> Any:
@@ -191,17 +280,54 @@ def _read_section(sec: Section, base: Any) -> Any:
     return replace(base, **values)
 
 
+def _read_layout(root: Section, base: LayoutSettings) -> LayoutSettings:
+    """``base`` with the ``layout`` overrides of ``root`` merged in (camera keys merged too);
+    LayoutSettings.from_dict rejects unknown keys, naming ``layout.<key>``."""
+    raw = root.raw("layout", {})
+    if not isinstance(raw, Mapping):
+        raise root.fail("layout", f"expected a mapping of LayoutSettings keys, got {type(raw).__name__}")
+    merged = base.to_dict()
+    for key, value in raw.items():
+        if key == "camera" and isinstance(value, Mapping):
+            merged["camera"] = {**merged["camera"], **value}
+        else:
+            merged[key] = value
+    return LayoutSettings.from_dict(merged, root.source, "layout")
+
+
 def parse_config(overrides: Mapping[str, Any] | None = None, base: FovNavConfig | None = None,
-                 source: str = SOURCE) -> FovNavConfig:
-    """``base`` (default: the documented defaults) with ``overrides`` merged in.
+                 source: str | None = None, variant: EnvVariant = EnvVariant()) -> FovNavConfig:
+    """``base`` (default: the documented defaults of ``variant``) with ``overrides`` merged in.
+
+    Args:
+        overrides: nested dict of config keys (all optional).
+        base: the config to merge into.
+        source: name used in error messages (default ``"<env id> config"``).
+        variant: which env id the config is for: the ``action`` section belongs to envs
+            whose agent drives the head, ``layout`` to random layouts.
 
     Raises:
-        ScenarioError: for an unknown key (naming its path and the allowed keys), a wrong
+        ScenarioError: for an unknown key (naming its path and the allowed keys), a
+            section meant for another env id (naming the key and this env id), a wrong
             type or a value out of range.
     """
-    base = base if base is not None else FovNavConfig()
+    source = source if source is not None else variant.source
+    base = base if base is not None else base_config(variant)
     root = Section({} if overrides is None else overrides, source)
-    parts = {f.name: _read_section(root.section(f.name, {}), getattr(base, f.name)) for f in fields(base)}
+    for key, owner in _SECTION_OWNERS.items():
+        if key in root.data and getattr(base, key) is None:
+            raise ScenarioError(source, key, f"not a setting of {variant.env_id}"
+                                f"{' with a fixed scenario' if key == 'layout' else ''}; "
+                                f"the {key!r} section is for {owner}")
+    parts: dict[str, Any] = {}
+    for f in fields(base):
+        current = getattr(base, f.name)
+        if current is None:
+            parts[f.name] = None
+        elif isinstance(current, LayoutSettings):
+            parts[f.name] = _read_layout(root, current)
+        else:
+            parts[f.name] = _read_section(root.section(f.name, {}), current)
     root.done()
     config = FovNavConfig(**parts)
     try:
@@ -213,5 +339,7 @@ def parse_config(overrides: Mapping[str, Any] | None = None, base: FovNavConfig 
 
 def config_docs() -> dict[str, dict[str, str]]:
     """One-line doc of every key, by section (for help texts)."""
-    return {f.name: {g.name: g.metadata.get("doc", "") for g in fields(f.default_factory())}
+    docs = {f.name: {g.name: g.metadata.get("doc", "") for g in fields(f.default_factory())}
             for f in fields(FovNavConfig) if f.default_factory is not MISSING}
+    docs["action"] = {g.name: g.metadata.get("doc", "") for g in fields(ActionConfig)}
+    return docs

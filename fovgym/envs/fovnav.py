@@ -1,23 +1,35 @@
 """FovNavEnv: drive a pan-tilt camera robot to a goal while keeping the markers in view.
 
-Actions: ``(v, omega)`` in [-1, 1]^2 (float32), scaled to the world's speed limits
-(``max_linear_speed`` m/s, ``max_yaw_rate`` rad/s). A tracker drives the pan-tilt head
-towards the best view of the feature points (the paper's premise), within the joint
-speed limits.
+Three registered ids share this module:
 
-Observation (a Dict of float32 Boxes with finite bounds, values clipped into them):
+- ``fovgym/FovNav-v0`` (:class:`FovNavEnv`): actions ``(v, omega)`` in [-1, 1]^2
+  (float32), scaled to the world's speed limits (``max_linear_speed`` m/s,
+  ``max_yaw_rate`` rad/s). A tracker drives the pan-tilt head towards the best view of
+  the feature points (the paper's premise), within the joint speed limits.
+- ``fovgym/FovNavPanTilt-v0`` (:class:`FovNavPanTiltEnv`): actions ``(v, omega, pan
+  rate, tilt rate)`` in [-1, 1]^4; the agent drives the head, action[2] and action[3]
+  scaled to ``action.max_pan_rate`` / ``action.max_tilt_rate`` rad/s (pan joint rate
+  relative to the base, tilt joint rate).
+- ``fovgym/FovNavRandom-v0`` (:class:`FovNavRandomEnv`): FovNav-v0 on a random layout
+  each reset (:mod:`fovgym.layouts`); ``scenario="random"`` does the same for the other
+  ids. The generator settings are the config's ``layout`` section.
 
-- ``state`` (13,): goal in the robot frame (forward, left) m; distance to the goal m;
-  heading error rad (goal bearing minus yaw, in [-pi, pi]); v m/s; omega rad/s; pan
-  joint angle relative to the base rad in [-pi, pi]; tilt rad; the four pixel margins
-  (left, right, top, bottom) divided by the image width/height and clipped to [-1, 1];
-  the fraction of feature points inside the image.
-- ``rna`` (cells * cells,): egocentric, heading-aligned RNA occupancy (1 inside),
-  flattened row-major with row 0 the farthest ahead and column 0 the farthest left.
-  It is flat because Stable-Baselines3 warns on 2-D Boxes and wants 3-D ones to be
-  uint8 images of at least 36x36 px; reshape to (cells, cells) for a CNN.
-- ``rna_sdf`` (3,): signed distance to the RNA boundary (m, negative inside, clipped to
-  +-FAR) and the unit direction to its nearest point in the robot frame (forward, left).
+Observation (a Dict of Boxes with finite bounds, values clipped into them; the bounds
+come from the workspace and camera, so they are fixed across random layouts):
+
+- ``state`` (13,) float32: goal in the robot frame (forward, left) m; distance to the
+  goal m; heading error rad (goal bearing minus yaw, in [-pi, pi]); v m/s; omega rad/s;
+  pan joint angle relative to the base rad in [-pi, pi]; tilt rad; the four pixel
+  margins (left, right, top, bottom) divided by the image width/height and clipped to
+  [-1, 1]; the fraction of feature points inside the image.
+- ``rna`` (cells * cells,) float32: egocentric, heading-aligned RNA occupancy (1 inside),
+  flattened row-major with row 0 the farthest ahead and column 0 the farthest left
+  (see :mod:`fovgym.envs.raster` for its accuracy). It is flat because Stable-Baselines3
+  warns on 2-D Boxes and wants 3-D ones to be uint8 images; reshape to (cells, cells).
+- ``rna_sdf`` (3,) float32: signed distance to the RNA boundary (m, negative inside,
+  clipped to +-FAR) and the unit direction to its nearest point in the robot frame.
+- ``image`` (H, W, 3) uint8, only with ``observation.image: true``: the camera image
+  (ER_TINY_RENDERER, the scenario's apertures at W x H px, row 0 at the top).
 
 The ``observation.rna`` config selects raster / sdf / both / none.
 """
@@ -25,23 +37,32 @@ The ``observation.rna`` config selects raster / sdf / both / none.
 from __future__ import annotations
 
 import math
+import os
+import sys
 from collections import deque
-from typing import Any, Callable, Mapping
+from dataclasses import dataclass
+from typing import Any, Mapping
 
 import gymnasium as gym
 import numpy as np
 import pybullet
 from gymnasium import spaces
 
-from fovgym.camera import margins, project, visible_fraction
-from fovgym.envs.config import SOURCE, FovNavConfig, RegionMethod, parse_config
-from fovgym.tracking import PanTiltTracker, wrap
+from fovgym.envs import FOVNAV_ID, FOVNAV_PANTILT_ID, FOVNAV_RANDOM_ID
+from fovgym.envs.config import EnvVariant, FovNavConfig, RegionMethod, parse_config
+from fovgym.envs.drawing import MapPainter
+from fovgym.envs.raster import EgoRaster
+from fovgym.envs.view import ViewProbe
 from fovgym.errors import ScenarioError
+from fovgym.layouts import random_scenario
 from fovgym.rna import RNARegion, analytic_rna, exact_rna, raster_offsets
 from fovgym.rna.region import FAR
-from fovgym.scenario import Scenario, load_scenario
+from fovgym.scenario import CameraSpec, Scenario, load_scenario
 from fovgym.schema import Section
 from fovgym.sim.world import RobotState, World
+from fovgym.tracking import BestViewField, PanTiltTracker, wrap
+from fovgym.visibility import best_view
+
 
 STATE_FIELDS = ("goal_forward", "goal_left", "distance", "heading_error", "v", "omega",
                 "pan", "tilt", "margin_left", "margin_right", "margin_top", "margin_bottom",
@@ -49,98 +70,186 @@ STATE_FIELDS = ("goal_forward", "goal_left", "distance", "heading_error", "v", "
 """Names of the entries of ``obs["state"]``, in order."""
 REWARD_TERMS = ("progress", "out_of_view", "low_margin", "in_rna", "time", "success", "collision")
 """Keys of ``info["rewards"]``; the reward is their sum."""
-CAMERA_VIEW_PX = 160
+CAMERA_VIEW_PX = 240
 """Width of the camera view in ``render()``, px (height keeps the camera's aspect)."""
 TRAIL_LENGTH = 1000
 """Poses kept for the trail drawn by ``render()``."""
+RANDOM_FIELD_RESOLUTION = 0.2
+"""Grid step of the tracker's best-view field on random layouts, m (0.1 m on fixed
+scenarios): a 6 m x 6 m layout costs ~0.3 s instead of ~1.2 s."""
 _START_TRIES = 20
 
-_REGIONS: dict[RegionMethod, Callable[[Scenario, float], RNARegion]] = {
-    RegionMethod.EXACT: lambda sc, res: exact_rna(sc, resolution=res),
-    RegionMethod.ANALYTIC: lambda sc, res: analytic_rna(sc),
-}
+
+@dataclass(frozen=True)
+class RegionFn:
+    """Scenario -> RNARegion by config; hashable by value, so the layout pool caches by it."""
+
+    method: RegionMethod
+    resolution: float
+    use_cache: bool = True
+
+    def __call__(self, scenario: Scenario) -> RNARegion:
+        if self.method is RegionMethod.ANALYTIC:
+            return analytic_rna(scenario)
+        return exact_rna(scenario, resolution=self.resolution, use_cache=self.use_cache)
+
+
+def display_available() -> bool:
+    """Whether a PyBullet GUI window can open (on Linux: DISPLAY or WAYLAND_DISPLAY is set)."""
+    if sys.platform.startswith("linux"):
+        return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
+    return True
 
 
 class FovNavEnv(gym.Env):
-    """Field-of-view-constrained navigation on one scenario (see the module doc).
+    """Field-of-view-constrained navigation (see the module doc).
 
     Args:
-        scenario: a shipped scenario name, a YAML path, a dict of the schema or a Scenario.
-        render_mode: None or ``"rgb_array"`` (camera view beside a top-down map).
-        config: overrides of the default config (:mod:`fovgym.envs.config`).
+        scenario: a shipped scenario name, a YAML path, a dict of the schema, a Scenario,
+            or ``"random"`` for a random layout each reset.
+        render_mode: None, ``"rgb_array"`` (camera view beside a top-down map) or
+            ``"human"`` (the PyBullet GUI; needs a display).
+        config: overrides of this id's default config (:mod:`fovgym.envs.config`).
     """
 
-    metadata = {"render_modes": ["rgb_array"], "render_fps": 10}
+    metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 10}
+    """Declared modes; an instance lists ``"human"`` only when a display exists."""
+    variant = EnvVariant(FOVNAV_ID)
+    """Which sections of the config this env id uses (subclasses change it)."""
 
     def __init__(self, scenario: "str | Mapping | Scenario" = "paper_sim", render_mode: str | None = None,
                  config: Mapping[str, Any] | None = None) -> None:
+        self._world: World | None = None
+        self._closed = False
+        env_id = type(self).variant.env_id
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode: expected None or one of {self.metadata['render_modes']}, "
                              f"got {render_mode!r}")
-        self._world: World | None = None
+        if render_mode == "human" and not display_available():
+            raise RuntimeError("render_mode='human' opens the PyBullet GUI and needs a display (DISPLAY is "
+                               "not set); use render_mode='rgb_array' when headless")
         self.render_mode = render_mode
-        self.scenario = load_scenario(scenario)
-        self.config = parse_config(config)
-        self.metadata = {**type(self).metadata, "render_fps": self.config.world.control_hz}
-        self._points = self.scenario.feature_points()
-        self._camera = self.scenario.camera
-        self._region = self._build_region()
-        self._open_world()
-        obs_cfg = self.config.observation
-        self._offsets = raster_offsets(obs_cfg.raster_cells, obs_cfg.raster_cell_size)
-        self.action_space = spaces.Box(-1.0, 1.0, shape=(2,), dtype=np.float32)
+        random_layout = type(self).variant.random_layout or (isinstance(scenario, str) and scenario == "random")
+        if type(self).variant.random_layout and not (isinstance(scenario, str) and scenario == "random"):
+            raise ScenarioError(f"{env_id} config", "scenario",
+                                f"{env_id} draws a random layout each reset: leave scenario out (or pass "
+                                "'random') and set the generator with config={'layout': {...}}")
+        self._variant = EnvVariant(env_id, type(self).variant.head_actions, random_layout)
+        self.config: FovNavConfig = parse_config(config, variant=self._variant)
+        # "human" is declared on the instance only where a display exists, so checkers that
+        # try every declared mode (gymnasium's check_env) work headless
+        modes = [m for m in type(self).metadata["render_modes"] if m != "human" or display_available()]
+        self.metadata = {**type(self).metadata, "render_modes": modes, "render_fps": self.config.world.control_hz}
+        self.scenario: Scenario | None = None if random_layout else load_scenario(scenario)
+        self._region: RNARegion | None = None
+        self._tracker: PanTiltTracker | None = None
+        self._layout_key: str | None = None
+        cfg = self.config
+        self._workspace = cfg.layout.workspace if random_layout else self.scenario.workspace
+        self._camera: CameraSpec = cfg.layout.camera if random_layout else self.scenario.camera
+        world_cfg = cfg.world_config()
+        self._limits = (world_cfg.max_linear_speed, world_cfg.max_yaw_rate,
+                        world_cfg.max_pan_speed, world_cfg.max_tilt_speed)
+        self._dt = world_cfg.control_dt
+        self._offsets = raster_offsets(cfg.observation.raster_cells, cfg.observation.raster_cell_size)
+        n_actions = 4 if self._variant.head_actions else 2
+        self.action_space = spaces.Box(-1.0, 1.0, shape=(n_actions,), dtype=np.float32)
         self.observation_space = self._build_observation_space()
+        self._state_low = self.observation_space["state"].low
+        self._state_high = self.observation_space["state"].high
         self._trail: deque[tuple[float, float]] = deque(maxlen=TRAIL_LENGTH)
-        self._map_base: np.ndarray | None = None
-        self._reset_episode_state(self._world.state())
+        self._painter: MapPainter | None = None
+        self._lead = np.array([0.0, 0.0, self._camera.mount_height])
+        self._distance = 0.0
+        self._out_of_view_steps = 0
+        if not random_layout:
+            self._use_layout(self.scenario, self._build_region(self.scenario))
 
     # ------------------------------------------------------------------ building
-    def _build_region(self) -> RNARegion:
-        cfg = self.config.rna
-        region = _REGIONS[cfg.method](self.scenario, cfg.resolution)
-        region.grid   # build the look-up grid now, not in the first step
-        return region
+    @property
+    def random_layout(self) -> bool:
+        """True when each reset draws a new layout."""
+        return self._variant.random_layout
 
-    def _open_world(self) -> None:
+    def _region_fn(self) -> RegionFn:
+        cfg = self.config
+        pooled = cfg.layout is None or cfg.layout.pool_size is not None
+        return RegionFn(cfg.rna.method, cfg.rna.resolution, use_cache=pooled)
+
+    def _build_region(self, scenario: Scenario) -> RNARegion:
+        return self._region_fn()(scenario)
+
+    def _use_layout(self, scenario: Scenario, region: RNARegion) -> None:
+        """Make ``scenario`` (and its region) current: rebuild the world and the tracker
+        when its markers differ from the current layout's."""
+        self.scenario = scenario
+        if region is not self._region:
+            self._region = region
+            region.grid   # build the look-up grid now, not in the first step
+            self._raster = EgoRaster(region, self._offsets)
+            self._painter = None
+        key = scenario.content_hash()
+        if key == self._layout_key and self._world is not None:
+            return
+        self._close_world()
         world_cfg = self.config.world_config()
-        self._world = World(self.scenario, world_cfg)
-        self._limits = (world_cfg.max_linear_speed, world_cfg.max_yaw_rate)
-        self._dt = world_cfg.control_dt
-        self._tracker = PanTiltTracker.for_scenario(self.scenario, world_cfg.max_pan_speed,
-                                                    world_cfg.max_tilt_speed)
-        self._lead = np.array([0.0, 0.0, self._camera.mount_height])
+        connection = "gui" if self.render_mode == "human" else "direct"
+        self._world = World(scenario, world_cfg, connection=connection)
+        self._layout_key = key
+        self._probe = ViewProbe(scenario.camera, scenario.feature_points())
+        self._painter = None
+        if self._variant.head_actions:
+            self._tracker = None
+        elif self.random_layout:
+            pooled = self.config.layout.pool_size is not None
+            field = (BestViewField.for_scenario(scenario, RANDOM_FIELD_RESOLUTION) if pooled
+                     else BestViewField.compute(scenario, RANDOM_FIELD_RESOLUTION))
+            self._tracker = PanTiltTracker(scenario.camera, scenario.feature_points(), world_cfg.max_pan_speed,
+                                           world_cfg.max_tilt_speed, refresh_distance=0.0,
+                                           view=lambda c: field.target(c[0], c[1]))
+        else:
+            self._tracker = PanTiltTracker.for_scenario(scenario, world_cfg.max_pan_speed,
+                                                        world_cfg.max_tilt_speed)
 
     def _build_observation_space(self) -> spaces.Dict:
-        xmin, ymin, xmax, ymax = self.scenario.workspace
+        xmin, ymin, xmax, ymax = self._workspace
         reach = math.hypot(xmax - xmin, ymax - ymin) + 1.0
-        v_max, w_max = self._limits
+        v_max, w_max = self._limits[:2]
         lo_t, hi_t = self._camera.tilt_limits
         low = [-reach, -reach, 0.0, -math.pi, -2 * v_max, -2 * w_max, -math.pi, lo_t] + [-1.0] * 4 + [0.0]
         high = [reach, reach, reach, math.pi, 2 * v_max, 2 * w_max, math.pi, hi_t] + [1.0] * 4 + [1.0]
-        parts = {"state": spaces.Box(np.array(low, np.float32), np.array(high, np.float32), dtype=np.float32)}
-        rna = self.config.observation.rna
-        cells = self.config.observation.raster_cells
-        if rna.raster:
-            parts["rna"] = spaces.Box(0.0, 1.0, shape=(cells * cells,), dtype=np.float32)
-        if rna.sdf:
+        parts: dict[str, spaces.Space] = {
+            "state": spaces.Box(np.array(low, np.float32), np.array(high, np.float32), dtype=np.float32)}
+        obs = self.config.observation
+        if obs.rna.raster:
+            parts["rna"] = spaces.Box(0.0, 1.0, shape=(obs.raster_cells ** 2,), dtype=np.float32)
+        if obs.rna.sdf:
             parts["rna_sdf"] = spaces.Box(np.array([-FAR, -1, -1], np.float32),
                                           np.array([FAR, 1, 1], np.float32), dtype=np.float32)
+        if obs.image:
+            parts["image"] = spaces.Box(0, 255, shape=(obs.image_height, obs.image_width, 3), dtype=np.uint8)
         return spaces.Dict(parts)
 
     # ------------------------------------------------------------------ gym API
     def reset(self, *, seed: int | None = None, options: Mapping[str, Any] | None = None
               ) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
-        """Start an episode at the scenario's start pose plus ``reset`` noise (from ``np_random``).
+        """Start an episode (randomness from ``np_random`` only): on random layouts draw a
+        layout first, then the start pose is the scenario's plus ``reset`` noise.
 
         ``options={"config": {...}}`` merges into the current config from this episode on;
-        the observation settings are fixed at construction.
+        the observation settings and the layout's workspace and camera are fixed at
+        construction (they set the spaces).
         """
+        if self._closed:
+            raise RuntimeError("FovNavEnv is closed; create a new env")
         super().reset(seed=seed)
         if options is not None:
             self._apply_options(options)
+        if self.random_layout:
+            scenario, region = random_scenario(self.np_random, self.config.layout, self._region_fn())
+            self._use_layout(scenario, region)
         x, y, yaw = self._draw_start()
-        self._lead[:2] = x, y
-        pan, tilt = self._tracker.target(self._lead)
+        pan, tilt = self._start_view(x, y)
         world = self._world_or_fail()
         _forget_contacts(world)
         state = world.reset(x, y, yaw, pan, tilt)
@@ -149,18 +258,28 @@ class FovNavEnv(gym.Env):
         return obs, self._info(state, view, dict.fromkeys(REWARD_TERMS, 0.0), success=False)
 
     def step(self, action: np.ndarray) -> tuple[dict[str, np.ndarray], float, bool, bool, dict[str, Any]]:
-        """One control step (1/control_hz s): drive with ``action`` = (v, omega) in [-1, 1]
-        (scaled to the speed limits), the head following the best-view tracker."""
+        """One control step (1/control_hz s) with ``action`` in [-1, 1] (NaN counts as 0):
+        (v, omega) scaled to the speed limits, plus (pan rate, tilt rate) when the agent
+        drives the head; otherwise the head follows the best-view tracker."""
         world = self._world_or_fail()
-        a = np.asarray(action, dtype=np.float64).reshape(2)
-        v, omega = _unit(float(a[0])) * self._limits[0], _unit(float(a[1])) * self._limits[1]
+        a = np.asarray(action, dtype=np.float64)
+        n = self.action_space.shape[0]
+        if a.shape != (n,):
+            a = a.reshape(-1)
+            if a.shape != (n,):
+                raise ValueError(f"action: expected {n} numbers in [-1, 1], got shape {np.shape(action)}")
+        lim = self._limits
+        v, omega = _unit(float(a[0])) * lim[0], _unit(float(a[1])) * lim[1]
         before = world.state()
-        # aim from the optical centre expected half-way through the step (lead)
-        heading = before.yaw + 0.5 * omega * self._dt
-        travel = 0.5 * (before.v + v) * self._dt
-        self._lead[0] = before.x + travel * math.cos(heading)
-        self._lead[1] = before.y + travel * math.sin(heading)
-        pan_rate, tilt_rate = self._tracker.rates(self._lead, before.pan, before.tilt_joint, omega, self._dt)
+        if self._tracker is None:
+            pan_rate, tilt_rate = _unit(float(a[2])) * lim[2], _unit(float(a[3])) * lim[3]
+        else:
+            # aim from the optical centre expected half-way through the step (lead)
+            heading = before.yaw + 0.5 * omega * self._dt
+            travel = 0.5 * (before.v + v) * self._dt
+            self._lead[0] = before.x + travel * math.cos(heading)
+            self._lead[1] = before.y + travel * math.sin(heading)
+            pan_rate, tilt_rate = self._tracker.rates(self._lead, before.pan, before.tilt_joint, omega, self._dt)
         world.apply(v, omega, pan_rate, tilt_rate)
         world.step()
         state = world.state()
@@ -181,34 +300,52 @@ class FovNavEnv(gym.Env):
         return obs, float(sum(rewards.values())), terminated, False, info
 
     def render(self) -> np.ndarray | None:
-        """``rgb_array``: the camera view (160 px wide) beside a top-down map of the same
-        height (RNA red, feature points black, trail grey, goal green, robot blue)."""
-        if self.render_mode is None:
+        """``rgb_array``: the camera view (240 px wide) beside a top-down map of the same
+        height (see :class:`fovgym.envs.drawing.MapPainter`). ``human``: the PyBullet GUI
+        shows the world live; returns None."""
+        if self.render_mode != "rgb_array":
             return None
         world = self._world_or_fail()
         view = world.render_camera(CAMERA_VIEW_PX)
-        return np.concatenate([view, self._draw_map(view.shape[0])], axis=1)
+        if self._painter is None or self._painter.height != view.shape[0]:
+            self._painter = MapPainter(self.scenario, self._region, view.shape[0])
+        state = world.state()
+        return np.concatenate([view, self._painter.draw(state, self._trail)], axis=1)
 
     def close(self) -> None:
         """Disconnect the world; safe to call more than once."""
+        self._closed = True
+        self._close_world()
+
+    def _close_world(self) -> None:
         world, self._world = self._world, None
+        self._layout_key = None
         if world is not None:
             world.close()
 
     # ------------------------------------------------------------------ helpers
     @property
     def world(self) -> World:
-        """The PyBullet world (raises once closed)."""
+        """The PyBullet world (raises once closed, or before the first reset on random layouts)."""
         return self._world_or_fail()
 
     @property
     def region(self) -> RNARegion:
-        """The RNA region the env uses."""
+        """The RNA region of the current layout."""
+        if self._region is None:
+            raise RuntimeError("no layout yet: call reset() first (random layouts are drawn on reset)")
         return self._region
+
+    @property
+    def tracker(self) -> PanTiltTracker | None:
+        """The head tracker, None when the agent drives the head."""
+        return self._tracker
 
     def _world_or_fail(self) -> World:
         if self._world is None:
-            raise RuntimeError("FovNavEnv is closed; create a new env")
+            if self._closed:
+                raise RuntimeError("FovNavEnv is closed; create a new env")
+            raise RuntimeError("call reset() before step() or render() (random layouts are drawn on reset)")
         return self._world
 
     def _apply_options(self, options: Mapping[str, Any]) -> None:
@@ -217,18 +354,37 @@ class FovNavEnv(gym.Env):
         sec.done()
         if overrides is None:
             return
-        new = parse_config(overrides, base=self.config)
+        new = parse_config(overrides, base=self.config, variant=self._variant)
+        source = self._variant.source
         if new.observation != self.config.observation:
-            raise ScenarioError(SOURCE, "observation", "fixed at construction (it sets the observation "
+            raise ScenarioError(source, "observation", "fixed at construction (it sets the observation "
                                 "space); pass it to gym.make(..., config=...) instead")
+        if new.layout is not None and (new.layout.workspace != self.config.layout.workspace
+                                       or new.layout.camera != self.config.layout.camera):
+            raise ScenarioError(source, "layout", "workspace and camera are fixed at construction (they set "
+                                "the observation space); pass them to gym.make(..., config=...) instead")
+        if new.action != self.config.action:
+            raise ScenarioError(source, "action", "fixed at construction (it sets the head speed limits); "
+                                "pass it to gym.make(..., config=...) instead")
         old, self.config = self.config, new
-        if new.rna != old.rna:
-            self._region = self._build_region()
-            self._map_base = None
         if new.world != old.world:
-            self.close()
-            self._open_world()
             self.metadata = {**self.metadata, "render_fps": new.world.control_hz}
+            world_cfg = new.world_config()
+            self._dt = world_cfg.control_dt
+        if new.rna != old.rna or new.world != old.world:
+            self._close_world()
+            if not self.random_layout:
+                self._use_layout(self.scenario, self._build_region(self.scenario))
+
+    def _start_view(self, x: float, y: float) -> tuple[float, float]:
+        """Head pose (world pan, tilt), rad, at the start: the best view from (x, y)."""
+        self._lead[0], self._lead[1] = x, y
+        if self._tracker is not None:
+            self._tracker.reset()
+            return self._tracker.target(self._lead)
+        bv = best_view(self.scenario.camera, self.scenario.feature_points(), self._lead[None])
+        lo, hi = self.scenario.camera.tilt_limits
+        return wrap(float(bv.pan[0])), min(max(float(bv.tilt[0]), lo), hi)
 
     def _draw_start(self) -> tuple[float, float, float]:
         x0, y0, yaw0 = self.scenario.start
@@ -242,7 +398,7 @@ class FovNavEnv(gym.Env):
         return x0, y0, yaw0
 
     def _in_workspace(self, x: float, y: float) -> bool:
-        xmin, ymin, xmax, ymax = self.scenario.workspace
+        xmin, ymin, xmax, ymax = self._workspace
         return xmin <= x <= xmax and ymin <= y <= ymax
 
     def _reset_episode_state(self, state: RobotState) -> None:
@@ -255,39 +411,34 @@ class FovNavEnv(gym.Env):
     def _observe(self, state: RobotState) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
         """Observation dict and the per-step quantities behind it (distance, margins, ...)."""
         cam = self._camera
-        uv = project(cam, self._points, state.centre, state.pan, state.tilt)
-        m = margins(cam, uv)
-        px = np.array([m.left, m.right, m.top, m.bottom], dtype=np.float64)
-        visible = float(visible_fraction(cam, uv))
+        px, visible = self._probe(state.centre, state.pan, state.tilt)
         gx, gy = self.scenario.goal
         dx, dy = gx - state.x, gy - state.y
         c, s = math.cos(state.yaw), math.sin(state.yaw)
         distance = math.hypot(dx, dy)
         heading_error = wrap(math.atan2(dy, dx) - state.yaw) if distance > 1e-9 else 0.0
-        size = np.array([cam.width, cam.width, cam.height, cam.height], dtype=np.float64)
-        vec = np.concatenate([[c * dx + s * dy, -s * dx + c * dy, distance, heading_error, state.v,
-                               state.omega, wrap(state.pan - state.yaw), state.tilt],
-                              np.clip(px / size, -1.0, 1.0), [visible]])
-        obs = {"state": self._fit("state", vec)}
+        w, h = cam.width, cam.height
+        vec = np.array((c * dx + s * dy, -s * dx + c * dy, distance, heading_error, state.v, state.omega,
+                        wrap(state.pan - state.yaw), state.tilt, px[0] / w, px[1] / w, px[2] / h, px[3] / h,
+                        visible), dtype=np.float32)
+        if not np.isfinite(vec).all():
+            vec = np.nan_to_num(vec, nan=0.0)
+        np.maximum(vec, self._state_low, out=vec)
+        obs = {"state": np.minimum(vec, self._state_high, out=vec)}
         inside, sdf, direction = self._region.lookup(state.x, state.y)
-        rna = self.config.observation.rna
-        if rna.raster:
-            obs["rna"] = self._region.raster(state.x, state.y, state.yaw, self._offsets).reshape(-1)
-        if rna.sdf:
-            d = (c * direction[0] + s * direction[1], -s * direction[0] + c * direction[1])
-            obs["rna_sdf"] = self._fit("rna_sdf", np.array([sdf, d[0], d[1]]))
+        obs_cfg = self.config.observation
+        if obs_cfg.rna.raster:
+            obs["rna"] = self._raster(state.x, state.y, state.yaw, np.empty(len(self._raster.offsets) ** 2,
+                                                                           dtype=np.float32))
+        if obs_cfg.rna.sdf:
+            dfx, dfy = float(direction[0]), float(direction[1])
+            obs["rna_sdf"] = np.array((min(max(sdf, -FAR), FAR), c * dfx + s * dfy, -s * dfx + c * dfy),
+                                      dtype=np.float32)
+        if obs_cfg.image:
+            obs["image"] = self._world.render_camera(obs_cfg.image_width, obs_cfg.image_height)
         view = {"margins": px, "visible_fraction": visible, "in_rna": bool(inside), "distance": distance,
                 "cost": 0.0 if visible >= 1.0 and px.min() >= 0.0 else 1.0}
         return obs, view
-
-    def _fit(self, key: str, values: np.ndarray) -> np.ndarray:
-        """float32 values clipped into the bounds of ``observation_space[key]``, NaN -> 0."""
-        box = self.observation_space[key]
-        out = np.asarray(values, dtype=np.float32)
-        if not np.isfinite(out).all():
-            out = np.nan_to_num(out, nan=0.0, posinf=np.inf, neginf=-np.inf)
-        np.maximum(out, box.low, out=out)
-        return np.minimum(out, box.high, out=out)
 
     def _rewards(self, view: Mapping[str, Any], success: bool, crashed: bool) -> dict[str, float]:
         w = self.config.reward
@@ -307,11 +458,11 @@ class FovNavEnv(gym.Env):
               lost_view: bool = False) -> dict[str, Any]:
         """The info dict: pose (x m, y m, yaw rad), pan_tilt (world pan, tilt; rad), margins
         (left, right, top, bottom; px), visible_fraction, in_rna, cost, is_success, rewards,
-        and why an episode ended (collision, out_of_workspace, lost_view)."""
+        why an episode ended (collision, out_of_workspace, lost_view) and the goal (x, y) m."""
         return {
-            "pose": np.array([state.x, state.y, state.yaw]),
-            "pan_tilt": np.array([state.pan, state.tilt]),
-            "margins": view["margins"].copy(),
+            "pose": np.array((state.x, state.y, state.yaw)),
+            "pan_tilt": np.array((state.pan, state.tilt)),
+            "margins": view["margins"],
             "visible_fraction": view["visible_fraction"],
             "in_rna": view["in_rna"],
             "cost": view["cost"],
@@ -320,47 +471,25 @@ class FovNavEnv(gym.Env):
             "collision": bool(collision),
             "out_of_workspace": bool(out_of_workspace),
             "lost_view": bool(lost_view),
+            "goal": np.array(self.scenario.goal, dtype=np.float64),
         }
 
-    # ------------------------------------------------------------------ drawing
-    def _draw_map(self, height: int) -> np.ndarray:
-        """Top-down map, (height, width, 3) uint8, north (+y) up."""
-        xmin, ymin, xmax, ymax = self.scenario.workspace
-        scale = height / (ymax - ymin)                       # px per m
-        width = max(1, round((xmax - xmin) * scale))
-        if self._map_base is None or self._map_base.shape[:2] != (height, width):
-            self._map_base = self._draw_map_base(height, width, scale)
-        img = self._map_base.copy()
 
-        def to_px(x: float, y: float) -> tuple[float, float]:
-            return (x - xmin) * scale, (ymax - y) * scale
+class FovNavPanTiltEnv(FovNavEnv):
+    """``fovgym/FovNavPanTilt-v0``: actions (v, omega, pan rate, tilt rate) in [-1, 1]^4; the
+    agent drives the head (rates scaled by the config's ``action`` section)."""
 
-        for x, y in self._trail:
-            _disc(img, *to_px(x, y), 1.0, (140, 140, 140))
-        _disc(img, *to_px(*self.scenario.goal), max(2.0, self.scenario.goal_tolerance * scale), (40, 170, 60))
-        state = self._world_or_fail().state()
-        cx, cy = to_px(state.x, state.y)
-        _disc(img, cx, cy, 3.0, (40, 80, 220))
-        for r in np.linspace(0.0, 8.0, 9):                   # heading tick
-            _disc(img, cx + r * math.cos(state.yaw), cy - r * math.sin(state.yaw), 0.8, (40, 80, 220))
-        return img
+    variant = EnvVariant(FOVNAV_PANTILT_ID, head_actions=True)
 
-    def _draw_map_base(self, height: int, width: int, scale: float) -> np.ndarray:
-        xmin, _, _, ymax = self.scenario.workspace
-        cols, rows = np.meshgrid(np.arange(width) + 0.5, np.arange(height) + 0.5)
-        xy = np.stack([xmin + cols / scale, ymax - rows / scale], axis=-1)
-        grid = self._region.grid
-        r, c, valid = grid.cell_index(xy)
-        img = np.full((height, width, 3), 245, dtype=np.uint8)
-        img[grid.inside[r, c] & valid] = (240, 150, 150)
-        for o in self.scenario.obstacles:
-            c, s = math.cos(o.yaw), math.sin(o.yaw)
-            d = xy - o.center
-            fwd, left = c * d[..., 0] + s * d[..., 1], -s * d[..., 0] + c * d[..., 1]
-            img[(np.abs(fwd) <= o.size[0] / 2) & (np.abs(left) <= o.size[1] / 2)] = (90, 110, 170)
-        for x, y, _ in self._points:
-            _disc(img, (x - xmin) * scale, (ymax - y) * scale, 1.5, (0, 0, 0))
-        return img
+
+class FovNavRandomEnv(FovNavEnv):
+    """``fovgym/FovNavRandom-v0``: FovNav-v0 on a random layout each reset (config ``layout``)."""
+
+    variant = EnvVariant(FOVNAV_RANDOM_ID, random_layout=True)
+
+    def __init__(self, scenario: str = "random", render_mode: str | None = None,
+                 config: Mapping[str, Any] | None = None) -> None:
+        super().__init__(scenario, render_mode, config)
 
 
 def _unit(value: float) -> float:
@@ -375,21 +504,8 @@ def _forget_contacts(world: World) -> None:
     and their warm-start impulses, so the same seed and actions gave trajectories that
     differed by ~1e-2 after some histories (32 of 300 trials). Lifting the robot far
     above everything and running collision detection (no time step) removes them.
-    Ideally World.reset would do this itself.
     """
     cid = world.client
     pybullet.resetBasePositionAndOrientation(world.robot_id, [0.0, 0.0, 1.0e3], [0.0, 0.0, 0.0, 1.0],
                                              physicsClientId=cid)
     pybullet.performCollisionDetection(physicsClientId=cid)
-
-
-def _disc(img: np.ndarray, cx: float, cy: float, radius: float, colour: tuple[int, int, int]) -> None:
-    """Fill a disc of ``radius`` px centred at column ``cx``, row ``cy`` (px) in place."""
-    h, w = img.shape[:2]
-    r0, r1 = max(int(cy - radius), 0), min(int(cy + radius) + 2, h)
-    c0, c1 = max(int(cx - radius), 0), min(int(cx + radius) + 2, w)
-    if r0 >= r1 or c0 >= c1:
-        return
-    rr, cc = np.mgrid[r0:r1, c0:c1]
-    mask = (rr + 0.5 - cy) ** 2 + (cc + 0.5 - cx) ** 2 <= radius ** 2
-    img[r0:r1, c0:c1][mask] = colour
