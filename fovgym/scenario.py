@@ -11,6 +11,7 @@ import hashlib
 import json
 import math
 import re
+import warnings
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any, Mapping
@@ -40,6 +41,10 @@ def _mapping_without_duplicates(loader: yaml.SafeLoader, node: yaml.MappingNode,
     seen: set = set()
     for key_node, _ in node.value:
         key = loader.construct_object(key_node, deep=deep)
+        try:
+            hash(key)
+        except TypeError:  # a list or mapping as key: construct_mapping names it below
+            continue
         if key in seen:
             raise yaml.constructor.ConstructorError(
                 None, None, f"duplicate key {key!r} (each key may appear once)", key_node.start_mark)
@@ -52,6 +57,15 @@ _YamlLoader.add_implicit_resolver(
     "tag:yaml.org,2002:float",
     re.compile(r"^[-+]?(?:[0-9][0-9_]*(?:\.[0-9_]*)?|\.[0-9][0-9_]*)[eE][-+]?[0-9]+$"),
     list("-+0123456789."))
+
+
+class ScenarioWarning(UserWarning):
+    """A scenario that loads but is probably not what its author meant (see
+    :func:`_check_markers_face_workspace`); the message names source and key path."""
+
+    def __init__(self, source: str, key: str, problem: str):
+        self.source, self.key, self.problem = source, key, problem
+        super().__init__(f"{source}: {key}: {problem}")
 
 
 def _points_key(points: "int | np.ndarray") -> Any:
@@ -285,6 +299,14 @@ def load_scenario(src: "str | Path | Mapping[str, Any] | Scenario") -> Scenario:
     return parse_scenario(data, str(path))
 
 
+def check_scenario(scenario: object, name: str = "scenario") -> None:
+    """Raise ScenarioError unless ``scenario`` is a :class:`Scenario` (for functions that
+    take a loaded scenario: a name, path or dict must go through :func:`load_scenario`)."""
+    if not isinstance(scenario, Scenario):
+        raise ScenarioError("<argument>", name, f"expected a fovgym.Scenario (use fovgym.load_scenario(...) "
+                                                f"for a name, YAML path or dict), got {type(scenario).__name__}")
+
+
 def shipped_scenarios() -> list[str]:
     """Names of the scenarios in ``configs/scenarios``."""
     return sorted(p.stem for p in SCENARIO_DIR.glob("*.yaml"))
@@ -304,6 +326,7 @@ def parse_scenario(data: Any, source: str = "<dict>") -> Scenario:
     workspace = root.vector("workspace", 4, (-5.0, -5.0, 5.0, 5.0))
     if workspace[0] >= workspace[2] or workspace[1] >= workspace[3]:
         raise root.fail("workspace", f"expected xmin < xmax and ymin < ymax, got {workspace.tolist()}")
+    _check_markers_face_workspace(markers, workspace, camera.mount_height, root)
     start = root.vector("start", 3)
     goal = root.vector("goal", 2)
     for key, xy in (("start", start[:2]), ("goal", goal)):
@@ -334,6 +357,10 @@ def _parse_camera(sec: Section) -> CameraSpec:
     v_fov = sec.number("v_fov", **aperture)
     width = sec.integer("width", lo=1, hi=1 << 15)
     height = sec.integer("height", lo=1, hi=1 << 15)
+    for key, fov, size in (("h_fov", h_fov, width), ("v_fov", v_fov, height)):
+        if not math.isfinite((size / 2) / math.tan(fov / 2)):   # a tiny aperture: fx = inf
+            raise sec.fail(key, f"expected a number in (0, 3.14159) whose focal length "
+                                f"(size/2)/tan(fov/2) is finite, got {fov:g}")
     mount_height = sec.number("mount_height", lo=0.0, lo_open=True)
     tilt = sec.vector("tilt_limits", 2, [-math.pi / 2, math.pi / 2], lo=-math.pi / 2 - 1e-9,
                       hi=math.pi / 2 + 1e-9)
@@ -387,6 +414,34 @@ def _check_duplicate_markers(markers: tuple[Marker, ...], root: Section) -> None
             if np.allclose(a.center, b.center, atol=1e-6) and np.allclose(a.normal, b.normal, atol=1e-6):
                 raise root.fail(f"markers[{j}]", f"duplicates markers[{i}] (same centre and normal); "
                                                  "remove one or move it")
+
+
+def _check_markers_face_workspace(markers: tuple[Marker, ...], workspace: np.ndarray, h_c: float,
+                                  root: Section) -> None:
+    """Warn about a marker whose front side no optical centre of the workspace can see.
+
+    "A marker behind every reachable position": markers are one-sided (printed squares),
+    a camera sees the front only from the side the normal points to. The optical centres
+    fill the workspace rectangle at z = ``h_c``; that rectangle is convex, so if none of
+    its four corners lies strictly in front of the marker plane (n . (p - c) > 0), no
+    reachable position does: the marker is seen from the back or edge-on at best.
+
+    Decision: a :class:`ScenarioWarning` naming the marker, not an error. The geometry
+    stays well defined (the analytic region lies on the normal's side and is empty in the
+    workspace; the exact region treats points as transparent), the tests of far-away
+    markers rely on such layouts, and a flipped normal is the usual cause, which the
+    message says. Run with ``-W error::fovgym.scenario.ScenarioWarning`` to make it fatal.
+    """
+    corners = np.array([[workspace[i], workspace[j], h_c] for i in (0, 2) for j in (1, 3)])
+    for i, m in enumerate(markers):
+        ahead = float(np.max((corners - m.center) @ m.normal))
+        if ahead <= 1e-9:
+            warnings.warn(ScenarioWarning(
+                root.source, root.key_path(f"markers[{i}].normal"),
+                f"the marker faces away from the whole workspace {workspace.tolist()}: with normal "
+                f"{np.round(m.normal, 6).tolist()} its front side cannot be seen from any optical centre "
+                f"at z = mount_height = {h_c:g} m; expected a normal pointing towards some part of the "
+                "workspace (flip it or move the marker)"), stacklevel=4)
 
 
 def _parse_obstacle(sec: Section) -> Obstacle:

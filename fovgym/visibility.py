@@ -193,8 +193,9 @@ def best_view(camera: CameraSpec, points: np.ndarray, centres: np.ndarray) -> Be
     Returns:
         :class:`BestView` with arrays of length M.
     """
-    points = np.asarray(points, dtype=np.float64)
-    centres = np.asarray(centres, dtype=np.float64)
+    check_camera(camera)
+    points = as_float_array(points, "points", "an (N, 3) array of world points")
+    centres = as_float_array(centres, "centres", "an (M, 3) array of optical centres")
     if centres.ndim == 1:
         centres = centres[None, :]
     if points.ndim != 2 or points.shape[1] != 3:
@@ -203,8 +204,9 @@ def best_view(camera: CameraSpec, points: np.ndarray, centres: np.ndarray) -> Be
         raise ValueError(f"centres: expected an (M, 3) array of optical centres, got shape {centres.shape}")
     if points.shape[0] == 0:
         raise ValueError("points: expected at least one feature point, got an empty array")
-    if not (np.all(np.isfinite(points)) and np.all(np.isfinite(centres))):
-        raise ValueError("points/centres: expected finite coordinates, got NaN or inf")
+    for name, array in (("points", points), ("centres", centres)):
+        if not np.all(np.isfinite(array)):
+            raise ValueError(f"{name}: expected finite coordinates, got NaN or inf")
     m = centres.shape[0]
     if m == 0:
         empty = np.zeros(0)
@@ -239,6 +241,45 @@ def best_view(camera: CameraSpec, points: np.ndarray, centres: np.ndarray) -> Be
     pan = np.angle(np.exp(1j * pan))
     margin = _margin_at(camera, points, centres, pan, tilt)
     return BestView(pan=pan, tilt=tilt, margin=margin, feasible=margin >= 0.0)
+
+
+def as_float_array(value, name: str, expected: str) -> np.ndarray:
+    """``value`` as a float64 array, or a ValueError naming the argument ``name``.
+
+    numpy's own messages for strings, ragged lists or complex numbers name no argument."""
+    try:
+        array = np.asarray(value)
+        if np.iscomplexobj(array):
+            raise ValueError("complex values")
+        return array.astype(np.float64, copy=False)
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"{name}: expected {expected} of real numbers, got {type(value).__name__} "
+                         f"that is not one ({exc})") from None
+
+
+def check_camera(camera: object, name: str = "camera") -> None:
+    """Raise ValueError unless ``camera`` is a usable :class:`CameraSpec`.
+
+    CameraSpec itself is a plain dataclass (load_scenario validates the YAML); one built
+    by hand with a zero aperture would otherwise fail deep inside the projection."""
+    if not isinstance(camera, CameraSpec):
+        raise ValueError(f"{name}: expected a fovgym.CameraSpec (e.g. load_scenario(...).camera), "
+                         f"got {type(camera).__name__}")
+    for key in ("h_fov", "v_fov"):
+        fov = getattr(camera, key)
+        if not (isinstance(fov, (int, float, np.integer, np.floating)) and 0.0 < fov < np.pi):
+            raise ValueError(f"{name}.{key}: expected an aperture in (0, pi) rad, got {fov!r}")
+    for key in ("width", "height"):
+        size = getattr(camera, key)
+        if not (isinstance(size, (int, np.integer)) and not isinstance(size, bool) and size >= 1):
+            raise ValueError(f"{name}.{key}: expected an image size >= 1 px, got {size!r}")
+    if not (np.isfinite(camera.fx) and np.isfinite(camera.fy)):
+        raise ValueError(f"{name}: expected finite focal lengths, got fx={camera.fx}, fy={camera.fy} "
+                         "(aperture too small)")
+    lo, hi = camera.tilt_limits
+    if not (np.isfinite(lo) and np.isfinite(hi) and -np.pi / 2 - 1e-9 <= lo <= hi <= np.pi / 2 + 1e-9):
+        raise ValueError(f"{name}.tilt_limits: expected (min, max) with -pi/2 <= min <= max <= pi/2, "
+                         f"got {camera.tilt_limits!r}")
 
 
 def _golden_pan(camera: CameraSpec, pts: "_PointsFromCentres", a: np.ndarray,

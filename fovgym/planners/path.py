@@ -45,7 +45,7 @@ from scipy.sparse.csgraph import dijkstra
 from shapely.geometry.base import BaseGeometry
 
 from fovgym.rna.region import RNARegion
-from fovgym.scenario import Scenario
+from fovgym.scenario import Scenario, check_scenario
 
 _COVER_TOLERANCE = 1e-6
 """Free space is grown by this much (m) for the visibility test, so that segments along
@@ -78,12 +78,23 @@ class PathSettings:
     allow_endpoints_in_rna: bool = True
 
     def __post_init__(self) -> None:
-        if not self.simplify_tolerance > 0:
-            raise ValueError(f"PathSettings.simplify_tolerance: expected > 0 m, got {self.simplify_tolerance}")
-        if self.max_vertices < 8:
-            raise ValueError(f"PathSettings.max_vertices: expected >= 8, got {self.max_vertices}")
-        if self.quad_segs < 1:
-            raise ValueError(f"PathSettings.quad_segs: expected >= 1, got {self.quad_segs}")
+        _check_length("PathSettings.simplify_tolerance", self.simplify_tolerance, positive=True)
+        for name, low in (("max_vertices", 8), ("quad_segs", 1)):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < low:
+                raise ValueError(f"PathSettings.{name}: expected an integer >= {low}, got {value!r}")
+        if not isinstance(self.allow_endpoints_in_rna, (bool, np.bool_)):
+            raise ValueError(f"PathSettings.allow_endpoints_in_rna: expected True or False, "
+                             f"got {self.allow_endpoints_in_rna!r}")
+
+
+def _check_length(name: str, value: object, positive: bool = False) -> float:
+    """A finite length in m (>= 0, or > 0 with ``positive``), else a ValueError naming it."""
+    ok = (isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(value, (bool, np.bool_))
+          and math.isfinite(value) and (value > 0 if positive else value >= 0))
+    if not ok:
+        raise ValueError(f"{name}: expected a finite number {'> 0' if positive else '>= 0'} m, got {value!r}")
+    return float(value)
 
 
 @dataclass
@@ -142,10 +153,14 @@ class FreeSpace:
     def build(cls, scenario: Scenario, region: RNARegion, safety_margin: float = 0.15,
               robot_radius: float = 0.3, settings: PathSettings = PathSettings()) -> "FreeSpace":
         """Inflate RNA and obstacles, shrink the workspace and collect the graph nodes."""
-        if safety_margin < 0 or not math.isfinite(safety_margin):
-            raise ValueError(f"safety_margin: expected a finite value >= 0 m, got {safety_margin}")
-        if robot_radius < 0 or not math.isfinite(robot_radius):
-            raise ValueError(f"robot_radius: expected a finite value >= 0 m, got {robot_radius}")
+        check_scenario(scenario)
+        if not isinstance(region, RNARegion):
+            raise ValueError(f"region: expected a fovgym.rna.RNARegion (from analytic_rna or exact_rna), "
+                             f"got {type(region).__name__}")
+        if not isinstance(settings, PathSettings):
+            raise ValueError(f"settings: expected a PathSettings, got {type(settings).__name__}")
+        safety_margin = _check_length("safety_margin", safety_margin)
+        robot_radius = _check_length("robot_radius", robot_radius)
         t0 = time.perf_counter()
         xmin, ymin, xmax, ymax = scenario.workspace
         workspace = shapely.box(xmin, ymin, xmax, ymax)
@@ -201,8 +216,8 @@ class FreeSpace:
                 ``allow_endpoints_in_rna=False``), or the two are disconnected.
         """
         t0 = time.perf_counter()
-        start = np.asarray(start, dtype=np.float64)[:2]
-        goal = np.asarray(goal, dtype=np.float64)[:2]
+        start = _endpoint("start", start)
+        goal = _endpoint("goal", goal)
         if len(self.parts) == 0:
             raise NoPathError("no free space at all: inflated RNA and obstacles cover the whole "
                               "(shrunk) workspace; lower safety_margin or robot_radius")
@@ -333,6 +348,17 @@ def plan_path(scenario: Scenario, region: RNARegion, safety_margin: float = 0.15
 
 
 # -------------------------------------------------------------------------------- helpers
+def _endpoint(name: str, value: object) -> np.ndarray:
+    """(2,) finite x, y from (x, y) or (x, y, yaw), m; a ValueError naming ``name`` otherwise."""
+    try:
+        xy = np.asarray(value, dtype=np.float64)
+    except (TypeError, ValueError):
+        xy = np.zeros(0)
+    if xy.ndim != 1 or xy.shape[0] not in (2, 3) or not np.all(np.isfinite(xy[:2])):
+        raise ValueError(f"{name}: expected finite (x, y) or (x, y, yaw) in m, got {value!r}")
+    return xy[:2]
+
+
 def _polygons(geom: BaseGeometry) -> list:
     """The non-empty Polygons of any geometry (lines and points dropped)."""
     if geom is None or geom.is_empty:

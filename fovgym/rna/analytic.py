@@ -83,7 +83,7 @@ from shapely.geometry import Polygon
 from shapely.geometry.base import BaseGeometry
 
 from fovgym.rna.region import RNARegion
-from fovgym.scenario import Marker, Scenario
+from fovgym.scenario import Marker, Scenario, check_scenario
 
 ARC_SEGMENTS = 64
 """Polyline segments per half ellipse (RNH), half disc (S_v profile) and cap half. The
@@ -406,6 +406,7 @@ def rnv_polygon(box: ConstraintBox, frame: BoxFrame, circle: CircleParameters, p
 def analytic_rna(scenario: Scenario) -> RNARegion:
     """The paper's RNA = RNH u RNV for ``scenario`` (planning apertures), clipped to the
     workspace; shapely geometries on the ground plane, world x, y in m."""
+    check_scenario(scenario)
     t_start = time.perf_counter()
     cam = scenario.camera.for_planning()
     points = scenario.feature_points()

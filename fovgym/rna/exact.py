@@ -29,11 +29,14 @@ from scipy.interpolate import RegularGridInterpolator
 
 from fovgym.rna import cache
 from fovgym.rna.region import RNARegion
-from fovgym.scenario import CameraSpec, Scenario
+from fovgym.scenario import CameraSpec, Scenario, check_scenario
 from fovgym.visibility import best_view
 
 COARSE = 4
 """Fine cells per coarse cell along each axis."""
+
+MAX_GRID_NODES = 4_000_000
+"""Largest fine grid (nodes) exact_rna accepts: 2000 x 2000 (best_view works on (nodes, points) arrays)."""
 
 _OPEN_APERTURE = np.pi - 1e-6
 _CACHE_VERSION = "exact-v1"
@@ -151,6 +154,14 @@ def exact_rna(scenario: Scenario, resolution: float = 0.05, use_cache: bool = Tr
             or not np.isfinite(resolution) or resolution <= 0):
         raise ValueError(f"resolution: expected a positive number of metres, got {resolution!r}")
     resolution = float(resolution)
+    check_scenario(scenario)
+    xmin, ymin, xmax, ymax = scenario.workspace
+    nodes = (np.floor((xmax - xmin) / resolution) + 2) * (np.floor((ymax - ymin) / resolution) + 2)
+    if nodes > MAX_GRID_NODES:
+        finest = np.sqrt((xmax - xmin) * (ymax - ymin) / MAX_GRID_NODES)
+        raise ValueError(f"resolution: {resolution:g} m needs about {nodes:.3g} grid nodes over the workspace "
+                         f"{scenario.workspace}; expected at most {MAX_GRID_NODES:,}, i.e. a resolution of "
+                         f"at least about {finest:.3g} m")
     start = time.perf_counter()
     key = f"{scenario.content_hash()}-{resolution:.6g}-{_CACHE_VERSION}"
     if use_cache:
