@@ -154,7 +154,11 @@ class RNARegion:
 
 def as_points_2d(xy) -> np.ndarray:
     """(K, 2) float64 world points from (K, 2) or (2,) input; anything else is an error."""
-    xy = np.asarray(xy, dtype=np.float64)
+    try:
+        xy = np.asarray(xy, dtype=np.float64)
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"xy: expected a (K, 2) array of ground points in m, got {type(xy).__name__} "
+                         f"that is not a numeric array ({exc})") from None
     if xy.ndim == 1 and xy.shape == (2,):
         xy = xy[None, :]
     if xy.ndim != 2 or xy.shape[1] != 2:
