@@ -1,4 +1,7 @@
-"""FovNav-v0: env checkers, bounds, determinism, config checking, info keys."""
+"""FovNav-v0, FovNavPanTilt-v0, FovNavRandom-v0: env checkers, bounds, determinism,
+config checking, info keys, rendering, the fast raster and view probe.
+
+Vector envs and cross-process determinism are in tests/test_env_vector.py."""
 
 from __future__ import annotations
 
@@ -10,8 +13,19 @@ import pytest
 from gymnasium.utils.env_checker import check_env as gym_check_env
 
 import fovgym
-from fovgym.envs import FOVNAV_ID, MAX_EPISODE_STEPS
-from fovgym.envs.config import default_config, parse_config
+from fovgym.envs import FOVNAV_ID, FOVNAV_PANTILT_ID, FOVNAV_RANDOM_ID, MAX_EPISODE_STEPS
+from fovgym.envs.config import EnvVariant, default_config, parse_config
+
+RANDOM_CONFIG = {"layout": {"pool_size": 3}}
+"""A small pool keeps the cost of computing layouts (exact region + tracker field) bounded."""
+ID_CONFIGS = {FOVNAV_ID: {}, FOVNAV_PANTILT_ID: {}, FOVNAV_RANDOM_ID: RANDOM_CONFIG}
+
+
+def make_id(env_id: str, **overrides) -> gym.Env:
+    """``env_id`` made the way users make it; the random env gets a small layout pool."""
+    config = {**ID_CONFIGS[env_id], **overrides}
+    kwargs = {} if env_id == FOVNAV_RANDOM_ID else {"scenario": "paper_sim"}
+    return gym.make(env_id, render_mode="rgb_array", config=config, **kwargs)
 
 INFO_KEYS = ("pose", "pan_tilt", "margins", "visible_fraction", "in_rna", "cost", "is_success", "rewards")
 
@@ -27,38 +41,86 @@ def env():
     e.close()
 
 
-def test_registered_with_time_limit():
-    spec = gym.spec(FOVNAV_ID)
+@pytest.fixture(scope="module", params=list(ID_CONFIGS))
+def any_env(request):
+    e = make_id(request.param)
+    yield e
+    e.close()
+
+
+@pytest.mark.parametrize("env_id", list(ID_CONFIGS))
+def test_registered_with_time_limit(env_id):
+    spec = gym.spec(env_id)
     assert spec.max_episode_steps == MAX_EPISODE_STEPS
     import importlib
     importlib.reload(fovgym.envs)          # registering again is harmless
     fovgym.envs.register_envs()
 
 
-def test_gymnasium_check_env_no_warnings(env):
+def test_gymnasium_check_env_no_warnings(any_env):
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        gym_check_env(env.unwrapped)
+        gym_check_env(any_env.unwrapped)
 
 
-def test_sb3_check_env_no_warnings(env):
+def test_sb3_check_env_no_warnings(any_env):
     from stable_baselines3.common.env_checker import check_env as sb3_check_env
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        sb3_check_env(env.unwrapped, warn=True)
+        sb3_check_env(any_env.unwrapped, warn=True)
 
 
-def test_random_steps_stay_finite_and_inside_the_space(env):
+def test_checkers_accept_the_image_observation():
+    from stable_baselines3.common.env_checker import check_env as sb3_check_env
+    e = make_id(FOVNAV_ID, observation={"image": True})
+    try:
+        assert e.observation_space["image"] == gym.spaces.Box(0, 255, (64, 64, 3), np.uint8)
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")
+            gym_check_env(e.unwrapped)
+            sb3_check_env(e.unwrapped, warn=True)
+        obs, _ = e.reset(seed=0)
+        assert obs["image"].shape == (64, 64, 3) and obs["image"].std() > 5   # floor, sky and markers
+    finally:
+        e.close()
+
+
+def test_image_size_is_configurable():
+    e = make_id(FOVNAV_ID, observation={"image": True, "image_width": 48, "image_height": 40})
+    try:
+        obs, _ = e.reset(seed=0)
+        assert obs["image"].shape == (40, 48, 3) and obs["image"].dtype == np.uint8
+    finally:
+        e.close()
+
+
+def _random_steps(env: gym.Env, steps: int, seed: int) -> int:
+    """Random actions across resets; every observation finite and inside the space. Returns
+    the number of episodes started."""
     space = env.observation_space
-    obs, _ = env.reset(seed=3)
-    env.action_space.seed(3)
-    for _ in range(2000):
-        obs, reward, terminated, truncated, info = env.step(env.action_space.sample())
-        assert all(np.all(np.isfinite(v)) for v in obs.values())
+    obs, _ = env.reset(seed=seed)
+    env.action_space.seed(seed)
+    episodes = 1
+    for _ in range(steps):
         assert space.contains(obs), {k: (v.min(), v.max()) for k, v in obs.items()}
+        assert all(np.all(np.isfinite(v)) for v in obs.values())
+        obs, reward, terminated, truncated, info = env.step(env.action_space.sample())
         assert np.isfinite(reward)
         if terminated or truncated:
             obs, _ = env.reset()
+            episodes += 1
+    assert space.contains(obs)
+    return episodes
+
+
+@pytest.mark.parametrize("env_id", list(ID_CONFIGS))
+def test_10000_random_steps_stay_finite_and_inside_the_space(env_id):
+    e = make_id(env_id)
+    try:
+        episodes = _random_steps(e, 10_000, seed=3)
+        assert episodes > 5
+    finally:
+        e.close()
 
 
 def test_same_seed_same_trajectory():
@@ -130,8 +192,10 @@ def test_bad_config_values():
         make(bogus=1)
 
 
-def test_default_config_round_trips():
-    assert parse_config(default_config()) == parse_config(None)
+@pytest.mark.parametrize("variant", [EnvVariant(FOVNAV_ID), EnvVariant(FOVNAV_PANTILT_ID, head_actions=True),
+                                     EnvVariant(FOVNAV_RANDOM_ID, random_layout=True)])
+def test_default_config_round_trips(variant):
+    assert parse_config(default_config(variant), variant=variant) == parse_config(None, variant=variant)
     assert default_config()["world"] == {"physics_hz": 60, "control_hz": 10}
 
 
@@ -248,3 +312,212 @@ def test_tracker_field_is_close_to_best_view(env):
         pan, tilt = inner._tracker.target(np.array([x, y, inner.scenario.camera.mount_height]))
         m = margins(sc.camera, project(sc.camera, sc.feature_points(), centre, pan, tilt)).smallest()
         assert m >= m_best - 10.0, (x, y, m, m_best)
+
+
+# ---------------------------------------------------------------------------- variants
+def test_pan_tilt_actions_drive_the_head():
+    e = make_id(FOVNAV_PANTILT_ID)
+    try:
+        inner = e.unwrapped
+        assert e.action_space.shape == (4,) and inner.tracker is None
+        e.reset(seed=0)
+        before = inner.world.state()
+        e.step(np.array([0.0, 0.0, 0.5, -0.5], np.float32))
+        after = inner.world.state()
+        rate = inner.config.action.max_pan_rate
+        dt = 1.0 / inner.config.world.control_hz
+        assert after.pan_joint - before.pan_joint == pytest.approx(0.5 * rate * dt, rel=0.1)
+        assert after.tilt_joint < before.tilt_joint
+    finally:
+        e.close()
+
+
+def test_pan_tilt_action_section_scales_the_head():
+    e = make_id(FOVNAV_PANTILT_ID, action={"max_pan_rate": 1.0, "max_tilt_rate": 0.5})
+    try:
+        assert e.unwrapped.world.config.max_pan_speed == 1.0
+        assert e.unwrapped.world.config.max_tilt_speed == 0.5
+    finally:
+        e.close()
+
+
+def test_random_layouts_change_but_the_space_does_not():
+    e = make_id(FOVNAV_RANDOM_ID)
+    try:
+        space = e.observation_space
+        layouts, goals = set(), set()
+        for seed in range(6):
+            obs, info = e.reset(seed=seed)
+            assert space.contains(obs)
+            layouts.add(e.unwrapped.scenario.content_hash())
+            goals.add(tuple(np.round(info["goal"], 6)))
+        assert len(layouts) >= 2 and len(goals) == 6
+        assert e.observation_space == space
+        settings = e.unwrapped.config.layout
+        assert e.unwrapped.scenario.workspace == settings.workspace
+    finally:
+        e.close()
+
+
+def test_scenario_random_on_fovnav_v0():
+    e = gym.make(FOVNAV_ID, scenario="random", config={"layout": {"pool_size": 2, "n_markers": [1, 1]},
+                                                       "rna": {"method": "analytic"}})
+    try:
+        _, info = e.reset(seed=1)
+        assert len(e.unwrapped.scenario.markers) == 1 and e.unwrapped.region.method == "analytic"
+        assert set(INFO_KEYS) <= set(info)
+    finally:
+        e.close()
+
+
+def test_random_layout_workspace_sets_the_bounds():
+    e = make_id(FOVNAV_RANDOM_ID, layout={"pool_size": 2, "workspace": [-2.0, -2.0, 2.0, 2.0],
+                                          "min_start_goal_distance": 1.5})
+    try:
+        reach = np.hypot(4.0, 4.0) + 1.0
+        assert e.observation_space["state"].high[0] == pytest.approx(reach)
+        with pytest.raises(fovgym.ScenarioError, match="layout"):
+            e.reset(options={"config": {"layout": {"workspace": [-3, -3, 3, 3]}}})
+        e.reset(seed=0, options={"config": {"layout": {"cross_share": 1.0}}})
+    finally:
+        e.close()
+
+
+# ---------------------------------------------------------------------------- bad input
+@pytest.mark.parametrize("env_id, config, key", [
+    (FOVNAV_ID, {"action": {"max_pan_rate": 1.0}}, "action"),
+    (FOVNAV_ID, {"layout": {"pool_size": 2}}, "layout"),
+    (FOVNAV_PANTILT_ID, {"layout": {}}, "layout"),
+    (FOVNAV_RANDOM_ID, {"action": {}}, "action"),
+])
+def test_section_for_another_env_id_is_named(env_id, config, key):
+    kwargs = {} if env_id == FOVNAV_RANDOM_ID else {"scenario": "paper_sim"}
+    with pytest.raises(fovgym.ScenarioError) as err:
+        gym.make(env_id, config=config, **kwargs)
+    assert err.value.key == key and env_id in str(err.value)
+
+
+@pytest.mark.parametrize("config, path", [
+    ({"layout": {"pool_sise": 3}}, "layout.pool_sise"),
+    ({"layout": {"n_markers": [0, 2]}}, "layout.n_markers"),
+    ({"layout": {"camera": {"h_fov": -1}}}, "layout.camera.h_fov"),
+    ({"observation": {"image_width": 4}}, "observation.image_width"),
+])
+def test_bad_layout_and_image_settings_are_named(config, path):
+    with pytest.raises(fovgym.ScenarioError) as err:
+        gym.make(FOVNAV_RANDOM_ID, config=config)
+    assert err.value.key == path and FOVNAV_RANDOM_ID in str(err.value)
+
+
+@pytest.mark.parametrize("scenario, key", [
+    ({"name": "x"}, "camera"),
+    ("no_such_scenario", ""),
+])
+def test_bad_scenario_fails_naming_the_key(scenario, key):
+    with pytest.raises(fovgym.ScenarioError) as err:
+        gym.make(FOVNAV_ID, scenario=scenario)
+    assert err.value.key == key
+    assert "shipped" in str(err.value) if not key else "missing required key" in str(err.value)
+
+
+def test_bad_marker_in_scenario_is_named():
+    d = fovgym.load_scenario("paper_sim").to_dict()
+    d["markers"][0]["size"] = -1.0
+    with pytest.raises(fovgym.ScenarioError, match=r"markers\[0\]\.size"):
+        gym.make(FOVNAV_PANTILT_ID, scenario=d)
+
+
+def test_random_env_rejects_a_fixed_scenario():
+    with pytest.raises(fovgym.ScenarioError, match="scenario") as err:
+        gym.make(FOVNAV_RANDOM_ID, scenario="paper_sim")
+    assert FOVNAV_RANDOM_ID in str(err.value)
+
+
+def test_bad_action_shape_is_named(env):
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match="action"):
+        env.unwrapped.step(np.zeros(3, np.float32))
+
+
+def test_step_before_reset_on_random_layouts_says_reset():
+    e = make_id(FOVNAV_RANDOM_ID)
+    try:
+        with pytest.raises(RuntimeError, match="reset"):
+            e.unwrapped.step(np.zeros(2, np.float32))
+    finally:
+        e.close()
+
+
+# ---------------------------------------------------------------------------- rendering
+def _colour_share(img: np.ndarray, colour: tuple[int, int, int], tol: int = 12) -> float:
+    return float(np.all(np.abs(img.astype(int) - colour) <= tol, axis=-1).mean())
+
+
+def test_render_frame_shows_camera_and_map(env):
+    from fovgym.envs import drawing
+    from fovgym.envs.fovnav import CAMERA_VIEW_PX
+
+    env.reset(seed=0)
+    for _ in range(5):
+        env.step(np.array([0.5, 0.0], np.float32))
+    frame = env.render()
+    assert frame.dtype == np.uint8 and frame.ndim == 3 and frame.shape[2] == 3
+    camera, world_map = frame[:, :CAMERA_VIEW_PX], frame[:, CAMERA_VIEW_PX:]
+    assert camera.std() > 10                                   # floor, sky and markers
+    assert (camera.max(axis=-1) < 60).mean() > 0.001           # black marker pattern in view
+    assert _colour_share(world_map, drawing.RNA_FILL) > 0.05   # paper_sim's RNA is large
+    assert _colour_share(world_map, drawing.ROBOT, 4) > 0.0005
+    assert _colour_share(world_map, drawing.GOAL, 4) > 0.0002
+    assert _colour_share(world_map, drawing.MARKER, 4) > 0.0002
+
+
+def test_human_render_mode():
+    from fovgym.envs.fovnav import display_available
+    if not display_available():
+        with pytest.raises(RuntimeError, match="display"):
+            gym.make(FOVNAV_ID, render_mode="human")
+        pytest.skip("no display: the PyBullet GUI cannot open (headless)")
+    e = gym.make(FOVNAV_ID, render_mode="human")
+    try:
+        e.reset(seed=0)
+        e.step(e.action_space.sample())
+        assert e.render() is None
+    finally:
+        e.close()
+
+
+# ---------------------------------------------------------------------------- hot-path helpers
+def test_fast_raster_matches_the_exact_raster():
+    from fovgym.envs.raster import EgoRaster
+    from fovgym.rna import exact_rna, raster_offsets
+
+    region = exact_rna(fovgym.load_scenario("paper_sim"), resolution=0.05)
+    offsets = raster_offsets(32, 0.1)
+    fast = EgoRaster(region, offsets)
+    rng = np.random.default_rng(0)
+    out = np.empty(32 * 32, np.float32)
+    differ = []
+    for _ in range(300):
+        x, y, yaw = rng.uniform(-2.0, 6.0), rng.uniform(-4.0, 6.0), rng.uniform(-7.0, 7.0)
+        exact = region.raster(x, y, yaw, offsets).reshape(-1)
+        differ.append(np.mean(fast(x, y, yaw, out) != exact))
+    assert np.mean(differ) < 0.005 and np.max(differ) < 0.03
+    far = fast(100.0, 100.0, 0.0, out)                          # outside the grid: exact fallback
+    np.testing.assert_array_equal(far, region.raster(100.0, 100.0, 0.0, offsets).reshape(-1))
+
+
+def test_view_probe_matches_camera_project():
+    from fovgym.camera import margins, project, visible_fraction
+    from fovgym.envs.view import ViewProbe
+
+    sc = fovgym.load_scenario("three_markers")
+    points, cam = sc.feature_points(), sc.camera
+    probe = ViewProbe(cam, points)
+    rng = np.random.default_rng(1)
+    for _ in range(200):
+        centre = np.array([rng.uniform(-4, 4), rng.uniform(-4, 4), cam.mount_height])
+        pan, tilt = rng.uniform(-np.pi, np.pi), rng.uniform(-1.2, 1.2)
+        m, vis = probe(centre, pan, tilt)
+        uv = project(cam, points, centre, pan, tilt)
+        np.testing.assert_allclose(m, np.array(margins(cam, uv), dtype=float), rtol=1e-12, atol=1e-6)
+        assert vis == pytest.approx(float(visible_fraction(cam, uv)))
