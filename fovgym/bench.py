@@ -1,14 +1,16 @@
-"""Benchmarks (``fovgym bench geometry|rna``): medians measured side by side in one run.
+"""Benchmarks (``fovgym bench geometry|rna|env``): medians measured side by side in one run.
 
 Run as ``fovgym bench geometry`` or ``python -m fovgym.bench geometry``. Targets from the
 issues: best_view >= 10,000 centres/s for 10 points; analytic_rna <= 5 ms; exact_rna at
-5 cm over 6 m x 8 m <= 2 s cold and <= 10 ms from the cache.
+5 cm over 6 m x 8 m <= 2 s cold and <= 10 ms from the cache; FovNav-v0 >= 5x the steps/s
+of panda-gym's PandaReach-v3 without rendering, <= 250 MB RSS per env.
 """
 
 from __future__ import annotations
 
 import argparse
 import statistics
+import sys
 import time
 from typing import Callable
 
@@ -64,9 +66,138 @@ def bench_rna(repeats: int = 3) -> list[tuple[str, str]]:
             ("exact_rna from the in-process cache (median)", f"{t_memory * 1e6:.1f} us")]
 
 
+# ---------------------------------------------------------------------------- env
+ENV_STEPS = 2000
+"""Steps per timed repeat of the single-process env benchmarks."""
+ENV_REPEATS = 5
+"""Timed repeats; the median is reported."""
+VEC_ENVS = 4
+"""Envs in the SubprocVecEnv benchmark."""
+
+
+def _env_steps_per_second(make: Callable[[], object], steps: int = ENV_STEPS, repeats: int = ENV_REPEATS,
+                          seed: int = 0) -> float:
+    """Median env steps/s of one env (random actions drawn up front, resets included)."""
+    env = make()
+    try:
+        env.reset(seed=seed)
+        actions = np.random.default_rng(seed).uniform(-1.0, 1.0, (steps,) + env.action_space.shape)
+        actions = actions.astype(env.action_space.dtype)
+        rates = []
+        for _ in range(repeats + 1):                       # the first repeat warms up
+            t = time.perf_counter()
+            for a in actions:
+                _, _, terminated, truncated, _ = env.step(a)
+                if terminated or truncated:
+                    env.reset()
+            rates.append(steps / (time.perf_counter() - t))
+        return statistics.median(rates[1:])
+    finally:
+        env.close()
+
+
+def _make_fovnav(config: dict | None = None) -> object:
+    import gymnasium as gym
+
+    import fovgym  # noqa: F401  (registers the ids)
+    return gym.make("fovgym/FovNav-v0", scenario="paper_sim", config=config or {})
+
+
+def _make_image_fovnav() -> object:
+    return _make_fovnav({"observation": {"image": True, "image_width": 64, "image_height": 64}})
+
+
+def _vec_steps_per_second(n_envs: int = VEC_ENVS, steps: int = ENV_STEPS // 2, repeats: int = 3) -> float:
+    """Median total env steps/s of ``n_envs`` FovNav-v0 in SB3's SubprocVecEnv (spawn)."""
+    from stable_baselines3.common.vec_env import SubprocVecEnv
+
+    vec = SubprocVecEnv([_make_fovnav] * n_envs, start_method="spawn")
+    try:
+        vec.seed(0)
+        vec.reset()
+        rng = np.random.default_rng(0)
+        actions = rng.uniform(-1.0, 1.0, (steps, n_envs, 2)).astype(np.float32)
+        rates = []
+        for _ in range(repeats + 1):
+            t = time.perf_counter()
+            for a in actions:
+                vec.step(a)                                 # SB3 resets finished envs itself
+            rates.append(steps * n_envs / (time.perf_counter() - t))
+        return statistics.median(rates[1:])
+    finally:
+        vec.close()
+
+
+def _rss_mb() -> float:
+    """Resident set size of this process, MB (Linux /proc; else the peak from getrusage)."""
+    try:
+        with open("/proc/self/status") as f:
+            for line in f:
+                if line.startswith("VmRSS:"):
+                    return int(line.split()[1]) / 1024.0
+    except OSError:
+        pass
+    import resource
+    peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    return peak / (1024.0 * 1024.0) if sys.platform == "darwin" else peak / 1024.0
+
+
+def _mb_per_env(count: int = 8) -> float:
+    """RSS growth per additional FovNav-v0 (made, reset and stepped), MB, after one warm env."""
+    import gc
+
+    warm = _make_fovnav()
+    warm.reset(seed=0)
+    gc.collect()
+    before = _rss_mb()
+    envs = []
+    for i in range(count):
+        env = _make_fovnav()
+        env.reset(seed=i)
+        for _ in range(10):
+            env.step(env.action_space.sample())
+        envs.append(env)
+    gc.collect()
+    grown = (_rss_mb() - before) / count
+    for env in envs + [warm]:
+        env.close()
+    return grown
+
+
+def _panda_steps_per_second() -> float | None:
+    """Median steps/s of panda-gym's PandaReach-v3, or None when panda-gym is missing."""
+    try:
+        import gymnasium as gym
+        import panda_gym  # noqa: F401  (registers PandaReach-v3)
+    except ImportError:
+        return None
+    return _env_steps_per_second(lambda: gym.make("PandaReach-v3"))
+
+
+def bench_env() -> list[tuple[str, str]]:
+    """FovNav-v0 steps/s (no rendering; 64x64 image observations; 4 envs in SubprocVecEnv)
+    beside PandaReach-v3 measured in the same run, and RSS per env."""
+    plain = _env_steps_per_second(_make_fovnav)
+    panda = _panda_steps_per_second()
+    image = _env_steps_per_second(_make_image_fovnav, steps=ENV_STEPS // 4)
+    vec = _vec_steps_per_second()
+    mb = _mb_per_env()
+    rows = [(f"FovNav-v0, 1 process, no rendering (median of {ENV_REPEATS})", f"{plain:,.0f} steps/s")]
+    if panda is None:
+        rows.append(("PandaReach-v3", "panda-gym not installed: pip install -e '.[bench]' for the ratio"))
+    else:
+        rows.append((f"PandaReach-v3, 1 process (median of {ENV_REPEATS})", f"{panda:,.0f} steps/s"))
+        rows.append(("FovNav-v0 / PandaReach-v3 (target >= 5x)", f"{plain / panda:.1f}x"))
+    rows.append(("FovNav-v0 with 64x64 image observations", f"{image:,.0f} steps/s"))
+    rows.append((f"FovNav-v0, {VEC_ENVS} envs in SubprocVecEnv (spawn), total", f"{vec:,.0f} steps/s"))
+    rows.append(("memory per FovNav-v0 env (RSS growth, target <= 250 MB)", f"{mb:.1f} MB"))
+    return rows
+
+
 BENCHES: dict[str, Callable[[], list[tuple[str, str]]]] = {
     "geometry": bench_geometry,
     "rna": bench_rna,
+    "env": bench_env,
 }
 
 
@@ -76,7 +207,7 @@ def run(names: list[str]) -> None:
             raise SystemExit(f"unknown benchmark {name!r}; choose from {', '.join(BENCHES)}")
         print(f"## {name}")
         for label, value in BENCHES[name]():
-            print(f"{label:55s} {value}")
+            print(f"{label:60s} {value}", flush=True)
 
 
 def main(argv: list[str] | None = None) -> None:

@@ -521,3 +521,15 @@ def test_view_probe_matches_camera_project():
         uv = project(cam, points, centre, pan, tilt)
         np.testing.assert_allclose(m, np.array(margins(cam, uv), dtype=float), rtol=1e-12, atol=1e-6)
         assert vis == pytest.approx(float(visible_fraction(cam, uv)))
+
+
+def test_fast_lookup_matches_region_lookup():
+    from fovgym.envs.raster import EgoRaster
+    from fovgym.rna import exact_rna, raster_offsets
+
+    region = exact_rna(fovgym.load_scenario("paper_sim"), resolution=0.05)
+    fast = EgoRaster(region, raster_offsets(8, 0.1))
+    rng = np.random.default_rng(2)
+    for x, y in np.column_stack([rng.uniform(-5, 9, 300), rng.uniform(-7, 9, 300)]):
+        inside, sdf, direction = region.lookup(x, y)
+        assert fast.lookup(x, y) == (inside, sdf, float(direction[0]), float(direction[1]))

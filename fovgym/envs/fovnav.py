@@ -187,6 +187,7 @@ class FovNavEnv(gym.Env):
             self._region = region
             region.grid   # build the look-up grid now, not in the first step
             self._raster = EgoRaster(region, self._offsets)
+            self._raster_size = self._offsets.shape[0] * self._offsets.shape[1]
             self._painter = None
         key = scenario.content_hash()
         if key == self._layout_key and self._world is not None:
@@ -425,13 +426,11 @@ class FovNavEnv(gym.Env):
             vec = np.nan_to_num(vec, nan=0.0)
         np.maximum(vec, self._state_low, out=vec)
         obs = {"state": np.minimum(vec, self._state_high, out=vec)}
-        inside, sdf, direction = self._region.lookup(state.x, state.y)
+        inside, sdf, dfx, dfy = self._raster.lookup(state.x, state.y)
         obs_cfg = self.config.observation
         if obs_cfg.rna.raster:
-            obs["rna"] = self._raster(state.x, state.y, state.yaw, np.empty(len(self._raster.offsets) ** 2,
-                                                                           dtype=np.float32))
+            obs["rna"] = self._raster(state.x, state.y, state.yaw, np.empty(self._raster_size, np.float32))
         if obs_cfg.rna.sdf:
-            dfx, dfy = float(direction[0]), float(direction[1])
             obs["rna_sdf"] = np.array((min(max(sdf, -FAR), FAR), c * dfx + s * dfy, -s * dfx + c * dfy),
                                       dtype=np.float32)
         if obs_cfg.image:

@@ -26,6 +26,7 @@ import math
 import numpy as np
 
 from fovgym.rna import RNARegion
+from fovgym.rna.region import FAR
 
 HEADING_BINS = 360
 """Quantised headings of the precomputed offsets (1 deg apart)."""
@@ -57,6 +58,7 @@ class EgoRaster:
         self._origin = (float(grid.origin[0]), float(grid.origin[1]))
         self._res = res
         self._table = _offset_table(self.offsets, res, self._width)
+        self._inside, self._sdf, self._direction = grid.inside, grid.sdf, grid.direction
         self._index = np.empty(self._table.shape[1], dtype=np.intp)
 
     def __call__(self, x: float, y: float, yaw: float, out: np.ndarray) -> np.ndarray:
@@ -70,8 +72,19 @@ class EgoRaster:
         k = int(round(yaw * (HEADING_BINS / (2.0 * math.pi)))) % HEADING_BINS
         base = (j + self._pad) * self._width + (i + self._pad)
         np.add(self._table[k], base, out=self._index)
-        np.take(self._flat, self._index, out=out)
-        return out
+        return self._flat.take(self._index, out=out)
+
+    def lookup(self, x: float, y: float) -> tuple[bool, float, float, float]:
+        """Grid look-up at the world point (x, y) m, as :meth:`RNARegion.lookup` but with
+        plain floats: (inside RNA, signed distance m, unit world direction (dx, dy)
+        towards the nearest boundary point). Outside the grid: (False, FAR, 0, 0)."""
+        i = int((x - self._origin[0]) // self._res)       # as RNARegion.lookup
+        j = int((y - self._origin[1]) // self._res)
+        ny, nx = self._shape
+        if not (0 <= i < nx and 0 <= j < ny):
+            return False, FAR, 0.0, 0.0
+        d = self._direction[j, i]
+        return bool(self._inside[j, i]), float(self._sdf[j, i]), float(d[0]), float(d[1])
 
     def _exact(self, x: float, y: float, yaw: float, out: np.ndarray) -> np.ndarray:
         out[:] = self.region.raster(x, y, yaw, self.offsets).reshape(-1)
