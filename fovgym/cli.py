@@ -1,10 +1,12 @@
-"""The ``fovgym`` command: demo, rna, bench."""
+"""The ``fovgym`` command: demo, rna, bench, train, eval."""
 
 from __future__ import annotations
 
 import argparse
+import importlib
 import sys
 from pathlib import Path
+from types import ModuleType
 from typing import Callable
 
 import numpy as np
@@ -12,10 +14,30 @@ import numpy as np
 from fovgym.errors import ScenarioError
 
 DEFAULT_SCENARIO = "paper_sim"
+REPO = Path(__file__).resolve().parent.parent
+"""The source checkout holding ``agents/`` (train_ppo, evaluate) next to the package."""
+
+
+def agents_module(name: str) -> ModuleType:
+    """``agents.<name>`` from the source checkout (the agents live outside the package).
+
+    Raises:
+        ScenarioError: when this fovgym does not sit in a checkout with ``agents/<name>.py``
+            (install it with ``pip install -e .`` from the repository).
+    """
+    if not (REPO / "agents" / f"{name}.py").is_file():
+        raise ScenarioError("fovgym", name, f"needs the repository's agents/{name}.py next to the package "
+                            f"(looked in {REPO / 'agents'}); run from a source checkout installed with "
+                            "pip install -e .")
+    if str(REPO) not in sys.path:
+        sys.path.insert(0, str(REPO))
+    return importlib.import_module(f"agents.{name}")
 
 
 def cmd_demo(args: argparse.Namespace) -> None:
-    """Default scenario: feature points, the best view from the start, and both regions."""
+    """Default scenario: feature points, the best view from the start, both regions, then the
+    straight line, the RNA planner and the shipped PPO policy on the same seeds (table and
+    figures in ``--out``)."""
     from fovgym.camera import margins, project
     from fovgym.scenario import load_scenario
     from fovgym.visibility import best_view
@@ -35,6 +57,21 @@ def cmd_demo(args: argparse.Namespace) -> None:
     print(f"best view from the start {sc.start[:2]}: pan {bv.pan[0]:.4f} rad, tilt {bv.tilt[0]:.4f} rad, "
           f"margins left {m.left:.1f} right {m.right:.1f} top {m.top:.1f} bottom {m.bottom:.1f} px")
     _region_outputs(sc, Path(args.out), args.resolution)
+    if args.seeds:
+        _demo_policies(args)
+
+
+def _demo_policies(args: argparse.Namespace) -> None:
+    evaluate = agents_module("evaluate")
+    policies = ["straight", "rna_planner"] + [f"shipped:{n}" for n in evaluate.shipped_policies()]
+    if len(policies) == 2:
+        print("no shipped PPO policy in fovgym/policies/: comparing the planners only")
+    seeds = evaluate._seeds(args.seeds)
+    print(f"\npolicies on {args.scenario}, seeds {args.seeds} (env rna.resolution {args.resolution} m):")
+    result = evaluate.evaluate(policies, scenarios=[args.scenario], seeds=seeds, out=args.out,
+                               env_config={"rna": {"resolution": args.resolution}}, resolution=args.resolution)
+    print(evaluate.markdown_table(result.rows), end="")
+    print(f"wrote {', '.join(str(p) for p in result.outputs.values())} ({result.wall_time_s:.1f} s)")
 
 
 def _region_outputs(sc, out: Path, resolution: float) -> None:
@@ -67,25 +104,55 @@ def cmd_bench(args: argparse.Namespace) -> None:
     run(args.names)
 
 
-COMMANDS: dict[str, tuple[Callable[[argparse.Namespace], None], str]] = {
-    "demo": (cmd_demo, "summary, regions and figure for the default scenario"),
-    "rna": (cmd_rna, "analytic vs exact RNA report and figure"),
-    "bench": (cmd_bench, "benchmarks: geometry, rna"),
+def cmd_train(args: argparse.Namespace) -> None:
+    """PPO training (agents/train_ppo.py)."""
+    agents_module("train_ppo").run_from_args(args)
+
+
+def cmd_eval(args: argparse.Namespace) -> None:
+    """Policy evaluation (agents/evaluate.py)."""
+    agents_module("evaluate").run_from_args(args)
+
+
+def _region_arguments(p: argparse.ArgumentParser, name: str) -> None:
+    p.add_argument("--scenario", default=DEFAULT_SCENARIO,
+                   help="shipped name, YAML path" + (", or 'all'" if name == "rna" else ""))
+    p.add_argument("--out", default=f"runs/{name}", help="output folder")
+    p.add_argument("--resolution", type=float, default=0.05, help="exact-region grid, m")
+    if name == "demo":
+        p.add_argument("--seeds", default="0-4", help="episode seeds of the policy comparison, e.g. 0-4 "
+                                                       "('' skips it)")
+
+
+def _bench_arguments(p: argparse.ArgumentParser, name: str) -> None:
+    p.add_argument("names", nargs="*", default=["geometry", "rna"])
+
+
+def _agents_arguments(module: str) -> Callable[[argparse.ArgumentParser, str], None]:
+    def add(p: argparse.ArgumentParser, name: str) -> None:
+        try:
+            agents_module(module).add_arguments(p)
+        except ScenarioError:
+            pass                                  # reported when the command runs
+    return add
+
+
+COMMANDS: dict[str, tuple[Callable[[argparse.Namespace], None], str,
+                          Callable[[argparse.ArgumentParser, str], None]]] = {
+    "demo": (cmd_demo, "paper_sim: regions, then straight line vs RNA planner vs shipped PPO", _region_arguments),
+    "rna": (cmd_rna, "analytic vs exact RNA report and figure", _region_arguments),
+    "bench": (cmd_bench, "benchmarks: geometry, rna", _bench_arguments),
+    "train": (cmd_train, "train PPO (agents/train_ppo.py --config configs/ppo.yaml)", _agents_arguments("train_ppo")),
+    "eval": (cmd_eval, "evaluate policies on the same seeds (agents/evaluate.py)", _agents_arguments("evaluate")),
 }
+"""Sub-commands: (handler, help, adds the sub-command's arguments)."""
 
 
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="fovgym", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True)
-    for name, (_, help_text) in COMMANDS.items():
-        p = sub.add_parser(name, help=help_text)
-        if name in ("demo", "rna"):
-            p.add_argument("--scenario", default=DEFAULT_SCENARIO,
-                           help="shipped name, YAML path" + (", or 'all'" if name == "rna" else ""))
-            p.add_argument("--out", default=f"runs/{name}", help="output folder")
-            p.add_argument("--resolution", type=float, default=0.05, help="exact-region grid, m")
-        if name == "bench":
-            p.add_argument("names", nargs="*", default=["geometry", "rna"])
+    for name, (_, help_text, add_arguments) in COMMANDS.items():
+        add_arguments(sub.add_parser(name, help=help_text), name)
     return parser
 
 
@@ -93,7 +160,7 @@ def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
         COMMANDS[args.command][0](args)
-    except ScenarioError as exc:
+    except (ScenarioError, FileNotFoundError, FileExistsError) as exc:
         print(f"fovgym: {exc}", file=sys.stderr)
         return 2
     return 0

@@ -1,0 +1,1 @@
+"""Training and evaluation scripts (outside the package): train_ppo, evaluate."""

@@ -1,0 +1,101 @@
+"""PPO smoke run (train, checkpoint, resume, evaluate end to end) and `fovgym eval` outputs.
+
+Tiny budgets: a few hundred steps with n_steps=64, so the whole file takes seconds.
+"""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from fovgym.cli import agents_module, main
+from fovgym.errors import ScenarioError
+
+train_ppo = agents_module("train_ppo")
+evaluate = agents_module("evaluate")
+
+FAST_ENV = {"rna": {"resolution": 0.1}}
+TINY = {
+    "name": "smoke", "seed": 3, "total_timesteps": 192, "n_envs": 1, "checkpoint_freq": 64,
+    "progress_bar": False,
+    "env": {"id": "fovgym/FovNav-v0", "scenario": "paper_sim", "max_episode_steps": 40, "config": FAST_ENV},
+    "ppo": {"n_steps": 64, "batch_size": 32, "n_epochs": 2, "net_arch": [16]},
+    "eval": {"freq": 128, "episodes": 1, "seed": 10_000},
+}
+
+
+def test_ppo_trains_checkpoints_resumes_and_evaluates(tmp_path):
+    run = tmp_path / "run"
+    cfg = train_ppo.parse_train_config(TINY)
+    first = train_ppo.train(cfg, run)
+    assert first.num_timesteps == 192 and first.resumed_from is None
+    for name in ("config.yaml", "final_model.zip", "vecnormalize.pkl", "summary.json", "eval/evaluations.npz"):
+        assert (run / name).is_file(), name
+    assert list((run / "tb").iterdir()), "TensorBoard logs"
+    assert train_ppo.latest_checkpoint(run).num_timesteps == 192
+
+    # a half-written newer checkpoint (model file torn, manifest stale) and a stray temp file
+    torn = run / "checkpoints" / "step_0000009999"
+    (torn.parent / f"{torn.name}.zip").write_bytes(b"PK\x03\x04 torn")
+    (torn.parent / f"{torn.name}.vecnormalize.pkl").write_bytes(b"")
+    (torn.parent / f"{torn.name}.json").write_text(json.dumps(
+        {"num_timesteps": 9999, "files": {f"{torn.name}.zip": {"bytes": 1, "sha256": "0"},
+                                          f"{torn.name}.vecnormalize.pkl": {"bytes": 0, "sha256": "0"}}}))
+    (torn.parent / ".step_0000010000.zip.tmp123").write_bytes(b"partial")
+    assert train_ppo.latest_checkpoint(run).num_timesteps == 192
+
+    longer = train_ppo.parse_train_config({**TINY, "total_timesteps": 256})
+    second = train_ppo.train(longer, run, resume=True)
+    assert second.resumed_from == 192 and second.num_timesteps == 256 and second.steps_this_run == 64
+    with np.load(run / "eval" / "evaluations.npz") as log:
+        assert list(log["timesteps"]) == [128, 256]          # the eval log survived the resume
+
+    result = evaluate.evaluate([f"ppo={run}", "rna_planner"], seeds=[0], out=tmp_path / "eval",
+                               env_config=FAST_ENV, figures=False, verbose=False)
+    labels = [r["policy"] for r in result.rows]
+    assert labels == ["ppo", "rna_planner"]
+    assert (tmp_path / "eval" / "summary.md").read_text().count("\n") == 4
+    rna = result.rows[1]
+    assert rna["success_rate"] == 1.0 and rna["min_margin_px"] > 0 and rna["spl"] == pytest.approx(1.0, abs=0.1)
+
+
+def test_training_refuses_to_overwrite_and_needs_a_checkpoint_to_resume(tmp_path):
+    cfg = train_ppo.parse_train_config(TINY)
+    (tmp_path / "config.yaml").write_text("name: x\n")
+    with pytest.raises(FileExistsError, match="--resume"):
+        train_ppo.train(cfg, tmp_path)
+    with pytest.raises(FileNotFoundError, match="no complete checkpoint"):
+        train_ppo.train(cfg, tmp_path / "empty", resume=True)
+
+
+def test_config_errors_name_the_key():
+    with pytest.raises(ScenarioError, match="ppo.n_stpes"):
+        train_ppo.parse_train_config({"ppo": {"n_stpes": 8}})
+    with pytest.raises(ScenarioError, match="net_arch"):
+        train_ppo.parse_train_config({"ppo": {"net_arch": []}})
+    cfg = train_ppo.load_train_config(None, ["env.config.observation.rna=none", "total_timesteps=1000"])
+    assert cfg.env.config["observation"]["rna"] == "none" and cfg.total_timesteps == 1000
+    shipped = train_ppo.load_train_config()                  # configs/ppo.yaml parses
+    assert shipped.env.id == "fovgym/FovNav-v0"
+
+
+def test_fovgym_eval_writes_all_outputs(tmp_path, capsys):
+    out = tmp_path / "eval"
+    assert main(["eval", "rna_planner", "straight", "--seeds", "0-1", "--out", str(out),
+                 "--env-config", "{rna: {resolution: 0.1}}"]) == 0
+    printed = capsys.readouterr().out
+    assert "| rna_planner | 2 | 100% |" in printed
+    for name in ("summary.csv", "summary.json", "summary.md", "trajectories_paper_sim.png", "margins_paper_sim.png"):
+        assert (out / name).stat().st_size > 100, name
+    data = json.loads((out / "summary.json").read_text())
+    assert len(data["episodes"]) == 4 and data["meta"]["seeds"] == [0, 1]
+    straight = next(r for r in data["summary"] if r["policy"] == "straight")
+    assert straight["min_margin_px"] < 0 < data["summary"][0]["min_margin_px"]
+    assert not list(out.glob(".*tmp*")), "no temporary files left behind"
+
+
+def test_unknown_policy_is_a_clear_error(tmp_path, capsys):
+    assert main(["eval", "no_such_policy", "--seeds", "0", "--out", str(tmp_path)]) == 2
+    assert "no_such_policy: unknown policy" in capsys.readouterr().err
