@@ -9,6 +9,8 @@ of panda-gym's PandaReach-v3 without rendering, <= 250 MB RSS per env.
 from __future__ import annotations
 
 import argparse
+import contextlib
+import os
 import statistics
 import sys
 import time
@@ -164,14 +166,36 @@ def _mb_per_env(count: int = 8) -> float:
     return grown
 
 
+@contextlib.contextmanager
+def _quiet_stdout():
+    """Silence file descriptor 1 (PyBullet's C code prints its connection options there)."""
+    sys.stdout.flush()
+    saved = os.dup(1)
+    try:
+        with open(os.devnull, "w") as null:
+            os.dup2(null.fileno(), 1)
+            yield
+    finally:
+        sys.stdout.flush()
+        os.dup2(saved, 1)
+        os.close(saved)
+
+
+def _make_panda() -> object:
+    import gymnasium as gym
+    with _quiet_stdout():
+        import panda_gym  # noqa: F401  (registers PandaReach-v3)
+        return gym.make("PandaReach-v3")
+
+
 def _panda_steps_per_second() -> float | None:
     """Median steps/s of panda-gym's PandaReach-v3, or None when panda-gym is missing."""
     try:
-        import gymnasium as gym
-        import panda_gym  # noqa: F401  (registers PandaReach-v3)
+        with _quiet_stdout():
+            import panda_gym  # noqa: F401  (registers PandaReach-v3)
     except ImportError:
         return None
-    return _env_steps_per_second(lambda: gym.make("PandaReach-v3"))
+    return _env_steps_per_second(_make_panda)
 
 
 def bench_env() -> list[tuple[str, str]]:

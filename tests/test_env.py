@@ -533,3 +533,31 @@ def test_fast_lookup_matches_region_lookup():
     for x, y in np.column_stack([rng.uniform(-5, 9, 300), rng.uniform(-7, 9, 300)]):
         inside, sdf, direction = region.lookup(x, y)
         assert fast.lookup(x, y) == (inside, sdf, float(direction[0]), float(direction[1]))
+
+
+def test_readme_env_example_runs():
+    import re
+    from pathlib import Path
+
+    text = (Path(__file__).resolve().parent.parent / "README.md").read_text()
+    blocks = [b for b in re.findall(r"```python\n(.*?)```", text, flags=re.S) if "gym.make" in b]
+    assert blocks, "the README's quick start must show gym.make"
+    namespace: dict = {}
+    exec(compile(blocks[0], "README.md", "exec"), namespace)
+    assert namespace["frame"].dtype == np.uint8 and namespace["obs"]["image"].shape == (64, 64, 3)
+
+
+def test_bench_env_reports_a_note_without_panda_gym(monkeypatch):
+    from fovgym import bench
+
+    assert "env" in bench.BENCHES
+    monkeypatch.setattr(bench, "_panda_steps_per_second", lambda: None)
+    monkeypatch.setattr(bench, "_vec_steps_per_second", lambda: 1.0)
+    monkeypatch.setattr(bench, "_mb_per_env", lambda: 2.0)
+    monkeypatch.setattr(bench, "ENV_STEPS", 8)
+    monkeypatch.setattr(bench, "ENV_REPEATS", 1)
+    monkeypatch.setattr(bench, "_env_steps_per_second",
+                        lambda make, steps=8, repeats=1, seed=0: 100.0)
+    rows = dict(bench.bench_env())
+    assert "panda-gym not installed" in rows["PandaReach-v3"]
+    assert rows["memory per FovNav-v0 env (RSS growth, target <= 250 MB)"] == "2.0 MB"
