@@ -371,19 +371,14 @@ BAD_XY = [
     ("nan", [[NAN, 0.0]], "finite"),
     ("inf", [[0.0, INF], [1.0, 1.0]], "finite"),
 ]
-# numpy's own message, not naming ``xy``: fovgym/rna/region.py (as_points_2d) converts
-# with np.asarray(..., dtype=float64) unguarded. That module is being optimised by
-# someone else right now, so the fix is reported instead of made here.
-BAD_XY_NUMPY_MESSAGE = [
-    ("strings", [["a", "b"]], "(K, 2)"),
+BAD_XY += [
+    ("strings", [["a", "b"]], "(K, 2)"),       # fixed in region.py (f8aaa79): used to be numpy's message
     ("ragged", [[1.0, 2.0], [3.0]], "(K, 2)"),
 ]
 
 
 @pytest.mark.parametrize("method", ["contains", "signed_distance"])
-@pytest.mark.parametrize("xy,allowed", [c[1:] for c in BAD_XY] + [
-    pytest.param(*c[1:], marks=pytest.mark.xfail(strict=True, reason="region.py: numpy message without 'xy'"))
-    for c in BAD_XY_NUMPY_MESSAGE], ids=[c[0] for c in BAD_XY + BAD_XY_NUMPY_MESSAGE])
+@pytest.mark.parametrize("xy,allowed", [c[1:] for c in BAD_XY], ids=[c[0] for c in BAD_XY])
 def test_region_queries_bad_points(region, method, xy, allowed):
     with pytest.raises(ValueError) as info:
         getattr(region, method)(xy)
@@ -468,7 +463,7 @@ def test_plan_bad_endpoints(sc, region, kwargs, name):
 def count_inputs() -> int:
     """Broken inputs tried in this file (each parametrised case once)."""
     return (len(DICT_CASES) + len(YAML_CASES) + 1 + len(FACING_AWAY) + len(BEST_VIEW_CASES)
-            + len(BAD_RESOLUTIONS) + 1 + 2 * len(NOT_SCENARIOS) + 2 * (len(BAD_XY) + len(BAD_XY_NUMPY_MESSAGE))
+            + len(BAD_RESOLUTIONS) + 1 + 2 * len(NOT_SCENARIOS) + 2 * len(BAD_XY)
             + len(PLAN_CASES) + len(SETTINGS_CASES) + len(ENDPOINT_CASES))
 
 

@@ -39,7 +39,7 @@ MAX_GRID_NODES = 4_000_000
 """Largest fine grid (nodes) exact_rna accepts: 2000 x 2000 (best_view works on (nodes, points) arrays)."""
 
 _OPEN_APERTURE = np.pi - 1e-6
-_CACHE_VERSION = "exact-v1"
+_CACHE_VERSION = "exact-v2"
 
 
 @dataclass
@@ -136,12 +136,14 @@ def negative_region(field: MarginField) -> shapely.Geometry:
 
 
 def _polygonal(geom: shapely.Geometry) -> shapely.Geometry:
-    """Keep only the areal parts (make_valid can add stray lines)."""
-    if isinstance(geom, shapely.GeometryCollection) and not isinstance(
-            geom, (shapely.MultiPolygon,)):
-        parts = [g for g in shapely.get_parts(geom) if isinstance(g, (shapely.Polygon, shapely.MultiPolygon))]
-        return shapely.union_all(parts) if parts else shapely.Polygon()
-    return geom
+    """Keep only the areal parts (make_valid or a clip can leave stray lines and points):
+    a Polygon, a MultiPolygon or an empty Polygon."""
+    if geom.geom_type == "Polygon" or geom.geom_type == "MultiPolygon":
+        return geom if not geom.is_empty else shapely.Polygon()
+    parts = [g for g in shapely.get_parts(geom) if g.geom_type in ("Polygon", "MultiPolygon") and not g.is_empty]
+    if not parts:
+        return shapely.Polygon()
+    return parts[0] if len(parts) == 1 else shapely.union_all(parts)
 
 
 def exact_rna(scenario: Scenario, resolution: float = 0.05, use_cache: bool = True) -> RNARegion:
@@ -176,7 +178,10 @@ def exact_rna(scenario: Scenario, resolution: float = 0.05, use_cache: bool = Tr
     points = scenario.feature_points()
     xs, ys = grid_axes(scenario.workspace, resolution)
     fields = {name: margin_field(cam, points, xs, ys) for name, cam in constraint_cameras(camera).items()}
-    geoms = {name: negative_region(f) for name, f in fields.items()}
+    # The last grid line can lie up to one cell beyond xmax / ymax (grid_axes keeps the
+    # spacing); clip, so that the region lives on the workspace like the analytic one.
+    box = shapely.box(*scenario.workspace)
+    geoms = {name: _polygonal(shapely.intersection(negative_region(f), box)) for name, f in fields.items()}
     region = RNARegion(rna=geoms["rna"], rnh=geoms["rnh"], rnv=geoms["rnv"],
                        workspace=scenario.workspace, method="exact",
                        margin_grid=(fields["rna"].xs, fields["rna"].ys, fields["rna"].value),
