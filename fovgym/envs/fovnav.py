@@ -199,8 +199,11 @@ class FovNavEnv(gym.Env):
         self._layout_key = key
         self._probe = ViewProbe(scenario.camera, scenario.feature_points())
         self._painter = None
+        self._start_field = None
         if self._variant.head_actions:
             self._tracker = None
+            if not self.random_layout:      # cached per scenario; fresh layouts use best_view once
+                self._start_field = BestViewField.for_scenario(scenario)
         elif self.random_layout:
             pooled = self.config.layout.pool_size is not None
             field = (BestViewField.for_scenario(scenario, RANDOM_FIELD_RESOLUTION) if pooled
@@ -263,17 +266,15 @@ class FovNavEnv(gym.Env):
         (v, omega) scaled to the speed limits, plus (pan rate, tilt rate) when the agent
         drives the head; otherwise the head follows the best-view tracker."""
         world = self._world_or_fail()
-        a = np.asarray(action, dtype=np.float64)
         n = self.action_space.shape[0]
-        if a.shape != (n,):
-            a = a.reshape(-1)
-            if a.shape != (n,):
-                raise ValueError(f"action: expected {n} numbers in [-1, 1], got shape {np.shape(action)}")
+        a = np.asarray(action, dtype=np.float64).reshape(-1).tolist()
+        if len(a) != n:
+            raise ValueError(f"action: expected {n} numbers in [-1, 1], got shape {np.shape(action)}")
         lim = self._limits
-        v, omega = _unit(float(a[0])) * lim[0], _unit(float(a[1])) * lim[1]
+        v, omega = _unit(a[0]) * lim[0], _unit(a[1]) * lim[1]
         before = world.state()
         if self._tracker is None:
-            pan_rate, tilt_rate = _unit(float(a[2])) * lim[2], _unit(float(a[3])) * lim[3]
+            pan_rate, tilt_rate = _unit(a[2]) * lim[2], _unit(a[3]) * lim[3]
         else:
             # aim from the optical centre expected half-way through the step (lead)
             heading = before.yaw + 0.5 * omega * self._dt
@@ -378,14 +379,20 @@ class FovNavEnv(gym.Env):
                 self._use_layout(self.scenario, self._build_region(self.scenario))
 
     def _start_view(self, x: float, y: float) -> tuple[float, float]:
-        """Head pose (world pan, tilt), rad, at the start: the best view from (x, y)."""
+        """Head pose (world pan, tilt), rad, at the start: the best view from (x, y) (the
+        tracker's field; with agent-driven heads the scenario's cached best-view field, or
+        one best_view call on a fresh random layout)."""
         self._lead[0], self._lead[1] = x, y
         if self._tracker is not None:
             self._tracker.reset()
             return self._tracker.target(self._lead)
-        bv = best_view(self.scenario.camera, self.scenario.feature_points(), self._lead[None])
+        if self._start_field is not None:
+            pan, tilt = self._start_field.target(x, y)
+        else:
+            bv = best_view(self.scenario.camera, self.scenario.feature_points(), self._lead[None])
+            pan, tilt = float(bv.pan[0]), float(bv.tilt[0])
         lo, hi = self.scenario.camera.tilt_limits
-        return wrap(float(bv.pan[0])), min(max(float(bv.tilt[0]), lo), hi)
+        return wrap(pan), min(max(tilt, lo), hi)
 
     def _draw_start(self) -> tuple[float, float, float]:
         x0, y0, yaw0 = self.scenario.start
@@ -419,10 +426,11 @@ class FovNavEnv(gym.Env):
         distance = math.hypot(dx, dy)
         heading_error = wrap(math.atan2(dy, dx) - state.yaw) if distance > 1e-9 else 0.0
         w, h = cam.width, cam.height
-        vec = np.array((c * dx + s * dy, -s * dx + c * dy, distance, heading_error, state.v, state.omega,
-                        wrap(state.pan - state.yaw), state.tilt, px[0] / w, px[1] / w, px[2] / h, px[3] / h,
-                        visible), dtype=np.float32)
-        if not np.isfinite(vec).all():
+        left, right, top, bottom = px.tolist()
+        values = (c * dx + s * dy, -s * dx + c * dy, distance, heading_error, state.v, state.omega,
+                  wrap(state.pan - state.yaw), state.tilt, left / w, right / w, top / h, bottom / h, visible)
+        vec = np.array(values, dtype=np.float32)
+        if not math.isfinite(sum(values)):          # NaN or inf anywhere
             vec = np.nan_to_num(vec, nan=0.0)
         np.maximum(vec, self._state_low, out=vec)
         obs = {"state": np.minimum(vec, self._state_high, out=vec)}
