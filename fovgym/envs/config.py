@@ -45,7 +45,9 @@ Only in ``fovgym/FovNavPanTilt-v0`` (the agent drives the head)::
 Only with random layouts (``fovgym/FovNavRandom-v0``, or ``scenario="random"``)::
 
     layout: {...}                # fovgym.layouts.LayoutSettings keys (LayoutSettings.from_dict);
-                                 # the env's default sets pool_size: 100, resolution: 0.1
+                                 # the env's default sets pool_size: 32, resolution: 0.1;
+                                 # the env's exact region uses rna.resolution (0.1 m here),
+                                 # not layout.resolution
 
 A section given to an env that does not use it (``action`` for FovNav-v0, ``layout`` for
 a fixed scenario) raises :class:`fovgym.ScenarioError` naming the key and the env id.
@@ -66,9 +68,12 @@ SOURCE = "FovNav config"
 """Source name used in the error messages of config problems (the env uses
 ``"<env id> config"``)."""
 
-RANDOM_LAYOUT_DEFAULTS = {"pool_size": 100, "resolution": 0.1}
-"""LayoutSettings overrides of the env's default layout section: a pool of 100 layouts
-whose regions and best-view fields are computed once (about 1-3 s each) and cached."""
+RANDOM_LAYOUT_DEFAULTS = {"pool_size": 32, "resolution": 0.1}
+"""LayoutSettings overrides of the env's default layout section: a pool of 32 layouts
+whose regions and best-view fields are computed once (about 1-3 s each) and cached.
+Each layout kept in memory costs ~3.5 MB (mostly the region's 2.5 cm distance grid), so
+32 keep a random env within the 250 MB per env budget; raise ``pool_size`` for more
+variety at that memory cost, or set it to null for fresh (uncached) layouts."""
 
 
 class RnaObservation(str, Enum):
