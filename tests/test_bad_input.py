@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import copy
 import math
+import re
 import warnings
 from dataclasses import replace
 from pathlib import Path
@@ -22,12 +23,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 import shapely
-import yaml
 
 import fovgym
+import fovgym.rna.exact as exact_module
 from fovgym import ScenarioError, load_scenario
 from fovgym.planners import NoPathError, PathSettings, plan, plan_path
-from fovgym.rna import RNARegion, analytic_rna, exact_rna
+from fovgym.rna import analytic_rna, exact_rna
 from fovgym.scenario import CameraSpec, ScenarioWarning
 from fovgym.visibility import best_view
 
@@ -343,6 +344,25 @@ def test_exact_rna_resolution_too_fine(sc):
     assert_raised_in_fovgym(info)
 
 
+@pytest.mark.parametrize("workspace", [(-1e4, -1e4, 1e4, 1e4), (-1e6, -1.0, 1e6, 1.0)], ids=["square", "long"])
+def test_exact_rna_suggested_resolution_is_accepted(workspace):
+    """The resolution named in the message is accepted by the grid check (elongated
+    workspaces too); only the check runs here, the grid is not built."""
+    import re
+    import fovgym.rna.exact as exact_module
+    d = base()
+    d["workspace"] = list(workspace)
+    d["start"], d["goal"] = [0.0, 0.0, 0.0], [0.5, 0.5]
+    d["obstacles"] = []
+    sc = load_scenario(d)
+    with pytest.raises(ValueError) as info:
+        exact_rna(sc, resolution=0.05, use_cache=False)
+    suggested = float(re.search(r"at least about ([0-9.e+-]+) m", str(info.value)).group(1))
+    xmin, ymin, xmax, ymax = workspace
+    nodes = (np.floor((xmax - xmin) / suggested) + 2) * (np.floor((ymax - ymin) / suggested) + 2)
+    assert nodes <= exact_module.MAX_GRID_NODES
+
+
 def test_exact_rna_resolution_coarser_than_workspace(sc):
     """Not an error: a single cell over the whole workspace still gives valid regions."""
     reg = exact_rna(sc, resolution=100.0, use_cache=False)
@@ -463,7 +483,7 @@ def test_plan_bad_endpoints(sc, region, kwargs, name):
 def count_inputs() -> int:
     """Broken inputs tried in this file (each parametrised case once)."""
     return (len(DICT_CASES) + len(YAML_CASES) + 1 + len(FACING_AWAY) + len(BEST_VIEW_CASES)
-            + len(BAD_RESOLUTIONS) + 1 + 2 * len(NOT_SCENARIOS) + 2 * len(BAD_XY)
+            + len(BAD_RESOLUTIONS) + 1 + 2 + 2 * len(NOT_SCENARIOS) + 2 * len(BAD_XY)
             + len(PLAN_CASES) + len(SETTINGS_CASES) + len(ENDPOINT_CASES))
 
 

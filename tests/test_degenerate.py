@@ -46,8 +46,7 @@ H_C = 0.4
 WORKSPACE = (-2.0, -2.0, 2.0, 2.0)
 RES = 0.4          # coarse exact grid: 11 x 11 nodes over WORKSPACE
 
-finite = st.floats(allow_nan=False, allow_infinity=False)
-apertures = st.floats(0.05, 3.0)
+apertures = st.one_of(st.floats(0.05, 3.0), st.sampled_from([1e-6, 0.01, math.pi / 2, math.pi - 1e-9]))
 tilt_limits = st.one_of(st.just((-math.pi / 2, math.pi / 2)),
                         st.tuples(st.floats(-1.5, 0.0), st.floats(0.0, 1.5)),
                         st.floats(-1.5, 1.5).map(lambda t: (t, t)))        # a fixed tilt

@@ -160,7 +160,11 @@ def exact_rna(scenario: Scenario, resolution: float = 0.05, use_cache: bool = Tr
     xmin, ymin, xmax, ymax = scenario.workspace
     nodes = (np.floor((xmax - xmin) / resolution) + 2) * (np.floor((ymax - ymin) / resolution) + 2)
     if nodes > MAX_GRID_NODES:
-        finest = np.sqrt((xmax - xmin) * (ymax - ymin) / MAX_GRID_NODES)
+        # smallest r with (w/r + 2)(h/r + 2) <= MAX_GRID_NODES, the count estimated above
+        w, h, n = xmax - xmin, ymax - ymin, MAX_GRID_NODES - 4
+        finest = (2 * (w + h) + np.sqrt(4 * (w + h) ** 2 + 4 * n * w * h)) / (2 * n) * (1 + 1e-9)
+        step = 10.0 ** (np.floor(np.log10(finest)) - 2)
+        finest = np.ceil(finest / step) * step          # rounded up to the 3 digits shown
         raise ValueError(f"resolution: {resolution:g} m needs about {nodes:.3g} grid nodes over the workspace "
                          f"{scenario.workspace}; expected at most {MAX_GRID_NODES:,}, i.e. a resolution of "
                          f"at least about {finest:.3g} m")
