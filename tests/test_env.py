@@ -561,3 +561,19 @@ def test_bench_env_reports_a_note_without_panda_gym(monkeypatch):
     rows = dict(bench.bench_env())
     assert "panda-gym not installed" in rows["PandaReach-v3"]
     assert rows["memory per FovNav-v0 env (RSS growth, target <= 250 MB)"] == "2.0 MB"
+
+
+def test_random_render_shows_the_current_goal():
+    from fovgym.envs import drawing
+    from fovgym.envs.fovnav import CAMERA_VIEW_PX
+
+    e = make_id(FOVNAV_RANDOM_ID, layout={"pool_size": 1})
+    try:
+        for seed in (0, 1):
+            e.reset(seed=seed)
+            inner = e.unwrapped
+            world_map = e.render()[:, CAMERA_VIEW_PX:]
+            col, row = inner._painter.to_px(*inner.scenario.goal)
+            assert tuple(world_map[int(row), int(col)]) == drawing.GOAL
+    finally:
+        e.close()

@@ -58,9 +58,16 @@ class MapPainter:
         xmin, _, _, ymax = self.scenario.workspace
         return (x - xmin) * self.scale + self._margin_px, (ymax - y) * self.scale + self._margin_px
 
-    def draw(self, state: RobotState, trail: Iterable[tuple[float, float]]) -> np.ndarray:
-        """The map, (height, width, 3) uint8, with the robot at ``state`` and its ``trail``."""
+    def draw(self, state: RobotState, trail: Iterable[tuple[float, float]],
+             goal: tuple[float, float] | None = None) -> np.ndarray:
+        """The map, (height, width, 3) uint8, with the ``goal`` (x, y) m (default: the
+        scenario's; random layouts change it per episode), the robot at ``state`` and
+        its ``trail``."""
         img = self._base.copy()
+        gx, gy = self.scenario.goal if goal is None else goal
+        radius = max(3.0, self.scenario.goal_tolerance * self.scale)
+        disc(img, *self.to_px(gx, gy), radius + 1.2, GOAL_RING)
+        disc(img, *self.to_px(gx, gy), radius, GOAL)
         pts = [self.to_px(x, y) for x, y in trail]
         for a, b in zip(pts, pts[1:]):
             segment(img, a, b, 1.0, TRAIL)
@@ -100,10 +107,6 @@ class MapPainter:
             self._draw_marker(img, m)
         for x, y, _ in sc.feature_points():
             disc(img, *self.to_px(x, y), 1.5, POINT)
-        gx, gy = sc.goal
-        radius = max(3.0, sc.goal_tolerance * self.scale)
-        disc(img, *self.to_px(gx, gy), radius + 1.2, GOAL_RING)
-        disc(img, *self.to_px(gx, gy), radius, GOAL)
         return img
 
     def _draw_marker(self, img: np.ndarray, marker) -> None:

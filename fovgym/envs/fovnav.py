@@ -312,7 +312,7 @@ class FovNavEnv(gym.Env):
         if self._painter is None or self._painter.height != view.shape[0]:
             self._painter = MapPainter(self.scenario, self._region, view.shape[0])
         state = world.state()
-        return np.concatenate([view, self._painter.draw(state, self._trail)], axis=1)
+        return np.concatenate([view, self._painter.draw(state, self._trail, self.scenario.goal)], axis=1)
 
     def close(self) -> None:
         """Disconnect the world; safe to call more than once."""
