@@ -55,6 +55,8 @@ from fovgym.errors import ScenarioError  # noqa: E402
 from fovgym.planners import PLANNERS, NoPathError, RNAPlanner  # noqa: E402
 
 DEFAULT_ENV = "fovgym/FovNav-v0"
+RANDOM_SCENARIO = "random"
+"""The scenario name of random layouts (``fovgym/FovNavRandom-v0``): a new layout per seed."""
 SHIPPED = Path(fovgym.__file__).resolve().parent / "policies"
 """Folder of the shipped policies: <name>.zip, <name>.vecnormalize.pkl, <name>.yaml."""
 
@@ -486,7 +488,10 @@ def evaluate(policies: Sequence[str | PolicySpec], scenarios: Sequence[str] = ("
                     if verbose and ep.error:
                         print(f"{spec.label} {scenario} seed {seed}: {ep.error}", file=sys.stderr)
             episodes.extend(scenario_eps)
-            if figures:
+            if figures and scenario == RANDOM_SCENARIO:
+                if verbose:
+                    print("random layouts: no trajectory/margin figures (one map per layout)", file=sys.stderr)
+            elif figures:
                 sc = ref_env.unwrapped.scenario
                 name = sc.name
                 outputs[f"trajectories_{name}"] = trajectory_figure(sc, scenario_eps, out / f"trajectories_{name}.png",
@@ -506,7 +511,7 @@ def evaluate(policies: Sequence[str | PolicySpec], scenarios: Sequence[str] = ("
 
 
 # ================================================================================ command line
-def _seeds(text: str) -> list[int]:
+def parse_seeds(text: str) -> list[int]:
     """``0-9``, ``0,3,5`` or ``10000-10099``."""
     out: list[int] = []
     for part in text.split(","):
@@ -539,7 +544,7 @@ def run_from_args(args: argparse.Namespace) -> EvalResult:
         raise ScenarioError("--env-config", "", "expected a mapping of config sections")
     planner_kwargs = {} if args.safety_margin is None else {"safety_margin": args.safety_margin}
     result = evaluate(args.policies or default_policies(), scenarios=args.scenario or ["paper_sim"],
-                      seeds=_seeds(args.seeds), out=args.out, env_id=args.env, env_config=env_config,
+                      seeds=parse_seeds(args.seeds), out=args.out, env_id=args.env, env_config=env_config,
                       planner_kwargs=planner_kwargs, figures=not args.no_figures)
     print(markdown_table(result.rows), end="")
     print(f"wrote {', '.join(str(p) for p in result.outputs.values())} ({result.wall_time_s:.1f} s)")

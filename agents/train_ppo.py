@@ -143,6 +143,8 @@ class TrainConfig:
         n_envs: parallel training envs.
         checkpoint_freq: checkpoint every this many total env steps.
         device: torch device (``cpu``: small MLPs gain nothing from a GPU).
+        torch_threads: torch intra-op threads (0: torch's default). 1 is best for these
+            small MLPs on a shared machine: more threads only contend with the env.
         progress_bar: show SB3's progress bar (tqdm + rich).
     """
 
@@ -152,6 +154,7 @@ class TrainConfig:
     n_envs: int = 2
     checkpoint_freq: int = 20_000
     device: str = "cpu"
+    torch_threads: int = 1
     progress_bar: bool = True
     env: EnvSettings = field(default_factory=EnvSettings)
     ppo: PPOSettings = field(default_factory=PPOSettings)
@@ -524,6 +527,9 @@ def train(cfg: TrainConfig, run_dir: str | Path | None = None, resume: bool = Fa
     run_dir.mkdir(parents=True, exist_ok=True)
     write_atomic(run_dir / CONFIG_FILE, yaml.safe_dump(cfg.to_dict(), sort_keys=False).encode())
 
+    if cfg.torch_threads > 0:
+        import torch
+        torch.set_num_threads(cfg.torch_threads)
     venv = make_vec_env(cfg)
     eval_env = make_eval_env(cfg) if cfg.eval.freq > 0 else None
     try:

@@ -8,6 +8,7 @@ n_envs: 1                   # > 1: SubprocVecEnv (spawn), else DummyVecEnv; on t
                             # project machine 1 env ran 805 steps/s, 2 subprocess envs 388
 checkpoint_freq: 20000      # env steps
 device: cpu
+torch_threads: 1           # small MLPs: more threads only contend with the env
 progress_bar: true
 env:
   id: fovgym/FovNav-v0

@@ -66,7 +66,7 @@ def _demo_policies(args: argparse.Namespace) -> None:
     policies = ["straight", "rna_planner"] + [f"shipped:{n}" for n in evaluate.shipped_policies()]
     if len(policies) == 2:
         print("no shipped PPO policy in fovgym/policies/: comparing the planners only")
-    seeds = evaluate._seeds(args.seeds)
+    seeds = evaluate.parse_seeds(args.seeds)
     print(f"\npolicies on {args.scenario}, seeds {args.seeds} (env rna.resolution {args.resolution} m):")
     result = evaluate.evaluate(policies, scenarios=[args.scenario], seeds=seeds, out=args.out,
                                env_config={"rna": {"resolution": args.resolution}}, resolution=args.resolution)
@@ -120,8 +120,9 @@ def _region_arguments(p: argparse.ArgumentParser, name: str) -> None:
     p.add_argument("--out", default=f"runs/{name}", help="output folder")
     p.add_argument("--resolution", type=float, default=0.05, help="exact-region grid, m")
     if name == "demo":
-        p.add_argument("--seeds", default="0-4", help="episode seeds of the policy comparison, e.g. 0-4 "
-                                                       "('' skips it)")
+        p.add_argument("--seeds", default="10000-10004",
+                       help="episode seeds of the policy comparison (default: 5 of the held-out evaluation "
+                            "seeds; '' skips the comparison)")
 
 
 def _bench_arguments(p: argparse.ArgumentParser, name: str) -> None:

@@ -57,6 +57,14 @@ def test_ppo_trains_checkpoints_resumes_and_evaluates(tmp_path):
     labels = [r["policy"] for r in result.rows]
     assert labels == ["ppo", "rna_planner"]
     assert (tmp_path / "eval" / "summary.md").read_text().count("\n") == 4
+
+    # shipping: model without optimizer state, stats and env settings found beside the zip
+    ship = agents_module("ship_policy").ship
+    info = ship(run, "tiny", "final", out=tmp_path / "policies")
+    assert info["trained"]["num_timesteps"] == 256
+    files = evaluate.find_policy_files(tmp_path / "policies" / "tiny.zip")
+    assert files.stats.name == "tiny.vecnormalize.pkl" and files.env["scenario"] == "paper_sim"
+    assert files.model.stat().st_size < (run / "final_model.zip").stat().st_size
     rna = result.rows[1]
     assert rna["success_rate"] == 1.0 and rna["min_margin_px"] > 0 and rna["spl"] == pytest.approx(1.0, abs=0.1)
 

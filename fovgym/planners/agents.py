@@ -91,6 +91,20 @@ class RNAPlannerSettings:
         return replace(self, **{k: float(v) for k, v in values.items()})
 
 
+def _has(obj: Any, attr: str) -> bool:
+    """Whether ``obj`` has ``attr`` (a property that is not ready yet, such as the world of a
+    random-layout env before its first reset, counts)."""
+    if hasattr(type(obj), attr):
+        return True
+    try:
+        getattr(obj, attr)
+    except AttributeError:
+        return False
+    except RuntimeError:
+        return True
+    return True
+
+
 class EnvPlanner:
     """Base of the env adapters: episode detection, action scaling and the head command.
 
@@ -105,8 +119,8 @@ class EnvPlanner:
 
     def __init__(self, env: Any) -> None:
         self.env = getattr(env, "unwrapped", env)
-        for attr in ("world", "scenario", "config", "action_space"):
-            if not hasattr(self.env, attr):
+        for attr in ("world", "scenario", "region", "config", "action_space"):
+            if not _has(self.env, attr):
                 raise TypeError(f"{type(self).__name__}: expected a FovNav env (with .{attr}), "
                                 f"got {type(self.env).__name__}")
         shape = tuple(self.env.action_space.shape)
