@@ -76,9 +76,13 @@ def test_plan_stays_out_of_the_inflated_rna(exact_env, analytic_env, method):
     dense = shapely.get_coordinates(shapely.segmentize(shapely.LineString(body), 0.01))
     assert region.signed_distance(dense).min() >= 0.2 - 1e-3
     assert plan.start_connector == 0.0
-    # and the plan avoids the low marker plate (a physical obstacle), not the high one
+    # and the plan avoids the low marker plate (a physical obstacle) and stays in front of
+    # the marker plane x = 0 (the analytic region says nothing about the side behind it)
     low = shapely.Polygon(marker_footprint(env.unwrapped.scenario.markers[0]).footprint())
     assert shapely.LineString(plan.points).distance(low) >= 0.3 - 1e-3
+    assert ep["poses"][:, 0].min() > 0.0
+    # with either region every feature point stays in view
+    assert ep["margins"].min() > 0, f"{method}: smallest margin {ep['margins'].min():.1f} px"
 
 
 def test_a_new_episode_is_planned_without_being_told(exact_env):

@@ -56,6 +56,8 @@ class RNAPlannerSettings:
             the ground) blocks the robot (the world gives plates collision boxes), so its
             ground footprint is planned around as an obstacle; higher ones are passed under.
         lookahead: pure-pursuit lookahead distance along the path, m.
+        avoid_behind_markers: plan only in front of the (near-vertical) markers: the
+            half-plane behind each marker plane is an obstacle (see :func:`behind_marker`).
         goal_fraction: the follower stops within this fraction of the scenario's goal
             tolerance (the env counts success at the full tolerance), in (0, 1].
         path: technical settings of the visibility-graph planner.
@@ -67,6 +69,7 @@ class RNAPlannerSettings:
     robot_height: float = 0.5
     lookahead: float = 0.3
     goal_fraction: float = 0.5
+    avoid_behind_markers: bool = True
     path: PathSettings = field(default_factory=PathSettings)
     pursuit: PursuitSettings = field(default_factory=PursuitSettings)
 
@@ -251,7 +254,7 @@ class RNAPlanner(EnvPlanner):
         key = (id(region), id(scenario))
         if self._space is None or key != self._space_key:
             s = self.settings
-            blocked = with_marker_obstacles(scenario, s.robot_height)
+            blocked = with_marker_obstacles(scenario, s.robot_height, s.avoid_behind_markers)
             self._space = FreeSpace.build(blocked, region, s.safety_margin, s.robot_radius, s.path)
             self._space_key = key
             self._space_refs = (region, scenario)       # keep them alive so ids stay unique
@@ -289,13 +292,35 @@ def marker_footprint(marker: Marker, thickness: float = PLATE_THICKNESS) -> Obst
                     yaw=math.atan2(u[1], u[0]), height=float(marker.center[2] + 0.5 * marker.size))
 
 
-def with_marker_obstacles(scenario: Scenario, robot_height: float) -> Scenario:
+def behind_marker(marker: Marker, reach: float) -> Obstacle | None:
+    """A box covering the ground half-plane behind ``marker``'s plane (out to ``reach`` m), or
+    None for a marker whose normal is closer to vertical than to horizontal.
+
+    From behind, a marker's face cannot be seen, although the pinhole geometry (and so the
+    exact region) would count its points as in view; the paper's analytic region does not
+    cover that side at all.
+    """
+    n_xy = np.asarray(marker.normal[:2], dtype=np.float64) / np.linalg.norm(marker.normal)
+    if np.linalg.norm(n_xy) < math.sqrt(0.5):
+        return None
+    n_xy = n_xy / np.linalg.norm(n_xy)
+    centre = marker.center[:2] - 0.5 * reach * n_xy
+    return Obstacle(center=np.asarray(centre, dtype=np.float64), size=np.array([reach, 2.0 * reach]),
+                    yaw=math.atan2(n_xy[1], n_xy[0]), height=1.0)
+
+
+def with_marker_obstacles(scenario: Scenario, robot_height: float, behind: bool = True) -> Scenario:
     """``scenario`` with the footprints of the marker plates that reach below
-    ``robot_height`` (m) added to its obstacles (for planning only)."""
-    low = [m for m in scenario.markers if float(m.corners()[:, 2].min()) < robot_height]
-    if not low:
+    ``robot_height`` (m) added to its obstacles and, with ``behind``, the half-planes behind
+    the markers (see :func:`behind_marker`); for planning only."""
+    extra = [marker_footprint(m) for m in scenario.markers if float(m.corners()[:, 2].min()) < robot_height]
+    if behind:
+        xmin, ymin, xmax, ymax = scenario.workspace
+        reach = 2.0 * math.hypot(xmax - xmin, ymax - ymin) + 2.0
+        extra += [b for b in (behind_marker(m, reach) for m in scenario.markers) if b is not None]
+    if not extra:
         return scenario
-    return replace(scenario, obstacles=tuple(scenario.obstacles) + tuple(marker_footprint(m) for m in low))
+    return replace(scenario, obstacles=tuple(scenario.obstacles) + tuple(extra))
 
 
 STRAIGHT_PURSUIT = PursuitSettings(turn_in_place_angle=0.15, resume_angle=0.05)
