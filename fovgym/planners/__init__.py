@@ -7,11 +7,12 @@ build on these and turn them into env policies: ``planner.act(obs) -> action``.
 """
 
 from fovgym.planners.agents import (PLANNERS, EnvPlanner, RNAPlanner, RNAPlannerSettings, StraightLinePlanner,
-                                    make_planner, marker_footprint, with_marker_obstacles)
+                                    make_planner, marker_footprint, with_behind_markers, with_marker_obstacles)
 from fovgym.planners.follower import PurePursuit, PursuitSettings
 from fovgym.planners.path import FreeSpace, NoPathError, PathPlan, PathSettings, path_length, plan, plan_path
 from fovgym.tracking import PanTiltTracker
 
 __all__ = ["EnvPlanner", "FreeSpace", "NoPathError", "PLANNERS", "PanTiltTracker", "PathPlan", "PathSettings",
            "PurePursuit", "PursuitSettings", "RNAPlanner", "RNAPlannerSettings", "StraightLinePlanner",
-           "make_planner", "marker_footprint", "path_length", "plan", "plan_path", "with_marker_obstacles"]
+           "make_planner", "marker_footprint", "path_length", "plan", "plan_path", "with_behind_markers",
+           "with_marker_obstacles"]

@@ -28,6 +28,7 @@ from dataclasses import dataclass, field, replace
 from typing import Any, Callable, Mapping
 
 import numpy as np
+import shapely
 
 from fovgym.planners.follower import PurePursuit, PursuitSettings
 from fovgym.planners.path import FreeSpace, NoPathError, PathPlan, PathSettings
@@ -56,8 +57,8 @@ class RNAPlannerSettings:
             the ground) blocks the robot (the world gives plates collision boxes), so its
             ground footprint is planned around as an obstacle; higher ones are passed under.
         lookahead: pure-pursuit lookahead distance along the path, m.
-        avoid_behind_markers: plan only in front of the (near-vertical) markers: the
-            half-plane behind each marker plane is an obstacle (see :func:`behind_marker`).
+        avoid_behind_markers: plan in front of the (near-vertical) markers: the half-plane
+            behind each marker plane is added to RNA for planning (see :func:`behind_marker`).
         goal_fraction: the follower stops within this fraction of the scenario's goal
             tolerance (the env counts success at the full tolerance), in (0, 1].
         path: technical settings of the visibility-graph planner.
@@ -254,8 +255,9 @@ class RNAPlanner(EnvPlanner):
         key = (id(region), id(scenario))
         if self._space is None or key != self._space_key:
             s = self.settings
-            blocked = with_marker_obstacles(scenario, s.robot_height, s.avoid_behind_markers)
-            self._space = FreeSpace.build(blocked, region, s.safety_margin, s.robot_radius, s.path)
+            blocked = with_marker_obstacles(scenario, s.robot_height)
+            planned = with_behind_markers(region, scenario) if s.avoid_behind_markers else region
+            self._space = FreeSpace.build(blocked, planned, s.safety_margin, s.robot_radius, s.path)
             self._space_key = key
             self._space_refs = (region, scenario)       # keep them alive so ids stay unique
         return self._space
@@ -309,18 +311,29 @@ def behind_marker(marker: Marker, reach: float) -> Obstacle | None:
                     yaw=math.atan2(n_xy[1], n_xy[0]), height=1.0)
 
 
-def with_marker_obstacles(scenario: Scenario, robot_height: float, behind: bool = True) -> Scenario:
+def with_marker_obstacles(scenario: Scenario, robot_height: float) -> Scenario:
     """``scenario`` with the footprints of the marker plates that reach below
-    ``robot_height`` (m) added to its obstacles and, with ``behind``, the half-planes behind
-    the markers (see :func:`behind_marker`); for planning only."""
+    ``robot_height`` (m) added to its obstacles (for planning only)."""
     extra = [marker_footprint(m) for m in scenario.markers if float(m.corners()[:, 2].min()) < robot_height]
-    if behind:
-        xmin, ymin, xmax, ymax = scenario.workspace
-        reach = 2.0 * math.hypot(xmax - xmin, ymax - ymin) + 2.0
-        extra += [b for b in (behind_marker(m, reach) for m in scenario.markers) if b is not None]
     if not extra:
         return scenario
     return replace(scenario, obstacles=tuple(scenario.obstacles) + tuple(extra))
+
+
+def with_behind_markers(region: RNARegion, scenario: Scenario) -> RNARegion:
+    """``region`` with the half-planes behind the scenario's markers added to its RNA (for
+    planning only). They are a soft region like RNA, not obstacles: a random start or goal
+    may lie there, and the planner then leaves (enters) it by the shortest way."""
+    xmin, ymin, xmax, ymax = scenario.workspace
+    reach = 2.0 * math.hypot(xmax - xmin, ymax - ymin) + 2.0
+    boxes = [shapely.Polygon(b.footprint()) for b in (behind_marker(m, reach) for m in scenario.markers)
+             if b is not None]
+    if not boxes:
+        return region
+    ws = shapely.box(xmin, ymin, xmax, ymax)
+    rna = shapely.union_all([region.rna, *boxes]).intersection(ws)
+    return RNARegion(rna=rna, rnh=region.rnh, rnv=region.rnv, workspace=region.workspace,
+                     method=f"{region.method}+behind_markers")
 
 
 STRAIGHT_PURSUIT = PursuitSettings(turn_in_place_angle=0.15, resume_angle=0.05)
