@@ -38,6 +38,7 @@ import json
 import os
 import sys
 import time
+import zipfile
 from dataclasses import asdict, dataclass, field, fields
 from pathlib import Path
 from typing import Any, Callable, Mapping, Sequence
@@ -340,6 +341,20 @@ def make_eval_env(cfg: TrainConfig):
 
 
 # ================================================================================ files
+def read_eval_log(path: Path) -> dict[str, np.ndarray] | None:
+    """The EvalCallback log at ``path``, or None when it is missing or unreadable.
+
+    SB3's EvalCallback writes the log in place with ``np.savez``, so a kill during that
+    write leaves a torn file: it is ignored (the history is lost, the run goes on)."""
+    try:
+        with np.load(path) as data:
+            log = {name: data[name] for name in data.files}
+    except (OSError, ValueError, EOFError, zipfile.BadZipFile):
+        return None
+    needed = ("timesteps", "results", "ep_lengths")
+    return log if all(k in log for k in needed) else None
+
+
 def write_atomic(path: Path, data: bytes) -> None:
     """Write ``data`` to ``path`` through a temporary file and ``os.replace``."""
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -452,13 +467,16 @@ def _callbacks(cfg: TrainConfig, run_dir: Path, eval_env):
         def _init_callback(self) -> None:
             super()._init_callback()
             log = Path(f"{self.log_path}.npz") if self.log_path else None    # np.savez adds .npz
-            if log is not None and log.is_file():
-                with np.load(log) as old:
-                    self.evaluations_timesteps = list(old["timesteps"])
-                    self.evaluations_results = [list(r) for r in old["results"]]
-                    self.evaluations_length = [list(r) for r in old["ep_lengths"]]
-                    if "successes" in old:
-                        self.evaluations_successes = [list(r) for r in old["successes"]]
+            old = read_eval_log(log) if log is not None else None
+            if old is not None:
+                # keep the evaluations up to the checkpoint we resumed from: later ones
+                # happened after it and are lost with the rest of that progress
+                keep = old["timesteps"] <= self.model.num_timesteps
+                self.evaluations_timesteps = list(old["timesteps"][keep])
+                self.evaluations_results = [list(r) for r in old["results"][keep]]
+                self.evaluations_length = [list(r) for r in old["ep_lengths"][keep]]
+                if "successes" in old:
+                    self.evaluations_successes = [list(r) for r in old["successes"][keep]]
 
         def _on_step(self) -> bool:
             # evaluate when the total step count passes a multiple of eval.freq (eval_freq=1
@@ -557,13 +575,12 @@ def train(cfg: TrainConfig, run_dir: str | Path | None = None, resume: bool = Fa
         summary = {"num_timesteps": result.num_timesteps, "steps_this_run": result.steps_this_run,
                    "wall_time_s": round(wall, 2), "steps_per_s": round(result.steps_per_s, 1),
                    "resumed_from": result.resumed_from, "n_envs": cfg.n_envs, "seed": cfg.seed}
-        log = run_dir / "eval" / "evaluations.npz"
-        if log.is_file():
-            with np.load(log) as ev:
-                summary["last_eval"] = {"timesteps": int(ev["timesteps"][-1]),
-                                        "mean_return": float(np.mean(ev["results"][-1])),
-                                        **({"success_rate": float(np.mean(ev["successes"][-1]))}
-                                           if "successes" in ev else {})}
+        ev = read_eval_log(run_dir / "eval" / "evaluations.npz")
+        if ev is not None and len(ev["timesteps"]):
+            summary["last_eval"] = {"timesteps": int(ev["timesteps"][-1]),
+                                    "mean_return": float(np.mean(ev["results"][-1])),
+                                    **({"success_rate": float(np.mean(ev["successes"][-1]))}
+                                       if "successes" in ev else {})}
         previous = run_dir / "summary.json"
         if previous.is_file():
             try:

@@ -107,3 +107,16 @@ def test_fovgym_eval_writes_all_outputs(tmp_path, capsys):
 def test_unknown_policy_is_a_clear_error(tmp_path, capsys):
     assert main(["eval", "no_such_policy", "--seeds", "0", "--out", str(tmp_path)]) == 2
     assert "no_such_policy: unknown policy" in capsys.readouterr().err
+
+
+def test_resume_survives_a_torn_eval_log(tmp_path):
+    # SB3's EvalCallback writes its log in place; a kill during that write tears it
+    run = tmp_path / "run"
+    train_ppo.train(train_ppo.parse_train_config(TINY), run)
+    log = run / "eval" / "evaluations.npz"
+    log.write_bytes(log.read_bytes()[: len(log.read_bytes()) // 2])
+    assert train_ppo.read_eval_log(log) is None
+    longer = train_ppo.parse_train_config({**TINY, "total_timesteps": 256})
+    result = train_ppo.train(longer, run, resume=True)
+    assert result.resumed_from == 192 and result.num_timesteps == 256
+    assert list(train_ppo.read_eval_log(log)["timesteps"]) == [256]   # history lost, run goes on
