@@ -252,18 +252,16 @@ def test_evaluation_outputs_are_replaced_atomically(tmp_path, monkeypatch):
     monkeypatch.undo()
     assert {k: p.read_bytes() for k, p in paths.items()} == before
 
-    # a crash half-way through writing the temporary file
-    real_write_text = Path.write_text
-
-    def half_then_crash(self, text, *args, **kwargs):
-        real_write_text(self, text[: len(text) // 2], *args, **kwargs)
+    # a crash while the temporary file is being written (before it is synced)
+    def crash_in_sync(fd):
         raise KeyboardInterrupt("simulated crash mid-write")
-    monkeypatch.setattr(Path, "write_text", half_then_crash)
+    monkeypatch.setattr(os, "fsync", crash_in_sync)
     with pytest.raises(KeyboardInterrupt):
         evaluate.write_outputs(tmp_path, new_rows, [], {"run": "new"})
     monkeypatch.undo()
     assert {k: p.read_bytes() for k, p in paths.items()} == before
     assert json.loads(paths["json"].read_text())["meta"]["run"] == "old"
+    assert not list(tmp_path.glob(".*.tmp*")), "no temporary files left behind"
 
     # without a crash the new outputs replace the old ones
     evaluate.write_outputs(tmp_path, new_rows, [], {"run": "new"})
