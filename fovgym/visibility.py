@@ -13,13 +13,16 @@ so the point's smallest margin is
 ``m(tau) = min(cx - fx q sec(eta - tau), cy - fy |tan(eta - tau)|)`` with q = |l| / R.
 Both terms are concave in tau wherever cos(eta - tau) > 0 (sec and |tan| are convex
 there), hence ``min_i m_i(tau)`` is concave and its maximum over the tilt limits is found
-by bisection on the sign of a supergradient (22 halvings: ~1e-6 rad). The outer problem
+by bisection on the sign of a supergradient (19 halvings of the admissible interval,
+or a warm-started bracket, down to ~1e-6 rad). The outer problem
 over the pan is one-dimensional: a coarse scan of 20 pans over the whole circle
 (under a steep tilt the pan acts almost like a roll of the image, so the best pan can
 lie far from the points' azimuths), then golden-section refinement around the best
-sample (22 steps: the 0.63 rad bracket shrinks to ~2e-5 rad). An error of e rad moves the margin by at most ~fx * sec^2 * e px
-(~0.01 px here), far inside the 0.5 px tolerance
-(checked against a dense brute-force search in tests/test_visibility.py).
+sample, each half of its bracket on its own (20 steps: 0.31 rad shrinks to ~2e-5 rad),
+and likewise around the best other local maximum of the scan where there is one. The
+pan search is not a proof of global optimality; it is checked against a dense
+brute-force search (tests/test_visibility.py: within 0.5 px on 220 random cases, worst
+gap seen in review runs 0.5 px only for hopeless views below -1000 px).
 """
 
 from __future__ import annotations
@@ -36,9 +39,9 @@ from fovgym.scenario import CameraSpec
 VERY_NEGATIVE_PX = -1.0e6
 """Margin reported where no tilt can put every point in front of the camera."""
 
-_TILT_BISECTIONS = 22
+_TILT_BISECTIONS = 19
 _PAN_SCAN = 20
-_SCAN_BISECTIONS = 14
+_SCAN_BISECTIONS = 11
 _PAN_GOLDEN = 20
 _GOLDEN = (np.sqrt(5.0) - 1.0) / 2.0
 _EPS = 1e-12
@@ -62,7 +65,7 @@ class _PointsFromCentres:
         rel = points[None, :, :] - centres[:, None, :]
         self.h = np.hypot(rel[..., 0], rel[..., 1])
         self.beta = np.arctan2(rel[..., 1], rel[..., 0])
-        self.z = rel[..., 2]
+        self.z = np.ascontiguousarray(rel[..., 2])
 
     def take(self, rows: np.ndarray) -> "_PointsFromCentres":
         """The same points seen from a subset of the centres."""
@@ -88,6 +91,7 @@ class _TiltProblem:
         # a point at the optical centre, or beside it at its height, can never be imaged
         self.abs_lateral = np.where(self.radius > _EPS, self.abs_lateral, 1e12)
         self.radius = np.maximum(self.radius, _EPS)
+        self._row_start = np.arange(self.eta.shape[0]) * self.eta.shape[1]
         self.eta_lo = self.eta.min(axis=1)
         self.eta_hi = self.eta.max(axis=1)
         self.cam = cam
@@ -103,10 +107,11 @@ class _TiltProblem:
         depth += self.height * sin_tau
         np.maximum(depth, 1e-12 * self.radius, out=depth)
         sec_q = np.divide(self.abs_lateral, depth, out=depth)
-        worst = np.argmax(sec_q, axis=1)[:, None]
-        h_min = cam.cx - cam.fx * np.take_along_axis(sec_q, worst, axis=1)[:, 0]
-        f_w = np.take_along_axis(self.forward, worst, axis=1)[:, 0]
-        z_w = np.take_along_axis(self.height, worst, axis=1)[:, 0]
+        worst = np.argmax(sec_q, axis=1)
+        worst += self._row_start                                   # flat index of each row's worst point
+        h_min = cam.cx - cam.fx * sec_q.ravel()[worst]
+        f_w = self.forward.ravel()[worst]
+        z_w = self.height.ravel()[worst]
         h_rising = z_w * cos_tau[:, 0] - f_w * sin_tau[:, 0] > 0     # worst point above the axis
         up = self.eta_hi - tau                                     # > 0: a point above the axis
         down = tau - self.eta_lo
@@ -141,7 +146,7 @@ class _TiltProblem:
                       & (~self.value_and_rising(g_hi)[1] | (g_hi >= hi)))
             lo, hi = np.where(inside, g_lo, lo), np.where(inside, g_hi, hi)
             if np.all(inside):
-                bisections = int(np.clip(np.ceil(np.log2(2 * halfwidth / 2e-7)), 1, bisections))
+                bisections = int(np.clip(np.ceil(np.log2(2 * halfwidth / 1e-6)), 1, bisections))
         for _ in range(bisections):
             mid = 0.5 * (lo + hi)
             _, rising = self.value_and_rising(mid)
