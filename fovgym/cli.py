@@ -126,7 +126,7 @@ def _region_arguments(p: argparse.ArgumentParser, name: str) -> None:
 
 
 def _bench_arguments(p: argparse.ArgumentParser, name: str) -> None:
-    p.add_argument("names", nargs="*", default=["geometry", "rna"])
+    p.add_argument("names", nargs="*", default=["geometry", "rna", "env"])
 
 
 def _agents_arguments(module: str) -> Callable[[argparse.ArgumentParser, str], None]:
@@ -142,7 +142,7 @@ COMMANDS: dict[str, tuple[Callable[[argparse.Namespace], None], str,
                           Callable[[argparse.ArgumentParser, str], None]]] = {
     "demo": (cmd_demo, "paper_sim: regions, then straight line vs RNA planner vs shipped PPO", _region_arguments),
     "rna": (cmd_rna, "analytic vs exact RNA report and figure", _region_arguments),
-    "bench": (cmd_bench, "benchmarks: geometry, rna", _bench_arguments),
+    "bench": (cmd_bench, "benchmarks: geometry, rna, env", _bench_arguments),
     "train": (cmd_train, "train PPO (agents/train_ppo.py --config configs/ppo.yaml)", _agents_arguments("train_ppo")),
     "eval": (cmd_eval, "evaluate policies on the same seeds (agents/evaluate.py)", _agents_arguments("evaluate")),
 }
