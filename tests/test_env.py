@@ -577,3 +577,9 @@ def test_random_render_shows_the_current_goal():
             assert tuple(world_map[int(row), int(col)]) == drawing.GOAL
     finally:
         e.close()
+
+
+def test_non_finite_actions_are_rejected_with_the_argument_name(env):
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match="action: expected finite"):
+        env.step(np.array([np.nan, 0.0], np.float32))

@@ -262,14 +262,16 @@ class FovNavEnv(gym.Env):
         return obs, self._info(state, view, dict.fromkeys(REWARD_TERMS, 0.0), success=False)
 
     def step(self, action: np.ndarray) -> tuple[dict[str, np.ndarray], float, bool, bool, dict[str, Any]]:
-        """One control step (1/control_hz s) with ``action`` in [-1, 1] (NaN counts as 0):
-        (v, omega) scaled to the speed limits, plus (pan rate, tilt rate) when the agent
+        """One control step (1/control_hz s) with ``action`` in [-1, 1] (values outside are
+        clipped; NaN or inf raise ValueError): (v, omega) scaled to the speed limits, plus (pan rate, tilt rate) when the agent
         drives the head; otherwise the head follows the best-view tracker."""
         world = self._world_or_fail()
         n = self.action_space.shape[0]
         a = np.asarray(action, dtype=np.float64).reshape(-1).tolist()
         if len(a) != n:
             raise ValueError(f"action: expected {n} numbers in [-1, 1], got shape {np.shape(action)}")
+        if not all(math.isfinite(x) for x in a):
+            raise ValueError(f"action: expected finite numbers in [-1, 1], got {a}")
         lim = self._limits
         v, omega = _unit(a[0]) * lim[0], _unit(a[1]) * lim[1]
         before = world.state()
@@ -500,8 +502,8 @@ class FovNavRandomEnv(FovNavEnv):
 
 
 def _unit(value: float) -> float:
-    """``value`` clipped to [-1, 1]; NaN becomes 0."""
-    return min(max(value, -1.0), 1.0) if value == value else 0.0
+    """``value`` clipped to [-1, 1]."""
+    return min(max(value, -1.0), 1.0)
 
 
 def _forget_contacts(world: World) -> None:
