@@ -92,6 +92,12 @@ class _TiltProblem:
         self.abs_lateral = np.where(self.radius > _EPS, self.abs_lateral, 1e12)
         self.radius = np.maximum(self.radius, _EPS)
         self._row_start = np.arange(self.eta.shape[0]) * self.eta.shape[1]
+        # float32 copies for the per-tilt passes: half the memory traffic; the tilt is
+        # still bisected in float64 and the reported margin comes from camera.project
+        self._forward32 = self.forward.astype(np.float32)
+        self._height32 = self.height.astype(np.float32)
+        self._lateral32 = self.abs_lateral.astype(np.float32)
+        self._floor32 = (1e-12 * self.radius).astype(np.float32)
         self.eta_lo = self.eta.min(axis=1)
         self.eta_hi = self.eta.max(axis=1)
         self.cam = cam
@@ -103,13 +109,13 @@ class _TiltProblem:
         Uses q sec(eta - tau) = |l| / (f cos tau + z sin tau): no trigonometry on (M, N)."""
         cam = self.cam
         cos_tau, sin_tau = np.cos(tau)[:, None], np.sin(tau)[:, None]
-        depth = self.forward * cos_tau
-        depth += self.height * sin_tau
-        np.maximum(depth, 1e-12 * self.radius, out=depth)
-        sec_q = np.divide(self.abs_lateral, depth, out=depth)
+        depth = self._forward32 * cos_tau.astype(np.float32)
+        depth += self._height32 * sin_tau.astype(np.float32)
+        np.maximum(depth, self._floor32, out=depth)
+        sec_q = np.divide(self._lateral32, depth, out=depth)
         worst = np.argmax(sec_q, axis=1)
         worst += self._row_start                                   # flat index of each row's worst point
-        h_min = cam.cx - cam.fx * sec_q.ravel()[worst]
+        h_min = cam.cx - cam.fx * sec_q.ravel()[worst].astype(np.float64)
         f_w = self.forward.ravel()[worst]
         z_w = self.height.ravel()[worst]
         h_rising = z_w * cos_tau[:, 0] - f_w * sin_tau[:, 0] > 0     # worst point above the axis
