@@ -558,15 +558,10 @@ def run_from_args(args: argparse.Namespace) -> EvalResult:
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    add_arguments(parser)
-    args = parser.parse_args(argv)
-    try:
-        run_from_args(args)
-    except (ScenarioError, FileNotFoundError, ValueError) as exc:
-        print(f"evaluate: {exc}", file=sys.stderr)
-        return 2
-    return 0
+    from agents.script import script_main
+
+    return script_main("evaluate", __doc__, add_arguments, run_from_args,
+                       (ScenarioError, FileNotFoundError, ValueError), argv)
 
 
 if __name__ == "__main__":

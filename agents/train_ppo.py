@@ -634,15 +634,10 @@ def run_from_args(args: argparse.Namespace) -> TrainResult:
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    add_arguments(parser)
-    args = parser.parse_args(argv)
-    try:
-        run_from_args(args)
-    except (ScenarioError, FileExistsError, FileNotFoundError) as exc:
-        print(f"train_ppo: {exc}", file=sys.stderr)
-        return 2
-    return 0
+    from agents.script import script_main
+
+    return script_main("train_ppo", __doc__, add_arguments, run_from_args,
+                       (ScenarioError, FileExistsError, FileNotFoundError), argv)
 
 
 if __name__ == "__main__":
