@@ -32,7 +32,7 @@ from fovgym.rna import analytic_rna, exact_rna
 from fovgym.scenario import CameraSpec, ScenarioWarning
 from fovgym.visibility import best_view
 
-from test_scenario import BASE_YAML, base
+from test_scenario import BASE_YAML, base, setv
 
 PACKAGE = Path(fovgym.__file__).resolve().parent
 
@@ -41,17 +41,6 @@ def assert_raised_in_fovgym(excinfo: pytest.ExceptionInfo) -> None:
     """The last traceback frame is fovgym's own code (not numpy, shapely, yaml, ...)."""
     last = Path(str(excinfo.traceback[-1].path)).resolve()
     assert PACKAGE in last.parents, f"raised from {last}:{excinfo.traceback[-1].lineno}"
-
-
-def setv(*path_and_value):
-    *path, value = path_and_value
-
-    def mutate(d):
-        node = d
-        for k in path[:-1]:
-            node = node[k]
-        node[path[-1]] = value
-    return mutate
 
 
 def update(*path, **values):
