@@ -2,9 +2,10 @@
 (also ``fovgym train --config configs/ppo.yaml``).
 
 Stable-Baselines3 PPO with ``MultiInputPolicy`` on the env's Dict observation, inside
-``VecNormalize`` (observations and rewards), in a ``SubprocVecEnv`` (start method
-``spawn``: PyBullet clients must not be forked) when ``n_envs > 1``, else a
-``DummyVecEnv``.
+``VecNormalize`` (observations and rewards), with ``n_envs`` envs in a ``SubprocVecEnv``
+(``vec_env: subproc``, start method ``spawn``: PyBullet clients must not be forked) or a
+``DummyVecEnv`` (``vec_env: dummy``: all envs in this process, stepped in turn; one env
+always runs in a DummyVecEnv).
 
 Run directory (``--run-dir``, default ``runs/ppo/<name>``)::
 
@@ -40,6 +41,7 @@ import sys
 import time
 import zipfile
 from dataclasses import asdict, dataclass, field, fields
+from enum import Enum
 from pathlib import Path
 from typing import Any, Callable, Mapping, Sequence
 
@@ -64,6 +66,16 @@ CONFIG_FILE = "config.yaml"
 
 
 # ================================================================================ config
+class VecEnvKind(str, Enum):
+    """How ``n_envs > 1`` training envs run."""
+
+    SUBPROC = "subproc"
+    """one process per env (SB3 SubprocVecEnv, spawn): scales with free cores."""
+    DUMMY = "dummy"
+    """all envs in the training process, stepped in turn (SB3 DummyVecEnv): no
+    inter-process traffic, and one policy call serves all envs; faster on 2 cores."""
+
+
 @dataclass(frozen=True)
 class EnvSettings:
     """Which env to train on.
@@ -147,6 +159,7 @@ class TrainConfig:
         torch_threads: torch intra-op threads (0: torch's default). 1 is best for these
             small MLPs on a shared machine: more threads only contend with the env.
         progress_bar: show SB3's progress bar (tqdm + rich).
+        vec_env: how more than one env runs: ``subproc`` or ``dummy`` (:class:`VecEnvKind`).
     """
 
     name: str = "ppo_paper_sim"
@@ -157,6 +170,7 @@ class TrainConfig:
     device: str = "cpu"
     torch_threads: int = 1
     progress_bar: bool = True
+    vec_env: str = VecEnvKind.SUBPROC.value
     env: EnvSettings = field(default_factory=EnvSettings)
     ppo: PPOSettings = field(default_factory=PPOSettings)
     normalize: NormalizeSettings = field(default_factory=NormalizeSettings)
@@ -257,6 +271,8 @@ def parse_train_config(data: Mapping[str, Any] | None = None, source: str = SOUR
             top[f.name] = root.boolean(f.name, default)
         elif isinstance(default, int):
             top[f.name] = root.integer(f.name, default, lo=0)
+        elif f.name == "vec_env":
+            top[f.name] = root.string(f.name, default, choices=[k.value for k in VecEnvKind])
         else:
             top[f.name] = root.string(f.name, default)
     root.done()
@@ -321,12 +337,13 @@ def make_env_fn(settings: EnvSettings, rank: int = 0, seeds: Sequence[int] | Non
 
 
 def make_vec_env(cfg: TrainConfig, n_envs: int | None = None):
-    """Training vec env: SubprocVecEnv (spawn) for more than one env, else DummyVecEnv;
-    env i is seeded with ``cfg.seed + i``."""
+    """Training vec env: ``cfg.vec_env`` for more than one env (SubprocVecEnv with spawn,
+    or DummyVecEnv), a DummyVecEnv for one; env i is seeded with ``cfg.seed + i``."""
     from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
     n = cfg.n_envs if n_envs is None else n_envs
     fns = [make_env_fn(cfg.env, i) for i in range(n)]
-    venv = SubprocVecEnv(fns, start_method="spawn") if n > 1 else DummyVecEnv(fns)
+    subproc = n > 1 and VecEnvKind(cfg.vec_env) is VecEnvKind.SUBPROC
+    venv = SubprocVecEnv(fns, start_method="spawn") if subproc else DummyVecEnv(fns)
     venv.seed(cfg.seed)
     return venv
 

@@ -85,8 +85,22 @@ def test_config_errors_name_the_key():
         train_ppo.parse_train_config({"ppo": {"net_arch": []}})
     cfg = train_ppo.load_train_config(None, ["env.config.observation.rna=none", "total_timesteps=1000"])
     assert cfg.env.config["observation"]["rna"] == "none" and cfg.total_timesteps == 1000
+    with pytest.raises(ScenarioError, match=r"vec_env.*'subproc', 'dummy'.*'threads'"):
+        train_ppo.parse_train_config({"vec_env": "threads"})
     shipped = train_ppo.load_train_config()                  # configs/ppo.yaml parses
     assert shipped.env.id == "fovgym/FovNav-v0"
+
+
+def test_dummy_vec_env_runs_n_envs_in_process_with_their_own_seeds():
+    from stable_baselines3.common.vec_env import DummyVecEnv
+    cfg = train_ppo.parse_train_config({**TINY, "n_envs": 2, "vec_env": "dummy"})
+    venv = train_ppo.make_vec_env(cfg)
+    try:
+        assert isinstance(venv, DummyVecEnv) and venv.num_envs == 2
+        obs = venv.reset()
+        assert not np.array_equal(obs["state"][0], obs["state"][1])   # seeds 3 and 4: other start noise
+    finally:
+        venv.close()
 
 
 def test_fovgym_eval_writes_all_outputs(tmp_path, capsys):
