@@ -57,7 +57,8 @@ def ship(run_dir: Path, name: str, which: str = "best", out: Path = POLICIES, no
         "env": config["env"],
         "trained": {"run_dir": str(run_dir), "model": which, "num_timesteps": int(model.num_timesteps),
                     "seed": config.get("seed"), "n_envs": config.get("n_envs"),
-                    "command": f"python agents/train_ppo.py --config configs/ppo.yaml --run-dir {run_dir}",
+                    "commands": summary.get("commands") or [f"(not recorded) python agents/train_ppo.py "
+                                                            f"--run-dir {run_dir} --config <the run's config.yaml>"],
                     **({k: summary[k] for k in ("wall_time_total_s", "steps_per_s") if k in summary}),
                     "notes": notes},
         "ppo": config.get("ppo", {}),

@@ -37,6 +37,7 @@ import hashlib
 import io
 import json
 import os
+import shlex
 import sys
 import time
 import zipfile
@@ -541,8 +542,11 @@ def _build_model(cfg: TrainConfig, venv, run_dir: Path):
                tensorboard_log=str(run_dir / "tb"), seed=cfg.seed, device=cfg.device, verbose=0)
 
 
-def train(cfg: TrainConfig, run_dir: str | Path | None = None, resume: bool = False) -> TrainResult:
+def train(cfg: TrainConfig, run_dir: str | Path | None = None, resume: bool = False,
+          command: str | None = None) -> TrainResult:
     """Train (or, with ``resume``, continue) the run in ``run_dir``; see the module doc.
+    ``command`` (the command line, if any) goes into ``summary.json`` (``commands``: one
+    entry per run or resume) as the run's provenance.
 
     Raises:
         FileExistsError: a fresh run into a directory that already holds a run.
@@ -603,9 +607,11 @@ def train(cfg: TrainConfig, run_dir: str | Path | None = None, resume: bool = Fa
             try:
                 old = json.loads(previous.read_text())
                 summary["wall_time_total_s"] = round(old.get("wall_time_total_s", old.get("wall_time_s", 0)) + wall, 2)
+                summary["commands"] = list(old.get("commands", []))
             except ValueError:
                 pass
         summary.setdefault("wall_time_total_s", round(wall, 2))
+        summary["commands"] = summary.get("commands", []) + ([command] if command else [])
         write_atomic(previous, json.dumps(summary, indent=2).encode())
         return result
     finally:
@@ -631,6 +637,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run_from_args(args: argparse.Namespace) -> TrainResult:
     """Train as the command line says (``--resume`` reads the run's own config.yaml)."""
+    command = "python agents/train_ppo.py " + " ".join(shlex.quote(a) for a in sys.argv[1:]) \
+        if Path(sys.argv[0]).name == "train_ppo.py" else "fovgym " + " ".join(shlex.quote(a) for a in sys.argv[1:])
     overrides = list(args.overrides)
     for key, value in (("total_timesteps", args.steps), ("seed", args.seed), ("n_envs", args.n_envs)):
         if value is not None:
@@ -640,10 +648,10 @@ def run_from_args(args: argparse.Namespace) -> TrainResult:
     if args.resume is not None:
         run_dir = Path(args.resume)
         cfg = load_train_config(run_dir / CONFIG_FILE, overrides)
-        result = train(cfg, run_dir, resume=True)
+        result = train(cfg, run_dir, resume=True, command=command)
     else:
         cfg = load_train_config(args.config, overrides)
-        result = train(cfg, args.run_dir)
+        result = train(cfg, args.run_dir, command=command)
     print(f"{result.run_dir}: {result.num_timesteps} steps ({result.steps_this_run} in this run, "
           f"{result.wall_time_s:.1f} s, {result.steps_per_s:.0f} steps/s)"
           + (f", resumed from {result.resumed_from}" if result.resumed_from is not None else ""))

@@ -29,7 +29,7 @@ TINY = {
 def test_ppo_trains_checkpoints_resumes_and_evaluates(tmp_path):
     run = tmp_path / "run"
     cfg = train_ppo.parse_train_config(TINY)
-    first = train_ppo.train(cfg, run)
+    first = train_ppo.train(cfg, run, command="train --first")
     assert first.num_timesteps == 192 and first.resumed_from is None
     for name in ("config.yaml", "final_model.zip", "vecnormalize.pkl", "summary.json", "eval/evaluations.npz"):
         assert (run / name).is_file(), name
@@ -47,7 +47,7 @@ def test_ppo_trains_checkpoints_resumes_and_evaluates(tmp_path):
     assert train_ppo.latest_checkpoint(run).num_timesteps == 192
 
     longer = train_ppo.parse_train_config({**TINY, "total_timesteps": 256})
-    second = train_ppo.train(longer, run, resume=True)
+    second = train_ppo.train(longer, run, resume=True, command="train --resume")
     assert second.resumed_from == 192 and second.num_timesteps == 256 and second.steps_this_run == 64
     with np.load(run / "eval" / "evaluations.npz") as log:
         assert list(log["timesteps"]) == [128, 256]          # the eval log survived the resume
@@ -62,6 +62,7 @@ def test_ppo_trains_checkpoints_resumes_and_evaluates(tmp_path):
     ship = agents_module("ship_policy").ship
     info = ship(run, "tiny", "final", out=tmp_path / "policies")
     assert info["trained"]["num_timesteps"] == 256
+    assert info["trained"]["commands"] == ["train --first", "train --resume"]   # provenance kept over the resume
     files = evaluate.find_policy_files(tmp_path / "policies" / "tiny.zip")
     assert files.stats.name == "tiny.vecnormalize.pkl" and files.env["scenario"] == "paper_sim"
     assert files.model.stat().st_size < (run / "final_model.zip").stat().st_size
