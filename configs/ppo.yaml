@@ -1,26 +1,33 @@
-# PPO on FovNav-v0 / paper_sim (agents/train_ppo.py --config configs/ppo.yaml).
+# PPO on random layouts (fovgym/FovNavRandom-v0): the recipe of the shipped ppo_random
+# policy (python agents/train_ppo.py --config configs/ppo.yaml) and, with
+# --set env.config.observation.rna=none, of its ablation ppo_random_no_rna.
 # Every key is checked (an unknown key is an error naming its path); command-line
-# overrides: --set key.path=value, e.g. --set env.config.observation.rna=none.
-name: ppo_paper_sim
+# overrides: --set key.path=value. The paper_sim recipe is configs/ppo_paper_sim.yaml.
+name: ppo_random
 seed: 0
-total_timesteps: 200000     # env steps over all envs
-n_envs: 1                   # > 1: SubprocVecEnv (spawn), else DummyVecEnv; on the 2-core
-                            # project machine 1 env ran 805 steps/s, 2 subprocess envs 388
-checkpoint_freq: 20000      # env steps
+total_timesteps: 1500000    # env steps over all envs (~17 min at ~1,450 steps/s here)
+n_envs: 4
+vec_env: dummy              # 4 envs in this process: 1,500 steps/s on the 2-core project
+                            # machine, against 940 with one env (subproc pays per-step IPC)
+checkpoint_freq: 100000     # env steps
 device: cpu
-torch_threads: 1           # small MLPs: more threads only contend with the env
+torch_threads: 1            # small MLPs: more threads only contend with the env
 progress_bar: true
 env:
-  id: fovgym/FovNav-v0
-  scenario: paper_sim
+  id: fovgym/FovNavRandom-v0
+  scenario: random
   max_episode_steps: null   # null: the registered limit (600 steps = 60 s)
   config:                   # FovNav config overrides (fovgym/envs/config.py)
     observation:
-      rna: both             # the ablation trains with: none
+      rna: sdf              # signed distance + direction to RNA; the ablation trains with none
+    reward:                 # heavier view terms than the env's defaults (1.0, 0.2, 0.5): at
+      out_of_view: 3.0      # full speed progress pays +1 per step, so with the defaults cutting
+      low_margin: 0.5       # through RNA while losing one of five points still pays
+      in_rna: 2.0
 ppo:
   learning_rate: 0.0003
-  n_steps: 1024             # per env
-  batch_size: 128
+  n_steps: 512              # per env (2,048 per update)
+  batch_size: 256
   n_epochs: 10
   gamma: 0.99
   gae_lambda: 0.95
@@ -36,6 +43,7 @@ normalize:
   clip_obs: 10.0
   clip_reward: 10.0
 eval:
-  freq: 10000               # env steps
-  episodes: 10
-  seed: 10000               # held-out seeds 10000..10009
+  freq: 50000               # env steps
+  episodes: 20
+  seed: 20000               # validation seeds 20000..20019 pick the best model; the README's
+                            # test table uses 10000..10099

@@ -89,7 +89,7 @@ def test_config_errors_name_the_key():
     with pytest.raises(ScenarioError, match=r"vec_env.*'subproc', 'dummy'.*'threads'"):
         train_ppo.parse_train_config({"vec_env": "threads"})
     shipped = train_ppo.load_train_config()                  # configs/ppo.yaml parses
-    assert shipped.env.id == "fovgym/FovNav-v0"
+    assert shipped.env.id == "fovgym/FovNavRandom-v0" and shipped.vec_env == "dummy"
 
 
 def test_dummy_vec_env_runs_n_envs_in_process_with_their_own_seeds():

@@ -11,7 +11,7 @@ trained:
   num_timesteps: 80000
   seed: 0
   n_envs: 1
-  command: python agents/train_ppo.py --config configs/ppo.yaml --run-dir runs/ppo/rna_both
+  command: python agents/train_ppo.py --config configs/ppo_paper_sim.yaml --run-dir runs/ppo/rna_both
     --steps 200000 --no-progress
   notes: best held-out evaluation (seeds 10000-10009) at 80,000 of a 200,000-step
     budget; training stopped at 80k for time. Wall time 34 min on the shared 2-core

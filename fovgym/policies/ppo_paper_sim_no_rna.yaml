@@ -11,7 +11,7 @@ trained:
   num_timesteps: 40000
   seed: 0
   n_envs: 1
-  command: python agents/train_ppo.py --config configs/ppo.yaml --run-dir runs/ppo/rna_none
+  command: python agents/train_ppo.py --config configs/ppo_paper_sim.yaml --run-dir runs/ppo/rna_none
     --steps 100000 --no-progress --set env.config.observation.rna=none --set name=ppo_paper_sim_no_rna
     --set checkpoint_freq=10000
   notes: 'ablation: env.config.observation.rna=none (--set), 100,000-step budget,
