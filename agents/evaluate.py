@@ -10,7 +10,11 @@ A policy is named by a spec:
 - ``shipped`` (or ``shipped:<name>``): a policy shipped in ``fovgym/policies/``;
 - any of these prefixed with ``label=`` to name the policy in the tables.
 
-Every policy runs one episode per (scenario, seed). A PPO policy gets an env with the
+Without policies the planners and the shipped policies trained for the scenarios' kind
+run (trained on random layouts for ``--scenario random``, else on a fixed scenario).
+
+Every policy runs one episode per (scenario, seed). A PPO policy gets an env with its training env id
+(``FovNav-v0`` for a fixed scenario when it was trained on ``FovNavRandom-v0``) and the
 observation settings it was trained with (the rest of the env config, rewards included,
 is the evaluation's, so returns are comparable); the planners use the evaluation's env.
 
@@ -25,7 +29,9 @@ time to goal (s, successful episodes); the mean return.
 Outputs in ``--out`` (each written atomically): ``summary.csv``, ``summary.json`` (with
 every episode), ``summary.md`` (the Markdown table) and per scenario the figures
 ``trajectories_<scenario>.png`` (every policy's trajectories over the RNA map) and
-``margins_<scenario>.png`` (the four pixel margins over time per policy, first seed).
+``margins_<scenario>.png`` (the four pixel margins over time per policy, first seed);
+with ``--gif`` also ``camera_<scenario>_<policy>.gif`` per policy (the camera view beside
+the top-down map, first seed).
 """
 
 from __future__ import annotations
@@ -51,8 +57,10 @@ if __package__ in (None, ""):                          # run as a script: make `
     sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 import fovgym  # noqa: E402,F401  (registers the envs)
+from fovgym.envs import FOVNAV_ID, FOVNAV_RANDOM_ID  # noqa: E402
 from fovgym.errors import ScenarioError  # noqa: E402
 from fovgym.planners import PLANNERS, NoPathError, RNAPlanner  # noqa: E402
+from fovgym.video import write_gif  # noqa: E402
 
 DEFAULT_ENV = "fovgym/FovNav-v0"
 RANDOM_SCENARIO = "random"
@@ -245,9 +253,13 @@ class Episode:
 
 
 def run_episode(env: gym.Env, policy: Policy, seed: int, label: str, scenario: str,
-                reference_length: float) -> Episode:
-    """Run one episode (reset with ``seed``) and measure it; a NoPathError ends it as a failure."""
+                reference_length: float, frames: list[np.ndarray] | None = None) -> Episode:
+    """Run one episode (reset with ``seed``) and measure it; a NoPathError ends it as a failure.
+    With a ``frames`` list, ``env.render()`` (an ``rgb_array`` env) is appended after the
+    reset and after every step."""
     obs, info = env.reset(seed=seed)
+    record = (lambda: frames.append(env.render())) if frames is not None else (lambda: None)
+    record()
     dt = 1.0 / env.unwrapped.config.world.control_hz
     traj, margins, costs = [info["pose"][:2]], [info["margins"]], []
     ret, steps, error = 0.0, 0, ""
@@ -260,6 +272,7 @@ def run_episode(env: gym.Env, policy: Policy, seed: int, label: str, scenario: s
             traj.append(info_last["pose"][:2])
             margins.append(info_last["margins"])
             costs.append(float(info_last["cost"]))
+            record()
             if terminated or truncated:
                 break
     except NoPathError as exc:
@@ -449,6 +462,20 @@ class EvalResult:
     wall_time_s: float
 
 
+def _file_part(text: str) -> str:
+    """``text`` with every character other than letters, digits, ``-`` and ``_`` as ``_``."""
+    return "".join(c if c.isalnum() or c in "-_" else "_" for c in Path(text).name)
+
+
+def env_id_for(env_id: str, scenario: str) -> str:
+    """The env id to run ``scenario`` with: ``fovgym/FovNavRandom-v0`` is FovNav-v0 on
+    random layouts, so a policy trained there runs a fixed scenario in FovNav-v0 (the other
+    ids run random layouts themselves with ``scenario="random"``)."""
+    if env_id == FOVNAV_RANDOM_ID and scenario != RANDOM_SCENARIO:
+        return FOVNAV_ID
+    return env_id
+
+
 def _env_key(env_id: str, scenario: str, config: Mapping[str, Any]) -> str:
     return json.dumps([env_id, scenario, config], sort_keys=True, default=str)
 
@@ -457,8 +484,10 @@ def evaluate(policies: Sequence[str | PolicySpec], scenarios: Sequence[str] = ("
              seeds: Sequence[int] = tuple(range(10)), out: str | Path = "runs/eval",
              env_id: str = DEFAULT_ENV, env_config: Mapping[str, Any] | None = None,
              planner_kwargs: Mapping[str, Any] | None = None, figures: bool = True,
-             resolution: float = 0.05, verbose: bool = True) -> EvalResult:
-    """Run every policy on every (scenario, seed) and write the outputs (see the module doc)."""
+             resolution: float = 0.05, verbose: bool = True, gif: bool = False) -> EvalResult:
+    """Run every policy on every (scenario, seed) and write the outputs (see the module doc);
+    with ``gif``, also ``camera_<scenario>_<policy>.gif`` (the camera view beside the map,
+    first seed, every second step)."""
     t0 = time.perf_counter()
     out = Path(out)
     specs = [p if isinstance(p, PolicySpec) else parse_policy(p, planner_kwargs) for p in policies]
@@ -475,10 +504,10 @@ def evaluate(policies: Sequence[str | PolicySpec], scenarios: Sequence[str] = ("
             config = dict(base)
             if spec.observation is not None:
                 config["observation"] = spec.observation
-            eid = spec.env_id or env_id
+            eid = env_id_for(spec.env_id or env_id, scenario)
             key = _env_key(eid, scenario, config)
             if key not in envs:
-                envs[key] = gym.make(eid, scenario=scenario, config=config)
+                envs[key] = gym.make(eid, scenario=scenario, config=config, render_mode="rgb_array")
             return envs[key]
 
         for scenario in scenarios:
@@ -488,9 +517,13 @@ def evaluate(policies: Sequence[str | PolicySpec], scenarios: Sequence[str] = ("
             for spec in specs:
                 env = env_for(spec, scenario)
                 policy = spec.build(env)
-                for seed in seeds:
-                    ep = run_episode(env, policy, seed, spec.label, scenario, refs[seed])
+                for i, seed in enumerate(seeds):
+                    frames = [] if gif and i == 0 else None
+                    ep = run_episode(env, policy, seed, spec.label, scenario, refs[seed], frames)
                     scenario_eps.append(ep)
+                    if frames:
+                        name = f"camera_{_file_part(scenario)}_{_file_part(spec.label)}"
+                        outputs[name] = write_gif(frames, out / f"{name}.gif", env.metadata["render_fps"], every=2)
                     if verbose and ep.error:
                         print(f"{spec.label} {scenario} seed {seed}: {ep.error}", file=sys.stderr)
             episodes.extend(scenario_eps)
@@ -538,10 +571,17 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--safety-margin", type=float, default=None, help="RNA planner safety margin, m")
     parser.add_argument("--out", default="runs/eval", help="output folder")
     parser.add_argument("--no-figures", action="store_true", help="skip the figures")
+    parser.add_argument("--gif", action="store_true",
+                        help="also write camera_<scenario>_<policy>.gif (camera view and map, first seed)")
 
 
-def default_policies() -> list[str]:
-    return ["rna_planner", "straight"] + [f"shipped:{n}" for n in shipped_policies()]
+def default_policies(scenarios: Sequence[str] = ("paper_sim",)) -> list[str]:
+    """The planners and the shipped policies trained for these scenarios: those trained on
+    random layouts when ``random`` is among them, else those trained on a fixed scenario."""
+    random = RANDOM_SCENARIO in scenarios
+    shipped = [n for n in shipped_policies()
+               if (find_policy_files(SHIPPED / f"{n}.zip").env.get("scenario") == RANDOM_SCENARIO) == random]
+    return ["rna_planner", "straight"] + [f"shipped:{n}" for n in shipped]
 
 
 def run_from_args(args: argparse.Namespace) -> EvalResult:
@@ -549,9 +589,10 @@ def run_from_args(args: argparse.Namespace) -> EvalResult:
     if env_config is not None and not isinstance(env_config, dict):
         raise ScenarioError("--env-config", "", "expected a mapping of config sections")
     planner_kwargs = {} if args.safety_margin is None else {"safety_margin": args.safety_margin}
-    result = evaluate(args.policies or default_policies(), scenarios=args.scenario or ["paper_sim"],
+    scenarios = args.scenario or ["paper_sim"]
+    result = evaluate(args.policies or default_policies(scenarios), scenarios=scenarios,
                       seeds=parse_seeds(args.seeds), out=args.out, env_id=args.env, env_config=env_config,
-                      planner_kwargs=planner_kwargs, figures=not args.no_figures)
+                      planner_kwargs=planner_kwargs, figures=not args.no_figures, gif=args.gif)
     print(markdown_table(result.rows), end="")
     print(f"wrote {', '.join(str(p) for p in result.outputs.values())} ({result.wall_time_s:.1f} s)")
     return result

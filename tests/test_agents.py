@@ -92,6 +92,33 @@ def test_config_errors_name_the_key():
     assert shipped.env.id == "fovgym/FovNavRandom-v0" and shipped.vec_env == "dummy"
 
 
+def test_write_gif_checks_its_frames(tmp_path):
+    from fovgym.video import write_gif
+    frame = np.zeros((8, 10, 3), np.uint8)
+    with pytest.raises(ValueError, match="at least one frame"):
+        write_gif([], tmp_path / "a.gif", fps=10)
+    with pytest.raises(ValueError, match=r"frames\[1\]"):
+        write_gif([frame, frame[:4]], tmp_path / "a.gif", fps=10)
+    with pytest.raises(ValueError, match="fps"):
+        write_gif([frame], tmp_path / "a.gif", fps=0)
+    assert not list(tmp_path.iterdir())
+    frames = [np.full((8, 10, 3), 40 * i, np.uint8) for i in range(6)]
+    write_gif(frames, tmp_path / "a.gif", fps=10, every=2)                # frames 0, 2, 4 and the last
+    from PIL import Image
+    with Image.open(tmp_path / "a.gif") as gif:
+        assert gif.n_frames == 4 and _gif_duration_ms(gif) == 800
+        gif.seek(3)
+        assert np.asarray(gif.convert("RGB"))[0, 0, 0] == 200
+
+
+def _gif_duration_ms(gif) -> int:
+    total = 0
+    for i in range(gif.n_frames):
+        gif.seek(i)
+        total += gif.info["duration"]
+    return total
+
+
 def test_dummy_vec_env_runs_n_envs_in_process_with_their_own_seeds():
     from stable_baselines3.common.vec_env import DummyVecEnv
     cfg = train_ppo.parse_train_config({**TINY, "n_envs": 2, "vec_env": "dummy"})
@@ -107,7 +134,7 @@ def test_dummy_vec_env_runs_n_envs_in_process_with_their_own_seeds():
 def test_fovgym_eval_writes_all_outputs(tmp_path, capsys):
     out = tmp_path / "eval"
     assert main(["eval", "rna_planner", "straight", "--seeds", "0-1", "--out", str(out),
-                 "--env-config", "{rna: {resolution: 0.1}}"]) == 0
+                 "--env-config", "{rna: {resolution: 0.1}}", "--gif"]) == 0
     printed = capsys.readouterr().out
     assert "| rna_planner | 2 | 100% |" in printed
     for name in ("summary.csv", "summary.json", "summary.md", "trajectories_paper_sim.png", "margins_paper_sim.png"):
@@ -117,6 +144,12 @@ def test_fovgym_eval_writes_all_outputs(tmp_path, capsys):
     straight = next(r for r in data["summary"] if r["policy"] == "straight")
     assert straight["min_margin_px"] < 0 < data["summary"][0]["min_margin_px"]
     assert not list(out.glob(".*tmp*")), "no temporary files left behind"
+    from PIL import Image
+    episode = next(e for e in data["episodes"] if e["policy"] == "straight" and e["seed"] == 0)
+    with Image.open(out / "camera_paper_sim_straight.gif") as gif:       # first seed, every 2nd frame
+        assert gif.size[0] > gif.size[1] > 100 and gif.n_frames > 10     # camera view beside the map
+        kept = episode["steps"] // 2 + 1 + episode["steps"] % 2           # reset frame .. last frame
+        assert _gif_duration_ms(gif) == kept * 200                        # plays in real time (10 Hz)
 
 
 def test_unknown_policy_is_a_clear_error(tmp_path, capsys):
@@ -135,3 +168,20 @@ def test_resume_survives_a_torn_eval_log(tmp_path):
     result = train_ppo.train(longer, run, resume=True)
     assert result.resumed_from == 192 and result.num_timesteps == 256
     assert list(train_ppo.read_eval_log(log)["timesteps"]) == [256]   # history lost, run goes on
+
+
+def test_policies_trained_on_random_layouts_run_fixed_scenarios_in_fovnav():
+    assert evaluate.env_id_for("fovgym/FovNavRandom-v0", "paper_sim") == "fovgym/FovNav-v0"
+    assert evaluate.env_id_for("fovgym/FovNavRandom-v0", "random") == "fovgym/FovNavRandom-v0"
+    assert evaluate.env_id_for("fovgym/FovNavPanTilt-v0", "random") == "fovgym/FovNavPanTilt-v0"
+
+
+@pytest.mark.parametrize("scenarios", [["paper_sim"], ["random"]])
+def test_default_policies_are_the_shipped_ones_trained_for_the_scenario_kind(scenarios):
+    chosen = evaluate.default_policies(scenarios)
+    assert chosen[:2] == ["rna_planner", "straight"]
+    names = [spec.partition(":")[2] for spec in chosen[2:]]
+    assert names, "a shipped policy for each scenario kind"
+    for name in names:
+        trained_on = evaluate.find_policy_files(evaluate.SHIPPED / f"{name}.zip").env["scenario"]
+        assert (trained_on == "random") == (scenarios == ["random"]), name
