@@ -10,9 +10,6 @@ A policy is named by a spec:
 - ``shipped`` (or ``shipped:<name>``): a policy shipped in ``fovgym/policies/``;
 - any of these prefixed with ``label=`` to name the policy in the tables.
 
-Without policies the planners and the shipped policies trained for the scenarios' kind
-run (trained on random layouts for ``--scenario random``, else on a fixed scenario).
-
 Every policy runs one episode per (scenario, seed). A PPO policy gets an env with its training env id
 (``FovNav-v0`` for a fixed scenario when it was trained on ``FovNavRandom-v0``) and the
 observation settings it was trained with (the rest of the env config, rewards included,
@@ -575,13 +572,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="also write camera_<scenario>_<policy>.gif (camera view and map, first seed)")
 
 
-def default_policies(scenarios: Sequence[str] = ("paper_sim",)) -> list[str]:
-    """The planners and the shipped policies trained for these scenarios: those trained on
-    random layouts when ``random`` is among them, else those trained on a fixed scenario."""
-    random = RANDOM_SCENARIO in scenarios
-    shipped = [n for n in shipped_policies()
-               if (find_policy_files(SHIPPED / f"{n}.zip").env.get("scenario") == RANDOM_SCENARIO) == random]
-    return ["rna_planner", "straight"] + [f"shipped:{n}" for n in shipped]
+def default_policies() -> list[str]:
+    return ["rna_planner", "straight"] + [f"shipped:{n}" for n in shipped_policies()]
 
 
 def run_from_args(args: argparse.Namespace) -> EvalResult:
@@ -589,8 +581,7 @@ def run_from_args(args: argparse.Namespace) -> EvalResult:
     if env_config is not None and not isinstance(env_config, dict):
         raise ScenarioError("--env-config", "", "expected a mapping of config sections")
     planner_kwargs = {} if args.safety_margin is None else {"safety_margin": args.safety_margin}
-    scenarios = args.scenario or ["paper_sim"]
-    result = evaluate(args.policies or default_policies(scenarios), scenarios=scenarios,
+    result = evaluate(args.policies or default_policies(), scenarios=args.scenario or ["paper_sim"],
                       seeds=parse_seeds(args.seeds), out=args.out, env_id=args.env, env_config=env_config,
                       planner_kwargs=planner_kwargs, figures=not args.no_figures, gif=args.gif)
     print(markdown_table(result.rows), end="")

@@ -174,14 +174,3 @@ def test_policies_trained_on_random_layouts_run_fixed_scenarios_in_fovnav():
     assert evaluate.env_id_for("fovgym/FovNavRandom-v0", "paper_sim") == "fovgym/FovNav-v0"
     assert evaluate.env_id_for("fovgym/FovNavRandom-v0", "random") == "fovgym/FovNavRandom-v0"
     assert evaluate.env_id_for("fovgym/FovNavPanTilt-v0", "random") == "fovgym/FovNavPanTilt-v0"
-
-
-@pytest.mark.parametrize("scenarios", [["paper_sim"], ["random"]])
-def test_default_policies_are_the_shipped_ones_trained_for_the_scenario_kind(scenarios):
-    chosen = evaluate.default_policies(scenarios)
-    assert chosen[:2] == ["rna_planner", "straight"]
-    names = [spec.partition(":")[2] for spec in chosen[2:]]
-    assert names, "a shipped policy for each scenario kind"
-    for name in names:
-        trained_on = evaluate.find_policy_files(evaluate.SHIPPED / f"{name}.zip").env["scenario"]
-        assert (trained_on == "random") == (scenarios == ["random"]), name
