@@ -7,7 +7,8 @@ and where it came from (run directory, which model, step count, seed, wall time,
 training config's command line), each file atomically.
 
 ``--which`` picks the model: ``final`` (final_model.zip), ``best`` (eval/best_model.zip:
-the best held-out evaluation) or ``latest`` (the newest complete checkpoint).
+the best held-out evaluation), ``latest`` (the newest complete checkpoint) or ``step:N``
+(the complete checkpoint at N steps, e.g. one picked on validation seeds).
 """
 
 from __future__ import annotations
@@ -24,19 +25,28 @@ import yaml
 if __package__ in (None, ""):
     sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from agents.train_ppo import CONFIG_FILE, latest_checkpoint, model_bytes, write_atomic  # noqa: E402
+from agents.train_ppo import CONFIG_FILE, checkpoint_at, latest_checkpoint, model_bytes, write_atomic  # noqa: E402
 
 POLICIES = Path(__file__).resolve().parent.parent / "fovgym" / "policies"
 
 
 def _pick(run_dir: Path, which: str) -> tuple[Path, Path]:
+    """(model, stats) of ``which``: final, best, latest or ``step:N`` (the checkpoint at N steps)."""
     if which == "final":
         return run_dir / "final_model.zip", run_dir / "vecnormalize.pkl"
     if which == "best":
         return run_dir / "eval" / "best_model.zip", run_dir / "eval" / "best_vecnormalize.pkl"
-    found = latest_checkpoint(run_dir)
+    if which == "latest":
+        found = latest_checkpoint(run_dir)
+        if found is None:
+            raise FileNotFoundError(f"{run_dir}: no complete checkpoint")
+        return found.model, found.stats
+    kind, _, steps = which.partition(":")
+    if kind != "step" or not steps.isdigit():
+        raise ValueError(f"--which: expected final, best, latest or step:N, got {which!r}")
+    found = checkpoint_at(run_dir, int(steps))
     if found is None:
-        raise FileNotFoundError(f"{run_dir}: no complete checkpoint")
+        raise FileNotFoundError(f"{run_dir}: no complete checkpoint at {int(steps)} steps")
     return found.model, found.stats
 
 
@@ -76,13 +86,13 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("run_dir", type=Path)
     parser.add_argument("--name", required=True, help="policy name (file stem in fovgym/policies/)")
-    parser.add_argument("--which", choices=("final", "best", "latest"), default="best")
+    parser.add_argument("--which", default="best", help="final, best, latest or step:N (default best)")
     parser.add_argument("--out", type=Path, default=POLICIES)
     parser.add_argument("--notes", default="", help="free text stored with the policy")
     args = parser.parse_args(argv)
     try:
         info = ship(args.run_dir, args.name, args.which, args.out, args.notes)
-    except FileNotFoundError as exc:
+    except (FileNotFoundError, ValueError) as exc:
         print(f"ship_policy: {exc}", file=sys.stderr)
         return 2
     print(f"shipped {args.out / args.name}.zip ({info['trained']['num_timesteps']} steps, {args.which})")

@@ -439,6 +439,11 @@ def _manifest_ok(manifest_path: Path) -> Checkpoint | None:
         return None
 
 
+def checkpoint_at(run_dir: Path, num_timesteps: int) -> Checkpoint | None:
+    """The complete checkpoint of ``run_dir`` at ``num_timesteps`` steps, or None."""
+    return _manifest_ok(Path(run_dir) / CHECKPOINTS / f"step_{num_timesteps:010d}.json")
+
+
 def latest_checkpoint(run_dir: Path) -> Checkpoint | None:
     """The newest complete checkpoint of ``run_dir`` (half-written ones are skipped), or None."""
     folder = Path(run_dir) / CHECKPOINTS

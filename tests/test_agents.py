@@ -66,6 +66,11 @@ def test_ppo_trains_checkpoints_resumes_and_evaluates(tmp_path):
     files = evaluate.find_policy_files(tmp_path / "policies" / "tiny.zip")
     assert files.stats.name == "tiny.vecnormalize.pkl" and files.env["scenario"] == "paper_sim"
     assert files.model.stat().st_size < (run / "final_model.zip").stat().st_size
+    assert ship(run, "at128", "step:128", out=tmp_path / "policies")["trained"]["num_timesteps"] == 128
+    with pytest.raises(FileNotFoundError, match="no complete checkpoint at 100 steps"):
+        ship(run, "x", "step:100", out=tmp_path / "policies")
+    with pytest.raises(ValueError, match="final, best, latest or step:N"):
+        ship(run, "x", "newest", out=tmp_path / "policies")
     rna = result.rows[1]
     assert rna["success_rate"] == 1.0 and rna["min_margin_px"] > 0 and rna["spl"] == pytest.approx(1.0, abs=0.1)
 
