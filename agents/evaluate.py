@@ -25,8 +25,9 @@ time to goal (s, successful episodes); the mean return.
 
 Outputs in ``--out`` (each written atomically): ``summary.csv``, ``summary.json`` (with
 every episode), ``summary.md`` (the Markdown table) and per scenario the figures
-``trajectories_<scenario>.png`` (every policy's trajectories over the RNA map) and
-``margins_<scenario>.png`` (the four pixel margins over time per policy, first seed);
+``trajectories_<scenario>.png`` (every policy's trajectories over the RNA map; for random
+layouts one small map each for the first six seeds whose straight line crosses RNA) and ``margins_<scenario>.png``
+(the four pixel margins over time per policy, first seed; fixed scenarios only);
 with ``--gif`` also ``camera_<scenario>_<policy>.gif`` per policy (the camera view beside
 the top-down map, first seed).
 """
@@ -415,6 +416,32 @@ def trajectory_figure(scenario, episodes: Sequence[Episode], path: Path, resolut
     return rna_map(scenario, exact_rna(scenario, resolution=resolution), analytic_rna(scenario), path, paths=paths)
 
 
+LAYOUT_PANELS = 6
+"""Random layouts in ``trajectories_random.png``."""
+
+
+def layouts_trajectory_figure(env: gym.Env, episodes: Sequence[Episode], seeds: Sequence[int], path: Path) -> Path:
+    """Every policy's trajectory on random layouts, one small map each: the first
+    :data:`LAYOUT_PANELS` seeds whose straight start-goal segment crosses RNA (the layouts
+    where policies differ), then the other seeds in order if there are too few."""
+    from fovgym.layouts import crosses
+    from fovgym.plots import layouts_figure
+    crossing, clear = [], []
+    for seed in seeds:
+        env.reset(seed=seed)                      # the seed's layout (start, goal, markers)
+        sc, region = env.unwrapped.scenario, env.unwrapped.region
+        meets = bool(crosses(region, np.array([sc.start[:2]]), np.array([sc.goal]))[0])
+        (crossing if meets else clear).append((seed, sc, region))
+        if len(crossing) == LAYOUT_PANELS:
+            break
+    chosen = (crossing + clear)[:LAYOUT_PANELS]
+    panels = [(sc, region, {e.policy: e.trajectory for e in episodes if e.seed == seed and len(e.trajectory)})
+              for seed, sc, region in chosen]
+    names = ", ".join(str(seed) for seed, _, _ in chosen)
+    return layouts_figure(panels, path, title=f"random layouts whose straight start-goal line crosses RNA "
+                                                 f"(seeds {names}): trajectories")
+
+
 def margins_figure(episodes: Sequence[Episode], path: Path, width: int, height: int, title: str = "") -> Path:
     """The four pixel margins over time, one panel per policy (like the paper's Fig. 8(c, d))."""
     import matplotlib
@@ -525,8 +552,8 @@ def evaluate(policies: Sequence[str | PolicySpec], scenarios: Sequence[str] = ("
                         print(f"{spec.label} {scenario} seed {seed}: {ep.error}", file=sys.stderr)
             episodes.extend(scenario_eps)
             if figures and scenario == RANDOM_SCENARIO:
-                if verbose:
-                    print("random layouts: no trajectory/margin figures (one map per layout)", file=sys.stderr)
+                outputs["trajectories_random"] = layouts_trajectory_figure(
+                    ref_env, scenario_eps, seeds, out / "trajectories_random.png")
             elif figures:
                 sc = ref_env.unwrapped.scenario
                 name = sc.name

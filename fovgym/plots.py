@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Mapping, Sequence
 
 import matplotlib
 
@@ -79,7 +80,47 @@ def rna_map(scenario: Scenario, exact: RNARegion, analytic: RNARegion | None, pa
     ax.set_ylabel("y (m)")
     ax.set_title(f"{scenario.name}: RNA on the plane z = {scenario.camera.mount_height:g} m")
     ax.legend(loc="upper right", fontsize=7, framealpha=0.85)
-    fig.tight_layout()
+    return _save(fig, path)
+
+
+def layouts_figure(panels: Sequence[tuple[Scenario, RNARegion, Mapping[str, np.ndarray]]], path: Path,
+                   title: str = "", columns: int = 3) -> Path:
+    """Small multiples, one panel per layout: its RNA (grey), markers, start, goal and each
+    policy's trajectory {label: (K, 2) world xy, m}, one colour per label across panels."""
+    if not panels:
+        raise ValueError("panels: expected at least one (scenario, region, paths) panel")
+    labels = list(dict.fromkeys(label for _, _, paths in panels for label in paths))
+    colours = dict(zip(labels, PATH_COLOURS))
+    rows = -(-len(panels) // columns)
+    fig, axes = plt.subplots(rows, columns, figsize=(3.6 * columns, 3.6 * rows + 0.8), dpi=100, squeeze=False)
+    for ax in axes.flat[len(panels):]:
+        ax.set_visible(False)
+    for ax, (scenario, region, paths) in zip(axes.flat, panels):
+        for ring in _rings(region.rna):
+            ax.fill(ring[:, 0], ring[:, 1], color="0.75", lw=0)
+        draw_scene(ax, scenario)
+        for label, xy in paths.items():
+            ax.plot(xy[:, 0], xy[:, 1], lw=1.6, color=colours.get(label, "black"))
+        xmin, ymin, xmax, ymax = scenario.workspace
+        ax.set_xlim(xmin, xmax)
+        ax.set_ylim(ymin, ymax)
+        ax.set_aspect("equal")
+        ax.set_title(scenario.name, fontsize=8)
+        ax.tick_params(labelsize=7)
+    handles = [plt.Line2D([], [], color=colours[label], lw=2) for label in labels]
+    handles += [plt.Rectangle((0, 0), 1, 1, color="0.75"),
+                plt.Line2D([], [], marker="*", color="green", ms=10, ls=""),
+                plt.Line2D([], [], marker="*", color="crimson", ms=10, ls="")]
+    fig.legend(handles, labels + ["RNA", "start", "goal"], loc="lower center", ncol=len(handles), fontsize=8,
+               frameon=False)
+    if title:
+        fig.suptitle(title, fontsize=10)
+    fig.tight_layout(rect=(0, 0.05, 1, 1))
+    return _save(fig, path)
+
+
+def _save(fig, path: Path) -> Path:
+    """Save ``fig`` to ``path`` through a temporary file (never half-written) and close it."""
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(f".{path.name}.tmp.png")
     fig.savefig(tmp)

@@ -179,3 +179,19 @@ def test_policies_trained_on_random_layouts_run_fixed_scenarios_in_fovnav():
     assert evaluate.env_id_for("fovgym/FovNavRandom-v0", "paper_sim") == "fovgym/FovNav-v0"
     assert evaluate.env_id_for("fovgym/FovNavRandom-v0", "random") == "fovgym/FovNavRandom-v0"
     assert evaluate.env_id_for("fovgym/FovNavPanTilt-v0", "random") == "fovgym/FovNavPanTilt-v0"
+
+
+def test_shipped_policy_on_random_layouts_with_the_layout_figure(tmp_path):
+    result = evaluate.evaluate(["shipped:ppo_random", "straight"], scenarios=["random"], seeds=range(10_000, 10_008),
+                               out=tmp_path, env_id="fovgym/FovNavRandom-v0",
+                               env_config={"layout": {"pool_size": 4}}, verbose=False)
+    ppo, straight = result.rows
+    assert ppo["policy"] == "ppo:ppo_random" and ppo["episodes"] == 8
+    assert ppo["success_rate"] >= 0.75 and ppo["in_view_fraction"] > straight["in_view_fraction"]
+    assert (tmp_path / "trajectories_random.png").stat().st_size > 20_000
+
+
+def test_layouts_figure_needs_a_panel(tmp_path):
+    from fovgym.plots import layouts_figure
+    with pytest.raises(ValueError, match="at least one"):
+        layouts_figure([], tmp_path / "x.png")
