@@ -370,15 +370,16 @@ def _write_text_atomic(path: Path, text: str) -> None:
         tmp.unlink(missing_ok=True)         # only left over when the write failed
 
 
-def _json_safe(value: Any) -> Any:
+def json_safe(value: Any) -> Any:
+    """``value`` with numpy scalars as Python numbers and non-finite floats as None (strict JSON)."""
     if isinstance(value, float) and not math.isfinite(value):
         return None
     if isinstance(value, dict):
-        return {k: _json_safe(v) for k, v in value.items()}
+        return {k: json_safe(v) for k, v in value.items()}
     if isinstance(value, (list, tuple)):
-        return [_json_safe(v) for v in value]
+        return [json_safe(v) for v in value]
     if isinstance(value, (np.floating, np.integer, np.bool_)):
-        return _json_safe(value.item())
+        return json_safe(value.item())
     return value
 
 
@@ -392,7 +393,7 @@ def write_outputs(out: Path, rows: Sequence[Mapping[str, Any]], episodes: Sequen
     paths = {"csv": out / "summary.csv", "json": out / "summary.json", "md": out / "summary.md"}
     _write_text_atomic(paths["csv"], buffer.getvalue())
     payload = {"meta": dict(meta), "summary": list(rows), "episodes": [e.record() for e in episodes]}
-    _write_text_atomic(paths["json"], json.dumps(_json_safe(payload), indent=2))
+    _write_text_atomic(paths["json"], json.dumps(json_safe(payload), indent=2))
     _write_text_atomic(paths["md"], markdown_table(rows))
     return paths
 

@@ -163,7 +163,7 @@ class TrainConfig:
         vec_env: how more than one env runs: ``subproc`` or ``dummy`` (:class:`VecEnvKind`).
     """
 
-    name: str = "ppo_paper_sim"
+    name: str = "ppo"
     seed: int = 0
     total_timesteps: int = 200_000
     n_envs: int = 2
@@ -444,14 +444,16 @@ def checkpoint_at(run_dir: Path, num_timesteps: int) -> Checkpoint | None:
     return _manifest_ok(Path(run_dir) / CHECKPOINTS / f"step_{num_timesteps:010d}.json")
 
 
+def complete_checkpoints(run_dir: Path) -> list[Checkpoint]:
+    """The complete checkpoints of ``run_dir`` (half-written ones are skipped), oldest first."""
+    found = (_manifest_ok(m) for m in sorted((Path(run_dir) / CHECKPOINTS).glob("step_*.json")))
+    return [c for c in found if c is not None]
+
+
 def latest_checkpoint(run_dir: Path) -> Checkpoint | None:
     """The newest complete checkpoint of ``run_dir`` (half-written ones are skipped), or None."""
-    folder = Path(run_dir) / CHECKPOINTS
-    for manifest in sorted(folder.glob("step_*.json"), reverse=True):
-        found = _manifest_ok(manifest)
-        if found is not None:
-            return found
-    return None
+    complete = complete_checkpoints(run_dir)
+    return complete[-1] if complete else None
 
 
 # ================================================================================ callbacks

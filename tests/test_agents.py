@@ -58,6 +58,13 @@ def test_ppo_trains_checkpoints_resumes_and_evaluates(tmp_path):
     assert labels == ["ppo", "rna_planner"]
     assert (tmp_path / "eval" / "summary.md").read_text().count("\n") == 4
 
+    # picking on validation seeds: every complete checkpoint evaluated, the torn one skipped
+    chosen = agents_module("pick_checkpoint").pick(run, seeds=[7], env_config=FAST_ENV, verbose=False)
+    assert [r["num_timesteps"] for r in chosen["rows"]] == [64, 128, 192, 256]
+    assert chosen["num_timesteps"] in (64, 128, 192, 256)
+    assert json.loads((run / "pick" / "pick.json").read_text())["num_timesteps"] == chosen["num_timesteps"]
+    assert (run / "pick" / "summary.md").read_text().count("step:") == 4
+
     # shipping: model without optimizer state, stats and env settings found beside the zip
     ship = agents_module("ship_policy").ship
     info = ship(run, "tiny", "final", out=tmp_path / "policies")
@@ -95,6 +102,15 @@ def test_config_errors_name_the_key():
         train_ppo.parse_train_config({"vec_env": "threads"})
     shipped = train_ppo.load_train_config()                  # configs/ppo.yaml parses
     assert shipped.env.id == "fovgym/FovNavRandom-v0" and shipped.vec_env == "dummy"
+
+
+def test_pick_prefers_all_in_view_successes_then_steps_in_view_then_fewer_steps():
+    key = agents_module("pick_checkpoint").pick_key
+    rows = [{"success_in_view_rate": 0.9, "in_view_fraction": 0.99, "num_timesteps": 300},
+            {"success_in_view_rate": 0.95, "in_view_fraction": 0.97, "num_timesteps": 900},
+            {"success_in_view_rate": 0.95, "in_view_fraction": 0.98, "num_timesteps": 1200},
+            {"success_in_view_rate": 0.95, "in_view_fraction": 0.98, "num_timesteps": 600}]
+    assert max(rows, key=key)["num_timesteps"] == 600
 
 
 def test_write_gif_checks_its_frames(tmp_path):
