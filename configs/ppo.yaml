@@ -24,6 +24,9 @@ env:
       out_of_view: 3.0      # full speed progress pays +1 per step, so with the defaults cutting
       low_margin: 0.5       # through RNA while losing one of five points still pays
       in_rna: 2.0
+    layout:
+      pool_size: 256        # marker layouts trained on (the env's default pool is 32): more
+                            # layouts generalise better to unseen ones; ~3.5 MB each in memory
 ppo:
   learning_rate: 0.0003
   n_steps: 512              # per env (2,048 per update)
