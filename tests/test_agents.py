@@ -140,12 +140,13 @@ def _gif_duration_ms(gif) -> int:
     return total
 
 
-def test_dummy_vec_env_runs_n_envs_in_process_with_their_own_seeds():
-    from stable_baselines3.common.vec_env import DummyVecEnv
-    cfg = train_ppo.parse_train_config({**TINY, "n_envs": 2, "vec_env": "dummy"})
+@pytest.mark.parametrize("kind", ["dummy", "subproc"])
+def test_vec_env_kinds_run_n_envs_with_their_own_seeds(kind):
+    from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
+    cfg = train_ppo.parse_train_config({**TINY, "n_envs": 2, "vec_env": kind})
     venv = train_ppo.make_vec_env(cfg)
     try:
-        assert isinstance(venv, DummyVecEnv) and venv.num_envs == 2
+        assert isinstance(venv, {"dummy": DummyVecEnv, "subproc": SubprocVecEnv}[kind]) and venv.num_envs == 2
         obs = venv.reset()
         assert not np.array_equal(obs["state"][0], obs["state"][1])   # seeds 3 and 4: other start noise
     finally:
