@@ -8,21 +8,24 @@ env:
       out_of_view: 3.0
       low_margin: 0.5
       in_rna: 2.0
+    layout:
+      pool_size: 256
   max_episode_steps: null
 trained:
-  run_dir: runs/ppo/ppo_random
-  model: step:300000
-  num_timesteps: 300000
+  run_dir: runs/ppo/ppo_random256
+  model: step:1100000
+  num_timesteps: 1100000
   seed: 0
   n_envs: 4
   commands:
-  - python agents/train_ppo.py --config configs/ppo.yaml --no-progress
-  wall_time_total_s: 1405.25
-  steps_per_s: 1068.3
-  notes: checkpoint at 300,000 of the 1,500,000-step run, picked on validation seeds
-    20000-20099 (highest rate of successes with every point in view at every step
-    over the 15 checkpoints; ties by steps in view); the test seeds 10000-10099 were
-    not used for the pick
+  - python agents/train_ppo.py --config configs/ppo.yaml --no-progress --run-dir runs/ppo/ppo_random256
+  wall_time_total_s: 2417.58
+  steps_per_s: 620.9
+  notes: 'checkpoint at 1,100,000 of the 1,500,000-step run (wall time to it ~2,030
+    s of 2,418 s, two runs sharing the 2-core machine), picked with agents/pick_checkpoint.py
+    runs/ppo/ppo_random256 --env-config ''{layout: {pool_seed: 2}}'': validation seeds
+    20000-20099 on 32 layouts the run never saw; the test seeds 10000-10099 were not
+    used for the pick'
 ppo:
   learning_rate: 0.0003
   n_steps: 512

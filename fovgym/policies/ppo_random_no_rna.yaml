@@ -8,20 +8,23 @@ env:
       out_of_view: 3.0
       low_margin: 0.5
       in_rna: 2.0
+    layout:
+      pool_size: 256
   max_episode_steps: null
 trained:
-  run_dir: runs/ppo/ppo_random_no_rna
-  model: step:1100000
-  num_timesteps: 1100000
+  run_dir: runs/ppo/ppo_random256_no_rna
+  model: step:1200000
+  num_timesteps: 1200000
   seed: 0
   n_envs: 4
   commands:
   - python agents/train_ppo.py --config configs/ppo.yaml --set env.config.observation.rna=none
-    --set name=ppo_random_no_rna --no-progress
-  wall_time_total_s: 1366.56
-  steps_per_s: 1098.5
-  notes: 'ablation: the same training with observation.rna none; checkpoint at 1,100,000
-    of 1,500,000 steps, picked by the same rule on validation seeds 20000-20099'
+    --set name=ppo_random256_no_rna --no-progress --run-dir runs/ppo/ppo_random256_no_rna
+  wall_time_total_s: 2350.64
+  steps_per_s: 638.6
+  notes: 'ablation: the same training with observation.rna none; checkpoint at 1,200,000
+    of 1,500,000 steps picked by the same rule (agents/pick_checkpoint.py runs/ppo/ppo_random256_no_rna
+    --env-config ''{layout: {pool_seed: 2}}'')'
 ppo:
   learning_rate: 0.0003
   n_steps: 512
