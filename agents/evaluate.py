@@ -10,9 +10,9 @@ A policy is named by a spec:
 - ``shipped`` (or ``shipped:<name>``): a policy shipped in ``fovgym/policies/``;
 - any of these prefixed with ``label=`` to name the policy in the tables.
 
-Every policy runs one episode per (scenario, seed). A PPO policy gets an env with its training env id
-(``FovNav-v0`` for a fixed scenario when it was trained on ``FovNavRandom-v0``) and the
-observation settings it was trained with (the rest of the env config, rewards included,
+Every policy runs one episode per (scenario, seed). A PPO policy gets an env with its
+training env id (``FovNav-v0`` for a fixed scenario when it was trained on
+``FovNavRandom-v0``) and the observation settings it was trained with (the rest of the env config, rewards included,
 is the evaluation's, so returns are comparable); the planners use the evaluation's env.
 
 Per policy (over all episodes): success rate; collision rate (a collision or leaving the
@@ -26,8 +26,9 @@ time to goal (s, successful episodes); the mean return.
 Outputs in ``--out`` (each written atomically): ``summary.csv``, ``summary.json`` (with
 every episode), ``summary.md`` (the Markdown table) and per scenario the figures
 ``trajectories_<scenario>.png`` (every policy's trajectories over the RNA map; for random
-layouts one small map each for the first six seeds whose straight line crosses RNA) and ``margins_<scenario>.png``
-(the four pixel margins over time per policy, first seed; fixed scenarios only);
+layouts one small map each for the first six seeds whose straight line crosses RNA) and
+``margins_<scenario>.png`` (the four pixel margins over time per policy, first seed;
+fixed scenarios only);
 with ``--gif`` also ``camera_<scenario>_<policy>.gif`` per policy (the camera view beside
 the top-down map, first seed).
 """

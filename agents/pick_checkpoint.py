@@ -24,6 +24,7 @@ if __package__ in (None, ""):                          # run as a script: make `
 
 from agents.evaluate import RANDOM_SCENARIO, evaluate, json_safe, markdown_table, parse_seeds  # noqa: E402
 from agents.train_ppo import CONFIG_FILE, complete_checkpoints, write_atomic  # noqa: E402
+from fovgym.envs import FOVNAV_ID, FOVNAV_RANDOM_ID  # noqa: E402
 from fovgym.errors import ScenarioError  # noqa: E402
 
 
@@ -56,9 +57,10 @@ def pick(run_dir: str | Path, seeds: Sequence[int] = tuple(range(20_000, 20_100)
         raise FileNotFoundError(f"{run_dir}: no complete checkpoint")
     steps = [c.num_timesteps for c in checkpoints]
     specs = [f"step:{c.num_timesteps}={c.model}" for c in checkpoints]
-    scenario = env.get("scenario") or RANDOM_SCENARIO
+    env_id = env.get("id", FOVNAV_ID)
+    scenario = env.get("scenario") or (RANDOM_SCENARIO if env_id == FOVNAV_RANDOM_ID else "paper_sim")
     out = run_dir / "pick"
-    result = evaluate(specs, scenarios=[scenario], seeds=seeds, out=out, env_id=env.get("id", "fovgym/FovNav-v0"),
+    result = evaluate(specs, scenarios=[scenario], seeds=seeds, out=out, env_id=env_id,
                       env_config=env_config, figures=False, verbose=verbose)
     rows = [{**row, "num_timesteps": n} for row, n in zip(result.rows, steps)]
     best = max(rows, key=pick_key)
