@@ -5,8 +5,9 @@
 # overrides: --set key.path=value. The paper_sim recipe is configs/ppo_paper_sim.yaml.
 name: ppo_random
 seed: 0
-total_timesteps: 1500000    # env steps over all envs: 23 min at ~1,070 steps/s with two runs side by
-                            # side on the 2-core project machine (32 layouts; 40 min with evaluations too)
+total_timesteps: 1500000    # env steps over all envs: 23 min (~1,070 steps/s) for two 32-layout runs
+                            # side by side on the 2-core project machine; the shipped 256-layout
+                            # runs took 40 min sharing it with evaluations as well
 n_envs: 4
 vec_env: dummy              # 4 envs in this process: 1,500 steps/s on the 2-core project
                             # machine, against 940 with one env (subproc pays per-step IPC)
