@@ -80,6 +80,7 @@ def rna_map(scenario: Scenario, exact: RNARegion, analytic: RNARegion | None, pa
     ax.set_ylabel("y (m)")
     ax.set_title(f"{scenario.name}: RNA on the plane z = {scenario.camera.mount_height:g} m")
     ax.legend(loc="upper right", fontsize=7, framealpha=0.85)
+    fig.tight_layout()
     return _save(fig, path)
 
 
