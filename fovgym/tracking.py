@@ -24,7 +24,7 @@ import numpy as np
 
 from fovgym.rna import cache
 from fovgym.scenario import CameraSpec, Scenario
-from fovgym.visibility import best_view
+from fovgym.visibility import BEST_VIEW_VERSION, best_view
 
 ViewFunction = Callable[[np.ndarray], "tuple[float, float]"]
 """Optical centre (3,) world m -> best (world pan, tilt), rad."""
@@ -33,7 +33,7 @@ FIELD_RESOLUTION = 0.1
 """Grid step of the best-view field, m."""
 FIELD_PADDING = 0.5
 """How far the field reaches beyond the workspace, m."""
-_CACHE_VERSION = "bv1"  # bump when best_view changes its answers
+_CACHE_VERSION = "bv1"  # bump when the field's format changes (best_view changes: BEST_VIEW_VERSION)
 _MEMORY: dict[str, "BestViewField"] = {}
 
 
@@ -53,7 +53,7 @@ class BestViewField:
     @classmethod
     def for_scenario(cls, scenario: Scenario, resolution: float = FIELD_RESOLUTION) -> "BestViewField":
         """The field of ``scenario`` (camera and markers), cached by their content hash."""
-        key = f"{scenario.content_hash()}-{resolution:.6g}-{_CACHE_VERSION}"
+        key = f"{scenario.content_hash()}-{resolution:.6g}-{_CACHE_VERSION}-best_view{BEST_VIEW_VERSION}"
         hit = _MEMORY.get(key)
         if hit is None:
             stored = cache.load("bestview", key)

@@ -38,6 +38,10 @@ from fovgym.scenario import CameraSpec
 
 VERY_NEGATIVE_PX = -1.0e6
 """Margin reported where no tilt can put every point in front of the camera."""
+BEST_VIEW_VERSION = 2
+"""Bump whenever best_view's answers change: the disk caches of what is computed from it
+(exact regions, best-view fields) key on it, so older entries are recomputed, not reused.
+2: float32 per-tilt passes and 10 scan halvings per pan-scan sample."""
 
 _TILT_BISECTIONS = 19
 _PAN_SCAN = 20

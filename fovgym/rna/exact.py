@@ -30,7 +30,7 @@ from scipy.interpolate import RegularGridInterpolator
 from fovgym.rna import cache
 from fovgym.rna.region import RNARegion
 from fovgym.scenario import CameraSpec, Scenario, check_scenario
-from fovgym.visibility import best_view
+from fovgym.visibility import BEST_VIEW_VERSION, best_view
 
 COARSE = 4
 """Fine cells per coarse cell along each axis."""
@@ -169,7 +169,7 @@ def exact_rna(scenario: Scenario, resolution: float = 0.05, use_cache: bool = Tr
                          f"{scenario.workspace}; expected at most {MAX_GRID_NODES:,}, i.e. a resolution of "
                          f"at least about {finest:.3g} m")
     start = time.perf_counter()
-    key = f"{scenario.content_hash()}-{resolution:.6g}-{_CACHE_VERSION}"
+    key = f"{scenario.content_hash()}-{resolution:.6g}-{_CACHE_VERSION}-best_view{BEST_VIEW_VERSION}"
     if use_cache:
         hit = _MEMORY.get(key)
         if hit is None:
