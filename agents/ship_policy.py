@@ -1,103 +1,12 @@
-"""Copy a trained PPO policy into the package: ``python agents/ship_policy.py RUN_DIR --name NAME``.
+"""``python agents/ship_policy.py --help``: the same as ``fovgym ship`` (:mod:`fovgym.rl.commands`).
 
-Writes ``fovgym/policies/<NAME>.zip`` (the model without its optimizer state, which only
-training needs), ``<NAME>.vecnormalize.pkl`` (the observation normalisation stats) and
-``<NAME>.yaml``: the env settings it was trained with (read by ``agents/evaluate.py``),
-and where it came from (run directory, which model, step count, seed, wall time, the
-training config's command line), each file atomically.
-
-``--which`` picks the model: ``final`` (final_model.zip), ``best`` (eval/best_model.zip:
-the best held-out evaluation), ``latest`` (the newest complete checkpoint) or ``step:N``
-(the complete checkpoint at N steps, e.g. one picked on validation seeds).
+A thin entry point: the code lives in the package (:mod:`fovgym.rl`), so it works from
+any install of fovgym.
 """
 
-from __future__ import annotations
-
-import argparse
-import json
-import shutil
 import sys
-from pathlib import Path
-from typing import Any
 
-import yaml
-
-if __package__ in (None, ""):
-    sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
-
-from agents.train_ppo import CONFIG_FILE, checkpoint_at, latest_checkpoint, model_bytes, write_atomic  # noqa: E402
-
-POLICIES = Path(__file__).resolve().parent.parent / "fovgym" / "policies"
-
-
-def _pick(run_dir: Path, which: str) -> tuple[Path, Path]:
-    """(model, stats) of ``which``: final, best, latest or ``step:N`` (the checkpoint at N steps)."""
-    if which == "final":
-        return run_dir / "final_model.zip", run_dir / "vecnormalize.pkl"
-    if which == "best":
-        return run_dir / "eval" / "best_model.zip", run_dir / "eval" / "best_vecnormalize.pkl"
-    if which == "latest":
-        found = latest_checkpoint(run_dir)
-        if found is None:
-            raise FileNotFoundError(f"{run_dir}: no complete checkpoint")
-        return found.model, found.stats
-    kind, _, steps = which.partition(":")
-    if kind != "step" or not steps.isdigit():
-        raise ValueError(f"--which: expected final, best, latest or step:N, got {which!r}")
-    found = checkpoint_at(run_dir, int(steps))
-    if found is None:
-        raise FileNotFoundError(f"{run_dir}: no complete checkpoint at {int(steps)} steps")
-    return found.model, found.stats
-
-
-def ship(run_dir: Path, name: str, which: str = "best", out: Path = POLICIES, notes: str = "") -> dict[str, Any]:
-    """Copy the chosen model of ``run_dir`` into ``out`` as ``name``; returns the provenance."""
-    from stable_baselines3 import PPO
-    model_path, stats_path = _pick(run_dir, which)
-    for path in (model_path, stats_path):
-        if not path.is_file():
-            raise FileNotFoundError(f"{path}: missing (pick another --which)")
-    model = PPO.load(str(model_path), device="cpu")
-    optimizer = model.policy.optimizer
-    model.policy.optimizer = type(optimizer)(model.policy.parameters(), **optimizer.defaults)   # empty state
-    config = yaml.safe_load((run_dir / CONFIG_FILE).read_text())
-    summary_path = run_dir / "summary.json"
-    summary = json.loads(summary_path.read_text()) if summary_path.is_file() else {}
-    provenance = {
-        "env": config["env"],
-        "trained": {"run_dir": str(run_dir), "model": which, "num_timesteps": int(model.num_timesteps),
-                    "seed": config.get("seed"), "n_envs": config.get("n_envs"),
-                    "commands": summary.get("commands") or [f"(not recorded) python agents/train_ppo.py "
-                                                            f"--run-dir {run_dir} --config <the run's config.yaml>"],
-                    **({k: summary[k] for k in ("wall_time_total_s", "steps_per_s") if k in summary}),
-                    "notes": notes},
-        "ppo": config.get("ppo", {}),
-    }
-    out.mkdir(parents=True, exist_ok=True)
-    write_atomic(out / f"{name}.zip", model_bytes(model))
-    tmp = out / f".{name}.vecnormalize.pkl.tmp"
-    shutil.copyfile(stats_path, tmp)
-    tmp.replace(out / f"{name}.vecnormalize.pkl")
-    write_atomic(out / f"{name}.yaml", yaml.safe_dump(provenance, sort_keys=False).encode())
-    return provenance
-
-
-def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("run_dir", type=Path)
-    parser.add_argument("--name", required=True, help="policy name (file stem in fovgym/policies/)")
-    parser.add_argument("--which", default="best", help="final, best, latest or step:N (default best)")
-    parser.add_argument("--out", type=Path, default=POLICIES)
-    parser.add_argument("--notes", default="", help="free text stored with the policy")
-    args = parser.parse_args(argv)
-    try:
-        info = ship(args.run_dir, args.name, args.which, args.out, args.notes)
-    except (FileNotFoundError, ValueError) as exc:
-        print(f"ship_policy: {exc}", file=sys.stderr)
-        return 2
-    print(f"shipped {args.out / args.name}.zip ({info['trained']['num_timesteps']} steps, {args.which})")
-    return 0
-
+from fovgym.rl.commands import script_main
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(script_main("ship", "ship_policy"))

@@ -20,16 +20,9 @@ import numpy as np
 
 from fovgym.camera import margins, project
 from fovgym.scenario import load_scenario
+from fovgym.soak import rss_mb
+from fovgym.timing import median_seconds
 from fovgym.visibility import best_view
-
-
-def median_seconds(fn: Callable[[], object], repeats: int) -> float:
-    times = []
-    for _ in range(repeats):
-        t = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t)
-    return statistics.median(times)
 
 
 def bench_geometry(repeats: int = 5) -> list[tuple[str, str]]:
@@ -130,20 +123,6 @@ def _vec_steps_per_second(n_envs: int = VEC_ENVS, steps: int = ENV_STEPS // 2, r
         vec.close()
 
 
-def _rss_mb() -> float:
-    """Resident set size of this process, MB (Linux /proc; else the peak from getrusage)."""
-    try:
-        with open("/proc/self/status") as f:
-            for line in f:
-                if line.startswith("VmRSS:"):
-                    return int(line.split()[1]) / 1024.0
-    except OSError:
-        pass
-    import resource
-    peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
-    return peak / (1024.0 * 1024.0) if sys.platform == "darwin" else peak / 1024.0
-
-
 def _mb_per_env(count: int = 8) -> float:
     """RSS growth per additional FovNav-v0 (made, reset and stepped), MB, after one warm env."""
     import gc
@@ -151,7 +130,7 @@ def _mb_per_env(count: int = 8) -> float:
     warm = _make_fovnav()
     warm.reset(seed=0)
     gc.collect()
-    before = _rss_mb()
+    before = rss_mb()
     envs = []
     for i in range(count):
         env = _make_fovnav()
@@ -160,7 +139,7 @@ def _mb_per_env(count: int = 8) -> float:
             env.step(env.action_space.sample())
         envs.append(env)
     gc.collect()
-    grown = (_rss_mb() - before) / count
+    grown = (rss_mb() - before) / count
     for env in envs + [warm]:
         env.close()
     return grown

@@ -1,37 +1,21 @@
-"""The ``fovgym`` command: demo, rna, bench, train, eval."""
+"""The ``fovgym`` command: demo, rna, bench, train, eval, pick, ship.
+
+Heavy modules (PyBullet, torch, SB3) are imported by the commands that use them, so
+``fovgym --help`` starts fast and prints nothing but the help.
+"""
 
 from __future__ import annotations
 
 import argparse
-import importlib
 import sys
 from pathlib import Path
-from types import ModuleType
 from typing import Callable
 
 import numpy as np
 
-from fovgym.errors import ScenarioError
+from fovgym.rl import commands as rl_commands
 
 DEFAULT_SCENARIO = "paper_sim"
-REPO = Path(__file__).resolve().parent.parent
-"""The source checkout holding ``agents/`` (train_ppo, evaluate) next to the package."""
-
-
-def agents_module(name: str) -> ModuleType:
-    """``agents.<name>`` from the source checkout (the agents live outside the package).
-
-    Raises:
-        ScenarioError: when this fovgym does not sit in a checkout with ``agents/<name>.py``
-            (install it with ``pip install -e .`` from the repository).
-    """
-    if not (REPO / "agents" / f"{name}.py").is_file():
-        raise ScenarioError("fovgym", name, f"needs the repository's agents/{name}.py next to the package "
-                            f"(looked in {REPO / 'agents'}); run from a source checkout installed with "
-                            "pip install -e .")
-    if str(REPO) not in sys.path:
-        sys.path.insert(0, str(REPO))
-    return importlib.import_module(f"agents.{name}")
 
 
 def cmd_demo(args: argparse.Namespace) -> None:
@@ -62,21 +46,24 @@ def cmd_demo(args: argparse.Namespace) -> None:
 
 
 def _demo_policies(args: argparse.Namespace) -> None:
-    evaluate = agents_module("evaluate")
-    policies = ["straight", "rna_planner"] + [f"shipped:{n}" for n in evaluate.shipped_policies()]
+    from fovgym.rl.evaluate import evaluate, parse_seeds
+    from fovgym.rl.policy import shipped_policies
+    from fovgym.rl.summary import markdown_table
+
+    policies = ["straight", "rna_planner"] + [f"shipped:{n}" for n in shipped_policies()]
     if len(policies) == 2:
         print("no shipped PPO policy in fovgym/policies/: comparing the planners only")
-    seeds = evaluate.parse_seeds(args.seeds)
     print(f"\npolicies on {args.scenario}, seeds {args.seeds} (env rna.resolution {args.resolution} m):")
-    result = evaluate.evaluate(policies, scenarios=[args.scenario], seeds=seeds, out=args.out,
-                               env_config={"rna": {"resolution": args.resolution}}, resolution=args.resolution)
-    print(evaluate.markdown_table(result.rows), end="")
+    result = evaluate(policies, scenarios=[args.scenario], seeds=parse_seeds(args.seeds), out=args.out,
+                      env_config={"rna": {"resolution": args.resolution}}, resolution=args.resolution)
+    print(markdown_table(result.rows), end="")
     print(f"wrote {', '.join(str(p) for p in result.outputs.values())} ({result.wall_time_s:.1f} s)")
 
 
 def _region_outputs(sc, out: Path, resolution: float) -> None:
     from fovgym.plots import rna_map
-    from fovgym.report import RegionReport, compare_regions, report_dict, write_json_atomic
+    from fovgym.io import write_json_atomic
+    from fovgym.report import RegionReport, compare_regions, report_dict
 
     report, exact, analytic = compare_regions(sc, resolution)
     print()
@@ -104,16 +91,6 @@ def cmd_bench(args: argparse.Namespace) -> None:
     run(args.names)
 
 
-def cmd_train(args: argparse.Namespace) -> None:
-    """PPO training (agents/train_ppo.py)."""
-    agents_module("train_ppo").run_from_args(args)
-
-
-def cmd_eval(args: argparse.Namespace) -> None:
-    """Policy evaluation (agents/evaluate.py)."""
-    agents_module("evaluate").run_from_args(args)
-
-
 def _region_arguments(p: argparse.ArgumentParser, name: str) -> None:
     p.add_argument("--scenario", default=DEFAULT_SCENARIO,
                    help="shipped name, YAML path" + (", or 'all'" if name == "rna" else ""))
@@ -129,13 +106,11 @@ def _bench_arguments(p: argparse.ArgumentParser, name: str) -> None:
     p.add_argument("names", nargs="*", default=["geometry", "rna", "env"])
 
 
-def _agents_arguments(module: str) -> Callable[[argparse.ArgumentParser, str], None]:
-    def add(p: argparse.ArgumentParser, name: str) -> None:
-        try:
-            agents_module(module).add_arguments(p)
-        except ScenarioError:
-            pass                                  # reported when the command runs
-    return add
+def _rl_command(name: str) -> tuple[Callable[[argparse.Namespace], None], str,
+                                      Callable[[argparse.ArgumentParser, str], None]]:
+    command = rl_commands.COMMANDS[name]
+    return (lambda args: command.run(args, f"fovgym {name}"), command.help,
+            lambda parser, _: command.add_arguments(parser))
 
 
 COMMANDS: dict[str, tuple[Callable[[argparse.Namespace], None], str,
@@ -143,14 +118,13 @@ COMMANDS: dict[str, tuple[Callable[[argparse.Namespace], None], str,
     "demo": (cmd_demo, "paper_sim: regions, then straight line vs RNA planner vs shipped PPO", _region_arguments),
     "rna": (cmd_rna, "analytic vs exact RNA report and figure", _region_arguments),
     "bench": (cmd_bench, "benchmarks: geometry, rna, env", _bench_arguments),
-    "train": (cmd_train, "train PPO (agents/train_ppo.py --config configs/ppo.yaml)", _agents_arguments("train_ppo")),
-    "eval": (cmd_eval, "evaluate policies on the same seeds (agents/evaluate.py)", _agents_arguments("evaluate")),
+    **{name: _rl_command(name) for name in rl_commands.COMMANDS},
 }
 """Sub-commands: (handler, help, adds the sub-command's arguments)."""
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="fovgym", description=__doc__)
+    parser = argparse.ArgumentParser(prog="fovgym", description=__doc__.splitlines()[0])
     sub = parser.add_subparsers(dest="command", required=True)
     for name, (_, help_text, add_arguments) in COMMANDS.items():
         add_arguments(sub.add_parser(name, help=help_text), name)
@@ -161,7 +135,7 @@ def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
         COMMANDS[args.command][0](args)
-    except (ScenarioError, FileNotFoundError, FileExistsError) as exc:
+    except rl_commands.EXPECTED_ERRORS as exc:
         print(f"fovgym: {exc}", file=sys.stderr)
         return 2
     return 0

@@ -3,11 +3,12 @@
 from __future__ import annotations
 
 
-class ScenarioError(ValueError):
-    """A scenario file, dict or env config is invalid.
+class ConfigError(ValueError):
+    """A config file, dict or argument is invalid (scenario, env config, layout settings,
+    planner settings, training recipe).
 
-    The message names the source (file or ``<dict>``), the key path such as
-    ``markers[1].normal`` and what is allowed there.
+    The message names the source (file, ``<dict>`` or what was being read), the key path
+    such as ``markers[1].normal`` and what is allowed there.
     """
 
     def __init__(self, source: str, key: str, problem: str):
@@ -16,3 +17,7 @@ class ScenarioError(ValueError):
         self.problem = problem
         where = f"{source}: {key}" if key else source
         super().__init__(f"{where}: {problem}")
+
+
+class ScenarioError(ConfigError):
+    """A scenario or env config is invalid (kept as the name users catch; a ConfigError)."""

@@ -36,7 +36,7 @@ import shapely
 from fovgym.errors import ScenarioError
 from fovgym.rna import RNARegion, exact_rna
 from fovgym.scenario import CameraSpec, Scenario, _parse_camera, load_scenario
-from fovgym.schema import Section
+from fovgym.schema import Section, option, read_dataclass
 
 RegionFn = Callable[[Scenario], RNARegion]
 
@@ -98,14 +98,15 @@ class LayoutSettings:
     """
 
     workspace: tuple[float, float, float, float] = (-3.0, -3.0, 3.0, 3.0)
-    camera: CameraSpec = DEFAULT_CAMERA
+    camera: CameraSpec = option(DEFAULT_CAMERA, "the robot's camera (scenario camera keys)",
+                                reader=lambda sec, key, default: _read_camera(sec, key, default))
     goal_tolerance: float = 0.15
     n_markers: tuple[int, int] = (1, 3)
     marker_size: tuple[float, float] = (0.2, 0.5)
     marker_height: tuple[float, float] = (0.3, 1.6)
     inclination: tuple[float, float] = (math.radians(50.0), math.radians(130.0))
     marker_points: int = 5
-    sides: str = "same"
+    sides: str = option("same", "'same' or 'any'", choices=SIDES)
     marker_spread: float = 3.0
     corner_margin: float = 0.5
     boundary_offset: tuple[float, float] = (0.0, 0.3)
@@ -116,9 +117,9 @@ class LayoutSettings:
     clearance: float = 0.3
     edge_margin: float = 0.3
     resolution: float = 0.1
-    pool_size: int | None = None
-    pool_seed: int = 0
-    max_layout_tries: int = 50
+    pool_size: int | None = option(None, "distinct layouts, or null for a fresh one per call", lo=1)
+    pool_seed: int = option(0, "which pool", lo=0)
+    max_layout_tries: int = option(50, "layouts drawn per call before giving up", lo=1)
 
     def __post_init__(self) -> None:
         # lists (from code or YAML) become tuples, so settings stay hashable (pool cache key)
@@ -187,7 +188,8 @@ class LayoutSettings:
     # ------------------------------------------------------------------ reading configs
     @classmethod
     def from_dict(cls, d: Mapping[str, Any] | None, source: str = "<dict>", path: str = "") -> "LayoutSettings":
-        """Settings from a config dict whose keys are the field names (all optional).
+        """Settings from a config dict whose keys are the field names (all optional), read
+        by the one config reader (:func:`fovgym.schema.read_dataclass`).
 
         Pairs are lists of two numbers; ``camera`` is a mapping of the scenario schema's
         camera keys, each defaulting to :data:`DEFAULT_CAMERA`'s. ``path`` is the key path
@@ -197,48 +199,21 @@ class LayoutSettings:
             ScenarioError: for an unknown key, a wrong type or an inconsistent value,
                 naming ``source`` and the key path.
         """
-        sec = Section({} if d is None else d, source, path)
-        default = cls()
-        kw: dict[str, Any] = {}
-
-        def pair(key: str, integer: bool = False) -> tuple:
-            vec = sec.vector(key, 2, list(getattr(default, key)))
-            if integer:
-                if not all(float(v).is_integer() for v in vec):
-                    raise sec.fail(key, f"expected two integers, got {vec.tolist()}")
-                return tuple(int(v) for v in vec)
-            return tuple(float(v) for v in vec)
-
-        kw["workspace"] = tuple(float(v) for v in sec.vector("workspace", 4, list(default.workspace)))
-        cam_raw = sec.raw("camera", {})
-        if not isinstance(cam_raw, Mapping):
-            raise sec.fail("camera", f"expected a mapping of camera keys, got {type(cam_raw).__name__}")
-        kw["camera"] = _parse_camera(Section({**_camera_dict(default.camera), **cam_raw}, source,
-                                             sec.key_path("camera")))
-        for key in ("n_markers",):
-            kw[key] = pair(key, integer=True)
-        for key in ("marker_size", "marker_height", "inclination", "boundary_offset"):
-            kw[key] = pair(key)
-        kw["marker_points"] = sec.integer("marker_points", default.marker_points)
-        kw["sides"] = sec.string("sides", default.sides, choices=SIDES)
-        for key in ("goal_tolerance", "marker_spread", "corner_margin", "yaw_jitter", "min_marker_separation",
-                    "cross_share", "min_start_goal_distance", "clearance", "edge_margin", "resolution"):
-            kw[key] = sec.number(key, getattr(default, key))
-        pool = sec.raw("pool_size", None)
-        kw["pool_size"] = None if pool is None else sec.integer("pool_size", lo=1)
-        kw["pool_seed"] = sec.integer("pool_seed", default.pool_seed, lo=0)
-        kw["max_layout_tries"] = sec.integer("max_layout_tries", default.max_layout_tries, lo=1)
-        sec.done()
-        try:
-            return cls(**kw)
-        except ScenarioError as exc:
-            raise ScenarioError(source, sec.key_path(exc.key), exc.problem) from None
+        return read_dataclass(Section({} if d is None else d, source, path), cls())
 
     def to_dict(self) -> dict[str, Any]:
         """Plain dict that :meth:`from_dict` reads back to equal settings."""
         out = {f.name: getattr(self, f.name) for f in fields(self)}
         out["camera"] = _camera_dict(self.camera)
         return {k: (list(v) if isinstance(v, tuple) else v) for k, v in out.items()}
+
+
+def _read_camera(sec: Section, key: str, default: CameraSpec) -> CameraSpec:
+    """``camera``: a mapping of the scenario schema's camera keys over ``default``'s."""
+    raw = sec.raw(key, {})
+    if not isinstance(raw, Mapping):
+        raise sec.fail(key, f"expected a mapping of camera keys, got {type(raw).__name__}")
+    return _parse_camera(Section({**_camera_dict(default), **raw}, sec.source, sec.key_path(key), sec.error))
 
 
 def _camera_dict(cam: CameraSpec) -> dict[str, Any]:

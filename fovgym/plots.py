@@ -5,6 +5,8 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Mapping, Sequence
 
+import zlib
+
 import matplotlib
 
 matplotlib.use("Agg")
@@ -13,6 +15,7 @@ import numpy as np  # noqa: E402
 import shapely  # noqa: E402
 from matplotlib.colors import TwoSlopeNorm  # noqa: E402
 
+from fovgym.io import atomic_write  # noqa: E402
 from fovgym.rna.region import RNARegion  # noqa: E402
 from fovgym.scenario import Scenario  # noqa: E402
 
@@ -23,7 +26,39 @@ REGION_STYLE = {
 }
 
 
-PATH_COLOURS = ("magenta", "tab:purple", "tab:brown", "tab:cyan", "tab:olive", "tab:pink")
+PATH_COLOURS = ("magenta", "tab:purple", "tab:brown", "tab:cyan", "tab:olive", "tab:pink", "gold", "teal")
+KNOWN_COLOURS = {"straight": "tab:gray", "straight line": "tab:gray", "rna_planner": "magenta",
+                 "ppo:ppo_random": "tab:purple", "ppo:ppo_random_no_rna": "tab:brown"}
+"""Colours of the policies every figure shows; other labels get one from PATH_COLOURS by a
+hash of the label, so a policy has the same colour in every figure."""
+
+
+def policy_colour(label: str) -> str:
+    """The colour of policy ``label`` in every figure (fixed per name, not per position)."""
+    if label in KNOWN_COLOURS:
+        return KNOWN_COLOURS[label]
+    return PATH_COLOURS[zlib.crc32(label.encode()) % len(PATH_COLOURS)]
+
+
+def view_limits(scenario: Scenario, pad: float = 0.2) -> tuple[float, float, float, float]:
+    """(xmin, ymin, xmax, ymax), m: the workspace grown to show every marker (markers often
+    stand just outside it) with ``pad`` around them."""
+    xmin, ymin, xmax, ymax = scenario.workspace
+    for marker in scenario.markers:
+        c = marker.corners()
+        xmin, ymin = min(xmin, c[:, 0].min() - pad), min(ymin, c[:, 1].min() - pad)
+        xmax, ymax = max(xmax, c[:, 0].max() + pad), max(ymax, c[:, 1].max() + pad)
+    return xmin, ymin, xmax, ymax
+
+
+def _frame(ax, scenario: Scenario) -> None:
+    """Axis limits (workspace and markers), equal aspect, the workspace drawn as a thin box."""
+    xmin, ymin, xmax, ymax = view_limits(scenario)
+    ax.set_xlim(xmin, xmax)
+    ax.set_ylim(ymin, ymax)
+    ax.set_aspect("equal")
+    wx0, wy0, wx1, wy1 = scenario.workspace
+    ax.plot([wx0, wx1, wx1, wx0, wx0], [wy0, wy0, wy1, wy1, wy0], color="0.3", lw=0.8, ls=":")
 
 
 def _rings(geom: shapely.Geometry):
@@ -69,19 +104,16 @@ def rna_map(scenario: Scenario, exact: RNARegion, analytic: RNARegion | None, pa
             for k, ring in enumerate(_rings(getattr(analytic, name))):
                 ax.plot(ring[:, 0], ring[:, 1], color=style["color"], lw=1.3, ls="--",
                         label=f"analytic {style['label']}" if k == 0 else None)
-    for (label, xy), colour in zip((paths or {}).items(), PATH_COLOURS):
-        ax.plot(xy[:, 0], xy[:, 1], lw=2, color=colour, label=label)
+    for label, xy in (paths or {}).items():
+        ax.plot(xy[:, 0], xy[:, 1], lw=2, color=policy_colour(label), label=label)
     draw_scene(ax, scenario)
-    xmin, ymin, xmax, ymax = scenario.workspace
-    ax.set_xlim(xmin, xmax)
-    ax.set_ylim(ymin, ymax)
-    ax.set_aspect("equal")
+    _frame(ax, scenario)
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
     ax.set_title(f"{scenario.name}: RNA on the plane z = {scenario.camera.mount_height:g} m")
-    ax.legend(loc="upper right", fontsize=7, framealpha=0.85)
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.08), ncol=4, fontsize=7, frameon=False)
     fig.tight_layout()
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def layouts_figure(panels: Sequence[tuple[Scenario, RNARegion, Mapping[str, np.ndarray]]], path: Path,
@@ -91,7 +123,7 @@ def layouts_figure(panels: Sequence[tuple[Scenario, RNARegion, Mapping[str, np.n
     if not panels:
         raise ValueError("panels: expected at least one (scenario, region, paths) panel")
     labels = list(dict.fromkeys(label for _, _, paths in panels for label in paths))
-    colours = dict(zip(labels, PATH_COLOURS))
+    colours = {label: policy_colour(label) for label in labels}
     rows = -(-len(panels) // columns)
     fig, axes = plt.subplots(rows, columns, figsize=(3.6 * columns, 3.6 * rows + 0.8), dpi=100, squeeze=False)
     for ax in axes.flat[len(panels):]:
@@ -101,11 +133,8 @@ def layouts_figure(panels: Sequence[tuple[Scenario, RNARegion, Mapping[str, np.n
             ax.fill(ring[:, 0], ring[:, 1], color="0.75", lw=0)
         draw_scene(ax, scenario)
         for label, xy in paths.items():
-            ax.plot(xy[:, 0], xy[:, 1], lw=1.6, color=colours.get(label, "black"))
-        xmin, ymin, xmax, ymax = scenario.workspace
-        ax.set_xlim(xmin, xmax)
-        ax.set_ylim(ymin, ymax)
-        ax.set_aspect("equal")
+            ax.plot(xy[:, 0], xy[:, 1], lw=1.6, color=colours[label])
+        _frame(ax, scenario)
         ax.set_title(scenario.name, fontsize=8)
         ax.tick_params(labelsize=7)
     handles = [plt.Line2D([], [], color=colours[label], lw=2) for label in labels]
@@ -117,14 +146,12 @@ def layouts_figure(panels: Sequence[tuple[Scenario, RNARegion, Mapping[str, np.n
     if title:
         fig.suptitle(title, fontsize=10)
     fig.tight_layout(rect=(0, 0.05, 1, 1))
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
-def _save(fig, path: Path) -> Path:
-    """Save ``fig`` to ``path`` through a temporary file (never half-written) and close it."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.name}.tmp.png")
-    fig.savefig(tmp)
-    plt.close(fig)
-    tmp.replace(path)
-    return path
+def save_figure(fig, path: Path) -> Path:
+    """Save ``fig`` to ``path`` as PNG (atomically: never half-written) and close it."""
+    try:
+        return atomic_write(path, lambda fh: fig.savefig(fh, format="png"))
+    finally:
+        plt.close(fig)

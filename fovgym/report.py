@@ -2,17 +2,15 @@
 
 from __future__ import annotations
 
-import json
-import os
 import time
 from dataclasses import asdict, dataclass
-from pathlib import Path
 
 import shapely
 
 from fovgym.rna import analytic_rna, exact_rna
 from fovgym.rna import exact as exact_module
 from fovgym.scenario import Scenario
+from fovgym.timing import median_seconds
 
 
 @dataclass
@@ -47,12 +45,7 @@ class RegionReport:
 
 
 def _median_ms(fn, repeats: int = 15) -> float:
-    times = []
-    for _ in range(repeats):
-        t = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t)
-    return 1000 * sorted(times)[len(times) // 2]
+    return 1000.0 * median_seconds(fn, repeats)
 
 
 def compare_regions(scenario: Scenario, resolution: float = 0.05):
@@ -86,14 +79,6 @@ def compare_regions(scenario: Scenario, resolution: float = 0.05):
         straight_in_exact_rna_m=line.intersection(exact.rna).length,
         analytic_ms=analytic_ms, exact_cold_s=cold, exact_cached_ms=cached_ms)
     return report, exact, analytic
-
-
-def write_json_atomic(path: Path, payload) -> None:
-    """Write JSON to ``path`` via a temporary file and os.replace (never half-written)."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.name}.tmp")
-    tmp.write_text(json.dumps(payload, indent=2, default=float))
-    os.replace(tmp, path)
 
 
 def report_dict(report: RegionReport) -> dict:

@@ -20,10 +20,9 @@ import numpy as np
 import yaml
 
 from fovgym.errors import ScenarioError
+from fovgym.resources import DataKind, resolve_yaml, shipped_names
 from fovgym.schema import Section, check_vector
 
-SCENARIO_DIR = Path(__file__).resolve().parent.parent / "configs" / "scenarios"
-"""Folder of the shipped scenarios (``load_scenario("paper_sim")``)."""
 
 POINT_LAYOUTS = (4, 5, 9)
 
@@ -281,15 +280,7 @@ def load_scenario(src: "str | Path | Mapping[str, Any] | Scenario") -> Scenario:
     if not isinstance(src, (str, Path)):
         raise ScenarioError("<argument>", "src",
                             f"expected a scenario name, a YAML path or a dict, got {type(src).__name__}")
-    path = Path(src)
-    if not path.is_file() and not path.suffix:
-        candidate = SCENARIO_DIR / f"{src}.yaml"
-        if not candidate.is_file():
-            raise ScenarioError(str(src), "", f"no such shipped scenario or YAML file; shipped: "
-                                              f"{', '.join(shipped_scenarios())}")
-        path = candidate
-    if not path.is_file():
-        raise ScenarioError(str(path), "", "file not found (expected a YAML scenario file)")
+    path = resolve_yaml(src, DataKind.SCENARIO, ScenarioError)
     try:
         data = yaml.load(path.read_text(encoding="utf-8"), Loader=_YamlLoader)
     except yaml.YAMLError as exc:
@@ -308,8 +299,8 @@ def check_scenario(scenario: object, name: str = "scenario") -> None:
 
 
 def shipped_scenarios() -> list[str]:
-    """Names of the scenarios in ``configs/scenarios``."""
-    return sorted(p.stem for p in SCENARIO_DIR.glob("*.yaml"))
+    """Names of the shipped scenarios (``configs/scenarios/*.yaml``, ``fovgym.configs`` when installed)."""
+    return shipped_names(DataKind.SCENARIO)
 
 
 def parse_scenario(data: Any, source: str = "<dict>") -> Scenario:

@@ -18,13 +18,14 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Callable
+from typing import Any, Callable
 
 import numpy as np
 
-from fovgym.rna import cache
+from fovgym import cache
 from fovgym.scenario import CameraSpec, Scenario
 from fovgym.visibility import BEST_VIEW_VERSION, best_view
+from fovgym.angles import wrap_angle
 
 ViewFunction = Callable[[np.ndarray], "tuple[float, float]"]
 """Optical centre (3,) world m -> best (world pan, tilt), rad."""
@@ -95,9 +96,6 @@ class BestViewField:
         return math.atan2(lerp(self.sin_pan), lerp(self.cos_pan)), float(lerp(self.tilt))
 
 
-def wrap(angle: float) -> float:
-    """Angle wrapped to [-pi, pi), rad."""
-    return (angle + math.pi) % (2.0 * math.pi) - math.pi
 
 
 class PanTiltTracker:
@@ -132,6 +130,7 @@ class PanTiltTracker:
         self._view = view
         self._tilt_lo, self._tilt_hi = (float(t) for t in camera.tilt_limits)
         self._centre = np.zeros((1, 3))           # reused input buffer for best_view
+        self._lead = np.array([0.0, 0.0, float(camera.mount_height)])   # reused by step_rates
         self._last_centre = np.full(3, np.nan)
         self._last = (0.0, 0.0)
         self.last_margin: float = float("nan")
@@ -165,7 +164,7 @@ class PanTiltTracker:
             bv = best_view(self.camera, self.points, self._centre)
             pan, tilt = float(bv.pan[0]), float(bv.tilt[0])
             self.last_margin = float(bv.margin[0])
-        self._last = (wrap(float(pan)), min(max(float(tilt), self._tilt_lo), self._tilt_hi))
+        self._last = (wrap_angle(float(pan)), min(max(float(tilt), self._tilt_lo), self._tilt_hi))
         last[:] = c
         return self._last
 
@@ -186,7 +185,20 @@ class PanTiltTracker:
         if not dt > 0:
             raise ValueError(f"dt: expected a control step > 0 s, got {dt!r}")
         target_pan, target_tilt = self.target(centre)
-        pan_rate = wrap(target_pan - pan) / dt - base_yaw_rate
+        pan_rate = wrap_angle(target_pan - pan) / dt - base_yaw_rate
         tilt_rate = (target_tilt - tilt) / dt
         limit_p, limit_t = self.max_pan_speed, self.max_tilt_speed
         return (min(max(pan_rate, -limit_p), limit_p), min(max(tilt_rate, -limit_t), limit_t))
+
+    def step_rates(self, state: Any, v: float, omega: float, dt: float) -> tuple[float, float]:
+        """(pan joint rate, tilt joint rate), rad/s, for the control step about to start from
+        ``state`` (x, y m; yaw rad; v m/s; pan, tilt_joint rad: a RobotState) under the base
+        command ``(v m/s, omega rad/s)``: aimed from the optical centre expected half-way
+        through the step (lead), with the commanded yaw rate fed forward. The one place the
+        env's tracker head and the planners' head commands are computed."""
+        heading = state.yaw + 0.5 * omega * dt
+        travel = 0.5 * (state.v + v) * dt
+        lead = self._lead
+        lead[0] = state.x + travel * math.cos(heading)
+        lead[1] = state.y + travel * math.sin(heading)
+        return self.rates(lead, state.pan, state.tilt_joint, omega, dt)

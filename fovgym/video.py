@@ -2,11 +2,12 @@
 
 from __future__ import annotations
 
-import os
 from pathlib import Path
 from typing import Sequence
 
 import numpy as np
+
+from fovgym.io import atomic_write
 
 
 def write_gif(frames: Sequence[np.ndarray], path: str | Path, fps: float, every: int = 1) -> Path:
@@ -37,13 +38,6 @@ def write_gif(frames: Sequence[np.ndarray], path: str | Path, fps: float, every:
     if (len(frames) - 1) % every:
         kept.append(frames[-1])
     images = [Image.fromarray(f) for f in kept]
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.name}.tmp{os.getpid()}.gif")
-    try:
-        images[0].save(tmp, save_all=True, append_images=images[1:], duration=int(round(1000 * every / fps)),
-                       loop=0, optimize=False)
-        os.replace(tmp, path)
-    finally:
-        tmp.unlink(missing_ok=True)
-    return path
+    return atomic_write(path, lambda fh: images[0].save(
+        fh, format="GIF", save_all=True, append_images=images[1:], duration=int(round(1000 * every / fps)),
+        loop=0, optimize=False))

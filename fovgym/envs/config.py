@@ -61,7 +61,7 @@ from typing import Any, Callable, Mapping
 
 from fovgym.errors import ScenarioError
 from fovgym.layouts import LayoutSettings
-from fovgym.schema import Section
+from fovgym.schema import Section, option, read_dataclass
 from fovgym.sim.config import WorldConfig
 
 SOURCE = "FovNav config"
@@ -100,51 +100,46 @@ class RegionMethod(str, Enum):
     ANALYTIC = "analytic"
 
 
-def _opt(default: Any, doc: str, **check: Any) -> Any:
-    """A config field: its default, a one-line doc and the reader's checks (lo, hi, ...)."""
-    return field(default=default, metadata={"doc": doc, **check})
-
-
 @dataclass(frozen=True)
 class ObservationConfig:
     """Observation channels (fixed at construction: they define the observation space)."""
 
-    rna: RnaObservation = _opt(RnaObservation.BOTH, "RNA channels: raster, sdf, both or none")
-    raster_cells: int = _opt(32, "cells per side of the egocentric RNA raster", lo=2, hi=256)
-    raster_cell_size: float = _opt(0.1, "m, side of one raster cell", lo=0.0, lo_open=True, hi=5.0)
-    image: bool = _opt(False, "add the camera image obs['image'], uint8 (H, W, 3)")
-    image_width: int = _opt(64, "px, width of the image observation", lo=8, hi=1024)
-    image_height: int = _opt(64, "px, height of the image observation", lo=8, hi=1024)
+    rna: RnaObservation = option(RnaObservation.BOTH, "RNA channels: raster, sdf, both or none")
+    raster_cells: int = option(32, "cells per side of the egocentric RNA raster", lo=2, hi=256)
+    raster_cell_size: float = option(0.1, "m, side of one raster cell", lo=0.0, lo_open=True, hi=5.0)
+    image: bool = option(False, "add the camera image obs['image'], uint8 (H, W, 3)")
+    image_width: int = option(64, "px, width of the image observation", lo=8, hi=1024)
+    image_height: int = option(64, "px, height of the image observation", lo=8, hi=1024)
 
 
 @dataclass(frozen=True)
 class RegionConfig:
     """Which RNA region the env uses for observations, the in_rna reward and the map."""
 
-    method: RegionMethod = _opt(RegionMethod.EXACT, "exact or analytic")
-    resolution: float = _opt(0.05, "m, grid step of the exact region", lo=0.01, hi=1.0)
+    method: RegionMethod = option(RegionMethod.EXACT, "exact or analytic")
+    resolution: float = option(0.05, "m, grid step of the exact region", lo=0.01, hi=1.0)
 
 
 @dataclass(frozen=True)
 class RewardConfig:
     """Reward weights (>= 0); each term's sign is fixed (see the module doc)."""
 
-    progress: float = _opt(10.0, "per metre gained towards the goal", lo=0.0)
-    out_of_view: float = _opt(1.0, "times the fraction of points out of view", lo=0.0)
-    low_margin: float = _opt(0.2, "times the normalised margin shortfall", lo=0.0)
-    margin_threshold_px: float = _opt(50.0, "px, margin below which low_margin applies",
+    progress: float = option(10.0, "per metre gained towards the goal", lo=0.0)
+    out_of_view: float = option(1.0, "times the fraction of points out of view", lo=0.0)
+    low_margin: float = option(0.2, "times the normalised margin shortfall", lo=0.0)
+    margin_threshold_px: float = option(50.0, "px, margin below which low_margin applies",
                                       lo=0.0, lo_open=True)
-    in_rna: float = _opt(0.5, "per step inside RNA", lo=0.0)
-    time: float = _opt(0.01, "per step", lo=0.0)
-    success: float = _opt(10.0, "once on success", lo=0.0)
-    collision: float = _opt(10.0, "once on collision or leaving the workspace", lo=0.0)
+    in_rna: float = option(0.5, "per step inside RNA", lo=0.0)
+    time: float = option(0.01, "per step", lo=0.0)
+    success: float = option(10.0, "once on success", lo=0.0)
+    collision: float = option(10.0, "once on collision or leaving the workspace", lo=0.0)
 
 
 @dataclass(frozen=True)
 class TerminationConfig:
     """Optional extra termination conditions."""
 
-    max_consecutive_out_of_view: int = _opt(0, "steps in a row with a point out of view; 0 = off", lo=0)
+    max_consecutive_out_of_view: int = option(0, "steps in a row with a point out of view; 0 = off", lo=0)
 
 
 @dataclass(frozen=True)
@@ -157,24 +152,24 @@ class WorldSettings:
     env step. Set 240 where accuracy matters more than speed.
     """
 
-    physics_hz: int = _opt(60, "Hz, physics rate (a multiple of control_hz)", lo=1, hi=2000)
-    control_hz: int = _opt(10, "Hz, env step rate", lo=1, hi=1000)
+    physics_hz: int = option(60, "Hz, physics rate (a multiple of control_hz)", lo=1, hi=2000)
+    control_hz: int = option(10, "Hz, env step rate", lo=1, hi=1000)
 
 
 @dataclass(frozen=True)
 class ActionConfig:
     """Scaling of the head actions of FovNavPanTilt-v0 (also the head's joint speed limits)."""
 
-    max_pan_rate: float = _opt(2.0, "rad/s, pan joint rate of action[2] = +-1", lo=0.0, lo_open=True, hi=20.0)
-    max_tilt_rate: float = _opt(2.0, "rad/s, tilt joint rate of action[3] = +-1", lo=0.0, lo_open=True, hi=20.0)
+    max_pan_rate: float = option(2.0, "rad/s, pan joint rate of action[2] = +-1", lo=0.0, lo_open=True, hi=20.0)
+    max_tilt_rate: float = option(2.0, "rad/s, tilt joint rate of action[3] = +-1", lo=0.0, lo_open=True, hi=20.0)
 
 
 @dataclass(frozen=True)
 class ResetConfig:
     """Randomisation of the start pose (drawn from the env's ``np_random``)."""
 
-    start_xy_noise: float = _opt(0.1, "m, uniform noise on the start x and y", lo=0.0, hi=2.0)
-    start_yaw_noise: float = _opt(0.2, "rad, uniform noise on the start heading", lo=0.0, hi=3.15)
+    start_xy_noise: float = option(0.1, "m, uniform noise on the start x and y", lo=0.0, hi=2.0)
+    start_yaw_noise: float = option(0.2, "rad, uniform noise on the start heading", lo=0.0, hi=3.15)
 
 
 @dataclass(frozen=True)
@@ -237,8 +232,30 @@ _SECTION_OWNERS = {
 }
 
 
-def base_config(variant: EnvVariant = EnvVariant()) -> FovNavConfig:
-    """The documented defaults of ``variant``'s env id."""
+VARIANTS: dict[str, EnvVariant] = {
+    "fovgym/FovNav-v0": EnvVariant("fovgym/FovNav-v0"),
+    "fovgym/FovNavPanTilt-v0": EnvVariant("fovgym/FovNavPanTilt-v0", head_actions=True),
+    "fovgym/FovNavRandom-v0": EnvVariant("fovgym/FovNavRandom-v0", random_layout=True),
+}
+"""The config variant of each registered env id."""
+
+
+def variant_of(env: "str | EnvVariant") -> EnvVariant:
+    """The :class:`EnvVariant` of a registered env id (a variant is returned as it is).
+
+    Raises:
+        ScenarioError: for an id that is not one of fovgym's, naming the ids.
+    """
+    if isinstance(env, EnvVariant):
+        return env
+    if env not in VARIANTS:
+        raise ScenarioError(SOURCE, "env_id", f"expected one of {', '.join(VARIANTS)}, got {env!r}")
+    return VARIANTS[env]
+
+
+def base_config(variant: "str | EnvVariant" = EnvVariant()) -> FovNavConfig:
+    """The documented defaults of an env id (or of a variant)."""
+    variant = variant_of(variant)
     config = FovNavConfig()
     if variant.head_actions:
         config = replace(config, action=ActionConfig())
@@ -248,43 +265,14 @@ def base_config(variant: EnvVariant = EnvVariant()) -> FovNavConfig:
     return config
 
 
-def default_config(variant: EnvVariant = EnvVariant()) -> dict[str, dict[str, Any]]:
-    """The documented default config of ``variant``'s env id as a fresh nested dict."""
+def default_config(env_id: "str | EnvVariant" = "fovgym/FovNav-v0") -> dict[str, dict[str, Any]]:
+    """The documented default config of an env id (``"fovgym/FovNav-v0"``, ...) as a fresh
+    nested dict: ``default_config("fovgym/FovNavRandom-v0")["layout"]["pool_size"]``."""
+    variant = variant_of(env_id)
     return base_config(variant).to_dict()
 
 
 # ---------------------------------------------------------------------------- reading
-def _read_enum(sec: Section, key: str, default: Enum, meta: Mapping[str, Any]) -> Enum:
-    kind = type(default)
-    return kind(sec.string(key, default.value, choices=[m.value for m in kind]))
-
-
-def _read_float(sec: Section, key: str, default: float, meta: Mapping[str, Any]) -> float:
-    return sec.number(key, default, lo=meta.get("lo"), hi=meta.get("hi"),
-                      lo_open=meta.get("lo_open", False), hi_open=meta.get("hi_open", False))
-
-
-def _read_int(sec: Section, key: str, default: int, meta: Mapping[str, Any]) -> int:
-    return sec.integer(key, default, lo=meta.get("lo"), hi=meta.get("hi"))
-
-
-def _read_bool(sec: Section, key: str, default: bool, meta: Mapping[str, Any]) -> bool:
-    return sec.boolean(key, default)
-
-
-_READERS: dict[type, Callable[[Section, str, Any, Mapping[str, Any]], Any]] = {
-    float: _read_float, int: _read_int, bool: _read_bool, RnaObservation: _read_enum,
-    RegionMethod: _read_enum}
-
-
-def _read_section(sec: Section, base: Any) -> Any:
-    """A copy of dataclass ``base`` with the keys present in ``sec`` read and checked."""
-    values = {f.name: _READERS[type(getattr(base, f.name))](sec, f.name, getattr(base, f.name), f.metadata)
-              for f in fields(base)}
-    sec.done()
-    return replace(base, **values)
-
-
 def _read_layout(root: Section, base: LayoutSettings) -> LayoutSettings:
     """``base`` with the ``layout`` overrides of ``root`` merged in (camera keys merged too);
     LayoutSettings.from_dict rejects unknown keys, naming ``layout.<key>``."""
@@ -332,7 +320,7 @@ def parse_config(overrides: Mapping[str, Any] | None = None, base: FovNavConfig 
         elif isinstance(current, LayoutSettings):
             parts[f.name] = _read_layout(root, current)
         else:
-            parts[f.name] = _read_section(root.section(f.name, {}), current)
+            parts[f.name] = read_dataclass(root.section(f.name, {}), current)
     root.done()
     config = FovNavConfig(**parts)
     try:

@@ -45,7 +45,6 @@ from typing import Any, Mapping
 
 import gymnasium as gym
 import numpy as np
-import pybullet
 from gymnasium import spaces
 
 from fovgym.envs import FOVNAV_ID, FOVNAV_PANTILT_ID, FOVNAV_RANDOM_ID
@@ -60,7 +59,8 @@ from fovgym.rna.region import FAR
 from fovgym.scenario import CameraSpec, Scenario, load_scenario
 from fovgym.schema import Section
 from fovgym.sim.world import RobotState, World
-from fovgym.tracking import BestViewField, PanTiltTracker, wrap
+from fovgym.angles import wrap_angle
+from fovgym.tracking import BestViewField, PanTiltTracker
 from fovgym.visibility import best_view
 
 
@@ -254,9 +254,7 @@ class FovNavEnv(gym.Env):
             self._use_layout(scenario, region)
         x, y, yaw = self._draw_start()
         pan, tilt = self._start_view(x, y)
-        world = self._world_or_fail()
-        _forget_contacts(world)
-        state = world.reset(x, y, yaw, pan, tilt)
+        state = self._world_or_fail().reset(x, y, yaw, pan, tilt)
         self._reset_episode_state(state)
         obs, view = self._observe(state)
         return obs, self._info(state, view, dict.fromkeys(REWARD_TERMS, 0.0), success=False)
@@ -278,12 +276,7 @@ class FovNavEnv(gym.Env):
         if self._tracker is None:
             pan_rate, tilt_rate = _unit(a[2]) * lim[2], _unit(a[3]) * lim[3]
         else:
-            # aim from the optical centre expected half-way through the step (lead)
-            heading = before.yaw + 0.5 * omega * self._dt
-            travel = 0.5 * (before.v + v) * self._dt
-            self._lead[0] = before.x + travel * math.cos(heading)
-            self._lead[1] = before.y + travel * math.sin(heading)
-            pan_rate, tilt_rate = self._tracker.rates(self._lead, before.pan, before.tilt_joint, omega, self._dt)
+            pan_rate, tilt_rate = self._tracker.step_rates(before, v, omega, self._dt)
         world.apply(v, omega, pan_rate, tilt_rate)
         world.step()
         state = world.state()
@@ -394,7 +387,7 @@ class FovNavEnv(gym.Env):
             bv = best_view(self.scenario.camera, self.scenario.feature_points(), self._lead[None])
             pan, tilt = float(bv.pan[0]), float(bv.tilt[0])
         lo, hi = self.scenario.camera.tilt_limits
-        return wrap(pan), min(max(tilt, lo), hi)
+        return wrap_angle(pan), min(max(tilt, lo), hi)
 
     def _draw_start(self) -> tuple[float, float, float]:
         x0, y0, yaw0 = self.scenario.start
@@ -404,7 +397,7 @@ class FovNavEnv(gym.Env):
             dyaw = self.np_random.uniform(-cfg.start_yaw_noise, cfg.start_yaw_noise)
             x, y = x0 + float(dx), y0 + float(dy)
             if self._in_workspace(x, y) and not any(o.contains((x, y)) for o in self.scenario.obstacles):
-                return x, y, float(wrap(yaw0 + float(dyaw)))
+                return x, y, float(wrap_angle(yaw0 + float(dyaw)))
         return x0, y0, yaw0
 
     def _in_workspace(self, x: float, y: float) -> bool:
@@ -426,11 +419,11 @@ class FovNavEnv(gym.Env):
         dx, dy = gx - state.x, gy - state.y
         c, s = math.cos(state.yaw), math.sin(state.yaw)
         distance = math.hypot(dx, dy)
-        heading_error = wrap(math.atan2(dy, dx) - state.yaw) if distance > 1e-9 else 0.0
+        heading_error = wrap_angle(math.atan2(dy, dx) - state.yaw) if distance > 1e-9 else 0.0
         w, h = cam.width, cam.height
         left, right, top, bottom = px.tolist()
         values = (c * dx + s * dy, -s * dx + c * dy, distance, heading_error, state.v, state.omega,
-                  wrap(state.pan - state.yaw), state.tilt, left / w, right / w, top / h, bottom / h, visible)
+                  wrap_angle(state.pan - state.yaw), state.tilt, left / w, right / w, top / h, bottom / h, visible)
         vec = np.array(values, dtype=np.float32)
         if not math.isfinite(sum(values)):          # NaN or inf anywhere
             vec = np.nan_to_num(vec, nan=0.0)
@@ -504,17 +497,3 @@ class FovNavRandomEnv(FovNavEnv):
 def _unit(value: float) -> float:
     """``value`` clipped to [-1, 1]."""
     return min(max(value, -1.0), 1.0)
-
-
-def _forget_contacts(world: World) -> None:
-    """Drop the robot's cached contact manifolds so an episode does not depend on the last one.
-
-    ``World.reset`` teleports the robot but Bullet keeps the wheel-ground contact points
-    and their warm-start impulses, so the same seed and actions gave trajectories that
-    differed by ~1e-2 after some histories (32 of 300 trials). Lifting the robot far
-    above everything and running collision detection (no time step) removes them.
-    """
-    cid = world.client
-    pybullet.resetBasePositionAndOrientation(world.robot_id, [0.0, 0.0, 1.0e3], [0.0, 0.0, 0.0, 1.0],
-                                             physicsClientId=cid)
-    pybullet.performCollisionDetection(physicsClientId=cid)

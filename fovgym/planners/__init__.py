@@ -2,11 +2,11 @@
 
 The geometric core (no Gymnasium): :func:`plan_path` / :func:`plan` (visibility graph),
 :class:`PurePursuit` (follower) and :class:`PanTiltTracker` (head). The env adapters
-:class:`RNAPlanner` and :class:`StraightLinePlanner` (:mod:`fovgym.planners.agents`)
+:class:`RNAPlanner` and :class:`StraightLinePlanner` (:mod:`fovgym.planners.env_planners`)
 build on these and turn them into env policies: ``planner.act(obs) -> action``.
 """
 
-from fovgym.planners.agents import (PLANNERS, EnvPlanner, RNAPlanner, RNAPlannerSettings, StraightLinePlanner,
+from fovgym.planners.env_planners import (PLANNERS, EnvPlanner, RNAPlanner, RNAPlannerSettings, StraightLinePlanner,
                                     make_planner, marker_footprint, with_behind_markers, with_marker_obstacles)
 from fovgym.planners.follower import PurePursuit, PursuitSettings
 from fovgym.planners.path import FreeSpace, NoPathError, PathPlan, PathSettings, path_length, plan, plan_path

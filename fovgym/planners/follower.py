@@ -10,11 +10,9 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from fovgym.angles import wrap_angle
 
 
-def _wrap(angle: float) -> float:
-    """Angle wrapped to [-pi, pi), rad."""
-    return (angle + math.pi) % (2.0 * math.pi) - math.pi
 
 
 @dataclass(frozen=True)
@@ -128,7 +126,7 @@ class PurePursuit:
         target = self._point_at(s + self.lookahead) if d_goal > self.lookahead else goal
         dx, dy = target[0] - x, target[1] - y
         dist = max(math.hypot(dx, dy), 1e-9)
-        alpha = _wrap(math.atan2(dy, dx) - yaw)
+        alpha = wrap_angle(math.atan2(dy, dx) - yaw)
         st = self.settings
 
         if self._turning and abs(alpha) < st.resume_angle:

@@ -27,7 +27,7 @@ import shapely
 from scipy import ndimage
 from scipy.interpolate import RegularGridInterpolator
 
-from fovgym.rna import cache
+from fovgym import cache
 from fovgym.rna.region import RNARegion
 from fovgym.scenario import CameraSpec, Scenario, check_scenario
 from fovgym.visibility import BEST_VIEW_VERSION, best_view
@@ -149,7 +149,7 @@ def _polygonal(geom: shapely.Geometry) -> shapely.Geometry:
 def exact_rna(scenario: Scenario, resolution: float = 0.05, use_cache: bool = True) -> RNARegion:
     """Exact RNA, RNH and RNV of ``scenario`` over its workspace at ``resolution`` m.
 
-    Results are cached in memory and on disk (see :mod:`fovgym.rna.cache`) by a hash of
+    Results are cached in memory and on disk (see :mod:`fovgym.cache`) by a hash of
     the camera, markers, workspace and resolution.
     """
     if (isinstance(resolution, (bool, np.bool_)) or not isinstance(resolution, (int, float, np.integer, np.floating))

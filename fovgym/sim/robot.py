@@ -13,7 +13,7 @@ from pathlib import Path
 from string import Template
 
 from fovgym.scenario import CameraSpec
-from fovgym.sim.cache import cached_file
+from fovgym.cache import cached_file
 from fovgym.sim.config import WorldConfig
 
 TEMPLATE = Path(__file__).resolve().parent / "assets" / "robot.urdf.in"

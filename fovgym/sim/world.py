@@ -18,13 +18,13 @@ import pybullet as p
 
 from fovgym.scenario import CameraSpec, Scenario, load_scenario
 from fovgym.sim import markers as mk
-from fovgym.sim.cache import cached_file, png_bytes
+from fovgym.cache import cached_file
 from fovgym.sim.config import WorldConfig
 from fovgym.sim.render import camera_at_resolution, projection_matrix, view_matrix
 from fovgym.sim.robot import JOINTS, robot_urdf
+from fovgym.angles import wrap_angle
 
 GROUND_MARGIN = 4.0   # m, floor drawn beyond the workspace on every side
-_TWO_PI = 2.0 * math.pi
 
 
 class Connection(str, Enum):
@@ -153,7 +153,7 @@ class World:
         vis = p.createVisualShape(p.GEOM_MESH, fileName=str(mesh), physicsClientId=cid)
         body = p.createMultiBody(0, col, vis, physicsClientId=cid)
         path = cached_file("textures", "floor", "png", "floor-texture v1 px=64 line=2",
-                           lambda: png_bytes(mk.grid_texture()))
+                           lambda: mk.png_bytes(mk.grid_texture()))
         tex = p.loadTexture(str(path), physicsClientId=cid)
         p.changeVisualShape(body, -1, textureUniqueId=tex, rgbaColor=[1, 1, 1, 1], physicsClientId=cid)
         p.changeDynamics(body, -1, lateralFriction=1.0, physicsClientId=cid)
@@ -185,7 +185,7 @@ class World:
         body = p.createMultiBody(0, col, vis, basePosition=marker.center.tolist(),
                                  baseOrientation=vis_info.orientation, physicsClientId=cid)
         path = cached_file("textures", "marker", "png", vis_info.texture_key(),
-                           lambda: png_bytes(vis_info.texture()))
+                           lambda: mk.png_bytes(vis_info.texture()))
         tex = p.loadTexture(str(path), physicsClientId=cid)
         p.changeVisualShape(body, -1, textureUniqueId=tex, rgbaColor=[1, 1, 1, 1], physicsClientId=cid)
         if len(vis_info.off_plate):
@@ -241,19 +241,33 @@ class World:
             raise ValueError(f"tilt: expected a value in camera.tilt_limits "
                              f"[{self._tilt_lo}, {self._tilt_hi}] rad, got {tilt}")
         rid = self.robot_id
+        self._forget_contacts()
         orn = p.getQuaternionFromEuler([0.0, 0.0, yaw], physicsClientId=cid)
         cx, cy, cz = self._com
         c, s = math.cos(yaw), math.sin(yaw)
         com = [x + c * cx - s * cy, y + s * cx + c * cy, self.config.wheel_radius + cz]
         p.resetBasePositionAndOrientation(rid, com, orn, physicsClientId=cid)
         p.resetBaseVelocity(rid, [0, 0, 0], [0, 0, 0], physicsClientId=cid)
-        targets = (0.0, 0.0, _wrap(pan - yaw), min(max(tilt, self._tilt_lo), self._tilt_hi))
+        targets = (0.0, 0.0, wrap_angle(pan - yaw), min(max(tilt, self._tilt_lo), self._tilt_hi))
         for j, q in zip(self._joints, targets):
             p.resetJointState(rid, j, q, 0.0, physicsClientId=cid)
         self._time = 0.0
         self._state = None
         self.apply(0.0, 0.0, 0.0, 0.0)
         return self.state()
+
+    def _forget_contacts(self) -> None:
+        """Drop the robot's cached contact manifolds so an episode does not depend on the last one.
+
+        Teleporting the robot keeps Bullet's wheel-ground contact points and their warm-start
+        impulses, so the same seed and actions gave trajectories that differed by ~1e-2 after
+        some histories (32 of 300 trials). Lifting the robot far above everything and running
+        collision detection (no time step) removes them.
+        """
+        cid = self._cid()
+        p.resetBasePositionAndOrientation(self.robot_id, [0.0, 0.0, 1.0e3], [0.0, 0.0, 0.0, 1.0],
+                                          physicsClientId=cid)
+        p.performCollisionDetection(physicsClientId=cid)
 
     def apply(self, v: float, omega: float, pan_rate: float = 0.0, tilt_rate: float = 0.0) -> None:
         """Command the motors until the next :meth:`apply`.
@@ -388,9 +402,12 @@ class World:
             pass
 
 
-def _wrap(angle: float) -> float:
-    """Angle wrapped to (-pi, pi], rad."""
-    a = math.fmod(angle + math.pi, _TWO_PI)
-    if a <= 0:
-        a += _TWO_PI
-    return a - math.pi
+
+
+MAX_CLIENTS = 1024
+"""Upper bound of PyBullet client ids (pybullet's own limit per process)."""
+
+
+def connected_clients() -> int:
+    """Number of PyBullet clients connected in this process (a leak check for long runs)."""
+    return sum(p.getConnectionInfo(physicsClientId=i)["isConnected"] for i in range(MAX_CLIENTS))

@@ -9,7 +9,8 @@ import pytest
 import shapely
 
 import fovgym
-from fovgym.rna import cache, exact
+from fovgym import cache
+from fovgym.rna import exact
 from fovgym.rna.exact import exact_rna
 from fovgym.rna.region import raster_offsets
 from fovgym.visibility import best_view

@@ -13,35 +13,8 @@ import numpy as np
 import pytest
 
 import fovgym  # noqa: F401  (registers the ids)
+from support import TESTS, make_env, trajectory_hash
 from fovgym.envs import FOVNAV_ID, FOVNAV_PANTILT_ID, FOVNAV_RANDOM_ID
-
-RANDOM_CONFIG = {"layout": {"pool_size": 3}}
-
-
-def make_env(env_id: str = FOVNAV_ID) -> gym.Env:
-    """Module-level factory (picklable for spawned workers)."""
-    config = RANDOM_CONFIG if env_id == FOVNAV_RANDOM_ID else {}
-    return gym.make(env_id, config=config)
-
-
-def trajectory_hash(env_id: str, seed: int, steps: int = 150) -> str:
-    """SHA-256 of every observation, reward and flag of ``steps`` seeded random steps."""
-    env = make_env(env_id)
-    digest = hashlib.sha256()
-    try:
-        obs, _ = env.reset(seed=seed)
-        env.action_space.seed(seed)
-        for _ in range(steps):
-            for key in sorted(obs):
-                digest.update(np.ascontiguousarray(obs[key]).tobytes())
-            obs, reward, terminated, truncated, _ = env.step(env.action_space.sample())
-            digest.update(np.float64(reward).tobytes() + bytes([terminated, truncated]))
-            if terminated or truncated:
-                obs, _ = env.reset()
-    finally:
-        env.close()
-    return digest.hexdigest()
-
 
 @pytest.mark.parametrize("env_id", [FOVNAV_ID, FOVNAV_PANTILT_ID, FOVNAV_RANDOM_ID])
 def test_same_seed_same_trajectory_in_one_process(env_id):
@@ -51,9 +24,9 @@ def test_same_seed_same_trajectory_in_one_process(env_id):
 
 @pytest.mark.parametrize("env_id", [FOVNAV_ID, FOVNAV_RANDOM_ID])
 def test_same_seed_same_trajectory_across_processes(env_id):
-    code = ("import sys; sys.path.insert(0, sys.argv[1]); import test_env_vector as t; "
-            f"print(t.trajectory_hash({env_id!r}, 7))")
-    here = str(__import__("pathlib").Path(__file__).parent)
+    code = ("import sys; sys.path.insert(0, sys.argv[1]); import support; "
+            f"print(support.trajectory_hash({env_id!r}, 7))")
+    here = str(TESTS)
     out = subprocess.run([sys.executable, "-c", code, here], capture_output=True, text=True, timeout=300)
     assert out.returncode == 0, out.stderr
     assert out.stdout.strip().splitlines()[-1] == trajectory_hash(env_id, 7)

@@ -32,7 +32,7 @@ from fovgym.rna import analytic_rna, exact_rna
 from fovgym.scenario import CameraSpec, ScenarioWarning
 from fovgym.visibility import best_view
 
-from test_scenario import BASE_YAML, base, setv
+from support import BASE_YAML, base, setv
 
 PACKAGE = Path(fovgym.__file__).resolve().parent
 

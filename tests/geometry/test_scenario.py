@@ -12,38 +12,7 @@ import yaml
 
 import fovgym
 from fovgym import Marker, Obstacle, Scenario, ScenarioError, load_scenario
-
-# A small valid scenario; every validation case below breaks exactly one thing in it.
-BASE_YAML = """\
-name: base
-camera:
-  h_fov: 1.13
-  v_fov: 1.0
-  width: 640
-  height: 480
-  mount_height: 0.4
-  tilt_limits: [-1.2, 1.2]
-markers:
-  - center: [0.0, 2.0, 1.0]
-    normal: [1.0, 0.0, 0.0]
-    size: 0.5
-    points: 5
-  - center: [0.0, -0.5, 1.0]
-    normal: [1.0, 0.0, 0.0]
-    size: 0.5
-    points: 4
-start: [2.2, -1.8, 1.57]
-goal: [0.2, 3.65]
-goal_tolerance: 0.15
-workspace: [-1.0, -3.0, 5.0, 5.0]
-obstacles:
-  - {center: [3.0, 1.0], size: [0.4, 0.6], yaw: 0.3}
-"""
-
-
-def base() -> dict:
-    return yaml.safe_load(BASE_YAML)
-
+from support import BASE_YAML, base, delete, setv
 
 def write(tmp_path: Path, text: str, name: str = "layout.yaml") -> Path:
     path = tmp_path / name
@@ -228,26 +197,6 @@ def test_scenario_feature_points_concatenate_markers():
 
 
 # ---------------------------------------------------------------------------- validation
-def setv(*path_and_value):
-    *path, value = path_and_value
-
-    def mutate(d):
-        node = d
-        for k in path[:-1]:
-            node = node[k]
-        node[path[-1]] = value
-    return mutate
-
-
-def delete(*path):
-    def mutate(d):
-        node = d
-        for k in path[:-1]:
-            node = node[k]
-        del node[path[-1]]
-    return mutate
-
-
 def append_marker_copy(d):
     d["markers"].append(copy.deepcopy(d["markers"][0]))
 

@@ -17,6 +17,7 @@ from fovgym.rna import RNARegion
 def run_episode(env, planner, seed: int) -> dict:
     """Run one episode; per-step margins (T, 4) px, poses (T+1, 3) and the final info."""
     obs, info = env.reset(seed=seed)
+    planner.reset()
     poses, margins = [info["pose"]], [info["margins"]]
     while True:
         obs, _, terminated, truncated, info = env.step(planner.act(obs))
@@ -85,21 +86,20 @@ def test_plan_stays_out_of_the_inflated_rna(exact_env, analytic_env, method):
     assert ep["margins"].min() > 0, f"{method}: smallest margin {ep['margins'].min():.1f} px"
 
 
-def test_a_new_episode_is_planned_without_being_told(exact_env):
+def test_a_planner_plans_on_its_first_act_and_after_each_reset(exact_env):
     planner = RNAPlanner(exact_env.unwrapped)
     exact_env.reset(seed=10)
     planner.act()
     first = planner.path.copy()
     for _ in range(5):
         exact_env.step(planner.act())
-    exact_env.reset(seed=11)                  # clock went back: new plan
+    assert planner.episodes == 1                # acting goes on with the same plan
+    exact_env.reset(seed=11)
+    planner.reset()                             # a new episode: plan again on the next act
     planner.act()
     assert planner.episodes == 2 and not np.allclose(planner.path[0], first[0])
-    exact_env.reset(seed=12)                  # reset without a step: the pose moved
     planner.act()
-    assert planner.episodes == 3
-    planner.act()                             # same clock, same pose: same episode
-    assert planner.episodes == 3
+    assert planner.episodes == 2
 
 
 def test_no_path_is_a_clear_error(exact_env):

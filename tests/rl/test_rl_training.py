@@ -10,11 +10,10 @@ import json
 import numpy as np
 import pytest
 
-from fovgym.cli import agents_module, main
-from fovgym.errors import ScenarioError
-
-train_ppo = agents_module("train_ppo")
-evaluate = agents_module("evaluate")
+from fovgym.cli import main
+from fovgym.errors import ConfigError
+from fovgym.rl import checkpoints, evaluate, pick, policy, recipe, ship, training_envs
+from fovgym.rl.train import train
 
 FAST_ENV = {"rna": {"resolution": 0.1}}
 TINY = {
@@ -28,13 +27,13 @@ TINY = {
 
 def test_ppo_trains_checkpoints_resumes_and_evaluates(tmp_path):
     run = tmp_path / "run"
-    cfg = train_ppo.parse_train_config(TINY)
-    first = train_ppo.train(cfg, run, command="train --first")
+    cfg = recipe.parse_train_config(TINY)
+    first = train(cfg, run, command="train --first")
     assert first.num_timesteps == 192 and first.resumed_from is None
     for name in ("config.yaml", "final_model.zip", "vecnormalize.pkl", "summary.json", "eval/evaluations.npz"):
         assert (run / name).is_file(), name
     assert list((run / "tb").iterdir()), "TensorBoard logs"
-    assert train_ppo.latest_checkpoint(run).num_timesteps == 192
+    assert checkpoints.latest_checkpoint(run).num_timesteps == 192
 
     # a half-written newer checkpoint (model file torn, manifest stale) and a stray temp file
     torn = run / "checkpoints" / "step_0000009999"
@@ -44,10 +43,10 @@ def test_ppo_trains_checkpoints_resumes_and_evaluates(tmp_path):
         {"num_timesteps": 9999, "files": {f"{torn.name}.zip": {"bytes": 1, "sha256": "0"},
                                           f"{torn.name}.vecnormalize.pkl": {"bytes": 0, "sha256": "0"}}}))
     (torn.parent / ".step_0000010000.zip.tmp123").write_bytes(b"partial")
-    assert train_ppo.latest_checkpoint(run).num_timesteps == 192
+    assert checkpoints.latest_checkpoint(run).num_timesteps == 192
 
-    longer = train_ppo.parse_train_config({**TINY, "total_timesteps": 256})
-    second = train_ppo.train(longer, run, resume=True, command="train --resume")
+    longer = recipe.parse_train_config({**TINY, "total_timesteps": 256})
+    second = train(longer, run, resume=True, command="train --resume")
     assert second.resumed_from == 192 and second.num_timesteps == 256 and second.steps_this_run == 64
     with np.load(run / "eval" / "evaluations.npz") as log:
         assert list(log["timesteps"]) == [128, 256]          # the eval log survived the resume
@@ -59,53 +58,52 @@ def test_ppo_trains_checkpoints_resumes_and_evaluates(tmp_path):
     assert (tmp_path / "eval" / "summary.md").read_text().count("\n") == 4
 
     # picking on validation seeds: every complete checkpoint evaluated, the torn one skipped
-    chosen = agents_module("pick_checkpoint").pick(run, seeds=[7], env_config=FAST_ENV, verbose=False)
+    chosen = pick.pick(run, seeds=[7], env_config=FAST_ENV, verbose=False)
     assert [r["num_timesteps"] for r in chosen["rows"]] == [64, 128, 192, 256]
     assert chosen["num_timesteps"] in (64, 128, 192, 256)
     assert json.loads((run / "pick" / "pick.json").read_text())["num_timesteps"] == chosen["num_timesteps"]
     assert (run / "pick" / "summary.md").read_text().count("step:") == 4
 
     # shipping: model without optimizer state, stats and env settings found beside the zip
-    ship = agents_module("ship_policy").ship
-    info = ship(run, "tiny", "final", out=tmp_path / "policies")
+    info = ship.ship(run, "tiny", "final", out=tmp_path / "policies")
     assert info["trained"]["num_timesteps"] == 256
     assert info["trained"]["commands"] == ["train --first", "train --resume"]   # provenance kept over the resume
-    files = evaluate.find_policy_files(tmp_path / "policies" / "tiny.zip")
+    files = policy.find_policy_files(tmp_path / "policies" / "tiny.zip")
     assert files.stats.name == "tiny.vecnormalize.pkl" and files.env["scenario"] == "paper_sim"
     assert files.model.stat().st_size < (run / "final_model.zip").stat().st_size
-    assert ship(run, "at128", "step:128", out=tmp_path / "policies")["trained"]["num_timesteps"] == 128
+    assert ship.ship(run, "at128", "step:128", out=tmp_path / "policies")["trained"]["num_timesteps"] == 128
     with pytest.raises(FileNotFoundError, match="no complete checkpoint at 100 steps"):
-        ship(run, "x", "step:100", out=tmp_path / "policies")
+        ship.ship(run, "x", "step:100", out=tmp_path / "policies")
     with pytest.raises(ValueError, match="final, best, latest or step:N"):
-        ship(run, "x", "newest", out=tmp_path / "policies")
+        ship.ship(run, "x", "newest", out=tmp_path / "policies")
     rna = result.rows[1]
     assert rna["success_rate"] == 1.0 and rna["min_margin_px"] > 0 and rna["spl"] == pytest.approx(1.0, abs=0.1)
 
 
 def test_training_refuses_to_overwrite_and_needs_a_checkpoint_to_resume(tmp_path):
-    cfg = train_ppo.parse_train_config(TINY)
+    cfg = recipe.parse_train_config(TINY)
     (tmp_path / "config.yaml").write_text("name: x\n")
     with pytest.raises(FileExistsError, match="--resume"):
-        train_ppo.train(cfg, tmp_path)
+        train(cfg, tmp_path)
     with pytest.raises(FileNotFoundError, match="no complete checkpoint"):
-        train_ppo.train(cfg, tmp_path / "empty", resume=True)
+        train(cfg, tmp_path / "empty", resume=True)
 
 
 def test_config_errors_name_the_key():
-    with pytest.raises(ScenarioError, match="ppo.n_stpes"):
-        train_ppo.parse_train_config({"ppo": {"n_stpes": 8}})
-    with pytest.raises(ScenarioError, match="net_arch"):
-        train_ppo.parse_train_config({"ppo": {"net_arch": []}})
-    cfg = train_ppo.load_train_config(None, ["env.config.observation.rna=none", "total_timesteps=1000"])
+    with pytest.raises(ConfigError, match="ppo.n_stpes"):
+        recipe.parse_train_config({"ppo": {"n_stpes": 8}})
+    with pytest.raises(ConfigError, match="net_arch"):
+        recipe.parse_train_config({"ppo": {"net_arch": []}})
+    cfg = recipe.load_recipe(None, ["env.config.observation.rna=none", "total_timesteps=1000"])
     assert cfg.env.config["observation"]["rna"] == "none" and cfg.total_timesteps == 1000
-    with pytest.raises(ScenarioError, match=r"vec_env.*'subproc', 'dummy'.*'threads'"):
-        train_ppo.parse_train_config({"vec_env": "threads"})
-    shipped = train_ppo.load_train_config()                  # configs/ppo.yaml parses
+    with pytest.raises(ConfigError, match=r"vec_env.*'subproc', 'dummy'.*'threads'"):
+        recipe.parse_train_config({"vec_env": "threads"})
+    shipped = recipe.load_recipe()                  # configs/ppo.yaml parses
     assert shipped.env.id == "fovgym/FovNavRandom-v0" and shipped.vec_env == "dummy"
 
 
 def test_pick_prefers_all_in_view_successes_then_steps_in_view_then_fewer_steps():
-    key = agents_module("pick_checkpoint").pick_key
+    key = pick.pick_key
     rows = [{"success_in_view_rate": 0.9, "in_view_fraction": 0.99, "num_timesteps": 300},
             {"success_in_view_rate": 0.95, "in_view_fraction": 0.97, "num_timesteps": 900},
             {"success_in_view_rate": 0.95, "in_view_fraction": 0.98, "num_timesteps": 1200},
@@ -143,8 +141,8 @@ def _gif_duration_ms(gif) -> int:
 @pytest.mark.parametrize("kind", ["dummy", "subproc"])
 def test_vec_env_kinds_run_n_envs_with_their_own_seeds(kind):
     from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
-    cfg = train_ppo.parse_train_config({**TINY, "n_envs": 2, "vec_env": kind})
-    venv = train_ppo.make_vec_env(cfg)
+    cfg = recipe.parse_train_config({**TINY, "n_envs": 2, "vec_env": kind})
+    venv = training_envs.make_vec_env(cfg)
     try:
         assert isinstance(venv, {"dummy": DummyVecEnv, "subproc": SubprocVecEnv}[kind]) and venv.num_envs == 2
         obs = venv.reset()
@@ -182,14 +180,14 @@ def test_unknown_policy_is_a_clear_error(tmp_path, capsys):
 def test_resume_survives_a_torn_eval_log(tmp_path):
     # SB3's EvalCallback writes its log in place; a kill during that write tears it
     run = tmp_path / "run"
-    train_ppo.train(train_ppo.parse_train_config(TINY), run)
+    train(recipe.parse_train_config(TINY), run)
     log = run / "eval" / "evaluations.npz"
     log.write_bytes(log.read_bytes()[: len(log.read_bytes()) // 2])
-    assert train_ppo.read_eval_log(log) is None
-    longer = train_ppo.parse_train_config({**TINY, "total_timesteps": 256})
-    result = train_ppo.train(longer, run, resume=True)
+    assert checkpoints.read_eval_log(log) is None
+    longer = recipe.parse_train_config({**TINY, "total_timesteps": 256})
+    result = train(longer, run, resume=True)
     assert result.resumed_from == 192 and result.num_timesteps == 256
-    assert list(train_ppo.read_eval_log(log)["timesteps"]) == [256]   # history lost, run goes on
+    assert list(checkpoints.read_eval_log(log)["timesteps"]) == [256]   # history lost, run goes on
 
 
 def test_policies_trained_on_random_layouts_run_fixed_scenarios_in_fovnav():

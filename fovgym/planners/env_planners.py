@@ -37,13 +37,11 @@ from fovgym.scenario import Marker, Obstacle, Scenario
 from fovgym.sim.markers import THICKNESS as PLATE_THICKNESS
 from fovgym.sim.world import RobotState
 from fovgym.tracking import PanTiltTracker
+from fovgym.errors import ConfigError
+from fovgym.schema import Section, read_dataclass
 
-SCALAR_SETTINGS = ("safety_margin", "robot_radius", "robot_height", "lookahead", "goal_fraction")
-"""The fields of :class:`RNAPlannerSettings` that plain dicts (configs, CLI) may set."""
 HEAD_ACTION_DIM = 4
 """Action size of envs whose head is commanded by the agent: (v, omega, pan rate, tilt rate)."""
-_POSE_JUMP = 1e-6
-"""Pose change (m, rad) that counts as a teleport when the world clock did not advance."""
 
 
 @dataclass(frozen=True)
@@ -75,24 +73,24 @@ class RNAPlannerSettings:
     pursuit: PursuitSettings = field(default_factory=PursuitSettings)
 
     def __post_init__(self) -> None:
+        def fail(name: str, problem: str) -> None:
+            raise ConfigError("RNAPlannerSettings", name, problem)
+
         for name in ("safety_margin", "robot_radius", "robot_height"):
             value = getattr(self, name)
             if not (math.isfinite(value) and value >= 0):
-                raise ValueError(f"RNAPlannerSettings.{name}: expected a finite value >= 0 m, got {value!r}")
+                fail(name, f"expected a finite value >= 0 m, got {value!r}")
         if not (math.isfinite(self.lookahead) and self.lookahead > 0):
-            raise ValueError(f"RNAPlannerSettings.lookahead: expected a finite value > 0 m, got {self.lookahead!r}")
+            fail("lookahead", f"expected a finite value > 0 m, got {self.lookahead!r}")
         if not 0 < self.goal_fraction <= 1:
-            raise ValueError(f"RNAPlannerSettings.goal_fraction: expected a value in (0, 1], "
-                             f"got {self.goal_fraction!r}")
+            fail("goal_fraction", f"expected a value in (0, 1], got {self.goal_fraction!r}")
 
-    def with_overrides(self, values: Mapping[str, Any] | None) -> "RNAPlannerSettings":
-        """A copy with some scalar fields replaced (a plain dict, e.g. from YAML); an
-        unknown key is an error naming the allowed ones."""
-        values = dict(values or {})
-        unknown = sorted(set(values) - set(SCALAR_SETTINGS))
-        if unknown:
-            raise ValueError(f"RNAPlannerSettings: unknown key(s) {unknown}; allowed: {list(SCALAR_SETTINGS)}")
-        return replace(self, **{k: float(v) for k, v in values.items()})
+    def with_overrides(self, values: Mapping[str, Any] | None,
+                       source: str = "RNAPlannerSettings") -> "RNAPlannerSettings":
+        """A copy with the keys of ``values`` (a plain dict, e.g. from YAML) read by the one
+        config reader (:func:`fovgym.schema.read_dataclass`); an unknown key is a
+        :class:`~fovgym.errors.ConfigError` naming the allowed ones."""
+        return read_dataclass(Section(dict(values or {}), source, error=ConfigError), self)
 
 
 def _has(obj: Any, attr: str) -> bool:
@@ -132,9 +130,7 @@ class EnvPlanner:
             raise ValueError(f"{type(self).__name__}: expected an action space of shape (2,) or "
                              f"({HEAD_ACTION_DIM},), got {shape}")
         self.commands_head = shape == (HEAD_ACTION_DIM,)
-        self._world: Any = None
-        self._time = -1.0
-        self._pose = (math.nan, math.nan, math.nan)
+        self._planned = False
         self._tracker: PanTiltTracker | None = None
         self._tracker_scenario: Any = None
         self.episodes = 0
@@ -142,16 +138,17 @@ class EnvPlanner:
 
     # ------------------------------------------------------------------ API
     def reset(self) -> None:
-        """Plan again before the next action (episodes are also detected automatically)."""
-        self._world = None
+        """Start a new episode: call after each ``env.reset()``; the next :meth:`act` plans
+        from the robot's start (a new planner plans on its first :meth:`act`)."""
+        self._planned = False
 
     def act(self, obs: Any = None) -> np.ndarray:
         """The env action (float32 in [-1, 1]) for the current state; ``obs`` is not needed
         (the pose comes from the env's world) and accepted for the usual policy signature."""
-        world = self.env.world
-        state = world.state()
-        if self._new_episode(world, state):
+        state = self.env.world.state()
+        if not self._planned:
             self._start_episode(state)
+            self._planned = True
         v, omega = self._drive(state)
         limits = self._limits
         action = [v / limits.max_linear_speed, omega / limits.max_yaw_rate]
@@ -165,14 +162,6 @@ class EnvPlanner:
     @property
     def _limits(self):
         return self.env.config.world_config()
-
-    def _new_episode(self, world: Any, state: RobotState) -> bool:
-        pose = (state.x, state.y, state.yaw)
-        new = (world is not self._world or state.time < self._time - 1e-9
-               or (abs(state.time - self._time) <= 1e-9
-                   and max(abs(a - b) for a, b in zip(pose, self._pose)) > _POSE_JUMP))
-        self._world, self._time, self._pose = world, state.time, pose
-        return new
 
     def _start_episode(self, state: RobotState) -> None:
         self.episodes += 1
@@ -189,12 +178,7 @@ class EnvPlanner:
         """Normalised (pan joint rate, tilt rate) towards the best view from the optical centre
         expected half-way through the next step (the env's auto mode does the same)."""
         limits = self._limits
-        dt = limits.control_dt
-        heading = state.yaw + 0.5 * omega * dt
-        travel = 0.5 * (state.v + v) * dt
-        lead = np.array([state.x + travel * math.cos(heading), state.y + travel * math.sin(heading),
-                         self.env.scenario.camera.mount_height])
-        pan_rate, tilt_rate = self._tracker.rates(lead, state.pan, state.tilt_joint, omega, dt)
+        pan_rate, tilt_rate = self._tracker.step_rates(state, v, omega, limits.control_dt)
         return [pan_rate / limits.max_pan_speed, tilt_rate / limits.max_tilt_speed]
 
     def _plan(self, state: RobotState) -> None:

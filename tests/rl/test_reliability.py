@@ -36,15 +36,12 @@ import pytest
 import yaml
 
 import fovgym  # noqa: F401  (registers the ids)
-from fovgym.cli import agents_module
 from fovgym.envs import FOVNAV_ID
 
-REPO = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(REPO / "scripts"))
-import long_run  # noqa: E402
-
-train_ppo = agents_module("train_ppo")
-evaluate = agents_module("evaluate")
+from fovgym import soak
+from fovgym.io import write_bytes_atomic
+from fovgym.rl import checkpoints, summary
+from fovgym.sim import connected_clients
 
 
 @contextlib.contextmanager
@@ -69,7 +66,7 @@ def make_env(max_episode_steps: int | None = None) -> gym.Env:
 
 # ============================================================================ long runs
 def test_20000_steps_flat_memory_and_no_client_leak(capsys):
-    result = long_run.run(FOVNAV_ID, 20_000, 2_000, seed=1, config={})
+    result = soak.run(FOVNAV_ID, 20_000, 2_000, seed=1, config={})
     assert result["lines"][-1]["steps"] == 20_000 and result["lines"][-1]["episodes"] > 20
     # after the first 2,000 steps (allocator pools, caches warm) the RSS stays flat
     assert result["rss_end_mb"] - result["rss_warm_mb"] < 5.0, capsys.readouterr().out
@@ -78,18 +75,18 @@ def test_20000_steps_flat_memory_and_no_client_leak(capsys):
 
 def test_random_layouts_open_one_client_at_a_time():
     # every new layout rebuilds the world: the old PyBullet client must be disconnected
-    before = long_run.open_connections()
+    before = connected_clients()
     env = gym.make("fovgym/FovNavRandom-v0", config={"layout": {"pool_size": 3}, "rna": {"method": "analytic"}})
     try:
         layouts = set()
         for seed in range(6):
             env.reset(seed=seed)
             layouts.add(env.unwrapped.scenario.content_hash())
-            assert long_run.open_connections() == before + 1
+            assert connected_clients() == before + 1
         assert len(layouts) > 1
     finally:
         env.close()
-    assert long_run.open_connections() == before
+    assert connected_clients() == before
 
 
 # ============================================================================ killed workers
@@ -212,7 +209,7 @@ def test_sigkill_resume_loses_at_most_one_interval_and_skips_a_torn_checkpoint(t
     freq = CRASH_CONFIG["checkpoint_freq"]
     seen = _checkpoint_steps(run)
     assert seen == [freq * (i + 1) for i in range(len(seen))], "a checkpoint every interval, none missing"
-    newest = train_ppo.latest_checkpoint(run)
+    newest = checkpoints.latest_checkpoint(run)
     # at most one interval lost: the newest checkpoint on disk is complete (the one being
     # written at the kill, if any, has no manifest yet and does not count)
     assert newest is not None and newest.num_timesteps == seen[-1]
@@ -222,7 +219,7 @@ def test_sigkill_resume_loses_at_most_one_interval_and_skips_a_torn_checkpoint(t
     newest.model.write_bytes(data[: len(data) // 2])
     with pytest.raises(Exception):
         PPO.load(str(newest.model))
-    fallback = train_ppo.latest_checkpoint(run)
+    fallback = checkpoints.latest_checkpoint(run)
     assert fallback is not None and fallback.num_timesteps == seen[-2]
 
     out = subprocess.run(_train_command("--resume", str(run)), capture_output=True, text=True, timeout=120)
@@ -232,7 +229,7 @@ def test_sigkill_resume_loses_at_most_one_interval_and_skips_a_torn_checkpoint(t
     assert summary["resumed_from"] == seen[-2] and summary["num_timesteps"] >= CRASH_CONFIG["total_timesteps"]
     model = PPO.load(str(run / "final_model.zip"), device="cpu")
     assert model.num_timesteps == summary["num_timesteps"]
-    assert train_ppo.latest_checkpoint(run).num_timesteps == summary["num_timesteps"]
+    assert checkpoints.latest_checkpoint(run).num_timesteps == summary["num_timesteps"]
 
 
 def _crash_on_replace(*args, **kwargs):
@@ -240,15 +237,15 @@ def _crash_on_replace(*args, **kwargs):
 
 
 def test_evaluation_outputs_are_replaced_atomically(tmp_path, monkeypatch):
-    rows = [{c: 1.0 for c in evaluate.SUMMARY_COLUMNS} | {"policy": "old", "episodes": 1}]
-    paths = evaluate.write_outputs(tmp_path, rows, [], {"run": "old"})
+    rows = [{c: 1.0 for c in summary.SUMMARY_COLUMNS} | {"policy": "old", "episodes": 1}]
+    paths = summary.write_outputs(tmp_path, rows, [], {"run": "old"})
     before = {k: p.read_bytes() for k, p in paths.items()}
 
     # a crash after the temporary file is written but before it replaces the output
     monkeypatch.setattr(os, "replace", _crash_on_replace)
     new_rows = [dict(rows[0], policy="new")]
     with pytest.raises(KeyboardInterrupt):
-        evaluate.write_outputs(tmp_path, new_rows, [], {"run": "new"})
+        summary.write_outputs(tmp_path, new_rows, [], {"run": "new"})
     monkeypatch.undo()
     assert {k: p.read_bytes() for k, p in paths.items()} == before
 
@@ -257,23 +254,23 @@ def test_evaluation_outputs_are_replaced_atomically(tmp_path, monkeypatch):
         raise KeyboardInterrupt("simulated crash mid-write")
     monkeypatch.setattr(os, "fsync", crash_in_sync)
     with pytest.raises(KeyboardInterrupt):
-        evaluate.write_outputs(tmp_path, new_rows, [], {"run": "new"})
+        summary.write_outputs(tmp_path, new_rows, [], {"run": "new"})
     monkeypatch.undo()
     assert {k: p.read_bytes() for k, p in paths.items()} == before
     assert json.loads(paths["json"].read_text())["meta"]["run"] == "old"
     assert not list(tmp_path.glob(".*.tmp*")), "no temporary files left behind"
 
     # without a crash the new outputs replace the old ones
-    evaluate.write_outputs(tmp_path, new_rows, [], {"run": "new"})
+    summary.write_outputs(tmp_path, new_rows, [], {"run": "new"})
     assert json.loads(paths["json"].read_text())["meta"]["run"] == "new"
 
 
 def test_checkpoint_files_are_replaced_atomically(tmp_path, monkeypatch):
     target = tmp_path / "file.bin"
-    train_ppo.write_atomic(target, b"old contents")
+    write_bytes_atomic(target, b"old contents")
     monkeypatch.setattr(os, "replace", _crash_on_replace)
     with pytest.raises(KeyboardInterrupt):
-        train_ppo.write_atomic(target, b"new contents, never complete")
+        write_bytes_atomic(target, b"new contents, never complete")
     monkeypatch.undo()
     assert target.read_bytes() == b"old contents"
 
@@ -321,7 +318,7 @@ def test_same_seed_bit_identical_across_subproc_start_methods():
 
 @pytest.mark.parametrize("kind", ["rna", "bestview"])
 def test_truncated_cache_files_are_never_loaded(tmp_path, monkeypatch, kind):
-    from fovgym.rna import cache
+    from fovgym import cache
 
     monkeypatch.setenv("FOVGYM_CACHE", str(tmp_path))
     arrays = {"a": np.arange(5000, dtype=np.float64), "b": np.ones((40, 40), np.float32)}

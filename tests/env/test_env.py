@@ -15,6 +15,7 @@ from gymnasium.utils.env_checker import check_env as gym_check_env
 import fovgym
 from fovgym.envs import FOVNAV_ID, FOVNAV_PANTILT_ID, FOVNAV_RANDOM_ID, MAX_EPISODE_STEPS
 from fovgym.envs.config import EnvVariant, default_config, parse_config
+from support import REPO
 
 RANDOM_CONFIG = {"layout": {"pool_size": 3}}
 """A small pool keeps the cost of computing layouts (exact region + tracker field) bounded."""
@@ -539,7 +540,7 @@ def test_readme_env_example_runs():
     import re
     from pathlib import Path
 
-    text = (Path(__file__).resolve().parent.parent / "README.md").read_text()
+    text = (REPO / "README.md").read_text()
     blocks = [b for b in re.findall(r"```python\n(.*?)```", text, flags=re.S) if "gym.make" in b]
     assert blocks, "the README's quick start must show gym.make"
     namespace: dict = {}

@@ -1,1 +1,0 @@
-"""Training and evaluation scripts (outside the package): train_ppo, evaluate."""

@@ -1,0 +1,216 @@
+"""Evaluate policies on the same scenarios and seeds: ``fovgym eval rna_planner straight
+runs/ppo/<run>`` (or ``python agents/evaluate.py ...``).
+
+A policy is named by a spec:
+
+- ``rna_planner`` or ``straight``: the planners of :mod:`fovgym.planners`;
+- a PPO run directory (its ``final_model.zip`` + ``vecnormalize.pkl``, or its newest
+  complete checkpoint, and its ``config.yaml``) or a model zip (stats and env config found
+  next to it, see :func:`fovgym.rl.policy.find_policy_files`);
+- ``shipped`` (or ``shipped:<name>``): a policy shipped in ``fovgym/policies/``;
+- any of these prefixed with ``label=`` to name the policy in the tables.
+
+Every policy runs one episode per (scenario, seed). A PPO policy gets an env with its
+training env id (``FovNav-v0`` for a fixed scenario when it was trained on
+``FovNavRandom-v0``) and the observation settings it was trained with (the rest of the env
+config, rewards included, is the evaluation's, so returns are comparable); the planners use
+the evaluation's env.
+
+Per policy (over all episodes, :mod:`fovgym.rl.summary`): success rate; collision rate (a
+collision or leaving the workspace); mean path length (m, the driven trajectory); SPL =
+mean of S_i l_i / max(p_i, l_i) with l_i the length of the RNA planner's planned path from
+the same start; the rate of successes with every feature point in view at every step; the
+fraction of steps with every feature point in the image (all four margins >= 0); the
+smallest pixel margin seen (steps with a point behind the camera are counted apart); the
+mean cost per episode (sum of ``info["cost"]``); the mean time to goal (s, successful
+episodes); the mean return.
+
+Outputs in ``out`` (each written atomically): ``summary.csv``, ``summary.json`` (with
+every episode), ``summary.md`` (the Markdown table) and per scenario the figures
+``trajectories_<scenario>.png`` and ``margins_<scenario>.png`` (:mod:`fovgym.rl.figures`);
+with ``gif`` also ``camera_<scenario>_<policy>.gif`` per policy (the camera view beside the
+top-down map, first seed).
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Callable, Mapping, Sequence
+
+import gymnasium as gym
+
+import fovgym  # noqa: F401  (registers the envs)
+from fovgym.envs import FOVNAV_ID, FOVNAV_RANDOM_ID
+from fovgym.errors import ConfigError
+from fovgym.planners import PLANNERS, RNAPlanner
+from fovgym.rl.episode import Episode, reference_lengths, run_episode
+from fovgym.rl.figures import layouts_trajectory_figure, margins_figure, trajectory_figure
+from fovgym.rl.policy import SHIPPED, Policy, PPOPolicy, PolicyFiles, find_policy_files, shipped_policies
+from fovgym.rl.summary import summarise, write_outputs
+from fovgym.video import write_gif
+
+DEFAULT_ENV = FOVNAV_ID
+RANDOM_SCENARIO = "random"
+"""The scenario name of random layouts (``fovgym/FovNavRandom-v0``): a new layout per seed."""
+
+
+@dataclass
+class PolicySpec:
+    """One policy to evaluate: its label, the env settings it needs, and how to build it."""
+
+    label: str
+    spec: str
+    env_id: str | None = None                    # None: the evaluation's env id
+    observation: dict | None = None              # observation config the policy needs
+    build: Callable[[gym.Env], Policy] | None = None
+
+
+def _planner_spec(label: str, name: str, planner_kwargs: Mapping[str, Any]) -> PolicySpec:
+    kwargs = dict(planner_kwargs) if name == RNAPlanner.name else {}
+    return PolicySpec(label, name, build=lambda env: PLANNERS[name](env.unwrapped, **kwargs))
+
+
+def _ppo_spec(label: str, spec: str, files: PolicyFiles) -> PolicySpec:
+    env = files.env
+    observation = dict(env.get("config", {}).get("observation", {})) if env else None
+    policy = PPOPolicy(files)
+
+    def build(e: gym.Env) -> Policy:
+        policy.check_env(e)
+        return policy
+    return PolicySpec(label, spec, env_id=env.get("id") if env else None, observation=observation, build=build)
+
+
+def parse_policy(text: str, planner_kwargs: Mapping[str, Any] | None = None) -> PolicySpec:
+    """A :class:`PolicySpec` from ``[label=]spec`` (see the module doc)."""
+    label, sep, spec = text.partition("=")
+    if not sep:
+        label, spec = "", text
+    if spec in PLANNERS:
+        return _planner_spec(label or spec, spec, planner_kwargs or {})
+    if spec == "shipped" or spec.startswith("shipped:"):
+        names = shipped_policies()
+        name = spec.partition(":")[2] or (names[0] if names else "")
+        if name not in names:
+            raise FileNotFoundError(f"{spec}: no such shipped policy in {SHIPPED} (have: {names or 'none'})")
+        return _ppo_spec(label or f"ppo:{name}", spec, find_policy_files(SHIPPED / f"{name}.zip"))
+    path = Path(spec)
+    if path.exists():
+        files = find_policy_files(path)
+        default = f"ppo:{path.name if path.is_dir() else path.stem}"
+        return _ppo_spec(label or default, spec, files)
+    raise ConfigError("policies", spec, f"unknown policy: expected one of {sorted(PLANNERS)}, 'shipped', "
+                        "a PPO run directory or a model .zip (optionally label=spec)")
+
+
+@dataclass
+class EvalResult:
+    rows: list[dict[str, Any]]
+    episodes: list[Episode]
+    outputs: dict[str, Path]
+    wall_time_s: float
+
+
+def _file_part(text: str) -> str:
+    """``text`` with every character other than letters, digits, ``-`` and ``_`` as ``_``."""
+    return "".join(c if c.isalnum() or c in "-_" else "_" for c in Path(text).name)
+
+
+def env_id_for(env_id: str, scenario: str) -> str:
+    """The env id to run ``scenario`` with: ``fovgym/FovNavRandom-v0`` is FovNav-v0 on
+    random layouts, so a policy trained there runs a fixed scenario in FovNav-v0 (the other
+    ids run random layouts themselves with ``scenario="random"``)."""
+    if env_id == FOVNAV_RANDOM_ID and scenario != RANDOM_SCENARIO:
+        return FOVNAV_ID
+    return env_id
+
+
+def _env_key(env_id: str, scenario: str, config: Mapping[str, Any]) -> str:
+    return json.dumps([env_id, scenario, config], sort_keys=True, default=str)
+
+
+def evaluate(policies: Sequence[str | PolicySpec], scenarios: Sequence[str] = ("paper_sim",),
+             seeds: Sequence[int] = tuple(range(10)), out: str | Path = "runs/eval",
+             env_id: str = DEFAULT_ENV, env_config: Mapping[str, Any] | None = None,
+             planner_kwargs: Mapping[str, Any] | None = None, figures: bool = True,
+             resolution: float = 0.05, verbose: bool = True, gif: bool = False) -> EvalResult:
+    """Run every policy on every (scenario, seed) and write the outputs (see the module doc);
+    with ``gif``, also ``camera_<scenario>_<policy>.gif`` (the camera view beside the map,
+    first seed, every second step)."""
+    t0 = time.perf_counter()
+    out = Path(out)
+    specs = [p if isinstance(p, PolicySpec) else parse_policy(p, planner_kwargs) for p in policies]
+    labels = [s.label for s in specs]
+    if len(set(labels)) != len(labels):
+        raise ConfigError("policies", "", f"policy labels must be unique, got {labels}; name them "
+                            "with label=spec")
+    base = dict(env_config or {})
+    envs: dict[str, gym.Env] = {}
+    episodes: list[Episode] = []
+    outputs: dict[str, Path] = {}
+    try:
+        def env_for(spec: PolicySpec, scenario: str) -> gym.Env:
+            config = dict(base)
+            if spec.observation is not None:
+                config["observation"] = spec.observation
+            eid = env_id_for(spec.env_id or env_id, scenario)
+            key = _env_key(eid, scenario, config)
+            if key not in envs:
+                envs[key] = gym.make(eid, scenario=scenario, config=config, render_mode="rgb_array")
+            return envs[key]
+
+        for scenario in scenarios:
+            ref_env = env_for(PolicySpec("reference", "rna_planner"), scenario)
+            refs = reference_lengths(ref_env, seeds)
+            scenario_eps = []
+            for spec in specs:
+                env = env_for(spec, scenario)
+                policy = spec.build(env)
+                for i, seed in enumerate(seeds):
+                    frames = [] if gif and i == 0 else None
+                    ep = run_episode(env, policy, seed, spec.label, scenario, refs[seed], frames)
+                    scenario_eps.append(ep)
+                    if frames:
+                        name = f"camera_{_file_part(scenario)}_{_file_part(spec.label)}"
+                        outputs[name] = write_gif(frames, out / f"{name}.gif", env.metadata["render_fps"], every=2)
+                    if verbose and ep.error:
+                        print(f"{spec.label} {scenario} seed {seed}: {ep.error}", file=sys.stderr)
+            episodes.extend(scenario_eps)
+            if figures and scenario == RANDOM_SCENARIO:
+                outputs["trajectories_random"] = layouts_trajectory_figure(
+                    ref_env, scenario_eps, seeds, out / "trajectories_random.png")
+            elif figures:
+                sc = ref_env.unwrapped.scenario
+                name = sc.name
+                outputs[f"trajectories_{name}"] = trajectory_figure(sc, scenario_eps, out / f"trajectories_{name}.png",
+                                                                    resolution)
+                outputs[f"margins_{name}"] = margins_figure(scenario_eps, out / f"margins_{name}.png",
+                                                            sc.camera.width, sc.camera.height,
+                                                            title=f"{name}: pixel margins over time")
+    finally:
+        for env in envs.values():
+            env.close()
+    rows = summarise(episodes)
+    meta = {"policies": [{"label": s.label, "spec": s.spec} for s in specs], "scenarios": list(scenarios),
+            "seeds": list(seeds), "env_id": env_id, "env_config": base,
+            "wall_time_s": round(time.perf_counter() - t0, 2)}
+    outputs.update(write_outputs(out, rows, episodes, meta))
+    return EvalResult(rows, episodes, outputs, time.perf_counter() - t0)
+
+
+def parse_seeds(text: str) -> list[int]:
+    """``0-9``, ``0,3,5`` or ``10000-10099``."""
+    out: list[int] = []
+    for part in text.split(","):
+        lo, sep, hi = part.partition("-")
+        out.extend(range(int(lo), int(hi) + 1) if sep else [int(lo)])
+    return out
+
+
+def default_policies() -> list[str]:
+    return ["rna_planner", "straight"] + [f"shipped:{n}" for n in shipped_policies()]
+

@@ -1,0 +1,182 @@
+"""Training recipes: the dataclasses of a PPO training config and their checked reading.
+
+A recipe is a YAML file of :class:`TrainConfig` keys. Shipped recipes live in the
+repository's ``configs/`` (installed as ``fovgym.configs``) and are named like scenarios:
+``load_recipe("ppo")`` reads the shipped ``ppo.yaml``; a path works too. Every key is
+checked by :func:`fovgym.schema.read_dataclass`: an unknown key is a
+:class:`fovgym.errors.ConfigError` naming its path (and the key it probably meant).
+"""
+
+from __future__ import annotations
+
+import copy
+from dataclasses import dataclass, field
+from enum import Enum
+from pathlib import Path
+from typing import Any, Mapping, Sequence
+
+import yaml
+
+from fovgym.errors import ConfigError
+from fovgym.resources import DataKind, resolve_yaml
+from fovgym.schema import Section, option, plain, read_dataclass
+
+SOURCE = "PPO config"
+DEFAULT_RECIPE = "ppo"
+"""The shipped recipe ``fovgym train`` uses by default (``configs/ppo.yaml``)."""
+
+
+class VecEnvKind(str, Enum):
+    """How ``n_envs > 1`` training envs run."""
+
+    SUBPROC = "subproc"
+    """one process per env (SB3 SubprocVecEnv, spawn): scales with free cores."""
+    DUMMY = "dummy"
+    """all envs in the training process, stepped in turn (SB3 DummyVecEnv): no
+    inter-process traffic, and one policy call serves all envs; faster on 2 cores."""
+
+
+@dataclass(frozen=True)
+class EnvSettings:
+    """Which env to train on.
+
+    Attributes:
+        id: Gymnasium id (``fovgym/FovNav-v0``, ``fovgym/FovNavPanTilt-v0``, ...).
+        scenario: scenario name or YAML path passed to ``gym.make`` (None: the env's default).
+        config: env config overrides (see :mod:`fovgym.envs.config`).
+        max_episode_steps: time limit override, steps (None: the registered one).
+    """
+
+    id: str = option("fovgym/FovNav-v0", "Gymnasium id")
+    scenario: str | None = option("paper_sim", "scenario name or YAML path (null: the env's default)")
+    config: dict = option(factory=dict, doc="env config overrides (fovgym.envs.config)")
+    max_episode_steps: int | None = option(None, "time limit override, steps (null: registered)", lo=1)
+
+    def make_kwargs(self) -> dict[str, Any]:
+        """Keyword arguments of ``gym.make`` (without the id)."""
+        kwargs: dict[str, Any] = {"config": copy.deepcopy(self.config)}
+        if self.scenario is not None:
+            kwargs["scenario"] = self.scenario
+        if self.max_episode_steps is not None:
+            kwargs["max_episode_steps"] = self.max_episode_steps
+        return kwargs
+
+
+@dataclass(frozen=True)
+class PPOSettings:
+    """PPO hyperparameters (SB3 names; steps are per env unless said otherwise)."""
+
+    learning_rate: float = option(3e-4, "Adam step size", lo=0.0, lo_open=True)
+    n_steps: int = option(512, "rollout steps per env and update", lo=1)
+    batch_size: int = option(128, "minibatch size, at most n_steps * n_envs", lo=1)
+    n_epochs: int = option(10, "passes over each rollout", lo=1)
+    gamma: float = option(0.99, "discount", lo=0.0, hi=1.0)
+    gae_lambda: float = option(0.95, "GAE lambda", lo=0.0, hi=1.0)
+    clip_range: float = option(0.2, "PPO clip range", lo=0.0, lo_open=True)
+    ent_coef: float = option(0.0, "entropy bonus", lo=0.0)
+    vf_coef: float = option(0.5, "value-loss weight", lo=0.0)
+    max_grad_norm: float = option(0.5, "gradient clip", lo=0.0, lo_open=True)
+    net_arch: tuple[int, ...] = option((64, 64), "hidden layer widths of policy and value MLPs", lo=1)
+    log_std_init: float = option(0.0, "initial log standard deviation of the actions")
+
+
+@dataclass(frozen=True)
+class NormalizeSettings:
+    """VecNormalize settings."""
+
+    norm_obs: bool = option(True, "normalise observations")
+    norm_reward: bool = option(True, "normalise rewards")
+    clip_obs: float = option(10.0, "clip normalised observations", lo=0.0, lo_open=True)
+    clip_reward: float = option(10.0, "clip normalised rewards", lo=0.0, lo_open=True)
+
+
+@dataclass(frozen=True)
+class EvalSettings:
+    """EvalCallback on held-out seeds ``seed, seed + 1, ..., seed + episodes - 1``.
+
+    Attributes:
+        freq: evaluate every this many total env steps (0: never).
+        episodes: episodes per evaluation.
+        seed: first held-out seed (keep it far from the training seeds).
+    """
+
+    freq: int = option(10_000, "evaluate every this many total env steps (0: never)", lo=0)
+    episodes: int = option(10, "episodes per evaluation", lo=1)
+    seed: int = option(10_000, "first held-out seed", lo=0)
+
+
+@dataclass(frozen=True)
+class TrainConfig:
+    """The whole training config (a recipe such as ``configs/ppo.yaml``).
+
+    Attributes:
+        name: run name (default run directory ``runs/ppo/<name>``).
+        seed: seed of the model and of the training envs (env i gets ``seed + i``).
+        total_timesteps: step budget, total env steps over all envs.
+        n_envs: parallel training envs.
+        checkpoint_freq: checkpoint every this many total env steps.
+        device: torch device (``cpu``: small MLPs gain nothing from a GPU).
+        torch_threads: torch intra-op threads (0: torch's default). 1 is best for these
+            small MLPs on a shared machine: more threads only contend with the env.
+        progress_bar: show SB3's progress bar (tqdm + rich).
+        vec_env: how more than one env runs (:class:`VecEnvKind`).
+    """
+
+    name: str = option("ppo", "run name")
+    seed: int = option(0, "seed of the model and the training envs", lo=0)
+    total_timesteps: int = option(200_000, "env steps over all envs", lo=1)
+    n_envs: int = option(2, "parallel training envs", lo=1)
+    checkpoint_freq: int = option(20_000, "checkpoint every this many env steps", lo=1)
+    device: str = option("cpu", "torch device")
+    torch_threads: int = option(1, "torch intra-op threads (0: torch's default)", lo=0)
+    progress_bar: bool = option(True, "show SB3's progress bar")
+    vec_env: VecEnvKind = option(VecEnvKind.SUBPROC, "subproc or dummy")
+    env: EnvSettings = option(factory=EnvSettings, doc="the env")
+    ppo: PPOSettings = option(factory=PPOSettings, doc="PPO hyperparameters")
+    normalize: NormalizeSettings = option(factory=NormalizeSettings, doc="VecNormalize")
+    eval: EvalSettings = option(factory=EvalSettings, doc="held-out evaluation")
+
+    def __post_init__(self) -> None:
+        if self.ppo.batch_size > self.ppo.n_steps * self.n_envs:
+            raise ConfigError(SOURCE, "ppo.batch_size", f"expected at most n_steps * n_envs = "
+                              f"{self.ppo.n_steps * self.n_envs}, got {self.ppo.batch_size}")
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain nested dict (enums as strings, tuples as lists); :func:`parse_train_config`
+        reads it back."""
+        return plain(self)
+
+
+def parse_train_config(data: Mapping[str, Any] | None = None, source: str = SOURCE) -> TrainConfig:
+    """A :class:`TrainConfig` from a nested dict; unknown keys and bad values raise
+    :class:`ConfigError` naming the key path."""
+    return read_dataclass(Section({} if data is None else data, source, error=ConfigError), TrainConfig())
+
+
+def load_recipe(name_or_path: "str | Path | None" = None, overrides: Sequence[str] = ()) -> TrainConfig:
+    """Read a recipe (a shipped name such as ``ppo``, or a YAML path; default ``ppo``) and
+    apply ``key.path=value`` overrides (values parsed as YAML, e.g.
+    ``env.config.observation.rna=none``)."""
+    path = resolve_yaml(DEFAULT_RECIPE if name_or_path is None else name_or_path, DataKind.RECIPE)
+    try:
+        data = yaml.safe_load(path.read_text(encoding="utf-8")) or {}
+    except yaml.YAMLError as exc:
+        raise ConfigError(str(path), "", f"not valid YAML: {exc}") from None
+    return parse_train_config(apply_overrides(data, overrides, str(path)), source=str(path))
+
+
+def apply_overrides(data: Mapping[str, Any], overrides: Sequence[str], source: str = SOURCE) -> dict:
+    """A copy of ``data`` with ``dotted.key=value`` overrides set (value parsed as YAML)."""
+    out = copy.deepcopy(dict(data))
+    for item in overrides:
+        key, sep, text = item.partition("=")
+        if not sep or not key:
+            raise ConfigError(source, item, "expected an override of the form key.path=value")
+        node = out
+        parts = key.split(".")
+        for part in parts[:-1]:
+            node = node.setdefault(part, {})
+            if not isinstance(node, dict):
+                raise ConfigError(source, key, f"{part!r} is not a section")
+        node[parts[-1]] = yaml.safe_load(text)
+    return out

@@ -1,0 +1,97 @@
+"""Per-policy summaries of evaluation episodes: the rows of ``summary.json``/``.csv`` and
+their Markdown table.
+
+Steps with a feature point behind the camera (:data:`fovgym.rl.episode.BEHIND_CAMERA_PX`)
+are counted apart (``behind_camera_steps``) and never shown as a pixel margin:
+``min_margin_px`` is the smallest margin over the other steps.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import math
+from pathlib import Path
+from typing import Any, Mapping, Sequence
+
+import numpy as np
+
+from fovgym.io import write_json_atomic, write_text_atomic
+from fovgym.rl.episode import Episode
+
+SUMMARY_COLUMNS = ("policy", "episodes", "success_rate", "success_in_view_rate", "collision_rate",
+                   "mean_path_length_m", "spl", "in_view_fraction", "min_margin_px", "behind_camera_steps", "mean_cost", "mean_time_to_goal_s", "mean_return")
+
+
+def _mean(values: Sequence[float]) -> float:
+    vals = [v for v in values if math.isfinite(v)]
+    return float(np.mean(vals)) if vals else float("nan")
+
+
+def summarise(episodes: Sequence[Episode]) -> list[dict[str, Any]]:
+    """One row per policy (in the order first seen), see :data:`SUMMARY_COLUMNS`."""
+    rows = []
+    for label in dict.fromkeys(e.policy for e in episodes):
+        eps = [e for e in episodes if e.policy == label]
+        total_steps = sum(e.steps for e in eps)
+        in_view = sum(e.in_view_fraction * e.steps for e in eps if e.steps) / total_steps if total_steps else math.nan
+        rows.append({
+            "policy": label, "episodes": len(eps),
+            "success_rate": _mean([float(e.success) for e in eps]),
+            "success_in_view_rate": _mean([float(e.success and e.cost == 0) for e in eps]),
+            "collision_rate": _mean([float(e.collision) for e in eps]),
+            "mean_path_length_m": _mean([e.path_length for e in eps]),
+            "spl": _mean([e.spl if math.isfinite(e.spl) else 0.0 for e in eps]
+                         if any(math.isfinite(e.reference_length) for e in eps) else []),
+            "in_view_fraction": in_view,
+            "min_margin_px": min((e.min_margin for e in eps if math.isfinite(e.min_margin)), default=math.nan),
+            "behind_camera_steps": sum(e.behind_camera_steps for e in eps),
+            "mean_cost": _mean([e.cost for e in eps]),
+            "mean_time_to_goal_s": _mean([e.time_to_goal for e in eps]),
+            "mean_return": _mean([e.ret for e in eps]),
+        })
+    return rows
+
+
+def margin_cell(row: Mapping[str, Any]) -> str:
+    """The smallest margin of a summary row as table text: px, and the steps with a point
+    behind the camera (whose margins are not pixel distances) named apart."""
+    value, behind = row["min_margin_px"], row.get("behind_camera_steps", 0)
+    text = "n/a" if not math.isfinite(value) else f"{value:.1f}"
+    if behind:
+        text = f"{text}; {behind} steps behind camera" if math.isfinite(value) else f"{behind} steps behind camera"
+    return text
+
+
+def markdown_table(rows: Sequence[Mapping[str, Any]]) -> str:
+    """The summary as a Markdown table."""
+    head = ("| policy | episodes | success | success, all in view | collision | path m | SPL | all in view | min margin px "
+            "| cost/ep | time to goal s | return |")
+    lines = [head, "|" + "---|" * 12]
+    for r in rows:
+        def f(key: str, fmt: str) -> str:
+            value = r[key]
+            return "n/a" if isinstance(value, float) and not math.isfinite(value) else format(value, fmt)
+        lines.append(f"| {r['policy']} | {r['episodes']} | {f('success_rate', '.0%')} "
+                     f"| {f('success_in_view_rate', '.0%')} "
+                     f"| {f('collision_rate', '.0%')} "
+                     f"| {f('mean_path_length_m', '.2f')} | {f('spl', '.2f')} | {f('in_view_fraction', '.1%')} "
+                     f"| {margin_cell(r)} | {f('mean_cost', '.1f')} | {f('mean_time_to_goal_s', '.1f')} "
+                     f"| {f('mean_return', '.1f')} |")
+    return "\n".join(lines) + "\n"
+
+
+def write_outputs(out: Path, rows: Sequence[Mapping[str, Any]], episodes: Sequence[Episode],
+                  meta: Mapping[str, Any]) -> dict[str, Path]:
+    """summary.csv, summary.json and summary.md in ``out`` (atomically)."""
+    buffer = io.StringIO()
+    writer = csv.DictWriter(buffer, fieldnames=list(SUMMARY_COLUMNS))
+    writer.writeheader()
+    writer.writerows(rows)
+    paths = {"csv": out / "summary.csv", "json": out / "summary.json", "md": out / "summary.md"}
+    write_text_atomic(paths["csv"], buffer.getvalue())
+    payload = {"meta": dict(meta), "summary": list(rows), "episodes": [e.record() for e in episodes]}
+    write_json_atomic(paths["json"], payload)
+    write_text_atomic(paths["md"], markdown_table(rows))
+    return paths
+

@@ -1,0 +1,97 @@
+"""Helpers shared by several test modules (not a test module: pytest's ``pythonpath``
+setting puts tests/ on sys.path). Fixtures live in conftest.py."""
+
+from __future__ import annotations
+
+import hashlib
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+import yaml
+
+import fovgym  # noqa: F401  (registers the ids)
+from fovgym.envs import FOVNAV_ID, FOVNAV_RANDOM_ID
+
+REPO = Path(__file__).resolve().parent.parent
+"""The repository checkout the tests run in."""
+TESTS = Path(__file__).resolve().parent
+
+# A small valid scenario; every validation case below breaks exactly one thing in it.
+BASE_YAML = """\
+name: base
+camera:
+  h_fov: 1.13
+  v_fov: 1.0
+  width: 640
+  height: 480
+  mount_height: 0.4
+  tilt_limits: [-1.2, 1.2]
+markers:
+  - center: [0.0, 2.0, 1.0]
+    normal: [1.0, 0.0, 0.0]
+    size: 0.5
+    points: 5
+  - center: [0.0, -0.5, 1.0]
+    normal: [1.0, 0.0, 0.0]
+    size: 0.5
+    points: 4
+start: [2.2, -1.8, 1.57]
+goal: [0.2, 3.65]
+goal_tolerance: 0.15
+workspace: [-1.0, -3.0, 5.0, 5.0]
+obstacles:
+  - {center: [3.0, 1.0], size: [0.4, 0.6], yaw: 0.3}
+"""
+
+
+def base() -> dict:
+    return yaml.safe_load(BASE_YAML)
+
+
+def setv(*path_and_value):
+    *path, value = path_and_value
+
+    def mutate(d):
+        node = d
+        for k in path[:-1]:
+            node = node[k]
+        node[path[-1]] = value
+    return mutate
+
+
+def delete(*path):
+    def mutate(d):
+        node = d
+        for k in path[:-1]:
+            node = node[k]
+        del node[path[-1]]
+    return mutate
+
+
+RANDOM_CONFIG = {"layout": {"pool_size": 3}}
+
+
+def make_env(env_id: str = FOVNAV_ID) -> gym.Env:
+    """Module-level factory (picklable for spawned workers)."""
+    config = RANDOM_CONFIG if env_id == FOVNAV_RANDOM_ID else {}
+    return gym.make(env_id, config=config)
+
+
+def trajectory_hash(env_id: str, seed: int, steps: int = 150) -> str:
+    """SHA-256 of every observation, reward and flag of ``steps`` seeded random steps."""
+    env = make_env(env_id)
+    digest = hashlib.sha256()
+    try:
+        obs, _ = env.reset(seed=seed)
+        env.action_space.seed(seed)
+        for _ in range(steps):
+            for key in sorted(obs):
+                digest.update(np.ascontiguousarray(obs[key]).tobytes())
+            obs, reward, terminated, truncated, _ = env.step(env.action_space.sample())
+            digest.update(np.float64(reward).tobytes() + bytes([terminated, truncated]))
+            if terminated or truncated:
+                obs, _ = env.reset()
+    finally:
+        env.close()
+    return digest.hexdigest()
