@@ -40,7 +40,6 @@ import math
 import os
 import sys
 from collections import deque
-from dataclasses import dataclass
 from typing import Any, Mapping
 
 import gymnasium as gym
@@ -48,20 +47,20 @@ import numpy as np
 from gymnasium import spaces
 
 from fovgym.envs import FOVNAV_ID, FOVNAV_PANTILT_ID, FOVNAV_RANDOM_ID
-from fovgym.envs.config import EnvVariant, FovNavConfig, RegionMethod, parse_config
+from fovgym.envs.config import EnvVariant, FovNavConfig, parse_config
 from fovgym.envs.drawing import MapPainter
+from fovgym.envs.head import AgentHead, HeadControl, TrackerHead
+from fovgym.envs.layout_source import RANDOM, FixedLayout, LayoutSource, RandomLayouts, RegionFn
 from fovgym.envs.raster import EgoRaster
 from fovgym.envs.view import ViewProbe
 from fovgym.errors import ScenarioError
-from fovgym.layouts import random_scenario
-from fovgym.rna import RNARegion, analytic_rna, exact_rna, raster_offsets
+from fovgym.rna import RNARegion, raster_offsets
 from fovgym.rna.region import FAR
 from fovgym.scenario import CameraSpec, Scenario, load_scenario
 from fovgym.schema import Section
 from fovgym.sim.world import RobotState, World
 from fovgym.angles import wrap_angle
-from fovgym.tracking import BestViewField, PanTiltTracker
-from fovgym.visibility import best_view
+from fovgym.tracking import PanTiltTracker
 
 
 STATE_FIELDS = ("goal_forward", "goal_left", "distance", "heading_error", "v", "omega",
@@ -74,24 +73,7 @@ CAMERA_VIEW_PX = 240
 """Width of the camera view in ``render()``, px (height keeps the camera's aspect)."""
 TRAIL_LENGTH = 1000
 """Poses kept for the trail drawn by ``render()``."""
-RANDOM_FIELD_RESOLUTION = 0.2
-"""Grid step of the tracker's best-view field on random layouts, m (0.1 m on fixed
-scenarios): a 6 m x 6 m layout costs ~0.3 s instead of ~1.2 s."""
 _START_TRIES = 20
-
-
-@dataclass(frozen=True)
-class RegionFn:
-    """Scenario -> RNARegion by config; hashable by value, so the layout pool caches by it."""
-
-    method: RegionMethod
-    resolution: float
-    use_cache: bool = True
-
-    def __call__(self, scenario: Scenario) -> RNARegion:
-        if self.method is RegionMethod.ANALYTIC:
-            return analytic_rna(scenario)
-        return exact_rna(scenario, resolution=self.resolution, use_cache=self.use_cache)
 
 
 def display_available() -> bool:
@@ -116,6 +98,8 @@ class FovNavEnv(gym.Env):
     """Declared modes; an instance lists ``"human"`` only when a display exists."""
     variant = EnvVariant(FOVNAV_ID)
     """Which sections of the config this env id uses (subclasses change it)."""
+    head_control: type[HeadControl] = TrackerHead
+    """Who drives the pan-tilt head (:mod:`fovgym.envs.head`; subclasses change it)."""
 
     def __init__(self, scenario: "str | Mapping | Scenario" = "paper_sim", render_mode: str | None = None,
                  config: Mapping[str, Any] | None = None) -> None:
@@ -129,8 +113,9 @@ class FovNavEnv(gym.Env):
             raise RuntimeError("render_mode='human' opens the PyBullet GUI and needs a display (DISPLAY is "
                                "not set); use render_mode='rgb_array' when headless")
         self.render_mode = render_mode
-        random_layout = type(self).variant.random_layout or (isinstance(scenario, str) and scenario == "random")
-        if type(self).variant.random_layout and not (isinstance(scenario, str) and scenario == "random"):
+        wants_random = isinstance(scenario, str) and scenario == RANDOM
+        random_layout = type(self).variant.random_layout or wants_random
+        if type(self).variant.random_layout and not wants_random:
             raise ScenarioError(f"{env_id} config", "scenario",
                                 f"{env_id} draws a random layout each reset: leave scenario out (or pass "
                                 "'random') and set the generator with config={'layout': {...}}")
@@ -140,44 +125,36 @@ class FovNavEnv(gym.Env):
         # try every declared mode (gymnasium's check_env) work headless
         modes = [m for m in type(self).metadata["render_modes"] if m != "human" or display_available()]
         self.metadata = {**type(self).metadata, "render_modes": modes, "render_fps": self.config.world.control_hz}
-        self.scenario: Scenario | None = None if random_layout else load_scenario(scenario)
-        self._region: RNARegion | None = None
-        self._tracker: PanTiltTracker | None = None
-        self._layout_key: str | None = None
         cfg = self.config
-        self._workspace = cfg.layout.workspace if random_layout else self.scenario.workspace
-        self._camera: CameraSpec = cfg.layout.camera if random_layout else self.scenario.camera
+        self._layouts: LayoutSource = RandomLayouts(cfg) if random_layout else FixedLayout(load_scenario(scenario))
+        self._head: HeadControl = type(self).head_control()
+        self.scenario: Scenario | None = None
+        self._region: RNARegion | None = None
+        self._layout_key: str | None = None
+        self._workspace = self._layouts.workspace
+        self._camera: CameraSpec = self._layouts.camera
         world_cfg = cfg.world_config()
         self._limits = (world_cfg.max_linear_speed, world_cfg.max_yaw_rate,
                         world_cfg.max_pan_speed, world_cfg.max_tilt_speed)
         self._dt = world_cfg.control_dt
         self._offsets = raster_offsets(cfg.observation.raster_cells, cfg.observation.raster_cell_size)
-        n_actions = 4 if self._variant.head_actions else 2
-        self.action_space = spaces.Box(-1.0, 1.0, shape=(n_actions,), dtype=np.float32)
+        self.action_space = spaces.Box(-1.0, 1.0, shape=(self._head.action_dim,), dtype=np.float32)
         self.observation_space = self._build_observation_space()
         self._state_low = self.observation_space["state"].low
         self._state_high = self.observation_space["state"].high
         self._trail: deque[tuple[float, float]] = deque(maxlen=TRAIL_LENGTH)
         self._painter: MapPainter | None = None
-        self._lead = np.array([0.0, 0.0, self._camera.mount_height])
         self._distance = 0.0
         self._out_of_view_steps = 0
-        if not random_layout:
-            self._use_layout(self.scenario, self._build_region(self.scenario))
+        first = self._layouts.first(cfg)
+        if first is not None:
+            self._use_layout(*first)
 
     # ------------------------------------------------------------------ building
     @property
     def random_layout(self) -> bool:
         """True when each reset draws a new layout."""
-        return self._variant.random_layout
-
-    def _region_fn(self) -> RegionFn:
-        cfg = self.config
-        pooled = cfg.layout is None or cfg.layout.pool_size is not None
-        return RegionFn(cfg.rna.method, cfg.rna.resolution, use_cache=pooled)
-
-    def _build_region(self, scenario: Scenario) -> RNARegion:
-        return self._region_fn()(scenario)
+        return self._layouts.random
 
     def _use_layout(self, scenario: Scenario, region: RNARegion) -> None:
         """Make ``scenario`` (and its region) current: rebuild the world and the tracker
@@ -199,21 +176,7 @@ class FovNavEnv(gym.Env):
         self._layout_key = key
         self._probe = ViewProbe(scenario.camera, scenario.feature_points())
         self._painter = None
-        self._start_field = None
-        if self._variant.head_actions:
-            self._tracker = None
-            if not self.random_layout:      # cached per scenario; fresh layouts use best_view once
-                self._start_field = BestViewField.for_scenario(scenario)
-        elif self.random_layout:
-            pooled = self.config.layout.pool_size is not None
-            field = (BestViewField.for_scenario(scenario, RANDOM_FIELD_RESOLUTION) if pooled
-                     else BestViewField.compute(scenario, RANDOM_FIELD_RESOLUTION))
-            self._tracker = PanTiltTracker(scenario.camera, scenario.feature_points(), world_cfg.max_pan_speed,
-                                           world_cfg.max_tilt_speed, refresh_distance=0.0,
-                                           view=lambda c: field.target(c[0], c[1]))
-        else:
-            self._tracker = PanTiltTracker.for_scenario(scenario, world_cfg.max_pan_speed,
-                                                        world_cfg.max_tilt_speed)
+        self._head.bind(scenario, world_cfg, self.random_layout, self._layouts.pooled)
 
     def _build_observation_space(self) -> spaces.Dict:
         xmin, ymin, xmax, ymax = self._workspace
@@ -249,11 +212,11 @@ class FovNavEnv(gym.Env):
         super().reset(seed=seed)
         if options is not None:
             self._apply_options(options)
-        if self.random_layout:
-            scenario, region = random_scenario(self.np_random, self.config.layout, self._region_fn())
-            self._use_layout(scenario, region)
+        drawn = self._layouts.draw(self.np_random, self.config)
+        if drawn is not None:
+            self._use_layout(*drawn)
         x, y, yaw = self._draw_start()
-        pan, tilt = self._start_view(x, y)
+        pan, tilt = self._head.start_view(self.scenario, x, y)
         state = self._world_or_fail().reset(x, y, yaw, pan, tilt)
         self._reset_episode_state(state)
         obs, view = self._observe(state)
@@ -270,13 +233,10 @@ class FovNavEnv(gym.Env):
             raise ValueError(f"action: expected {n} numbers in [-1, 1], got shape {np.shape(action)}")
         if not all(math.isfinite(x) for x in a):
             raise ValueError(f"action: expected finite numbers in [-1, 1], got {a}")
-        lim = self._limits
-        v, omega = _unit(a[0]) * lim[0], _unit(a[1]) * lim[1]
+        a = [min(max(x, -1.0), 1.0) for x in a]
+        v, omega = a[0] * self._limits[0], a[1] * self._limits[1]
         before = world.state()
-        if self._tracker is None:
-            pan_rate, tilt_rate = _unit(a[2]) * lim[2], _unit(a[3]) * lim[3]
-        else:
-            pan_rate, tilt_rate = self._tracker.step_rates(before, v, omega, self._dt)
+        pan_rate, tilt_rate = self._head.rates(before, a, v, omega, self._dt)
         world.apply(v, omega, pan_rate, tilt_rate)
         world.step()
         state = world.state()
@@ -336,7 +296,7 @@ class FovNavEnv(gym.Env):
     @property
     def tracker(self) -> PanTiltTracker | None:
         """The head tracker, None when the agent drives the head."""
-        return self._tracker
+        return self._head.tracker
 
     def _world_or_fail(self) -> World:
         if self._world is None:
@@ -370,24 +330,9 @@ class FovNavEnv(gym.Env):
             self._dt = world_cfg.control_dt
         if new.rna != old.rna or new.world != old.world:
             self._close_world()
-            if not self.random_layout:
-                self._use_layout(self.scenario, self._build_region(self.scenario))
-
-    def _start_view(self, x: float, y: float) -> tuple[float, float]:
-        """Head pose (world pan, tilt), rad, at the start: the best view from (x, y) (the
-        tracker's field; with agent-driven heads the scenario's cached best-view field, or
-        one best_view call on a fresh random layout)."""
-        self._lead[0], self._lead[1] = x, y
-        if self._tracker is not None:
-            self._tracker.reset()
-            return self._tracker.target(self._lead)
-        if self._start_field is not None:
-            pan, tilt = self._start_field.target(x, y)
-        else:
-            bv = best_view(self.scenario.camera, self.scenario.feature_points(), self._lead[None])
-            pan, tilt = float(bv.pan[0]), float(bv.tilt[0])
-        lo, hi = self.scenario.camera.tilt_limits
-        return wrap_angle(pan), min(max(tilt, lo), hi)
+            first = self._layouts.first(new)
+            if first is not None:
+                self._use_layout(*first)
 
     def _draw_start(self) -> tuple[float, float, float]:
         x0, y0, yaw0 = self.scenario.start
@@ -482,6 +427,7 @@ class FovNavPanTiltEnv(FovNavEnv):
     agent drives the head (rates scaled by the config's ``action`` section)."""
 
     variant = EnvVariant(FOVNAV_PANTILT_ID, head_actions=True)
+    head_control = AgentHead
 
 
 class FovNavRandomEnv(FovNavEnv):
@@ -492,8 +438,3 @@ class FovNavRandomEnv(FovNavEnv):
     def __init__(self, scenario: str = "random", render_mode: str | None = None,
                  config: Mapping[str, Any] | None = None) -> None:
         super().__init__(scenario, render_mode, config)
-
-
-def _unit(value: float) -> float:
-    """``value`` clipped to [-1, 1]."""
-    return min(max(value, -1.0), 1.0)

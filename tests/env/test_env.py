@@ -240,7 +240,7 @@ def test_close_is_idempotent():
 def _place(env: gym.Env, x: float, y: float, yaw: float, pan_offset: float = 0.0) -> None:
     """Teleport the robot (after a reset), the head at the best view plus ``pan_offset`` rad."""
     inner = env.unwrapped
-    pan, tilt = inner._tracker.target(np.array([x, y, inner.scenario.camera.mount_height]))
+    pan, tilt = inner.tracker.target(np.array([x, y, inner.scenario.camera.mount_height]))
     inner.world.reset(x, y, yaw, pan + pan_offset, tilt)
     inner._reset_episode_state(inner.world.state())
 
@@ -310,7 +310,7 @@ def test_tracker_field_is_close_to_best_view(env):
     for (x, y), centre, m_best in zip(xy, centres, best.margin):
         if m_best < 20.0:        # near or inside RNA the best view is ill-conditioned
             continue
-        pan, tilt = inner._tracker.target(np.array([x, y, inner.scenario.camera.mount_height]))
+        pan, tilt = inner.tracker.target(np.array([x, y, inner.scenario.camera.mount_height]))
         m = margins(sc.camera, project(sc.camera, sc.feature_points(), centre, pan, tilt)).smallest()
         assert m >= m_best - 10.0, (x, y, m, m_best)
 

@@ -1,0 +1,113 @@
+"""Where an env's layouts come from: one scenario, or a random layout each reset.
+
+A :class:`LayoutSource` gives the workspace and camera that fix the observation space and,
+per reset, the layout (scenario and RNA region) of the episode. ``fovgym/FovNav-v0`` and
+``FovNavPanTilt-v0`` use :class:`FixedLayout` (``scenario="random"`` switches them to
+:class:`RandomLayouts`), ``fovgym/FovNavRandom-v0`` uses :class:`RandomLayouts`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from fovgym.envs.config import FovNavConfig, RegionMethod
+from fovgym.layouts import random_scenario
+from fovgym.rna import RNARegion, analytic_rna, exact_rna
+from fovgym.scenario import CameraSpec, Scenario
+
+RANDOM = "random"
+"""The ``scenario`` argument that asks for random layouts."""
+
+
+@dataclass(frozen=True)
+class RegionFn:
+    """Scenario -> RNARegion by config; hashable by value, so the layout pool caches by it."""
+
+    method: RegionMethod
+    resolution: float
+    use_cache: bool = True
+
+    def __call__(self, scenario: Scenario) -> RNARegion:
+        if self.method is RegionMethod.ANALYTIC:
+            return analytic_rna(scenario)
+        return exact_rna(scenario, resolution=self.resolution, use_cache=self.use_cache)
+
+
+class LayoutSource:
+    """Base: the layout part of an env."""
+
+    random = False
+    """True when each reset draws a new layout."""
+
+    @property
+    def workspace(self) -> tuple[float, float, float, float]:
+        raise NotImplementedError
+
+    @property
+    def camera(self) -> CameraSpec:
+        raise NotImplementedError
+
+    @property
+    def pooled(self) -> bool:
+        """Whether layouts come back (so their regions and fields are worth caching)."""
+        return True
+
+    def region_fn(self, config: FovNavConfig) -> RegionFn:
+        return RegionFn(config.rna.method, config.rna.resolution, use_cache=self.pooled)
+
+    def first(self, config: FovNavConfig) -> tuple[Scenario, RNARegion] | None:
+        """The layout known at construction (None: the first comes with the first reset)."""
+        return None
+
+    def draw(self, rng: np.random.Generator, config: FovNavConfig) -> tuple[Scenario, RNARegion] | None:
+        """The layout of a new episode, or None to keep the current one."""
+        raise NotImplementedError
+
+
+class FixedLayout(LayoutSource):
+    """One scenario for every episode."""
+
+    def __init__(self, scenario: Scenario) -> None:
+        self.scenario = scenario
+
+    @property
+    def workspace(self) -> tuple[float, float, float, float]:
+        return self.scenario.workspace
+
+    @property
+    def camera(self) -> CameraSpec:
+        return self.scenario.camera
+
+    def first(self, config: FovNavConfig) -> tuple[Scenario, RNARegion]:
+        return self.scenario, self.region_fn(config)(self.scenario)
+
+    def draw(self, rng: np.random.Generator, config: FovNavConfig) -> None:
+        return None
+
+
+class RandomLayouts(LayoutSource):
+    """A random layout each reset (:func:`fovgym.layouts.random_scenario`, the config's
+    ``layout`` section: from a pool of ``pool_size`` layouts, or fresh with ``null``)."""
+
+    random = True
+
+    def __init__(self, config: FovNavConfig) -> None:
+        self._layout = config.layout
+
+    @property
+    def workspace(self) -> tuple[float, float, float, float]:
+        return self._layout.workspace
+
+    @property
+    def camera(self) -> CameraSpec:
+        return self._layout.camera
+
+    @property
+    def pooled(self) -> bool:
+        return self._layout.pool_size is not None
+
+    def draw(self, rng: np.random.Generator, config: FovNavConfig) -> tuple[Scenario, RNARegion]:
+        self._layout = config.layout          # reset options may change the generator (not its workspace)
+        return random_scenario(rng, config.layout, self.region_fn(config))
