@@ -322,7 +322,7 @@ def layout_scenario(settings: LayoutSettings, markers: list[dict[str, Any]], nam
     centre (the region depends only on camera, markers and workspace)."""
     xmin, ymin, xmax, ymax = settings.workspace
     centre = ((xmin + xmax) / 2, (ymin + ymax) / 2)
-    return load_scenario(_scenario_dict(settings, markers, (*centre, 0.0), centre, name))
+    return load_scenario(_scenario_dict(settings, markers, (*centre, 0.0), centre, name), warn_infeasible=False)
 
 
 def crosses(region: RNARegion, starts: np.ndarray, goals: np.ndarray) -> np.ndarray:
@@ -443,7 +443,8 @@ def random_scenario(rng: np.random.Generator, settings: LayoutSettings | None = 
         pair = draw_start_goal(rng, settings, region, cross, failures)
         if pair is not None:
             start, goal = pair
-            return load_scenario(_scenario_dict(settings, markers, start, goal, name)), region
+            # start and goal were drawn outside RNA by a clearance: no need to check them again
+            return load_scenario(_scenario_dict(settings, markers, start, goal, name), warn_infeasible=False), region
     raise RuntimeError(_impossible_message(settings, cross, failures))
 
 

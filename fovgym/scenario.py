@@ -267,14 +267,41 @@ class Scenario:
 
 
 # ---------------------------------------------------------------------------- loading
-def load_scenario(src: "str | Path | Mapping[str, Any] | Scenario") -> Scenario:
+def load_scenario(src: "str | Path | Mapping[str, Any] | Scenario", *, warn_infeasible: bool = True) -> Scenario:
     """Load a scenario from a shipped name, a YAML path or a dict of the schema.
+
+    With ``warn_infeasible`` (the default) a :class:`ScenarioWarning` says when the start or
+    the goal lies inside RNA (the exact region: no pan/tilt keeps every feature point in view
+    there; decided by two best-view evaluations, not a grid).
 
     Raises:
         ScenarioError: naming the file, the key path and what is allowed.
     """
     if isinstance(src, Scenario):
         return src
+    scenario = _load(src)
+    if warn_infeasible:
+        warn_if_infeasible(scenario)
+    return scenario
+
+
+def warn_if_infeasible(scenario: "Scenario") -> None:
+    """Warn (:class:`ScenarioWarning`) for a start or goal inside the exact RNA."""
+    from fovgym.visibility import best_view      # visibility builds on this module
+
+    h_c = scenario.camera.mount_height
+    centres = np.array([[scenario.start[0], scenario.start[1], h_c], [scenario.goal[0], scenario.goal[1], h_c]])
+    margin = best_view(scenario.camera, scenario.feature_points(), centres).margin
+    for key, value in zip(("start", "goal"), margin):
+        if value < 0:
+            warnings.warn(ScenarioWarning(
+                scenario.source, key, f"lies inside RNA: the best pan/tilt there leaves a feature point "
+                f"{-value:.1f} px outside the image, so no head pose keeps every point in view; move the "
+                f"{key}" + (" (the RNA planner refuses a goal inside RNA)" if key == "goal" else "")),
+                stacklevel=3)
+
+
+def _load(src: "str | Path | Mapping[str, Any]") -> "Scenario":
     if isinstance(src, Mapping):
         return parse_scenario(src, "<dict>")
     if not isinstance(src, (str, Path)):

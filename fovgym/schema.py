@@ -68,7 +68,9 @@ class Section:
         self._used.add(key)
         if key not in self.data:
             if default is _MISSING:
-                raise self.fail(key, "missing required key")
+                close = difflib.get_close_matches(key, [str(k) for k in self.data], n=1, cutoff=0.6)
+                hint = f" (found {close[0]!r}: did you mean {key!r}?)" if close else ""
+                raise self.fail(key, f"missing required key{hint}")
             return default
         return self.data[key]
 

@@ -39,6 +39,7 @@ from fovgym.sim.world import RobotState
 from fovgym.tracking import PanTiltTracker
 from fovgym.errors import ConfigError
 from fovgym.schema import Section, read_dataclass
+from fovgym.visibility import best_view
 
 HEAD_ACTION_DIM = 4
 """Action size of envs whose head is commanded by the agent: (v, omega, pan rate, tilt rate)."""
@@ -248,6 +249,7 @@ class RNAPlanner(EnvPlanner):
 
     def _plan(self, state: RobotState) -> None:
         scenario = self.env.scenario
+        check_goal_in_view(scenario)
         self.plan = self.free_space().plan((state.x, state.y), scenario.goal)
         limits = self._limits
         self.follower = PurePursuit(self.plan.points, limits.max_linear_speed, limits.max_yaw_rate,
@@ -257,6 +259,20 @@ class RNAPlanner(EnvPlanner):
 
     def _drive(self, state: RobotState) -> tuple[float, float]:
         return self.follower.command(state.x, state.y, state.yaw)
+
+
+def check_goal_in_view(scenario: Scenario) -> None:
+    """Raise NoPathError when the goal lies inside the true RNA (no pan/tilt keeps every
+    feature point in view there; decided by one exact best-view evaluation, whatever region
+    the planner plans with). A goal inside the planner's safety inflation, or inside the
+    paper's analytic region only, is fine: paper_sim's goal is 0.139 m from the exact RNA and
+    0.2 m inside the analytic one, and every step there stays in view."""
+    gx, gy = scenario.goal
+    bv = best_view(scenario.camera, scenario.feature_points(), np.array([[gx, gy, scenario.camera.mount_height]]))
+    if not bv.feasible[0]:
+        raise NoPathError(f"the goal ({gx:.3f}, {gy:.3f}) lies inside RNA: the best pan/tilt there leaves a "
+                          f"feature point {-bv.margin[0]:.1f} px outside the image, so the episode cannot end "
+                          "with every point in view; move the goal out of RNA")
 
 
 def marker_footprint(marker: Marker, thickness: float = PLATE_THICKNESS) -> Obstacle:
