@@ -1,8 +1,9 @@
 # PPO on random layouts (fovgym/FovNavRandom-v0): the recipe of the shipped ppo_random
-# policy (python agents/train_ppo.py --config configs/ppo.yaml) and, with
+# policy (fovgym train --config ppo, or python agents/train_ppo.py --config ppo) and, with
 # --set env.config.observation.rna=none, of its ablation ppo_random_no_rna.
-# Every key is checked (an unknown key is an error naming its path); command-line
-# overrides: --set key.path=value. The paper_sim recipe is configs/ppo_paper_sim.yaml.
+# Every key is checked (an unknown key is an error naming its path and the key it probably
+# meant); command-line overrides: --set key.path=value. For a fixed scenario set
+# env.id: fovgym/FovNav-v0 and env.scenario: paper_sim (and drop env.config.layout).
 name: ppo_random
 seed: 0
 total_timesteps: 1500000    # env steps over all envs: 23 min (~1,070 steps/s) for two 32-layout runs

@@ -1,7 +1,7 @@
 """The PyBullet world: ground, differential-drive robot with a pan-tilt camera, markers
 and box obstacles, all in one PyBullet client owned by :class:`World`.
 
-Frames (DESIGN.md): world z up, ground z = 0, yaw from +x towards +y. Pan psi is the
+Frames (README.md, "Conventions"): world z up, ground z = 0, yaw from +x towards +y. Pan psi is the
 world yaw of the optical axis (pan joint angle = psi - base yaw), tilt tau its elevation
 (positive up). Every PyBullet call passes ``physicsClientId``.
 """
@@ -14,7 +14,7 @@ from enum import Enum
 from typing import Mapping
 
 import numpy as np
-import pybullet as p
+from fovgym.sim.bullet import p, quietly
 
 from fovgym.scenario import CameraSpec, Scenario, load_scenario
 from fovgym.sim import markers as mk
@@ -94,7 +94,7 @@ class World:
         self.connection = Connection.parse(connection)
         urdf = robot_urdf(self.scenario.camera, self.config)   # validates the mount height first
         mode = p.GUI if self.connection is Connection.GUI else p.DIRECT
-        self._client = p.connect(mode)
+        self._client = quietly(p.connect, mode)
         if self._client < 0:
             self._client = None
             raise RuntimeError(f"pybullet could not connect ({self.connection.value}); "
@@ -385,7 +385,7 @@ class World:
         cid, self._client = self._client, None
         if cid is not None:
             try:
-                p.disconnect(physicsClientId=cid)
+                quietly(p.disconnect, physicsClientId=cid)
             except Exception:   # already gone (e.g. the GUI window was closed)
                 pass
 

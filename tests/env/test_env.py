@@ -584,3 +584,16 @@ def test_non_finite_actions_are_rejected_with_the_argument_name(env):
     env.reset(seed=0)
     with pytest.raises(ValueError, match="action: expected finite"):
         env.step(np.array([np.nan, 0.0], np.float32))
+
+
+def test_record_video_writes_an_episode(tmp_path):
+    """gymnasium's RecordVideo (moviepy, in the train extra) records the rgb_array render."""
+    env = gym.wrappers.RecordVideo(gym.make(FOVNAV_ID, render_mode="rgb_array", max_episode_steps=5,
+                                            config={"rna": {"resolution": 0.1}}),
+                                   str(tmp_path), episode_trigger=lambda i: True, disable_logger=True)
+    env.reset(seed=0)
+    for _ in range(5):
+        env.step(env.action_space.sample())
+    env.close()
+    videos = list(tmp_path.glob("*.mp4"))
+    assert videos and videos[0].stat().st_size > 1000
