@@ -21,7 +21,7 @@ lie far from the points' azimuths), then golden-section refinement around the be
 sample, each half of its bracket on its own (20 steps: 0.31 rad shrinks to ~2e-5 rad),
 and likewise around the best other local maximum of the scan where there is one. The
 pan search is not a proof of global optimality; it is checked against a dense
-brute-force search (tests/test_visibility.py: within 0.5 px on 220 random cases, worst
+brute-force search (tests/geometry/test_visibility.py: within 0.5 px on 220 random cases, worst
 gap seen in review runs 0.5 px only for hopeless views below -1000 px).
 """
 

@@ -12,3 +12,38 @@ os.environ["FOVGYM_CACHE"] = _CACHE
 @pytest.fixture(scope="session")
 def cache_folder() -> str:
     return _CACHE
+
+
+@pytest.fixture
+def display() -> str:
+    """A display for a GUI test: the session's own, else a virtual one (Xvfb, which .ci/run
+    installs) started for this test only. Fails, not skips, when neither exists."""
+    import shutil
+    import subprocess
+    import time
+
+    if os.environ.get("DISPLAY"):
+        yield os.environ["DISPLAY"]
+        return
+    xvfb = shutil.which("Xvfb")
+    if xvfb is None:
+        pytest.fail("no DISPLAY and no Xvfb: install xvfb (apt-get install xvfb) to test the GUI")
+    for number in range(90, 110):
+        if not os.path.exists(f"/tmp/.X11-unix/X{number}") and not os.path.exists(f"/tmp/.X{number}-lock"):
+            break
+    name = f":{number}"
+    proc = subprocess.Popen([xvfb, name, "-screen", "0", "1024x768x24", "-nolisten", "tcp"],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.monotonic() + 10.0
+    while not os.path.exists(f"/tmp/.X11-unix/X{number}"):
+        if proc.poll() is not None or time.monotonic() > deadline:
+            proc.kill()
+            pytest.fail(f"Xvfb {name} did not start")
+        time.sleep(0.05)
+    os.environ["DISPLAY"] = name
+    try:
+        yield name
+    finally:
+        del os.environ["DISPLAY"]
+        proc.terminate()
+        proc.wait(timeout=10)

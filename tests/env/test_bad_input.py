@@ -4,7 +4,7 @@ Every case gives a ``ScenarioError`` or ``ValueError`` whose message names the k
 argument and what is allowed there, raised from fovgym's own code: the traceback's last
 frame lies in the ``fovgym`` package, never deep inside numpy, shapely, PyYAML or PyBullet.
 
-The cases here come on top of the ~64 in tests/test_scenario.py (same base scenario).
+The cases here come on top of the ~64 in tests/geometry/test_scenario.py (same base scenario).
 "A marker behind every reachable position" is decided in
 ``fovgym.scenario._check_markers_face_workspace``: a marker whose front side no optical
 centre of the workspace can see loads with a :class:`~fovgym.scenario.ScenarioWarning`

@@ -1,7 +1,7 @@
 """FovNav-v0, FovNavPanTilt-v0, FovNavRandom-v0: env checkers, bounds, determinism,
 config checking, info keys, rendering, the fast raster and view probe.
 
-Vector envs and cross-process determinism are in tests/test_env_vector.py."""
+Vector envs and cross-process determinism are in tests/env/test_env_vector.py."""
 
 from __future__ import annotations
 
@@ -472,14 +472,17 @@ def test_render_frame_shows_camera_and_map(env):
     assert _colour_share(world_map, drawing.MARKER, 4) > 0.0002
 
 
-def test_human_render_mode():
-    from fovgym.envs.fovnav import display_available
-    if not display_available():
-        with pytest.raises(RuntimeError, match="display"):
-            gym.make(FOVNAV_ID, render_mode="human")
-        pytest.skip("no display: the PyBullet GUI cannot open (headless)")
-    e = gym.make(FOVNAV_ID, render_mode="human")
+def test_human_render_mode_needs_a_display(monkeypatch):
+    monkeypatch.delenv("DISPLAY", raising=False)
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    with pytest.raises(RuntimeError, match="display"):
+        gym.make(FOVNAV_ID, render_mode="human")
+
+
+def test_human_render_mode_opens_the_pybullet_gui(display):
+    e = gym.make(FOVNAV_ID, render_mode="human", config={"rna": {"resolution": 0.1}})
     try:
+        assert e.unwrapped.world.connection.value == "gui"
         e.reset(seed=0)
         e.step(e.action_space.sample())
         assert e.render() is None
