@@ -16,7 +16,7 @@ Default config (units in brackets)::
       image_width: 64            # [px] width W of the image observation
       image_height: 64           # [px] height H of the image observation
     rna:
-      method: exact              # "exact" | "analytic" (the paper's construction)
+      method: exact              # "exact" | "analytic" (the paper's construction) | "conservative"
       resolution: 0.05           # [m] grid step of the exact region
     reward:                      # weights >= 0; the sign of each term is fixed
       progress: 10.0             # + per metre of distance to the goal gained
@@ -98,6 +98,7 @@ class RegionMethod(str, Enum):
 
     EXACT = "exact"
     ANALYTIC = "analytic"
+    CONSERVATIVE = "conservative"
 
 
 def _opt(default: Any, doc: str, **check: Any) -> Any:
@@ -121,7 +122,7 @@ class ObservationConfig:
 class RegionConfig:
     """Which RNA region the env uses for observations, the in_rna reward and the map."""
 
-    method: RegionMethod = _opt(RegionMethod.EXACT, "exact or analytic")
+    method: RegionMethod = _opt(RegionMethod.EXACT, "exact, analytic or conservative")
     resolution: float = _opt(0.05, "m, grid step of the exact region", lo=0.01, hi=1.0)
 
 

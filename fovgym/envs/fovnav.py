@@ -89,8 +89,8 @@ class RegionFn:
     use_cache: bool = True
 
     def __call__(self, scenario: Scenario) -> RNARegion:
-        if self.method is RegionMethod.ANALYTIC:
-            return analytic_rna(scenario)
+        if self.method is not RegionMethod.EXACT:
+            return analytic_rna(scenario, conservative=self.method is RegionMethod.CONSERVATIVE)
         return exact_rna(scenario, resolution=self.resolution, use_cache=self.use_cache)
 
 

@@ -403,9 +403,17 @@ def rnv_polygon(box: ConstraintBox, frame: BoxFrame, circle: CircleParameters, p
 
 
 # ---------------------------------------------------------------------------- RNA
-def analytic_rna(scenario: Scenario) -> RNARegion:
+def analytic_rna(scenario: Scenario, conservative: bool = False) -> RNARegion:
     """The paper's RNA = RNH u RNV for ``scenario`` (planning apertures), clipped to the
-    workspace; shapely geometries on the ground plane, world x, y in m."""
+    workspace; shapely geometries on the ground plane, world x, y in m.
+
+    With ``conservative=True``: :func:`fovgym.rna.conservative.conservative_rna`, a region
+    proven to hold the true RNA (the paper's one does not; see that module)."""
+    if not isinstance(conservative, (bool, np.bool_)):
+        raise ValueError(f"conservative: expected True or False, got {conservative!r}")
+    if conservative:
+        from fovgym.rna.conservative import conservative_rna   # it builds on this module
+        return conservative_rna(scenario)
     check_scenario(scenario)
     t_start = time.perf_counter()
     cam = scenario.camera.for_planning()

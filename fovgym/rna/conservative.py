@@ -1,0 +1,257 @@
+"""A conservative analytic RNA: the paper's region widened until it provably covers RNA.
+
+The paper (Ma et al.) builds RNA as RNH u RNV from two boxes and says the extended
+shapes are "slightly larger" than the true region. Measured here (scripts/rna_study.py)
+they are not: the paper's region misses parts of the true RNA, above all where the
+horizontal and vertical constraints bind together (a point outside both RNH and RNV
+can still have no pan/tilt that satisfies both at once). This module adds a bound
+that is proven to cover the true region.
+
+Construction (:func:`conservative_rna`):
+
+1. The paper's region R0 = :func:`fovgym.rna.analytic.analytic_rna` (unchanged).
+2. A certificate of visibility on a quadtree over the workspace. For a cell with centre
+   c and half diagonal delta, :func:`aimed_view` picks one pan/tilt at c (aimed at the
+   points, then re-centred on their pixel bounding box a few times, tilt clipped to the
+   limits) and projects every feature point: per-point pixel margin m_i(c). The cell is
+   *certified* (every optical centre in it sees every point with that same pan/tilt) when
+
+       m_i(c) > L * asin(delta / rho_i)   for every point i (rho_i = |p_i - c|),
+
+   with L = max(fx, fy) (1 + tan^2(theta/2) + tan^2(phi/2)) px/rad. Proof: moving the
+   optical centre along a segment of length <= delta turns the direction to p_i along a
+   great-circle arc of length <= asin(delta / rho_i). For a unit direction d, u - cx =
+   fx X/Z has gradient norm <= sqrt(X^2 + Z^2)/Z^2 <= 1/Z^2 = 1 + tan^2(gamma) on the
+   sphere (gamma = angle to the optical axis), and 1 + tan^2(gamma) <= 1 + tan^2(theta/2)
+   + tan^2(phi/2) while the point is in the image; likewise for v with fy. Each of the
+   four margins of a point is 1-Lipschitz in (u, v), so m_i falls at most L px per rad
+   of turn while the point is in the image, and cannot reach 0 before the turn exceeds
+   m_i(c) / L. The aimed view is a real pan/tilt, so this proves visibility at every
+   point of the cell; it needs no optimality of the aim.
+3. Cells that fail are split in four down to ``min_cell``; a cell is also kept whole,
+   without evaluating its children, when its aimed margin is so low that no child is
+   likely to pass (or, with ``with_paper``, when all its corners lie in R0). Stopping
+   early only keeps more area, so the result is a superset of RNA whatever the
+   stopping rule.
+4. RNA_conservative = the uncertified leaf cells (a polygon half a cell around them),
+   clipped to the workspace; with ``with_paper=True`` also united with R0. The union is
+   off by default: R0 adds no coverage that the certificate lacks, and where it
+   overshoots the exact region (by up to 46% of its area in front of the markers on
+   paper_sim) it would break the 1.5x area target.
+
+Covers: every point of the workspace outside RNA_conservative lies in a certified cell,
+hence sees every point with some pan/tilt within the tilt limits: the region holds the
+true RNA (both in front of and behind the markers), up to float rounding. The exact
+grid region (:func:`fovgym.rna.exact.exact_rna`) approximates that true region; its
+contour interpolation can reach a few mm beyond it.
+
+Loose where the certificate is weak: close to the markers (rho small, so asin(delta/rho)
+is large), where the aimed view is far from the best one (points spanning a wide
+azimuth under a steep tilt), and wherever R0 itself overshoots RNA (the paper's cap
+and RNV box). ``.rnh`` and ``.rnv`` are the paper's RNH and RNV (only ``.rna`` is
+certified).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import contourpy
+import numpy as np
+import shapely
+
+from fovgym.rna.analytic import _clean, analytic_rna
+from fovgym.rna.region import RNARegion
+from fovgym.scenario import CameraSpec, Scenario, check_scenario
+from fovgym.visibility import hull_vertices
+
+MIN_CELL = 0.025
+"""Default side of the smallest quadtree cell, m."""
+TOP_CELL = 0.8
+"""Default side of the first quadtree cells, m (the workspace is tiled by them)."""
+AIM_ITERATIONS = 2
+"""Re-centring passes of :func:`aimed_view`."""
+HOPELESS_FACTOR = 1.5
+"""A cell whose slack is below -HOPELESS_FACTOR * L * side / rho is not split further."""
+
+
+def lipschitz_px_per_rad(camera: CameraSpec) -> float:
+    """L (px/rad): the largest rate at which a point's pixel margin can fall per radian
+    its direction turns, while it is in the image (see the module notes)."""
+    t2 = math.tan(camera.h_fov / 2) ** 2 + math.tan(camera.v_fov / 2) ** 2
+    return max(camera.fx, camera.fy) * (1.0 + t2)
+
+
+def aimed_view(camera: CameraSpec, points: np.ndarray, centres: np.ndarray,
+               iterations: int = AIM_ITERATIONS) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """One pan/tilt per optical centre that keeps the points near the image centre.
+
+    Start aimed at the points' mean azimuth and mean elevation, then ``iterations``
+    times turn pan and tilt by the angle of the pixel bounding box's offset from the
+    principal point (tilt clipped to ``camera.tilt_limits``).
+
+    Args:
+        camera: the camera (planning apertures if wanted).
+        points: (N, 3) world points, m.
+        centres: (M, 3) optical centres, m.
+
+    Returns:
+        pan (M,), tilt (M,) in rad and the per-point margins (M, N) in px
+        (min of the distances to the four image edges; very negative behind the camera).
+    """
+    rel = points[None, :, :] - centres[:, None, :]
+    rx, ry, rz = rel[..., 0], rel[..., 1], rel[..., 2]
+    horizontal = np.hypot(rx, ry)
+    azimuth = np.arctan2(ry, rx)
+    pan = np.arctan2(np.sin(azimuth).sum(axis=1), np.cos(azimuth).sum(axis=1))
+    lo, hi = camera.tilt_limits
+    tilt = np.clip(np.arctan2(rz, horizontal).mean(axis=1), lo, hi)
+
+    def pixels(pan: np.ndarray, tilt: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        # camera axes as fovgym.camera.camera_axes: right (sin p, -cos p, 0),
+        # down (sin t cos p, sin t sin p, -cos t), forward (cos t cos p, cos t sin p, sin t)
+        cp, sp = np.cos(pan)[:, None], np.sin(pan)[:, None]
+        ct, st = np.cos(tilt)[:, None], np.sin(tilt)[:, None]
+        along = rx * cp + ry * sp
+        x = rx * sp - ry * cp
+        y = st * along - ct * rz
+        z = ct * along + st * rz
+        front = z > 1e-9
+        safe = np.where(front, z, 1.0)
+        return camera.cx + camera.fx * x / safe, camera.cy + camera.fy * y / safe, front
+
+    for _ in range(iterations):
+        u, v, front = pixels(pan, tilt)
+        ok = front.all(axis=1)
+        du = 0.5 * (u.min(axis=1) + u.max(axis=1)) - camera.cx
+        dv = 0.5 * (v.min(axis=1) + v.max(axis=1)) - camera.cy
+        # u grows as the pan grows (the axis turns left, points drift right in the image)
+        pan = np.where(ok, pan - np.arctan(du / camera.fx), pan)
+        tilt = np.where(ok, np.clip(tilt - np.arctan(dv / camera.fy), lo, hi), tilt)
+    u, v, front = pixels(pan, tilt)
+    per_point = np.minimum(np.minimum(u, camera.width - u), np.minimum(v, camera.height - v))
+    per_point = np.where(front, per_point, -1.0e6)
+    return pan, tilt, per_point
+
+
+def certified(camera: CameraSpec, points: np.ndarray, centres_xy: np.ndarray,
+              half_diagonal: float) -> tuple[np.ndarray, np.ndarray]:
+    """Which cells (centres (M, 2), half diagonal m) are proven to see every point.
+
+    Returns (certified (M,) bool, slack (M,) px): slack = min_i m_i(c) - L asin(delta/rho_i)
+    (> 0 certifies; -inf where a point lies within delta of the cell centre)."""
+    centres = np.column_stack([centres_xy, np.full(len(centres_xy), camera.mount_height)])
+    _, _, per_point = aimed_view(camera, points, centres)
+    rho = np.linalg.norm(points[None, :, :] - centres[:, None, :], axis=-1)
+    ratio = half_diagonal / np.maximum(rho, 1e-12)
+    turn = np.where(ratio < 1.0, np.arcsin(np.minimum(ratio, 1.0)), np.inf)
+    slack = (per_point - lipschitz_px_per_rad(camera) * turn).min(axis=1)
+    return slack > 0.0, slack
+
+
+def conservative_rna(scenario: Scenario, min_cell: float = MIN_CELL, top_cell: float = TOP_CELL,
+                     with_paper: bool = False) -> RNARegion:
+    """The uncertified quadtree cells (module notes): a superset of the true RNA on the
+    workspace. With ``with_paper`` the paper's RNA is added (union), as step 4 of the
+    module notes; by default it is not, because it overshoots the exact region by up to
+    half its area on the shipped scenarios (README) and adds nothing to the coverage.
+    Same interface as the other regions; ``method`` is "conservative"."""
+    check_scenario(scenario)
+    for name, value in (("min_cell", min_cell), ("top_cell", top_cell)):
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) or value <= 0:
+            raise ValueError(f"{name}: expected a positive cell size in m, got {value!r}")
+    if not isinstance(with_paper, (bool, np.bool_)):
+        raise ValueError(f"with_paper: expected True or False, got {with_paper!r}")
+    if min_cell > top_cell:
+        raise ValueError(f"min_cell: expected at most top_cell ({top_cell} m), got {min_cell!r}")
+    t_start = time.perf_counter()
+    paper = analytic_rna(scenario)
+    t_paper = time.perf_counter()
+    camera = scenario.camera.for_planning()
+    points = hull_vertices(scenario.feature_points())      # margins are extreme at hull vertices
+    lip = lipschitz_px_per_rad(camera)
+    xmin, ymin, xmax, ymax = scenario.workspace
+
+    levels = max(0, int(math.ceil(math.log2(top_cell / min_cell) - 1e-9)))
+    size = min_cell * 2 ** levels                           # top cells: an exact power of two of min_cell
+    nx, ny = int(math.ceil((xmax - xmin) / size - 1e-9)), int(math.ceil((ymax - ymin) / size - 1e-9))
+    gx, gy = np.meshgrid(np.arange(nx), np.arange(ny))
+    corner = np.column_stack([xmin + size * gx.ravel(), ymin + size * gy.ravel()])   # lower-left corners
+    shapely.prepare(paper.rna)
+    kept: list[tuple[np.ndarray, float]] = []              # uncertified leaves: (corners, side)
+    evaluated = 0
+    for level in range(levels + 1):
+        if not len(corner):
+            break
+        centres = corner + 0.5 * size
+        ok, slack = certified(camera, points, centres, half_diagonal=size / math.sqrt(2))
+        evaluated += len(centres)
+        open_cells = corner[~ok]
+        slack = slack[~ok]
+        if level == levels or not len(open_cells):
+            kept.append((open_cells, size))
+            break
+        # Stop refining a cell when its four corners all lie in the paper's region (it is
+        # kept either way), or when its slack is far below zero: a quarter's centre is
+        # within size/sqrt(8) of this one, so with this cell's aim its margins differ by at
+        # most L * asin(size / (sqrt(8) rho)); a re-aimed quarter could do better, so this
+        # is only a speed heuristic (stopping keeps area, it never loses coverage).
+        inside = np.full(len(open_cells), bool(with_paper))
+        for dx, dy in ((0, 0), (1, 0), (0, 1), (1, 1)) if with_paper else ():
+            inside &= shapely.contains_xy(paper.rna, open_cells[:, 0] + dx * size, open_cells[:, 1] + dy * size)
+        rho_min = np.linalg.norm(points[None, :, :2] - (open_cells + 0.5 * size)[:, None, :], axis=-1).min(axis=1)
+        hopeless = slack < -HOPELESS_FACTOR * lip * size / np.maximum(rho_min, size)
+        stop = inside | hopeless
+        kept.append((open_cells[stop], size))
+        half = 0.5 * size
+        split = open_cells[~stop]
+        corner = np.concatenate([split + [0.0, 0.0], split + [half, 0.0], split + [0.0, half], split + [half, half]])
+        size = half
+    t_cert = time.perf_counter()
+
+    cells = _cells_polygon(kept, (xmin, ymin), min_cell, nx * 2 ** levels, ny * 2 ** levels)
+    workspace = shapely.box(*scenario.workspace)
+    rna = _clean(shapely.intersection(shapely.union(paper.rna, cells) if with_paper else cells, workspace))
+    t_end = time.perf_counter()
+    timings = {"paper": t_paper - t_start, "certify": t_cert - t_paper, "union": t_end - t_cert,
+               "total": t_end - t_start, "evaluated_cells": float(evaluated)}
+    return RNARegion(rna=rna, rnh=paper.rnh, rnv=paper.rnv, workspace=tuple(scenario.workspace),
+                     method="conservative", timings=timings)
+
+
+def _cells_polygon(kept: list[tuple[np.ndarray, float]], origin: tuple[float, float], min_cell: float,
+                   nx: int, ny: int) -> shapely.Geometry:
+    """A polygon holding every square cell of ``kept`` ((K, 2) lower-left corners, side m).
+
+    The cells are painted into a min_cell raster; a grid node (cell corner) gets 1 when
+    any of its four cells is kept, and the filled contour {field >= 0.5} of that node
+    field (marching squares, linear along the edges) is returned. Every kept cell has 1
+    at all four corners, so it lies wholly inside; the contour runs half a cell outside
+    the kept cells (an extra band of min_cell / 2)."""
+    grid = np.zeros((ny, nx), bool)
+    for corners, side in kept:
+        if not len(corners):
+            continue
+        k = int(round(side / min_cell))
+        i0 = np.rint((corners[:, 0] - origin[0]) / min_cell).astype(np.intp)
+        j0 = np.rint((corners[:, 1] - origin[1]) / min_cell).astype(np.intp)
+        step = np.arange(k)
+        grid[(j0[:, None, None] + step[None, :, None]), (i0[:, None, None] + step[None, None, :])] = True
+    if not grid.any():
+        return shapely.Polygon()
+    nodes = np.zeros((ny + 3, nx + 3), np.float64)          # one node ring of zeros around
+    for dj in (0, 1):
+        for di in (0, 1):
+            nodes[1 + dj:ny + 1 + dj, 1 + di:nx + 1 + di] = np.maximum(nodes[1 + dj:ny + 1 + dj, 1 + di:nx + 1 + di], grid)
+    xs = origin[0] + min_cell * (np.arange(nx + 3) - 1)
+    ys = origin[1] + min_cell * (np.arange(ny + 3) - 1)
+    gen = contourpy.contour_generator(xs, ys, nodes, name="serial", fill_type=contourpy.FillType.OuterOffset)
+    points_list, offsets_list = gen.filled(0.5, 2.0)
+    polygons = []
+    for pts, offsets in zip(points_list, offsets_list):
+        rings = [pts[offsets[k]:offsets[k + 1]] for k in range(len(offsets) - 1)]
+        rings = [r for r in rings if len(r) >= 4]
+        if rings:
+            polygons.append(shapely.Polygon(rings[0], rings[1:]))
+    return shapely.union_all(polygons) if len(polygons) > 1 else (polygons[0] if polygons else shapely.Polygon())
