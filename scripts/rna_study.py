@@ -123,6 +123,18 @@ def _best_time(fn, sc, repeats: int = 3) -> float:
     return best
 
 
+COARSE_CELL = 0.05
+"""m, the faster setting of conservative_rna reported beside the default (min_cell 0.025)."""
+
+
+def _coarse(sc: Scenario, exact, front) -> dict:
+    def build(s):
+        return conservative_rna(s, min_cell=COARSE_CELL)
+    f = fidelity(build(sc), exact, sc, front)
+    return {"area": f.candidate, "missed": f.missed, "coverage": f.coverage, "ratio": f.ratio,
+            "ms": 1e3 * _best_time(build, sc)}
+
+
 def study_layout(job: tuple[str, str, int, float]) -> dict:
     """Region metrics of one layout (runs in a worker)."""
     family, name, index, resolution = job
@@ -140,6 +152,7 @@ def study_layout(job: tuple[str, str, int, float]) -> dict:
             "conservative": {"area": fc.candidate, "missed": fc.missed, "coverage": fc.coverage, "ratio": fc.ratio,
                              "whole_missed": float(shapely.difference(exact.rna, cons.rna).area),
                              "ms": 1e3 * _best_time(conservative_rna, sc)},
+            "conservative_coarse": _coarse(sc, exact, front),
             "classes": classes,
             "class": max(classes, key=classes.get) if fa.missed >= MISS_FLOOR else "none"}
 
@@ -210,8 +223,9 @@ def _pct(x: float) -> str:
 def region_table(rows: list[dict]) -> str:
     lines = ["| family | layouts | analytic: covers (mean / min) | layouts missing > 0.005 m² | "
              "missed m² (mean / max) | conservative: covers (min) | area ratio (median / max) | "
-             "ms (median / max) analytic, conservative |",
-             "|---|---|---|---|---|---|---|---|"]
+             "ms (median / max) analytic, conservative | conservative with 5 cm cells: covers (min), "
+             "ratio (median / max), ms (median / max) |",
+             "|---|---|---|---|---|---|---|---|---|"]
     for family in ("shipped", *FAMILIES, "all"):
         sel = [r for r in rows if family in ("all", r["family"])]
         if not sel:
@@ -222,10 +236,15 @@ def region_table(rows: list[dict]) -> str:
         ra = np.array([r["conservative"]["ratio"] for r in sel if r["exact_area"] > 0.01])
         ta = np.array([r["analytic"]["ms"] for r in sel])
         tc = np.array([r["conservative"]["ms"] for r in sel])
+        k = [r["conservative_coarse"] for r in sel]
+        kc = np.array([x["coverage"] for x in k])
+        kr = np.array([x["ratio"] for x, r in zip(k, sel) if r["exact_area"] > 0.01])
+        kt = np.array([x["ms"] for x in k])
         lines.append(f"| {family} | {len(sel)} | {_pct(ca.mean())} / {_pct(ca.min())} | {int((mi >= MISS_FLOOR).sum())} | "
                      f"{mi.mean():.3f} / {mi.max():.3f} | {100 * cc.min():.3f}% | "
                      f"{np.median(ra):.2f} / {ra.max():.2f} | {np.median(ta):.1f} / {ta.max():.1f}, "
-                     f"{np.median(tc):.1f} / {tc.max():.1f} |")
+                     f"{np.median(tc):.1f} / {tc.max():.1f} | {100 * kc.min():.3f}%, "
+                     f"{np.median(kr):.2f} / {kr.max():.2f}, {np.median(kt):.1f} / {kt.max():.1f} |")
     return "\n".join(lines)
 
 

@@ -81,29 +81,30 @@ def test_points_left_out_see_every_feature_point(shipped):
 
 
 def test_certificate_is_a_lower_bound_of_the_margin_in_the_cell():
-    """Within a certified cell the aimed view of its centre keeps every point at a margin
-    of at least (centre margin - L * turn) at any optical centre of the cell."""
+    """The slack of a certified cell is a lower bound of the smallest margin of its
+    centre's aimed view at any optical centre of the cell (sampled, corners included)."""
     sc = load_scenario("paper_sim")
     cam = sc.camera.for_planning()
     pts = sc.feature_points()
-    lip = lipschitz_px_per_rad(cam)
     rng = np.random.default_rng(3)
-    centres = np.column_stack([rng.uniform(0.5, 5.0, 200), rng.uniform(-2.5, 2.5, 200)])
-    half = 0.1
-    c3 = np.column_stack([centres, np.full(len(centres), cam.mount_height)])
-    pan, tilt, per_point = aimed_view(cam, pts, c3)
-    rho = np.linalg.norm(pts[None] - c3[:, None], axis=-1)
-    bound = (per_point - lip * np.arcsin(np.minimum(half / rho, 1.0))).min(axis=1)
-    for k in range(len(centres)):
-        offs = rng.uniform(-half / np.sqrt(2), half / np.sqrt(2), (20, 2))
-        moved = np.column_stack([centres[k] + offs, np.full(20, cam.mount_height)])
-        uv = project(cam, pts, moved, np.full(20, pan[k]), np.full(20, tilt[k]))
+    centres = np.column_stack([rng.uniform(0.3, 5.0, 300), rng.uniform(-2.5, 2.5, 300)])
+    half = 0.1                                          # half diagonal, m
+    cert = certified(cam, pts, centres, half)
+    ok, slack, pan, tilt = cert.ok, cert.slack, cert.pan, cert.tilt
+    assert 20 < ok.sum() < len(ok) - 20
+    side = half / np.sqrt(2)
+    corners = np.array([[-1, -1], [-1, 1], [1, -1], [1, 1]]) * side
+    tight = []
+    for k in np.nonzero(ok)[0]:
+        offs = np.vstack([corners, rng.uniform(-side, side, (40, 2))])
+        moved = np.column_stack([centres[k] + offs, np.full(len(offs), cam.mount_height)])
+        uv = project(cam, pts, moved, np.full(len(offs), pan[k]), np.full(len(offs), tilt[k]))
         m = np.minimum(np.minimum(uv[..., 0], cam.width - uv[..., 0]),
                        np.minimum(uv[..., 1], cam.height - uv[..., 1])).min(axis=1)
-        if bound[k] > 0:
-            assert m.min() >= bound[k] - 1e-6, f"cell {k}: margin {m.min():.3f} below the bound {bound[k]:.3f}"
-    ok, _ = certified(cam, pts, centres, half)
-    assert ok.any() and not ok.all()
+        assert m.min() >= slack[k] - 1e-6, f"cell {k}: margin {m.min():.3f} below the bound {slack[k]:.3f}"
+        tight.append(m.min() - slack[k])
+    # the bound is not vacuous: within ~1.5 L * turn of the sampled margins
+    assert np.median(tight) < 0.5 * lipschitz_px_per_rad(cam) * half / 2.0
 
 
 def test_aimed_view_matches_camera_projection():

@@ -1,55 +1,62 @@
-"""A conservative analytic RNA: the paper's region widened until it provably covers RNA.
+"""A conservative RNA: a region proven to hold the true RNA, checked against the paper's.
 
-The paper (Ma et al.) builds RNA as RNH u RNV from two boxes and says the extended
-shapes are "slightly larger" than the true region. Measured here (scripts/rna_study.py)
-they are not: the paper's region misses parts of the true RNA, above all where the
-horizontal and vertical constraints bind together (a point outside both RNH and RNV
-can still have no pan/tilt that satisfies both at once). This module adds a bound
-that is proven to cover the true region.
+The paper (Ma et al.) builds RNA as RNH u RNV from one box about the markers and says
+its extended shapes are "slightly larger" than the true region. Measured here
+(scripts/rna_study.py, README) they are not a superset: the paper's region misses parts
+of the true RNA where the horizontal and vertical constraints bind together (outside
+both RNH and RNV), where markers face different ways (one box about the mean normal),
+and around inclined markers (the RNH prism, the RNV box). This module certifies
+visibility instead, and its region is what is left uncertified.
 
 Construction (:func:`conservative_rna`):
 
-1. The paper's region R0 = :func:`fovgym.rna.analytic.analytic_rna` (unchanged).
-2. A certificate of visibility on a quadtree over the workspace. For a cell with centre
-   c and half diagonal delta, :func:`aimed_view` picks one pan/tilt at c (aimed at the
-   points, then re-centred on their pixel bounding box a few times, tilt clipped to the
-   limits) and projects every feature point: per-point pixel margin m_i(c). The cell is
-   *certified* (every optical centre in it sees every point with that same pan/tilt) when
+1. A quadtree over the workspace, first cells ``top_cell`` wide. For a cell with centre
+   c (at the camera height) and half diagonal delta, :func:`aimed_view` picks one
+   pan/tilt (aimed at the points' mean azimuth and elevation, then re-centred on their
+   pixel bounding box, tilt clipped to the limits) and projects every feature point
+   (the convex-hull vertices suffice, as in best_view): margin m_i(c) px of point i and
+   its angle gamma_i to the optical axis.
+2. The cell is *certified* (every optical centre in it sees every point with that same
+   pan/tilt) when, for every point i (rho_i = |p_i - c|),
 
-       m_i(c) > L * asin(delta / rho_i)   for every point i (rho_i = |p_i - c|),
+       m_i(c) > L_i * turn_i,   turn_i = asin(delta / rho_i),
+       L_i = max(fx, fy) / cos^2(min(gamma_i + turn_i, gamma_max)),
 
-   with L = max(fx, fy) (1 + tan^2(theta/2) + tan^2(phi/2)) px/rad. Proof: moving the
-   optical centre along a segment of length <= delta turns the direction to p_i along a
-   great-circle arc of length <= asin(delta / rho_i). For a unit direction d, u - cx =
-   fx X/Z has gradient norm <= sqrt(X^2 + Z^2)/Z^2 <= 1/Z^2 = 1 + tan^2(gamma) on the
-   sphere (gamma = angle to the optical axis), and 1 + tan^2(gamma) <= 1 + tan^2(theta/2)
-   + tan^2(phi/2) while the point is in the image; likewise for v with fy. Each of the
-   four margins of a point is 1-Lipschitz in (u, v), so m_i falls at most L px per rad
-   of turn while the point is in the image, and cannot reach 0 before the turn exceeds
-   m_i(c) / L. The aimed view is a real pan/tilt, so this proves visibility at every
-   point of the cell; it needs no optimality of the aim.
-3. Cells that fail are split in four down to ``min_cell``; a cell is also kept whole,
-   without evaluating its children, when its aimed margin is so low that no child is
-   likely to pass (or, with ``with_paper``, when all its corners lie in R0). Stopping
-   early only keeps more area, so the result is a superset of RNA whatever the
-   stopping rule.
-4. RNA_conservative = the uncertified leaf cells (a polygon half a cell around them),
-   clipped to the workspace; with ``with_paper=True`` also united with R0. The union is
-   off by default: R0 adds no coverage that the certificate lacks, and where it
-   overshoots the exact region (by up to 46% of its area in front of the markers on
-   paper_sim) it would break the 1.5x area target.
+   gamma_max = atan(hypot(tan(theta/2), tan(phi/2))) the largest angle to the axis of
+   a point in the image. Proof: moving the optical centre along a segment of length
+   <= delta turns the direction to p_i along a great-circle arc of length <=
+   asin(delta / rho_i), so along the way its angle to the (fixed) optical axis stays
+   <= gamma_i + turn_i, and <= gamma_max as long as the point is in the image. For a unit
+   direction d with camera-frame components (X, Y, Z), u - cx = fx X/Z has a gradient
+   on the sphere of norm <= sqrt(X^2 + Z^2) / Z^2 <= 1 / Z^2 = 1 / cos^2(angle to the
+   axis); likewise v with fy. Each of the four edge distances of a point is 1-Lipschitz
+   in (u, v), so while the point is in the image m_i falls by at most L_i * turn_i: it
+   cannot reach 0, so every point stays in the image. The aimed view is a real pan/tilt within the limits, so this proves
+   visibility at every point of the cell; no optimality of the aim is needed (a poor
+   aim only leaves more cells uncertified).
+3. Cells that fail are split in four down to ``min_cell``. A cell is kept whole without
+   evaluating its quarters when its aimed margin is far below zero (:data:`HOPELESS_FACTOR`;
+   it then most likely lies inside RNA) or, with ``with_paper``, when its corners lie
+   in the paper's region. Stopping early only keeps more area, so the result is a
+   superset of RNA whatever the stopping rule.
+4. RNA_conservative = a polygon half a cell around the uncertified leaves, clipped to
+   the workspace; with ``with_paper=True`` united with the paper's RNA. That union is
+   off by default: it adds no coverage the certificate lacks, and the paper's region
+   overshoots the exact one (by 46% of its area in front of the markers on paper_sim),
+   which would break the 1.5x area target.
 
-Covers: every point of the workspace outside RNA_conservative lies in a certified cell,
-hence sees every point with some pan/tilt within the tilt limits: the region holds the
-true RNA (both in front of and behind the markers), up to float rounding. The exact
-grid region (:func:`fovgym.rna.exact.exact_rna`) approximates that true region; its
-contour interpolation can reach a few mm beyond it.
+Covers: every point of the workspace outside RNA_conservative lies in a certified
+cell, hence sees every feature point with some pan/tilt within the tilt limits, i.e. is
+not in the true RNA (in front of the markers and behind them), up to float rounding.
+The exact grid region (:func:`fovgym.rna.exact.exact_rna`) approximates the true region
+(its contour interpolates between grid nodes).
 
-Loose where the certificate is weak: close to the markers (rho small, so asin(delta/rho)
-is large), where the aimed view is far from the best one (points spanning a wide
-azimuth under a steep tilt), and wherever R0 itself overshoots RNA (the paper's cap
-and RNV box). ``.rnh`` and ``.rnv`` are the paper's RNH and RNV (only ``.rna`` is
-certified).
+Loose: by a band along the boundary, about one to three ``min_cell`` wide (half a cell
+from the polygon, up to a cell from the quadtree, and the Lipschitz slack L_i turn_i,
+which grows close to the markers, where rho is small), wider where the aimed view is
+far from the best one (points spread over a wide azimuth under a steep tilt). Small
+regions therefore have the largest area ratios. ``.rnh`` and ``.rnv`` are the paper's
+RNH and RNV: only ``.rna`` is certified.
 """
 
 from __future__ import annotations
@@ -60,6 +67,8 @@ import time
 import contourpy
 import numpy as np
 import shapely
+
+from typing import NamedTuple
 
 from fovgym.rna.analytic import _clean, analytic_rna
 from fovgym.rna.region import RNARegion
@@ -72,41 +81,29 @@ TOP_CELL = 0.8
 """Default side of the first quadtree cells, m (the workspace is tiled by them)."""
 AIM_ITERATIONS = 2
 """Re-centring passes of :func:`aimed_view`."""
-HOPELESS_FACTOR = 1.5
-"""A cell whose slack is below -HOPELESS_FACTOR * L * side / rho is not split further."""
+HOPELESS_FACTOR = 1.0
+"""A cell whose aimed margin is below -HOPELESS_FACTOR * L * asin(delta / rho_min) is
+not split further (a speed heuristic, see :func:`conservative_rna`)."""
 
 
 def lipschitz_px_per_rad(camera: CameraSpec) -> float:
     """L (px/rad): the largest rate at which a point's pixel margin can fall per radian
-    its direction turns, while it is in the image (see the module notes)."""
+    its direction turns while it is in the image, max(fx, fy) (1 + tan^2(theta/2) +
+    tan^2(phi/2)) (the per-point L_i of the module notes never exceeds it there). Used
+    for the stopping heuristic."""
     t2 = math.tan(camera.h_fov / 2) ** 2 + math.tan(camera.v_fov / 2) ** 2
     return max(camera.fx, camera.fy) * (1.0 + t2)
 
 
-def aimed_view(camera: CameraSpec, points: np.ndarray, centres: np.ndarray,
-               iterations: int = AIM_ITERATIONS) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """One pan/tilt per optical centre that keeps the points near the image centre.
-
-    Start aimed at the points' mean azimuth and mean elevation, then ``iterations``
-    times turn pan and tilt by the angle of the pixel bounding box's offset from the
-    principal point (tilt clipped to ``camera.tilt_limits``).
-
-    Args:
-        camera: the camera (planning apertures if wanted).
-        points: (N, 3) world points, m.
-        centres: (M, 3) optical centres, m.
-
-    Returns:
-        pan (M,), tilt (M,) in rad and the per-point margins (M, N) in px
-        (min of the distances to the four image edges; very negative behind the camera).
-    """
+def _aim(camera: CameraSpec, points: np.ndarray, centres: np.ndarray, iterations: int):
+    """pan (M,), tilt (M,), pixel u, v (M, N) and in-front mask (M, N) of the aimed view."""
     rel = points[None, :, :] - centres[:, None, :]
     rx, ry, rz = rel[..., 0], rel[..., 1], rel[..., 2]
-    horizontal = np.hypot(rx, ry)
-    azimuth = np.arctan2(ry, rx)
-    pan = np.arctan2(np.sin(azimuth).sum(axis=1), np.cos(azimuth).sum(axis=1))
+    horizontal = np.maximum(np.hypot(rx, ry), 1e-12)
+    # first aim: the mean horizontal direction and the mean elevation slope (a guess only)
+    pan = np.arctan2((ry / horizontal).sum(axis=1), (rx / horizontal).sum(axis=1))
     lo, hi = camera.tilt_limits
-    tilt = np.clip(np.arctan2(rz, horizontal).mean(axis=1), lo, hi)
+    tilt = np.clip(np.arctan((rz / horizontal).mean(axis=1)), lo, hi)
 
     def pixels(pan: np.ndarray, tilt: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         # camera axes as fovgym.camera.camera_axes: right (sin p, -cos p, 0),
@@ -130,24 +127,72 @@ def aimed_view(camera: CameraSpec, points: np.ndarray, centres: np.ndarray,
         pan = np.where(ok, pan - np.arctan(du / camera.fx), pan)
         tilt = np.where(ok, np.clip(tilt - np.arctan(dv / camera.fy), lo, hi), tilt)
     u, v, front = pixels(pan, tilt)
+    return pan, tilt, u, v, front
+
+
+def aimed_view(camera: CameraSpec, points: np.ndarray, centres: np.ndarray,
+               iterations: int = AIM_ITERATIONS) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """One pan/tilt per optical centre that keeps the points near the image centre.
+
+    Start aimed at the points' mean azimuth and mean elevation, then ``iterations``
+    times turn pan and tilt by the angle of the pixel bounding box's offset from the
+    principal point (tilt clipped to ``camera.tilt_limits``).
+
+    Args:
+        camera: the camera (planning apertures if wanted).
+        points: (N, 3) world points, m.
+        centres: (M, 3) optical centres, m.
+
+    Returns:
+        pan (M,), tilt (M,) in rad and the per-point margins (M, N) in px
+        (min of the distances to the four image edges; -1e6 behind the camera).
+    """
+    pan, tilt, u, v, front = _aim(camera, points, centres, iterations)
     per_point = np.minimum(np.minimum(u, camera.width - u), np.minimum(v, camera.height - v))
-    per_point = np.where(front, per_point, -1.0e6)
-    return pan, tilt, per_point
+    return pan, tilt, np.where(front, per_point, -1.0e6)
+
+
+class Certificate(NamedTuple):
+    """Per cell (arrays (M,)): ``ok`` certified; ``slack`` px, a lower bound of the
+    smallest margin of the aimed view anywhere in the cell when > 0; ``margin`` px, the
+    aimed view's smallest margin at the centre; ``pan``, ``tilt`` rad, that view."""
+
+    ok: np.ndarray
+    slack: np.ndarray
+    margin: np.ndarray
+    pan: np.ndarray
+    tilt: np.ndarray
 
 
 def certified(camera: CameraSpec, points: np.ndarray, centres_xy: np.ndarray,
-              half_diagonal: float) -> tuple[np.ndarray, np.ndarray]:
-    """Which cells (centres (M, 2), half diagonal m) are proven to see every point.
+              half_diagonal: float) -> Certificate:
+    """Which cells (centres (M, 2) at the camera height, half diagonal m) are proven to
+    see every point with the aimed view of their centre.
 
-    Returns (certified (M,) bool, slack (M,) px): slack = min_i m_i(c) - L asin(delta/rho_i)
-    (> 0 certifies; -inf where a point lies within delta of the cell centre)."""
+    slack = min_i [m_i(c) - L_i turn_i], turn_i = asin(delta / rho_i) and
+    L_i = max(fx, fy) / cos^2(gamma_i + turn_i), gamma_i the point's angle to the optical
+    axis at c (module notes); slack > 0 is a lower bound of the smallest margin of that
+    view at every optical centre of the cell. -inf where a point lies within delta of the
+    centre or could turn to 90 deg off the axis."""
     centres = np.column_stack([centres_xy, np.full(len(centres_xy), camera.mount_height)])
-    _, _, per_point = aimed_view(camera, points, centres)
-    rho = np.linalg.norm(points[None, :, :] - centres[:, None, :], axis=-1)
-    ratio = half_diagonal / np.maximum(rho, 1e-12)
-    turn = np.where(ratio < 1.0, np.arcsin(np.minimum(ratio, 1.0)), np.inf)
-    slack = (per_point - lipschitz_px_per_rad(camera) * turn).min(axis=1)
-    return slack > 0.0, slack
+    pan, tilt, u, v, front = _aim(camera, points, centres, AIM_ITERATIONS)
+    per_point = np.minimum(np.minimum(u, camera.width - u), np.minimum(v, camera.height - v))
+    rel = points[None, :, :] - centres[:, None, :]
+    ratio = half_diagonal / np.maximum(np.sqrt(np.einsum("mnk,mnk->mn", rel, rel)), 1e-12)
+    sin_turn = np.minimum(ratio, 1.0)
+    turn = np.arcsin(sin_turn)
+    # cos(gamma_i + turn_i) from tan^2(gamma_i) (pixel offset from the principal point);
+    # while the point is in the image its angle to the axis is at most gamma_max, whatever
+    # the turn: the rate bound only matters until the margin reaches 0
+    tan2 = ((u - camera.cx) / camera.fx) ** 2 + ((v - camera.cy) / camera.fy) ** 2
+    cos_g = 1.0 / np.sqrt(1.0 + tan2)
+    cos_sum = cos_g * np.sqrt(1.0 - sin_turn ** 2) - cos_g * np.sqrt(tan2) * sin_turn
+    cos_max = 1.0 / math.sqrt(1.0 + math.tan(camera.h_fov / 2) ** 2 + math.tan(camera.v_fov / 2) ** 2)
+    usable = front & (ratio < 1.0)
+    lip = max(camera.fx, camera.fy) / np.maximum(cos_sum, cos_max) ** 2
+    slack = np.where(usable, per_point - lip * turn, -np.inf).min(axis=1)
+    margin = np.where(front, per_point, -1.0e6).min(axis=1)
+    return Certificate(ok=slack > 0.0, slack=slack, margin=margin, pan=pan, tilt=tilt)
 
 
 def conservative_rna(scenario: Scenario, min_cell: float = MIN_CELL, top_cell: float = TOP_CELL,
@@ -170,7 +215,7 @@ def conservative_rna(scenario: Scenario, min_cell: float = MIN_CELL, top_cell: f
     t_paper = time.perf_counter()
     camera = scenario.camera.for_planning()
     points = hull_vertices(scenario.feature_points())      # margins are extreme at hull vertices
-    lip = lipschitz_px_per_rad(camera)
+    lip = lipschitz_px_per_rad(camera)                     # for the stopping heuristic only
     xmin, ymin, xmax, ymax = scenario.workspace
 
     levels = max(0, int(math.ceil(math.log2(top_cell / min_cell) - 1e-9)))
@@ -185,24 +230,25 @@ def conservative_rna(scenario: Scenario, min_cell: float = MIN_CELL, top_cell: f
         if not len(corner):
             break
         centres = corner + 0.5 * size
-        ok, slack = certified(camera, points, centres, half_diagonal=size / math.sqrt(2))
+        cert = certified(camera, points, centres, half_diagonal=size / math.sqrt(2))
         evaluated += len(centres)
-        open_cells = corner[~ok]
-        slack = slack[~ok]
+        open_cells = corner[~cert.ok]
+        margin = cert.margin[~cert.ok]
         if level == levels or not len(open_cells):
             kept.append((open_cells, size))
             break
-        # Stop refining a cell when its four corners all lie in the paper's region (it is
-        # kept either way), or when its slack is far below zero: a quarter's centre is
-        # within size/sqrt(8) of this one, so with this cell's aim its margins differ by at
-        # most L * asin(size / (sqrt(8) rho)); a re-aimed quarter could do better, so this
-        # is only a speed heuristic (stopping keeps area, it never loses coverage).
+        # Stop refining a cell when its aimed margin at the centre is below
+        # -HOPELESS_FACTOR * L * asin(delta / rho_min): were the aim the best view, the best
+        # margin (Lipschitz with the same L) would be negative all over the cell, which
+        # then lies inside RNA and costs no extra area. The aim is not the best view, so
+        # this is only a speed heuristic: stopping keeps area, it never loses coverage.
+        # With with_paper, also stop when the four corners lie in the paper's region.
         inside = np.full(len(open_cells), bool(with_paper))
         for dx, dy in ((0, 0), (1, 0), (0, 1), (1, 1)) if with_paper else ():
             inside &= shapely.contains_xy(paper.rna, open_cells[:, 0] + dx * size, open_cells[:, 1] + dy * size)
         rho_min = np.linalg.norm(points[None, :, :2] - (open_cells + 0.5 * size)[:, None, :], axis=-1).min(axis=1)
-        hopeless = slack < -HOPELESS_FACTOR * lip * size / np.maximum(rho_min, size)
-        stop = inside | hopeless
+        turn = np.arcsin(np.minimum(0.5 * size * math.sqrt(2) / rho_min, 1.0))
+        stop = inside | (margin < -HOPELESS_FACTOR * lip * turn)
         kept.append((open_cells[stop], size))
         half = 0.5 * size
         split = open_cells[~stop]
