@@ -19,7 +19,7 @@ layouts where the analytic region misses most (start and goal drawn across the e
 region), a few seeds each. Outputs: docs/rna_study.json, docs/rna_study.md (tables) and
 one figure per failure class, docs/rna_fail_<class>.png.
 
-    python scripts/rna_study.py            # 220 layouts + shipped, planner subset
+    python scripts/rna_study.py            # 220 layouts + shipped, planner subset, 1 worker
 """
 
 from __future__ import annotations
@@ -147,6 +147,7 @@ def study_layout(job: tuple[str, str, int, float]) -> dict:
     return {"family": family, "name": sc.name, "index": index, "resolution": resolution,
             "markers": len(sc.markers), "normal_spread_deg": normal_spread_deg(sc),
             "h_fov": sc.camera.for_planning().h_fov, "exact_area": fa.exact,
+            "exact_whole": float(exact.rna.area),
             "analytic": {"area": fa.candidate, "missed": fa.missed, "coverage": fa.coverage, "ratio": fa.ratio,
                          "ms": 1e3 * _best_time(analytic_rna, sc)},
             "conservative": {"area": fc.candidate, "missed": fc.missed, "coverage": fc.coverage, "ratio": fc.ratio,
@@ -211,6 +212,9 @@ def run_planner(job: tuple[str, str, int, float, str, int]) -> dict:
     return {"family": family, "name": sc.name, "method": method, "seed": seed, "skipped": False,
             "success": success, "error": error, "steps": len(costs),
             "all_in_view": bool(costs) and max(costs) == 0.0 and not error,
+            # the camera starts at the scenario's start view and slews to the best one on
+            # the first step; later steps are where the path matters
+            "in_view_after_first_step": bool(costs) and max(costs[1:], default=0.0) == 0.0 and not error,
             "steps_in_view": float(np.mean(np.array(costs) == 0.0)) if costs else float("nan"),
             "min_margin": min(margins) if margins else float("nan")}
 
@@ -248,6 +252,22 @@ def region_table(rows: list[dict]) -> str:
     return "\n".join(lines)
 
 
+def shipped_table(rows: list[dict]) -> str:
+    """The region table's conservative rows: the shipped scenarios."""
+    lines = ["| scenario | RNA exact (in front) | analytic (in front) | conservative (in front) | "
+             "exact covered in front: analytic / conservative | whole exact RNA covered by the conservative | "
+             "area ratio conservative / exact (in front) | conservative ms |", "|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        if r["family"] != "shipped":
+            continue
+        a, c = r["analytic"], r["conservative"]
+        whole = 1.0 - c["whole_missed"] / r["exact_whole"] if r["exact_whole"] > 0 else 1.0
+        lines.append(f"| {r['name']} | {r['exact_area']:.2f} | {a['area']:.2f} | {c['area']:.2f} | "
+                     f"{_pct(a['coverage'])} / {100 * c['coverage']:.2f}% | {100 * whole:.2f}% | "
+                     f"{c['ratio']:.2f} | {c['ms']:.1f} |")
+    return "\n".join(lines)
+
+
 def class_table(rows: list[dict]) -> str:
     lines = ["| failure class | layouts (largest share) | missed m² (total) | worst layout |", "|---|---|---|---|"]
     for c in CLASSES:
@@ -260,19 +280,24 @@ def class_table(rows: list[dict]) -> str:
 
 def planner_table(episodes: list[dict]) -> str:
     lines = ["| layouts | region planned around | episodes | success | all points in view every step | "
-             "steps in view | smallest margin (px) |", "|---|---|---|---|---|---|---|"]
+             "... every step after the first | steps in view | smallest margin (px) |",
+             "|---|---|---|---|---|---|---|---|"]
     done = [e for e in episodes if not e["skipped"]]
-    for group in ("shipped", "random layouts"):
-        sel = [e for e in done if (e["family"] == "shipped") == (group == "shipped")]
+    skipped = sorted({e["name"] for e in episodes if e["skipped"]})
+    for group in ("shipped", *FAMILIES, "all layouts"):
+        sel = [e for e in done if group in ("all layouts", e["family"])]
         for method in ("analytic", "exact", "conservative"):
             m = [e for e in sel if e["method"] == method]
             if not m:
                 continue
             margins = [e["min_margin"] for e in m if math.isfinite(e["min_margin"])]
             lines.append(f"| {group} | {method} | {len(m)} | {sum(e['success'] for e in m)} | "
-                         f"{sum(e['all_in_view'] for e in m)} | "
+                         f"{sum(e['all_in_view'] for e in m)} | {sum(e['in_view_after_first_step'] for e in m)} | "
                          f"{_pct(float(np.nanmean([e['steps_in_view'] for e in m])))} | "
                          f"{min(margins):.1f} |")
+    if skipped:
+        lines.append(f"\nNo start and goal across the exact RNA (0.3 m clear of it, >= 2.5 m apart, in front of "
+                     f"the markers) found for {len(skipped)} layouts, left out: {', '.join(skipped)}.")
     return "\n".join(lines)
 
 
@@ -290,8 +315,6 @@ def class_figure(row: dict, cls: str, path: Path) -> Path:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     from matplotlib.patches import Patch
-
-    from fovgym.plots import draw_scene
 
     sc = load_scenario(row["name"]) if row["family"] == "shipped" else family_layout(row["family"], row["index"])
     exact = exact_rna(sc, resolution=row["resolution"])
@@ -312,10 +335,15 @@ def class_figure(row: dict, cls: str, path: Path) -> Path:
                                  (analytic.rna, "black", "--", 1.5), (cons.rna, "#2ca02c", "-", 1.5)):
         for ring in _rings(geom):
             ax.plot(ring[:, 0], ring[:, 1], color=colour, ls=ls, lw=lw)
-    draw_scene(ax, sc)
+    for marker in sc.markers:                 # the plates seen from above (often just outside the workspace)
+        corners = marker.corners()[:, :2]
+        rel = corners - corners.mean(axis=0)
+        corners = corners[np.argsort(np.arctan2(rel[:, 1], rel[:, 0]))]
+        ax.fill(corners[:, 0], corners[:, 1], color="#1f3b99", alpha=0.8, lw=1.5, ec="#1f3b99")
     xmin, ymin, xmax, ymax = sc.workspace
-    ax.set_xlim(xmin, xmax)
-    ax.set_ylim(ymin, ymax)
+    ax.set_xlim(xmin - 0.4, xmax + 0.4)
+    ax.set_ylim(ymin - 0.4, ymax + 0.4)
+    ax.plot([xmin, xmax, xmax, xmin, xmin], [ymin, ymin, ymax, ymax, ymin], color="0.5", lw=0.8)
     ax.set_aspect("equal")
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
@@ -325,7 +353,8 @@ def class_figure(row: dict, cls: str, path: Path) -> Path:
                plt.Line2D([], [], color="#1f77b4", ls=":", label="exact RNH"),
                plt.Line2D([], [], color="#9467bd", ls=":", label="exact RNV"),
                plt.Line2D([], [], color="black", ls="--", label="analytic RNA (paper)"),
-               plt.Line2D([], [], color="#2ca02c", label="conservative RNA")]
+               plt.Line2D([], [], color="#2ca02c", label="conservative RNA"),
+               Patch(color="#1f3b99", label="markers (top view)"), plt.Line2D([], [], color="0.5", label="workspace")]
     ax.legend(handles=handles, loc="upper right", fontsize=7, framealpha=0.9)
     fig.tight_layout()
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -344,9 +373,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--obtuse", type=int, default=30, help="two forward-leaning markers, one high")
     parser.add_argument("--narrow", type=int, default=30, help="generator layouts with apertures 0.5-0.85 rad")
     parser.add_argument("--resolution", type=float, default=0.1, help="m, exact grid of the random layouts")
-    parser.add_argument("--planner-layouts", type=int, default=5,
+    parser.add_argument("--planner-layouts", type=int, default=10,
                         help="per family, the layouts where the analytic region misses most")
-    parser.add_argument("--seeds", type=int, default=2, help="planner episodes per layout and region")
+    parser.add_argument("--seeds", type=int, default=3, help="planner episodes per layout and region")
     parser.add_argument("--workers", type=int, default=1, choices=(1, 2))
     parser.add_argument("--out", type=Path, default=Path("docs"))
     args = parser.parse_args(argv)
@@ -386,18 +415,24 @@ def main(argv: list[str] | None = None) -> int:
     by_key = {(e["name"], e["method"], e["seed"]): e for e in episodes if not e["skipped"]}
     regressions = [k for k in by_key if k[1] == "exact" and by_key[k]["all_in_view"]
                    and not by_key.get((k[0], "conservative", k[2]), {}).get("all_in_view", False)]
-    tables = {"regions": region_table(rows), "classes": class_table(rows), "planner": planner_table(episodes)}
+    regressions_after_first = [k for k in by_key if k[1] == "exact" and by_key[k]["in_view_after_first_step"]
+                               and not by_key.get((k[0], "conservative", k[2]), {}).get("in_view_after_first_step",
+                                                                                        False)]
+    tables = {"regions": region_table(rows), "shipped": shipped_table(rows), "classes": class_table(rows),
+              "planner": planner_table(episodes)}
     write_json_atomic(args.out / "rna_study.json", {
         "command": "python scripts/rna_study.py " + " ".join(argv if argv is not None else sys.argv[1:]),
         "settings": {k: (str(v) if isinstance(v, Path) else v) for k, v in vars(args).items()},
         "layouts": rows, "episodes": episodes, "figures": figures, "tables": tables,
-        "conservative_not_in_view_where_exact_is": [list(k) for k in regressions]})
-    text = "\n\n".join([tables["regions"], tables["classes"], tables["planner"]]) + "\n"
+        "conservative_not_in_view_where_exact_is": [list(k) for k in regressions],
+        "conservative_not_in_view_after_first_step_where_exact_is": [list(k) for k in regressions_after_first]})
+    text = "\n\n".join([tables["regions"], tables["shipped"], tables["classes"], tables["planner"]]) + "\n"
     tmp = args.out / ".rna_study.md.tmp"
     tmp.write_text(text)
     os.replace(tmp, args.out / "rna_study.md")
     print(text)
     print("conservative plans losing a point where the exact plan does not:", regressions or "none")
+    print("... after the first step:", regressions_after_first or "none")
     return 0
 
 
