@@ -366,6 +366,14 @@ def class_figure(row: dict, cls: str, path: Path) -> Path:
 
 
 # ---------------------------------------------------------------------------- main
+def _map(fn, jobs: list, workers: int) -> list:
+    """fn over jobs in this process (1 worker) or a pool of 2."""
+    if workers <= 1:
+        return [fn(job) for job in jobs]
+    with ProcessPoolExecutor(workers) as pool:
+        return list(pool.map(fn, jobs, chunksize=2))
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--random", type=int, default=120, help="layouts of the default generator")
@@ -389,8 +397,7 @@ def main(argv: list[str] | None = None) -> int:
     for family in FAMILIES:
         jobs += [(family, "", i, args.resolution) for i in range(getattr(args, family))]
     start = time.perf_counter()
-    with ProcessPoolExecutor(args.workers) as pool:
-        rows = list(pool.map(study_layout, jobs, chunksize=4))
+    rows = _map(study_layout, jobs, args.workers)
     print(f"regions: {len(rows)} layouts in {time.perf_counter() - start:.0f} s", flush=True)
 
     chosen = [r for r in rows if r["family"] == "shipped"]
@@ -401,8 +408,7 @@ def main(argv: list[str] | None = None) -> int:
     pjobs = [(r["family"], r["name"] if r["family"] == "shipped" else "", r["index"], r["resolution"], m, s)
              for r in chosen for m in ("analytic", "exact", "conservative") for s in range(args.seeds)]
     start = time.perf_counter()
-    with ProcessPoolExecutor(args.workers) as pool:
-        episodes = list(pool.map(run_planner, pjobs))
+    episodes = _map(run_planner, pjobs, args.workers)
     print(f"planner: {len(episodes)} episodes in {time.perf_counter() - start:.0f} s", flush=True)
 
     figures = {}

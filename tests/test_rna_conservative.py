@@ -148,36 +148,66 @@ def test_with_paper_holds_the_paper_region():
 
 
 def _episode(env, planner, seed):
+    """(success, smallest margin over all steps px, smallest margin after the first step px)."""
     obs, info = env.reset(seed=seed)
     margins = []
     while True:
         obs, _, terminated, truncated, info = env.step(planner.act(obs))
-        margins.append(info["margins"])
+        margins.append(float(np.min(info["margins"])))
         if terminated or truncated:
-            return bool(info["is_success"]), float(np.min(margins))
+            return bool(info["is_success"]), min(margins), min(margins[1:], default=np.inf)
 
 
-@pytest.mark.parametrize("scenario", ["paper_sim", "tilted_obtuse"])
+@pytest.mark.parametrize("scenario", shipped_scenarios())
 def test_planner_with_conservative_region_keeps_every_point_in_view(scenario):
     env = gym.make("fovgym/FovNav-v0", scenario=scenario, config={"rna": {"method": "conservative"}})
     try:
         assert env.unwrapped.region.method == "conservative"
         planner = RNAPlanner(env.unwrapped)
         for seed in (0, 1):
-            success, smallest = _episode(env, planner, seed)
+            success, smallest, _ = _episode(env, planner, seed)
             assert success, f"{scenario} seed {seed}: the planner did not reach the goal"
             assert smallest > 0, f"{scenario} seed {seed}: a point left the image ({smallest:.1f} px)"
     finally:
         env.close()
 
 
-def test_planner_with_conservative_region_on_a_random_layout():
-    settings = LayoutSettings(cross_share=1.0)
-    sc, _ = random_scenario(np.random.default_rng(7), settings)
-    env = gym.make("fovgym/FovNav-v0", scenario=sc.to_dict(), config={"rna": {"method": "conservative"}})
-    try:
-        planner = RNAPlanner(env.unwrapped)
-        success, smallest = _episode(env, planner, 0)
-        assert success and smallest > 0, f"success {success}, smallest margin {smallest:.1f} px"
-    finally:
-        env.close()
+@pytest.mark.parametrize("seed", [7, 8, 9])
+def test_planner_with_conservative_region_where_the_exact_one_keeps_points_in_view(seed):
+    """On seeded random layouts whose start-goal line crosses RNA: wherever the planner on
+    the exact region keeps every point in view, the planner on the conservative one does
+    too. From the second step on: on the first the camera still slews from the start
+    view, whatever the region (the study found 4 such first-step losses in 93 episodes)."""
+    sc, _ = random_scenario(np.random.default_rng(seed), LayoutSettings(cross_share=1.0))
+    results = {}
+    for method in ("exact", "conservative"):
+        env = gym.make("fovgym/FovNav-v0", scenario=sc.to_dict(),
+                       config={"rna": {"method": method, "resolution": 0.1}})
+        try:
+            results[method] = _episode(env, RNAPlanner(env.unwrapped), 0)
+        finally:
+            env.close()
+    assert results["conservative"][0], f"layout {seed}: the conservative planner did not reach the goal"
+    if results["exact"][2] > 0:
+        assert results["conservative"][2] > 0, (f"layout {seed}: smallest margin {results['conservative'][2]:.1f} px "
+                                                f"with the conservative region, {results['exact'][2]:.1f} px exact")
+
+
+def test_study_script_runs(tmp_path):
+    """The study's one command, shrunk: tables, JSON and no missed exact area."""
+    import importlib.util
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[1] / "scripts" / "rna_study.py"
+    spec = importlib.util.spec_from_file_location("rna_study", path)
+    study = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(study)
+    assert study.main(["--random", "1", "--perpendicular", "1", "--obtuse", "0", "--narrow", "0",
+                       "--planner-layouts", "1", "--seeds", "1", "--out", str(tmp_path)]) == 0
+    import json
+    data = json.loads((tmp_path / "rna_study.json").read_text())
+    assert len(data["layouts"]) == 7
+    assert all(r["conservative"]["coverage"] >= 0.999 for r in data["layouts"])
+    assert "| perpendicular |" in (tmp_path / "rna_study.md").read_text()
+    with pytest.raises(SystemExit):
+        study.main(["--random", "-1", "--out", str(tmp_path)])
