@@ -12,8 +12,9 @@ Construction (:func:`conservative_rna`):
 
 1. A quadtree over the workspace, first cells ``top_cell`` wide. For a cell with centre
    c (at the camera height) and half diagonal delta, :func:`aimed_view` picks one
-   pan/tilt (aimed at the points' mean azimuth and elevation, then re-centred on their
-   pixel bounding box, tilt clipped to the limits) and projects every feature point
+   pan/tilt (aimed at the points' mean azimuth and elevation, or for a quarter cell
+   started from its parent's view, then re-centred on the points' pixel bounding box,
+   tilt clipped to the limits) and projects every feature point
    (the convex-hull vertices suffice, as in best_view): margin m_i(c) px of point i and
    its angle gamma_i to the optical axis.
 2. The cell is *certified* (every optical centre in it sees every point with that same
@@ -80,7 +81,9 @@ MIN_CELL = 0.025
 TOP_CELL = 0.8
 """Default side of the first quadtree cells, m (the workspace is tiled by them)."""
 AIM_ITERATIONS = 2
-"""Re-centring passes of :func:`aimed_view`."""
+"""Re-centring passes of :func:`aimed_view` (and of the top quadtree cells)."""
+CHILD_ITERATIONS = 1
+"""Re-centring passes of a quadtree cell that starts from its parent's view."""
 HOPELESS_FACTOR = 1.0
 """A cell whose aimed margin is below -HOPELESS_FACTOR * L * asin(delta / rho_min) is
 not split further (a speed heuristic, see :func:`conservative_rna`)."""
@@ -95,15 +98,20 @@ def lipschitz_px_per_rad(camera: CameraSpec) -> float:
     return max(camera.fx, camera.fy) * (1.0 + t2)
 
 
-def _aim(camera: CameraSpec, points: np.ndarray, centres: np.ndarray, iterations: int):
-    """pan (M,), tilt (M,), pixel u, v (M, N) and in-front mask (M, N) of the aimed view."""
+def _aim(camera: CameraSpec, points: np.ndarray, centres: np.ndarray, iterations: int,
+         start: tuple[np.ndarray, np.ndarray] | None = None):
+    """pan (M,), tilt (M,), pixel u, v (M, N) and in-front mask (M, N) of the aimed view,
+    re-centred ``iterations`` times from ``start`` (pan, tilt) or from the first aim."""
     rel = points[None, :, :] - centres[:, None, :]
     rx, ry, rz = rel[..., 0], rel[..., 1], rel[..., 2]
-    horizontal = np.maximum(np.hypot(rx, ry), 1e-12)
-    # first aim: the mean horizontal direction and the mean elevation slope (a guess only)
-    pan = np.arctan2((ry / horizontal).sum(axis=1), (rx / horizontal).sum(axis=1))
     lo, hi = camera.tilt_limits
-    tilt = np.clip(np.arctan((rz / horizontal).mean(axis=1)), lo, hi)
+    if start is None:
+        horizontal = np.maximum(np.hypot(rx, ry), 1e-12)
+        # first aim: the mean horizontal direction and the mean elevation slope (a guess only)
+        pan = np.arctan2((ry / horizontal).sum(axis=1), (rx / horizontal).sum(axis=1))
+        tilt = np.clip(np.arctan((rz / horizontal).mean(axis=1)), lo, hi)
+    else:
+        pan, tilt = start[0], np.clip(start[1], lo, hi)
 
     def pixels(pan: np.ndarray, tilt: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         # camera axes as fovgym.camera.camera_axes: right (sin p, -cos p, 0),
@@ -165,17 +173,21 @@ class Certificate(NamedTuple):
 
 
 def certified(camera: CameraSpec, points: np.ndarray, centres_xy: np.ndarray,
-              half_diagonal: float) -> Certificate:
+              half_diagonal: float, start: tuple[np.ndarray, np.ndarray] | None = None,
+              iterations: int | None = None) -> Certificate:
     """Which cells (centres (M, 2) at the camera height, half diagonal m) are proven to
     see every point with the aimed view of their centre.
 
     slack = min_i [m_i(c) - L_i turn_i], turn_i = asin(delta / rho_i) and
-    L_i = max(fx, fy) / cos^2(gamma_i + turn_i), gamma_i the point's angle to the optical
-    axis at c (module notes); slack > 0 is a lower bound of the smallest margin of that
+    L_i = max(fx, fy) / cos^2(min(gamma_i + turn_i, gamma_max)), gamma_i the point's angle
+    to the optical axis at c (module notes); slack > 0 is a lower bound of the smallest margin of that
     view at every optical centre of the cell. -inf where a point lies within delta of the
-    centre or could turn to 90 deg off the axis."""
+    centre. ``start`` (pan, tilt per cell) replaces the first aim (the parent cell's view
+    in the quadtree), re-centred ``iterations`` times (default :data:`AIM_ITERATIONS`).
+    Any start is sound: the certificate holds for whatever view is used."""
     centres = np.column_stack([centres_xy, np.full(len(centres_xy), camera.mount_height)])
-    pan, tilt, u, v, front = _aim(camera, points, centres, AIM_ITERATIONS)
+    pan, tilt, u, v, front = _aim(camera, points, centres, AIM_ITERATIONS if iterations is None else iterations,
+                                  start)
     per_point = np.minimum(np.minimum(u, camera.width - u), np.minimum(v, camera.height - v))
     rel = points[None, :, :] - centres[:, None, :]
     ratio = half_diagonal / np.maximum(np.sqrt(np.einsum("mnk,mnk->mn", rel, rel)), 1e-12)
@@ -226,11 +238,13 @@ def conservative_rna(scenario: Scenario, min_cell: float = MIN_CELL, top_cell: f
     shapely.prepare(paper.rna)
     kept: list[tuple[np.ndarray, float]] = []              # uncertified leaves: (corners, side)
     evaluated = 0
+    start = None                                           # children start from their parent's view
     for level in range(levels + 1):
         if not len(corner):
             break
         centres = corner + 0.5 * size
-        cert = certified(camera, points, centres, half_diagonal=size / math.sqrt(2))
+        cert = certified(camera, points, centres, half_diagonal=size / math.sqrt(2), start=start,
+                         iterations=None if start is None else CHILD_ITERATIONS)
         evaluated += len(centres)
         open_cells = corner[~cert.ok]
         margin = cert.margin[~cert.ok]
@@ -253,6 +267,8 @@ def conservative_rna(scenario: Scenario, min_cell: float = MIN_CELL, top_cell: f
         half = 0.5 * size
         split = open_cells[~stop]
         corner = np.concatenate([split + [0.0, 0.0], split + [half, 0.0], split + [0.0, half], split + [half, half]])
+        parent = ~stop
+        start = (np.tile(cert.pan[~cert.ok][parent], 4), np.tile(cert.tilt[~cert.ok][parent], 4))
         size = half
     t_cert = time.perf_counter()
 
