@@ -9,6 +9,7 @@ per reset, the layout (scenario and RNA region) of the episode. ``fovgym/FovNav-
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Callable
 
 import numpy as np
 
@@ -30,9 +31,15 @@ class RegionFn:
     use_cache: bool = True
 
     def __call__(self, scenario: Scenario) -> RNARegion:
-        if self.method is RegionMethod.ANALYTIC:
-            return analytic_rna(scenario)
-        return exact_rna(scenario, resolution=self.resolution, use_cache=self.use_cache)
+        return REGION_BUILDERS[self.method](scenario, self.resolution, self.use_cache)
+
+
+REGION_BUILDERS: dict[RegionMethod, Callable[[Scenario, float, bool], RNARegion]] = {
+    RegionMethod.EXACT: lambda sc, resolution, use_cache: exact_rna(sc, resolution=resolution, use_cache=use_cache),
+    RegionMethod.ANALYTIC: lambda sc, resolution, use_cache: analytic_rna(sc),
+    RegionMethod.CONSERVATIVE: lambda sc, resolution, use_cache: analytic_rna(sc, conservative=True),
+}
+"""How each ``rna.method`` builds the region (resolution and caching apply to the exact one)."""
 
 
 class LayoutSource:
