@@ -49,8 +49,9 @@ from gymnasium import spaces
 from fovgym.envs import FOVNAV_ID, FOVNAV_PANTILT_ID, FOVNAV_RANDOM_ID
 from fovgym.envs.config import EnvVariant, FovNavConfig, parse_config
 from fovgym.envs.drawing import MapPainter
+from fovgym.envs.spaces import REWARD_TERMS, STATE_FIELDS, observation_space, reward_terms  # noqa: F401
 from fovgym.envs.head import AgentHead, HeadControl, TrackerHead
-from fovgym.envs.layout_source import RANDOM, FixedLayout, LayoutSource, RandomLayouts, RegionFn
+from fovgym.envs.layout_source import RANDOM, FixedLayout, LayoutSource, RandomLayouts, draw_start
 from fovgym.envs.raster import EgoRaster
 from fovgym.envs.view import ViewProbe
 from fovgym.errors import ScenarioError
@@ -63,17 +64,10 @@ from fovgym.angles import wrap_angle
 from fovgym.tracking import PanTiltTracker
 
 
-STATE_FIELDS = ("goal_forward", "goal_left", "distance", "heading_error", "v", "omega",
-                "pan", "tilt", "margin_left", "margin_right", "margin_top", "margin_bottom",
-                "visible_fraction")
-"""Names of the entries of ``obs["state"]``, in order."""
-REWARD_TERMS = ("progress", "out_of_view", "low_margin", "in_rna", "time", "success", "collision")
-"""Keys of ``info["rewards"]``; the reward is their sum."""
 CAMERA_VIEW_PX = 240
 """Width of the camera view in ``render()``, px (height keeps the camera's aspect)."""
 TRAIL_LENGTH = 1000
 """Poses kept for the trail drawn by ``render()``."""
-_START_TRIES = 20
 
 
 def display_available() -> bool:
@@ -139,7 +133,7 @@ class FovNavEnv(gym.Env):
         self._dt = world_cfg.control_dt
         self._offsets = raster_offsets(cfg.observation.raster_cells, cfg.observation.raster_cell_size)
         self.action_space = spaces.Box(-1.0, 1.0, shape=(self._head.action_dim,), dtype=np.float32)
-        self.observation_space = self._build_observation_space()
+        self.observation_space = observation_space(cfg, self._workspace, self._camera, *self._limits[:2])
         self._state_low = self.observation_space["state"].low
         self._state_high = self.observation_space["state"].high
         self._trail: deque[tuple[float, float]] = deque(maxlen=TRAIL_LENGTH)
@@ -178,25 +172,6 @@ class FovNavEnv(gym.Env):
         self._painter = None
         self._head.bind(scenario, world_cfg, self.random_layout, self._layouts.pooled)
 
-    def _build_observation_space(self) -> spaces.Dict:
-        xmin, ymin, xmax, ymax = self._workspace
-        reach = math.hypot(xmax - xmin, ymax - ymin) + 1.0
-        v_max, w_max = self._limits[:2]
-        lo_t, hi_t = self._camera.tilt_limits
-        low = [-reach, -reach, 0.0, -math.pi, -2 * v_max, -2 * w_max, -math.pi, lo_t] + [-1.0] * 4 + [0.0]
-        high = [reach, reach, reach, math.pi, 2 * v_max, 2 * w_max, math.pi, hi_t] + [1.0] * 4 + [1.0]
-        parts: dict[str, spaces.Space] = {
-            "state": spaces.Box(np.array(low, np.float32), np.array(high, np.float32), dtype=np.float32)}
-        obs = self.config.observation
-        if obs.rna.raster:
-            parts["rna"] = spaces.Box(0.0, 1.0, shape=(obs.raster_cells ** 2,), dtype=np.float32)
-        if obs.rna.sdf:
-            parts["rna_sdf"] = spaces.Box(np.array([-FAR, -1, -1], np.float32),
-                                          np.array([FAR, 1, 1], np.float32), dtype=np.float32)
-        if obs.image:
-            parts["image"] = spaces.Box(0, 255, shape=(obs.image_height, obs.image_width, 3), dtype=np.uint8)
-        return spaces.Dict(parts)
-
     # ------------------------------------------------------------------ gym API
     def reset(self, *, seed: int | None = None, options: Mapping[str, Any] | None = None
               ) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
@@ -215,7 +190,7 @@ class FovNavEnv(gym.Env):
         drawn = self._layouts.draw(self.np_random, self.config)
         if drawn is not None:
             self._use_layout(*drawn)
-        x, y, yaw = self._draw_start()
+        x, y, yaw = draw_start(self.np_random, self.scenario, self.config.reset, self._workspace)
         pan, tilt = self._head.start_view(self.scenario, x, y)
         state = self._world_or_fail().reset(x, y, yaw, pan, tilt)
         self._reset_episode_state(state)
@@ -334,17 +309,6 @@ class FovNavEnv(gym.Env):
             if first is not None:
                 self._use_layout(*first)
 
-    def _draw_start(self) -> tuple[float, float, float]:
-        x0, y0, yaw0 = self.scenario.start
-        cfg = self.config.reset
-        for _ in range(_START_TRIES):
-            dx, dy = self.np_random.uniform(-cfg.start_xy_noise, cfg.start_xy_noise, size=2)
-            dyaw = self.np_random.uniform(-cfg.start_yaw_noise, cfg.start_yaw_noise)
-            x, y = x0 + float(dx), y0 + float(dy)
-            if self._in_workspace(x, y) and not any(o.contains((x, y)) for o in self.scenario.obstacles):
-                return x, y, float(wrap_angle(yaw0 + float(dyaw)))
-        return x0, y0, yaw0
-
     def _in_workspace(self, x: float, y: float) -> bool:
         xmin, ymin, xmax, ymax = self._workspace
         return xmin <= x <= xmax and ymin <= y <= ymax
@@ -388,17 +352,9 @@ class FovNavEnv(gym.Env):
         return obs, view
 
     def _rewards(self, view: Mapping[str, Any], success: bool, crashed: bool) -> dict[str, float]:
-        w = self.config.reward
-        shortfall = (w.margin_threshold_px - float(view["margins"].min())) / w.margin_threshold_px
-        return {
-            "progress": w.progress * (self._distance - view["distance"]),
-            "out_of_view": -w.out_of_view * (1.0 - view["visible_fraction"]),
-            "low_margin": -w.low_margin * min(max(shortfall, 0.0), 1.0),
-            "in_rna": -w.in_rna * float(view["in_rna"]),
-            "time": -w.time,
-            "success": w.success * float(success),
-            "collision": -w.collision * float(crashed),
-        }
+        terms = reward_terms(self.config.reward, self._distance - view["distance"], view["visible_fraction"],
+                             float(view["margins"].min()), view["in_rna"], success, crashed)
+        return {k: float(v) for k, v in terms.items()}
 
     def _info(self, state: RobotState, view: Mapping[str, Any], rewards: dict[str, float],
               success: bool, collision: bool = False, out_of_workspace: bool = False,

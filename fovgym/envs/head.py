@@ -9,16 +9,18 @@ rates in rad/s (pan joint rate relative to the base, tilt joint rate).
 
 from __future__ import annotations
 
-from typing import Sequence
+from typing import TYPE_CHECKING, Sequence
 
 import numpy as np
 
 from fovgym.angles import wrap_angle
 from fovgym.scenario import Scenario
 from fovgym.sim.config import WorldConfig
-from fovgym.sim.world import RobotState
 from fovgym.tracking import BestViewField, PanTiltTracker
 from fovgym.visibility import best_view
+
+if TYPE_CHECKING:                                   # a type only: no PyBullet import here
+    from fovgym.sim.world import RobotState
 
 RANDOM_FIELD_RESOLUTION = 0.2
 """Grid step of the best-view field on random layouts, m (0.1 m on fixed scenarios): a
@@ -53,7 +55,7 @@ class HeadControl:
         """(world pan in (-pi, pi], tilt within the tilt limits) at the episode's start (x, y) m."""
         raise NotImplementedError
 
-    def rates(self, before: RobotState, action: Sequence[float], v: float, omega: float,
+    def rates(self, before: "RobotState", action: Sequence[float], v: float, omega: float,
               dt: float) -> tuple[float, float]:
         """(pan joint rate, tilt joint rate) for the step about to start from ``before``
         under the base command (v m/s, omega rad/s); ``action`` is the clipped env action."""
@@ -83,7 +85,7 @@ class TrackerHead(HeadControl):
         self._centre[0], self._centre[1] = x, y
         return self._tracker.target(self._centre)
 
-    def rates(self, before: RobotState, action: Sequence[float], v: float, omega: float,
+    def rates(self, before: "RobotState", action: Sequence[float], v: float, omega: float,
               dt: float) -> tuple[float, float]:
         return self._tracker.step_rates(before, v, omega, dt)
 
@@ -114,6 +116,6 @@ class AgentHead(HeadControl):
         lo, hi = scenario.camera.tilt_limits
         return wrap_angle(pan), min(max(tilt, lo), hi)
 
-    def rates(self, before: RobotState, action: Sequence[float], v: float, omega: float,
+    def rates(self, before: "RobotState", action: Sequence[float], v: float, omega: float,
               dt: float) -> tuple[float, float]:
         return action[2] * self._limits[0], action[3] * self._limits[1]

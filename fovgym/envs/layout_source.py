@@ -13,13 +13,33 @@ from typing import Callable
 
 import numpy as np
 
-from fovgym.envs.config import FovNavConfig, RegionMethod
+from fovgym.angles import wrap_angle
+from fovgym.envs.config import FovNavConfig, RegionMethod, ResetConfig
 from fovgym.layouts import random_scenario
 from fovgym.rna import RNARegion, analytic_rna, exact_rna
 from fovgym.scenario import CameraSpec, Scenario
 
 RANDOM = "random"
 """The ``scenario`` argument that asks for random layouts."""
+START_TRIES = 20
+"""Start draws tried before the scenario's own start is used."""
+
+
+def draw_start(rng: np.random.Generator, scenario: Scenario, noise: ResetConfig,
+               workspace: tuple[float, float, float, float]) -> tuple[float, float, float]:
+    """The episode's start (x m, y m, yaw rad): the scenario's start plus uniform noise, inside
+    the workspace and outside every obstacle (after START_TRIES misses: the start itself).
+    Draws from ``rng`` in a fixed order (xy, then yaw, per try), so the PyBullet env and the
+    batched env start sub-env i alike."""
+    x0, y0, yaw0 = scenario.start
+    xmin, ymin, xmax, ymax = workspace
+    for _ in range(START_TRIES):
+        dx, dy = rng.uniform(-noise.start_xy_noise, noise.start_xy_noise, size=2)
+        dyaw = rng.uniform(-noise.start_yaw_noise, noise.start_yaw_noise)
+        x, y = x0 + float(dx), y0 + float(dy)
+        if xmin <= x <= xmax and ymin <= y <= ymax and not any(o.contains((x, y)) for o in scenario.obstacles):
+            return x, y, float(wrap_angle(yaw0 + float(dyaw)))
+    return x0, y0, yaw0
 
 
 @dataclass(frozen=True)
