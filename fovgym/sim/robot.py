@@ -24,9 +24,20 @@ GROUND_CLEARANCE = 0.04  # m, chassis bottom above the ground
 CHASSIS_REAR = 0.35     # m, chassis extends from -CHASSIS_REAR to CHASSIS_LENGTH - CHASSIS_REAR
 COM_X = -0.05           # m, centre of mass behind the axle: ~80 % of the weight on the wheels
 CASTER_RADIUS = 0.03    # m
-CASTER_X = -0.28        # m
+CASTER_X = -0.28        # m, rear caster
+FRONT_CASTER_X = 0.12   # m, front caster: with both casters on the ground the base cannot pitch
 WHEEL_WIDTH = 0.04      # m
 HEAD_CLEARANCE = 0.10   # m, free space between the chassis top and the optical centre
+# inertials (fovgym.motion derives the base's effective mass and yaw inertia from these)
+BASE_MASS = 6.0                      # kg, chassis, casters and mast
+BASE_INERTIA = (0.09, 0.14, 0.19)    # kg m^2, principal (x, y, z) about the base's centre of mass
+WHEEL_MASS = 0.4                     # kg, each driven wheel
+# each wheel about a diameter and about its axle; the axle value includes the gearmotor's
+# reflected rotor inertia: with a bare 0.001 kg m^2 wheel the motor could spin a lightly
+# loaded wheel up within one 60 Hz physics step and the wheel skidded (docs/motion_model.md)
+WHEEL_INERTIA = (0.0033, 0.006)      # kg m^2
+HEAD_MASS = 0.15                     # kg, each of the pan stage and the camera head
+HEAD_INERTIA = 0.0001                # kg m^2, each head link, about any axis through its origin
 JOINTS = ("left_wheel_joint", "right_wheel_joint", "pan_joint", "tilt_joint")
 
 
@@ -80,6 +91,7 @@ def robot_urdf(camera: CameraSpec, config: WorldConfig) -> Path:
         "chassis_width": geo.track - WHEEL_WIDTH - 0.02,
         "chassis_height": CHASSIS_HEIGHT,
         "caster_x": CASTER_X,
+        "front_caster_x": FRONT_CASTER_X,
         "caster_z": CASTER_RADIUS - r,
         "caster_radius": CASTER_RADIUS,
         "mast_z": (mast_bottom + mast_top) / 2,
@@ -92,6 +104,15 @@ def robot_urdf(camera: CameraSpec, config: WorldConfig) -> Path:
         "tilt_upper": camera.tilt_limits[1],
         "tilt_speed": config.max_tilt_speed,
         "head_effort": config.head_torque,
+        "base_mass": BASE_MASS,
+        "base_ixx": BASE_INERTIA[0],
+        "base_iyy": BASE_INERTIA[1],
+        "base_izz": BASE_INERTIA[2],
+        "wheel_mass": WHEEL_MASS,
+        "wheel_ixx": WHEEL_INERTIA[0],
+        "wheel_iyy": WHEEL_INERTIA[1],
+        "head_mass": HEAD_MASS,
+        "head_i": HEAD_INERTIA,
     }
     text = _template().substitute({k: repr(float(v)) for k, v in values.items()})
     return cached_file("urdf", "robot", "urdf", text, text.encode)

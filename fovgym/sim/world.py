@@ -118,7 +118,11 @@ class World:
         if self.connection is Connection.GUI:
             p.configureDebugVisualizer(p.COV_ENABLE_GUI, 0, physicsClientId=cid)
         self.ground_id = self._build_ground()
-        self.robot_id = p.loadURDF(str(urdf), [0, 0, cfg.wheel_radius], physicsClientId=cid)
+        # the URDF's inertials as written (PyBullet's default recomputes the inertia tensors
+        # from the collision shapes): fovgym.motion derives its effective mass and yaw
+        # inertia from the same numbers (fovgym.sim.robot)
+        self.robot_id = p.loadURDF(str(urdf), [0, 0, cfg.wheel_radius], flags=p.URDF_USE_INERTIA_FROM_FILE,
+                                   physicsClientId=cid)
         names = {p.getJointInfo(self.robot_id, j, physicsClientId=cid)[1].decode(): j
                  for j in range(p.getNumJoints(self.robot_id, physicsClientId=cid))}
         self._joints = [names[n] for n in JOINTS]           # left, right, pan, tilt
@@ -133,7 +137,12 @@ class World:
         self.marker_ids = tuple(self._build_marker(m, i) for i, m in enumerate(self.scenario.markers))
         self.obstacle_ids = tuple(self._build_obstacle(o) for o in self.scenario.obstacles)
         self._colliders = frozenset(self.obstacle_ids + self.marker_ids)
-        self._forces = [cfg.wheel_torque, cfg.wheel_torque, cfg.head_torque, cfg.head_torque]
+        # PyBullet turns a motor's force into the impulse bound force * fixedTimeStep when the
+        # motor is set and applies that bound in each of the numSubSteps physics steps: pass
+        # force / substeps so that every physics step is bounded by force * physics_dt (with the
+        # full force the wheels got substeps times the torque and slipped instead)
+        self._forces = [f / cfg.substeps for f in
+                        (cfg.wheel_torque, cfg.wheel_torque, cfg.head_torque, cfg.head_torque)]
         self._pan_z = self.scenario.camera.mount_height - cfg.wheel_radius
         self._half_track = cfg.track / 2
         self._tilt_lo, self._tilt_hi = self.scenario.camera.tilt_limits
