@@ -33,6 +33,7 @@ if TYPE_CHECKING:   # only for type hints: importing fovgym.sim.config pulls in 
     from fovgym.sim.config import WorldConfig
 
 Array = np.ndarray
+_INTEGRATIONS = ("pybullet", "arc")
 _SMALL_TURN = 1e-6   # rad, below |omega * dt| the arc uses its Taylor series
 
 
@@ -54,10 +55,16 @@ class MotionParams:
             wheels' spin inertia / radius^2 per wheel).
         yaw_inertia: effective yaw inertia about the reference point, kg m^2 (the wheels'
             spin inertia included as above).
-        offset_moment: base mass times its centre of mass's offset along the heading from the
-            reference point, kg m (negative: behind the axle). While turning it adds
-            ``offset_moment * omega^2 / mass`` to dv/dt and ``-offset_moment * v * omega /
-            yaw_inertia`` to domega/dt (the wheels' lateral constraint); 0 allowed.
+        base_mass: mass of the base link alone, kg.
+        com_offset: the base link's centre of mass ahead of the reference point along the
+            heading, m (negative: behind the axle; 0 allowed). While turning, the wheels'
+            lateral constraint adds ``base_mass * com_offset * omega^2 / mass`` to dv/dt and
+            ``-base_mass * com_offset * v * omega / yaw_inertia`` to domega/dt; and PyBullet
+            moves this point, not the reference point, in a straight line per physics step.
+        integration: ``"pybullet"`` (default): per physics step the base's centre of mass
+            moves along a straight chord and the heading turns by omega * dt, as PyBullet
+            integrates it; ``"arc"``: the reference point follows the exact arc of constant
+            (v, omega). The two differ by ~2 mm per metre driven on tight turns.
     """
 
     physics_dt: float
@@ -71,14 +78,22 @@ class MotionParams:
     wheel_force: float
     mass: float
     yaw_inertia: float
-    offset_moment: float = 0.0
+    base_mass: float
+    com_offset: float = 0.0
+    integration: str = "pybullet"
 
     def __post_init__(self) -> None:
+        if self.integration not in _INTEGRATIONS:
+            raise ValueError(f"MotionParams.integration: expected one of {_INTEGRATIONS}, got {self.integration!r}")
         for f in fields(self):
+            if f.name == "integration":
+                continue
             value = getattr(self, f.name)
             if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) \
-                    or (value <= 0 and f.name != "offset_moment"):
+                    or (value <= 0 and f.name != "com_offset"):
                 raise ValueError(f"MotionParams.{f.name}: expected a finite number > 0, got {value!r}")
+        if self.base_mass > self.mass:
+            raise ValueError(f"MotionParams.base_mass: expected <= mass={self.mass}, got {self.base_mass}")
         n = self.control_dt / self.physics_dt
         if abs(n - round(n)) > 1e-9 * n:
             raise ValueError(f"MotionParams.control_dt: expected a whole multiple of physics_dt="
@@ -90,7 +105,7 @@ class MotionParams:
         return int(round(self.control_dt / self.physics_dt))
 
     @classmethod
-    def from_world_config(cls, config: "WorldConfig") -> "MotionParams":
+    def from_world_config(cls, config: "WorldConfig", integration: str = "pybullet") -> "MotionParams":
         """The model of the robot that :class:`fovgym.sim.World` builds with ``config``.
 
         The masses and inertias are those of the URDF (``fovgym.sim.robot`` constants),
@@ -111,7 +126,8 @@ class MotionParams:
                    max_linear_speed=config.max_linear_speed, max_yaw_rate=config.max_yaw_rate,
                    max_pan_speed=config.max_pan_speed, max_tilt_speed=config.max_tilt_speed,
                    track=config.track, wheel_radius=r, wheel_force=config.wheel_torque / r,
-                   mass=mass, yaw_inertia=yaw_inertia, offset_moment=rb.BASE_MASS * rb.COM_X)
+                   mass=mass, yaw_inertia=yaw_inertia, base_mass=rb.BASE_MASS, com_offset=rb.COM_X,
+                   integration=integration)
 
     @property
     def max_acceleration(self) -> float:
@@ -228,6 +244,18 @@ def _advance_arc(x: Array, y: Array, yaw: Array, v: Array, omega: Array, dt: flo
     yaw += dtheta
 
 
+def _advance_chord(x: Array, y: Array, yaw: Array, v: Array, omega: Array, dt: float, offset: float) -> None:
+    """Move (x, y, yaw) in place as PyBullet does for dt s: the point ``offset`` m ahead of the
+    reference point along the heading moves in a straight line at its velocity (v along the
+    old heading plus omega x offset) and the heading turns by omega * dt."""
+    c0, s0 = np.cos(yaw), np.sin(yaw)
+    yaw += omega * dt
+    c1, s1 = np.cos(yaw), np.sin(yaw)
+    turn = omega * dt
+    x += v * dt * c0 + offset * (c0 - c1 - turn * s0)
+    y += v * dt * s0 + offset * (s0 - s1 + turn * c0)
+
+
 def step_base(params: MotionParams, x, y, yaw, v, omega, v_cmd, omega_cmd, dt: float | None = None,
               out: tuple[Array, Array, Array, Array, Array] | None = None
               ) -> tuple[Array, Array, Array, Array, Array]:
@@ -270,7 +298,9 @@ def step_base(params: MotionParams, x, y, yaw, v, omega, v_cmd, omega_cmd, dt: f
     tl, tr = wheel_targets(params, vc, oc)
     half = params.track / 2
     h = params.physics_dt
-    kv, kw = params.offset_moment / params.mass * h, params.offset_moment / params.yaw_inertia * h
+    moment = params.base_mass * params.com_offset
+    kv, kw = moment / params.mass * h, moment / params.yaw_inertia * h
+    arc = params.integration == "arc"
     for _ in range(steps):
         if kv:   # velocity-product terms of the offset centre of mass, before the motors act
             dv = kv * oom * oom
@@ -280,7 +310,10 @@ def step_base(params: MotionParams, x, y, yaw, v, omega, v_cmd, omega_cmd, dt: f
         lam_l, lam_r = _wheel_impulses(params, tl - ul, tr - ur)
         ov += (lam_l + lam_r) / params.mass
         oom += (lam_r - lam_l) * half / params.yaw_inertia
-        _advance_arc(ox, oy, oyaw, ov, oom, params.physics_dt)
+        if arc:
+            _advance_arc(ox, oy, oyaw, ov, oom, h)
+        else:
+            _advance_chord(ox, oy, oyaw, ov, oom, h, params.com_offset)
     wrap_angle(oyaw, out=oyaw)
     return ox, oy, oyaw, ov, oom
 

@@ -24,9 +24,13 @@ class WorldConfig:
             torque makes the wheels slip and the base yaw at start-up).
         head_torque: maximum torque of the pan and tilt motors, N m.
         gravity: gravitational acceleration, m/s^2 (acts along -z).
-        solver_iterations: maximum constraint-solver iterations per physics step.
-            10 (PyBullet's default is 50) costs half as much per step; over a 1 s drive
-            the pan/tilt joints held at rate 0 drift by < 1e-5 rad.
+        solver_iterations: maximum constraint-solver iterations per physics step (PyBullet's
+            default is 50). At the env's 60 Hz, 10 left the wheel contacts unconverged: under
+            hard command changes a wheel briefly lost traction and the base drifted up to
+            14 cm and 0.2 rad from the torque-limited response over 200 random steps; at 20
+            it stays within 1.3 cm and 0.01 rad of :mod:`fovgym.motion` (docs/motion_model.md),
+            for ~15 % more time per step. Over a 1 s drive the pan/tilt joints held at rate 0
+            drift by < 2e-5 rad.
         solver_residual: the solver stops early once its residual is below this. Keep
             it small: 1e-4 lets the held pan/tilt joints drift by ~6 mrad per second.
     """
@@ -42,7 +46,7 @@ class WorldConfig:
     wheel_torque: float = 1.2
     head_torque: float = 1.0
     gravity: float = 9.81
-    solver_iterations: int = 10
+    solver_iterations: int = 20
     solver_residual: float = 1e-7
 
     def __post_init__(self) -> None:

@@ -171,9 +171,13 @@ class World:
     def _tune_robot(self) -> None:
         cid, rid = self._client, self.robot_id
         p.changeDynamics(rid, -1, linearDamping=0.0, angularDamping=0.0, physicsClientId=cid)
+        # contactProcessingThreshold=0: a wheel's contact is solved only while it touches. With
+        # PyBullet's default (speculative contacts up to 2 cm away) stale points of the rolling
+        # sphere took load at 60 Hz, the wheels' traction flickered and the base yawed off the
+        # torque-limited response by several mrad per hard command change
         for j in self._joints[:2]:
             p.changeDynamics(rid, j, lateralFriction=1.0, rollingFriction=0.0, spinningFriction=0.0,
-                             physicsClientId=cid)
+                             contactProcessingThreshold=0.0, physicsClientId=cid)
         # the caster is a collision sphere of the base: make it frictionless so it slides
         # like a swivel caster (the chassis box never touches the ground)
         p.changeDynamics(rid, -1, lateralFriction=0.0, rollingFriction=0.0, spinningFriction=0.0,
