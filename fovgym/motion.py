@@ -14,8 +14,11 @@ Model (identified against :class:`fovgym.sim.World`, see docs/motion_model.md):
   wheel-space mass matrix is diagonal in (v, omega) with the effective mass and yaw
   inertia of :class:`MotionParams`. The bounded impulses are the exact solution of that
   2-variable box problem (what PyBullet's solver converges to).
-* Within a physics step (v, omega) is constant and the reference point moves along the
-  exact arc of curvature omega / v.
+* Before the motors act, the base's centre of mass behind the axle adds the
+  velocity-product terms of the wheels' lateral constraint (see :class:`MotionParams`).
+* Within a physics step (v, omega) is constant. As in PyBullet, the base's centre of mass
+  moves along a straight chord and the heading turns by omega * dt (default); or the
+  reference point follows the exact arc of curvature omega / v (``integration="arc"``).
 * The head joints move at the commanded rates, clipped to the joint speed limits and so
   that one control step does not pass the tilt limits; the optical centre sits
   ``mount_height`` above the reference point (the base does not pitch).
@@ -29,7 +32,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-if TYPE_CHECKING:   # only for type hints: importing fovgym.sim.config pulls in no pybullet anyway
+if TYPE_CHECKING:
     from fovgym.sim.config import WorldConfig
 
 Array = np.ndarray
@@ -111,7 +114,7 @@ class MotionParams:
         The masses and inertias are those of the URDF (``fovgym.sim.robot`` constants),
         lumped into the base's effective mass and yaw inertia about the axle midpoint.
         """
-        from fovgym.sim import robot as rb   # no pybullet behind this import
+        from fovgym.sim import robot as rb   # constants only: loads no pybullet (fovgym.sim is lazy)
         from fovgym.sim.config import WorldConfig
         if not isinstance(config, WorldConfig):
             raise ValueError(f"config: expected a WorldConfig, got {type(config).__name__}")

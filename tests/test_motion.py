@@ -323,3 +323,15 @@ def test_pybullet_world_stays_on_the_model_at_the_default_physics_rate():
     e = _drive(SCENARIOS[1], WorldConfig(), seed=2, held=False)
     assert e["position"] < MAX_POSITION_ERROR and e["yaw"] < MAX_YAW_ERROR
     assert e["head"] < MAX_HEAD_ERROR and e["centre"] < MAX_CENTRE_ERROR
+
+
+def test_the_model_loads_without_pybullet():
+    """fovgym.motion (and its parameters from a WorldConfig) must not load PyBullet: a safety
+    shield imports it next to the batched env."""
+    import subprocess
+    import sys
+    code = ("import sys, fovgym.motion as mo; from fovgym.sim import WorldConfig; "
+            "mo.MotionParams.from_world_config(WorldConfig()); "
+            "print('pybullet' in sys.modules)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "False"

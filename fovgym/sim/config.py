@@ -19,9 +19,12 @@ class WorldConfig:
         max_tilt_speed: tilt joint speed limit, rad/s.
         wheel_radius: radius of the driven wheels, m.
         track: distance between the driven wheels' contact points, m.
-        wheel_torque: maximum torque of each wheel motor, N m. The default accelerates
-            the 7 kg robot at about 4.8 m/s^2, below the wheels' friction limit (more
-            torque makes the wheels slip and the base yaw at start-up).
+        wheel_torque: maximum torque of each wheel motor, N m. Each physics step a wheel
+            motor reaches its target speed or applies this torque (PyBullet used to get
+            substeps times it, see World). With the 7.1 kg robot and its wheels' 0.006 kg m^2
+            spin inertia the base accelerates at up to 3.6 m/s^2 and yaws at up to
+            20 rad/s^2 (measured, and :mod:`fovgym.motion`'s model), below the wheels'
+            friction limit.
         head_torque: maximum torque of the pan and tilt motors, N m.
         gravity: gravitational acceleration, m/s^2 (acts along -z).
         solver_iterations: maximum constraint-solver iterations per physics step (PyBullet's
