@@ -113,6 +113,10 @@ class MotionParams:
 
         The masses and inertias are those of the URDF (``fovgym.sim.robot`` constants),
         lumped into the base's effective mass and yaw inertia about the axle midpoint.
+        ``integration``: ``"pybullet"`` or ``"arc"`` (see the class docstring).
+
+        Raises:
+            ValueError: if ``config`` is not a WorldConfig or ``integration`` is unknown.
         """
         from fovgym.sim import robot as rb   # constants only: loads no pybullet (fovgym.sim is lazy)
         from fovgym.sim.config import WorldConfig

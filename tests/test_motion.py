@@ -19,9 +19,10 @@ ENV_PHYSICS_HZ = 60        # FovNav's default world.physics_hz (fovgym/envs/conf
 STEPS = 200
 MAX_POSITION_ERROR = 0.05  # m, issue #11 item 2
 MAX_YAW_ERROR = 0.05       # rad
-# the head joints follow their rate commands through PyBullet's velocity motors, which at
-# 10 solver iterations lag the command by up to ~6 mrad after a rate reversal
-MAX_HEAD_ERROR = 0.015     # rad
+# the head joints follow their rate commands through PyBullet's velocity motors, which lag
+# the command slightly after a rate reversal: <= 2 mrad here at 20 solver iterations (6 mrad
+# at 10)
+MAX_HEAD_ERROR = 0.01      # rad
 MAX_CENTRE_ERROR = 2e-3    # m, optical centre vs the ideal mount (the base does not pitch)
 LIMITS = np.array([1.3, 1.8, 2.5, 2.5])   # command ranges (v, omega, pan rate, tilt rate): beyond
                                           # the robot's limits, so clipping is exercised too
