@@ -26,7 +26,6 @@ COM_X = -0.05           # m, centre of mass behind the axle: ~80 % of the weight
 CASTER_RADIUS = 0.03    # m
 CASTER_X = -0.28        # m, rear caster
 FRONT_CASTER_X = 0.12   # m, front caster: a pitch stop under hard braking
-FRONT_CASTER_GAP = 0.0  # m, the front caster's clearance above the ground at rest
 WHEEL_WIDTH = 0.04      # m
 HEAD_CLEARANCE = 0.10   # m, free space between the chassis top and the optical centre
 # inertials (fovgym.motion derives the base's effective mass and yaw inertia from these)
@@ -94,7 +93,6 @@ def robot_urdf(camera: CameraSpec, config: WorldConfig) -> Path:
         "caster_x": CASTER_X,
         "front_caster_x": FRONT_CASTER_X,
         "caster_z": CASTER_RADIUS - r,
-        "front_caster_z": CASTER_RADIUS - r + FRONT_CASTER_GAP,
         "caster_radius": CASTER_RADIUS,
         "mast_z": (mast_bottom + mast_top) / 2,
         "mast_length": mast_top - mast_bottom,
