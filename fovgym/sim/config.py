@@ -28,12 +28,12 @@ class WorldConfig:
         head_torque: maximum torque of the pan and tilt motors, N m.
         gravity: gravitational acceleration, m/s^2 (acts along -z).
         solver_iterations: maximum constraint-solver iterations per physics step (PyBullet's
-            default is 50). At the env's 60 Hz, 10 left the wheel contacts unconverged: under
-            hard command changes a wheel briefly lost traction and the base drifted up to
-            14 cm and 0.2 rad from the torque-limited response over 200 random steps; at 20
-            it stays within 1.3 cm and 0.01 rad of :mod:`fovgym.motion` (docs/motion_model.md),
-            for ~6 % more time per step (142 -> 151 us per 60 Hz control step here). Over a 1 s drive the pan/tilt joints held at rate 0
-            drift by < 2e-5 rad.
+            default is 50). At the env's 60 Hz, 10 left the contacts unconverged: under hard
+            command changes the wheels briefly lost traction and the base drifted up to 14 cm
+            and 0.2 rad from the torque-limited response over 200 random steps; at 20 it stays
+            within ~2 cm and 0.02 rad of :mod:`fovgym.motion` (docs/motion_model.md), for ~6 %
+            more time per step (142 -> 151 us per 60 Hz control step here). Over a 1 s drive
+            the pan/tilt joints held at rate 0 drift by < 2e-5 rad.
         solver_residual: the solver stops early once its residual is below this. Keep
             it small: 1e-4 lets the held pan/tilt joints drift by ~6 mrad per second.
     """
