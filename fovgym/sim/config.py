@@ -19,14 +19,21 @@ class WorldConfig:
         max_tilt_speed: tilt joint speed limit, rad/s.
         wheel_radius: radius of the driven wheels, m.
         track: distance between the driven wheels' contact points, m.
-        wheel_torque: maximum torque of each wheel motor, N m. The default accelerates
-            the 7 kg robot at about 4.8 m/s^2, below the wheels' friction limit (more
-            torque makes the wheels slip and the base yaw at start-up).
+        wheel_torque: maximum torque of each wheel motor, N m. Each physics step a wheel
+            motor reaches its target speed or applies this torque (PyBullet used to get
+            substeps times it, see World). With the 7.1 kg robot and its wheels' 0.006 kg m^2
+            spin inertia the base accelerates at up to 3.6 m/s^2 and yaws at up to
+            20 rad/s^2 (measured, and :mod:`fovgym.motion`'s model), below the wheels'
+            friction limit.
         head_torque: maximum torque of the pan and tilt motors, N m.
         gravity: gravitational acceleration, m/s^2 (acts along -z).
-        solver_iterations: maximum constraint-solver iterations per physics step.
-            10 (PyBullet's default is 50) costs half as much per step; over a 1 s drive
-            the pan/tilt joints held at rate 0 drift by < 1e-5 rad.
+        solver_iterations: maximum constraint-solver iterations per physics step (PyBullet's
+            default is 50). At the env's 60 Hz, 10 left the contacts unconverged: under hard
+            command changes the wheels briefly lost traction and the base drifted up to 14 cm
+            and 0.2 rad from the torque-limited response over 200 random steps; at 20 it stays
+            within ~2 cm and 0.02 rad of :mod:`fovgym.motion` (docs/motion_model.md), for ~6 %
+            more time per step (142 -> 151 us per 60 Hz control step here). Over a 1 s drive
+            the pan/tilt joints held at rate 0 drift by < 2e-5 rad.
         solver_residual: the solver stops early once its residual is below this. Keep
             it small: 1e-4 lets the held pan/tilt joints drift by ~6 mrad per second.
     """
@@ -42,7 +49,7 @@ class WorldConfig:
     wheel_torque: float = 1.2
     head_torque: float = 1.0
     gravity: float = 9.81
-    solver_iterations: int = 10
+    solver_iterations: int = 20
     solver_residual: float = 1e-7
 
     def __post_init__(self) -> None:
