@@ -7,6 +7,9 @@
 - ``fovgym/FovNavRandom-v0``: :class:`fovgym.envs.fovnav.FovNavRandomEnv`, FovNav-v0 on a
   random layout (:mod:`fovgym.layouts`) each reset.
 
+Each id also has a native batched env (:mod:`fovgym.envs.vector`, no PyBullet):
+``gym.make_vec(id, num_envs=N, vectorization_mode="vector_entry_point")``.
+
 The env module (PyBullet) is imported only when an env is made.
 """
 
@@ -28,13 +31,20 @@ ENV_IDS: dict[str, str] = {
     FOVNAV_RANDOM_ID: "fovgym.envs.fovnav:FovNavRandomEnv",
 }
 """Registered ids and their entry points."""
+VECTOR_ENTRY_POINTS: dict[str, str] = {
+    FOVNAV_ID: "fovgym.envs.vector:FovNavVectorEnv",
+    FOVNAV_PANTILT_ID: "fovgym.envs.vector:FovNavPanTiltVectorEnv",
+    FOVNAV_RANDOM_ID: "fovgym.envs.vector:FovNavRandomVectorEnv",
+}
+"""The native batched env of each id (``gym.make_vec(..., vectorization_mode="vector_entry_point")``)."""
 
 
 def register_envs() -> None:
     """Register the fovgym env ids with Gymnasium (harmless when already registered)."""
     for env_id, entry_point in ENV_IDS.items():
         if env_id not in gymnasium.registry:
-            gymnasium.register(id=env_id, entry_point=entry_point, max_episode_steps=MAX_EPISODE_STEPS)
+            gymnasium.register(id=env_id, entry_point=entry_point, vector_entry_point=VECTOR_ENTRY_POINTS[env_id],
+                               max_episode_steps=MAX_EPISODE_STEPS)
 
 
 _LAZY = ("FovNavEnv", "FovNavPanTiltEnv", "FovNavRandomEnv")
@@ -47,5 +57,5 @@ def __getattr__(name: str) -> Any:
     raise AttributeError(f"module 'fovgym.envs' has no attribute {name!r}")
 
 
-__all__ = ["ENV_IDS", "FOVNAV_ID", "FOVNAV_PANTILT_ID", "FOVNAV_RANDOM_ID", "MAX_EPISODE_STEPS",
+__all__ = ["ENV_IDS", "VECTOR_ENTRY_POINTS", "FOVNAV_ID", "FOVNAV_PANTILT_ID", "FOVNAV_RANDOM_ID", "MAX_EPISODE_STEPS",
            "register_envs", *_LAZY]

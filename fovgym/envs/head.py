@@ -27,7 +27,7 @@ RANDOM_FIELD_RESOLUTION = 0.2
 6 m x 6 m layout costs ~0.3 s instead of ~1.2 s."""
 
 
-def _field(scenario: Scenario, random_layout: bool, pooled: bool) -> BestViewField:
+def layout_field(scenario: Scenario, random_layout: bool, pooled: bool) -> BestViewField:
     """The layout's best-view field: cached for fixed scenarios and pooled random layouts,
     computed afresh (not cached) for one-off random layouts."""
     if not random_layout:
@@ -70,7 +70,7 @@ class TrackerHead(HeadControl):
         self._centre = np.zeros(3)
 
     def bind(self, scenario: Scenario, world: WorldConfig, random_layout: bool, pooled: bool) -> None:
-        field = _field(scenario, random_layout, pooled)
+        field = layout_field(scenario, random_layout, pooled)
         self._tracker = PanTiltTracker(scenario.camera, scenario.feature_points(), world.max_pan_speed,
                                        world.max_tilt_speed, refresh_distance=0.0,
                                        view=lambda c: field.target(c[0], c[1]))

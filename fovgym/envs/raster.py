@@ -57,7 +57,7 @@ class EgoRaster:
         self._shape = (ny, nx)
         self._origin = (float(grid.origin[0]), float(grid.origin[1]))
         self._res = res
-        self._table = _offset_table(self.offsets, res, self._width)
+        self._table = offset_table(self.offsets, res, self._width)
         self._inside, self._sdf, self._direction = grid.inside, grid.sdf, grid.direction
         self._index = np.empty(self._table.shape[1], dtype=np.intp)
 
@@ -95,7 +95,7 @@ _TABLES: dict[tuple, np.ndarray] = {}
 _TABLES_KEPT = 8
 
 
-def _offset_table(offsets: np.ndarray, res: float, width: int) -> np.ndarray:
+def offset_table(offsets: np.ndarray, res: float, width: int) -> np.ndarray:
     """(HEADING_BINS, cells * cells) int32 flat offsets into a padded grid ``width`` cells
     wide, shared by all regions with the same grid step and width (random layouts over
     one workspace).

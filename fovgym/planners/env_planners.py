@@ -34,7 +34,7 @@ from fovgym.planners.follower import PurePursuit, PursuitSettings
 from fovgym.planners.path import FreeSpace, NoPathError, PathPlan, PathSettings
 from fovgym.rna.region import RNARegion
 from fovgym.scenario import Marker, Obstacle, Scenario
-from fovgym.sim.markers import THICKNESS as PLATE_THICKNESS
+from fovgym.sim.markers import plate_footprint as marker_footprint
 from fovgym.sim.world import RobotState
 from fovgym.tracking import PanTiltTracker
 from fovgym.errors import ConfigError
@@ -273,25 +273,6 @@ def check_goal_in_view(scenario: Scenario) -> None:
         raise NoPathError(f"the goal ({gx:.3f}, {gy:.3f}) lies inside RNA: the best pan/tilt there leaves a "
                           f"feature point {-bv.margin[0]:.1f} px outside the image, so the episode cannot end "
                           "with every point in view; move the goal out of RNA")
-
-
-def marker_footprint(marker: Marker, thickness: float = PLATE_THICKNESS) -> Obstacle:
-    """The ground footprint of a marker plate as a box obstacle (world frame, m).
-
-    The plate is the square of side ``size`` spanned by the marker axes (u horizontal,
-    w = n x u) plus ``thickness`` behind the marker plane (along -n). Its orthographic
-    projection on the ground is a rectangle: ``size`` along u, and ``size * |w_xy|`` plus
-    the projected thickness across it.
-    """
-    u, w = marker.axes()
-    n = marker.normal / np.linalg.norm(marker.normal)
-    across = np.array([-u[1], u[0]])                        # ground direction across u
-    w_xy, n_xy = float(abs(w[:2] @ across)), float(n[:2] @ across)
-    depth = marker.size * w_xy + thickness * abs(n_xy)
-    centre = marker.center[:2] - 0.5 * thickness * n[:2]
-    return Obstacle(center=np.asarray(centre, dtype=np.float64),
-                    size=np.array([marker.size, max(depth, thickness)], dtype=np.float64),
-                    yaw=math.atan2(u[1], u[0]), height=float(marker.center[2] + 0.5 * marker.size))
 
 
 def behind_marker(marker: Marker, reach: float) -> Obstacle | None:

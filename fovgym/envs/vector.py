@@ -1,0 +1,409 @@
+"""The native batched FovNav env: N robots stepped as numpy arrays, no PyBullet.
+
+``gym.make_vec(id, num_envs=N, vectorization_mode="vector_entry_point", scenario=...,
+config=...)`` builds :class:`FovNavVectorEnv` for ``fovgym/FovNav-v0`` (and its subclasses
+for the other two ids). It has the single env's spaces, observation keys, reward terms,
+cost, termination, truncation (the registered time limit), info keys (as arrays) and
+config; only the robot's motion comes from the batched model :mod:`fovgym.motion`
+(identified against the PyBullet robot, see ``docs/motion_model.md``) and contacts from
+:mod:`fovgym.envs.contact`, instead of the physics engine. There is no camera image and no
+rendering: ask the PyBullet env for those.
+
+Seeding follows ``SyncVectorEnv``: after ``reset(seed=s)`` sub-env i draws its layout, start
+and goal from a generator seeded with ``s + i``, in the order the PyBullet env draws them,
+so it starts exactly where ``gym.make(id).reset(seed=s + i)`` starts. Autoreset:
+``NEXT_STEP`` by default (a finished sub-env is reset on the next ``step``, whose action for
+it is ignored and which returns its first observation with reward 0), or ``SAME_STEP``
+(``autoreset_mode=`` argument; the terminal observation and info go to
+``info["final_obs"]``/``info["final_info"]``), or ``DISABLED`` (reset with
+``options={"reset_mask": ...}``).
+
+The step is array code over all sub-envs: the tracker's best-view field, the RNA grid and
+the raster are gathered from per-layout tables (:class:`fovgym.envs.layout_bank.LayoutBank`);
+only resets (a new layout, start and goal drawn per sub-env, as the single env draws them)
+loop over the sub-envs being reset.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any, Mapping
+
+import numpy as np
+from gymnasium import spaces
+from gymnasium.utils import seeding
+from gymnasium.vector import AutoresetMode, VectorEnv
+from gymnasium.vector.utils import batch_space
+
+from fovgym.angles import wrap_angle
+from fovgym.camera import BEHIND_PX
+from fovgym.envs import FOVNAV_ID, FOVNAV_PANTILT_ID, FOVNAV_RANDOM_ID, MAX_EPISODE_STEPS
+from fovgym.envs.config import EnvVariant, FovNavConfig, parse_config
+from fovgym.envs.contact import RobotFootprint, touching
+from fovgym.envs.head import AgentHead, HeadControl, TrackerHead, layout_field
+from fovgym.envs.layout_bank import LayoutBank
+from fovgym.envs.layout_source import RANDOM, FixedLayout, LayoutSource, RandomLayouts, draw_start
+from fovgym.envs.spaces import REWARD_TERMS, observation_space, reward_terms
+from fovgym.errors import ScenarioError
+from fovgym.motion import MotionParams, step_base, step_head
+from fovgym.rna import raster_offsets
+from fovgym.rna.region import FAR
+from fovgym.scenario import Scenario, load_scenario
+
+_MIN_DEPTH = 1e-9      # as fovgym.camera
+_ALL_TRUE: dict[int, np.ndarray] = {}
+
+
+class FovNavVectorEnv(VectorEnv):
+    """``num_envs`` FovNav-v0 sub-envs stepped together (see the module doc).
+
+    Args:
+        num_envs: number of sub-envs (>= 1).
+        scenario: a shipped name, YAML path, dict or Scenario, or ``"random"``.
+        config: overrides of this id's default config (:mod:`fovgym.envs.config`);
+            ``observation.image`` is not available here.
+        max_episode_steps: time limit, steps (``gym.make_vec`` passes the registered one).
+        autoreset_mode: ``AutoresetMode.NEXT_STEP`` (default), ``SAME_STEP`` or ``DISABLED``.
+        render_mode: only None (use the PyBullet env to render).
+    """
+
+    metadata = {"render_modes": [], "autoreset_mode": AutoresetMode.NEXT_STEP, "render_fps": 10}
+    variant = EnvVariant(FOVNAV_ID)
+    head_control: type[HeadControl] = TrackerHead
+
+    def __init__(self, num_envs: int = 1, scenario: "str | Mapping | Scenario" = "paper_sim",
+                 config: Mapping[str, Any] | None = None, max_episode_steps: int | None = MAX_EPISODE_STEPS,
+                 autoreset_mode: "AutoresetMode | str" = AutoresetMode.NEXT_STEP,
+                 render_mode: str | None = None) -> None:
+        env_id = type(self).variant.env_id
+        if isinstance(num_envs, bool) or not isinstance(num_envs, (int, np.integer)) or num_envs < 1:
+            raise ValueError(f"num_envs: expected an integer >= 1, got {num_envs!r}")
+        if render_mode is not None:
+            raise ValueError(f"render_mode: the batched {env_id} does not render (got {render_mode!r}); make the "
+                             f"PyBullet env, gym.make({env_id!r}, render_mode=...), to render")
+        if max_episode_steps is not None and (isinstance(max_episode_steps, bool) or max_episode_steps < 1):
+            raise ValueError(f"max_episode_steps: expected an integer >= 1 or None, got {max_episode_steps!r}")
+        try:
+            self.autoreset_mode = AutoresetMode(autoreset_mode)
+        except ValueError:
+            raise ValueError(f"autoreset_mode: expected one of {[m.value for m in AutoresetMode]}, "
+                             f"got {autoreset_mode!r}") from None
+        wants_random = isinstance(scenario, str) and scenario == RANDOM
+        if type(self).variant.random_layout and not wants_random:
+            raise ScenarioError(f"{env_id} config", "scenario",
+                                f"{env_id} draws a random layout each reset: leave scenario out (or pass "
+                                "'random') and set the generator with config={'layout': {...}}")
+        random_layout = type(self).variant.random_layout or wants_random
+        self._variant = EnvVariant(env_id, type(self).variant.head_actions, random_layout)
+        self.config: FovNavConfig = parse_config(config, variant=self._variant)
+        if self.config.observation.image:
+            raise ScenarioError(self._variant.source, "observation.image",
+                                "camera images are not available in the batched env (it has no renderer); use "
+                                f"the PyBullet env: gym.make({env_id!r}, config=...) or gym.make_vec(..., "
+                                "vectorization_mode='sync')")
+        self.num_envs = int(num_envs)
+        self.max_episode_steps = max_episode_steps
+        self.render_mode = None
+        self.metadata = {**type(self).metadata, "autoreset_mode": self.autoreset_mode,
+                         "render_fps": self.config.world.control_hz}
+        cfg = self.config
+        self._layouts: LayoutSource = RandomLayouts(cfg) if random_layout else FixedLayout(load_scenario(scenario))
+        self._head_kind = type(self).head_control
+        self._world_cfg = cfg.world_config()
+        self._motion = MotionParams.from_world_config(self._world_cfg)
+        self._dt = self._world_cfg.control_dt
+        self._limits = (self._world_cfg.max_linear_speed, self._world_cfg.max_yaw_rate,
+                        self._world_cfg.max_pan_speed, self._world_cfg.max_tilt_speed)
+        self._workspace = np.array(self._layouts.workspace, dtype=np.float64)
+        self.camera = self._layouts.camera
+        self._robot = RobotFootprint.of(self._world_cfg)
+
+        self.single_observation_space = observation_space(cfg, self._layouts.workspace, self.camera,
+                                                          *self._limits[:2])
+        self.single_action_space = spaces.Box(-1.0, 1.0, shape=(self._head_kind.action_dim,), dtype=np.float32)
+        self.observation_space = batch_space(self.single_observation_space, self.num_envs)
+        self.action_space = batch_space(self.single_action_space, self.num_envs)
+        self._state_low = self.single_observation_space["state"].low
+        self._state_high = self.single_observation_space["state"].high
+
+        n = self.num_envs
+        pool = cfg.layout.pool_size if cfg.layout is not None else None
+        capacity = 1 if not random_layout else (min(pool, 2 * n + 8) if pool is not None else 2 * n + 8)
+        self._offsets = raster_offsets(cfg.observation.raster_cells, cfg.observation.raster_cell_size)
+        self._bank = LayoutBank(capacity, self._offsets, self._world_cfg)
+        self._rngs: list[np.random.Generator | None] = [None] * n
+        self.scenarios: list[Scenario | None] = [None] * n
+        """The current layout (start and goal included) of each sub-env."""
+        self._regions: list = [None] * n
+        z = np.zeros
+        self._x, self._y, self._yaw, self._v, self._omega = z(n), z(n), z(n), z(n), z(n)
+        self._pan_joint, self._tilt = z(n), z(n)
+        self._slot = np.zeros(n, dtype=np.int64)
+        self._goal = z((n, 2))
+        self._tolerance = z(n)
+        self._distance = z(n)
+        self._out_of_view_steps = np.zeros(n, dtype=np.int64)
+        self._elapsed = np.zeros(n, dtype=np.int64)
+        self._needs_reset = np.zeros(n, dtype=bool)
+        self._started = False
+        self._start_heads: dict[int, HeadControl] = {}
+        if not random_layout:                           # the one layout, ready before the first reset
+            scenario0, region0 = self._layouts.first(cfg)
+            self._use_layout(0, scenario0, region0)
+            self.scenarios = [scenario0] * n
+            self._regions = [region0] * n
+
+    # ------------------------------------------------------------------ gym API
+    def reset(self, *, seed: int | list[int] | None = None, options: dict[str, Any] | None = None
+              ) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
+        """Reset every sub-env (or those of ``options["reset_mask"]``); sub-env i uses the
+        generator seeded with ``seed + i`` (or ``seed[i]``), like ``SyncVectorEnv``."""
+        n = self.num_envs
+        options = dict(options or {})
+        mask = options.pop("reset_mask", None)
+        if options:
+            raise ValueError(f"options: the batched env takes only 'reset_mask', got {sorted(options)} (env config "
+                             "goes to gym.make_vec(..., config=...))")
+        if mask is None:
+            mask = np.ones(n, dtype=bool)
+        mask = np.asarray(mask, dtype=bool)
+        if mask.shape != (n,):
+            raise ValueError(f"options['reset_mask']: expected a bool array of shape ({n},), got {mask.shape}")
+        seeds = self._seeds(seed)
+        for i in np.flatnonzero(mask):
+            if seeds[i] is not None or self._rngs[i] is None:
+                self._rngs[i], _ = seeding.np_random(seeds[i])
+            self._reset_one(int(i))
+        self._started = True
+        obs, view = self._observe()
+        info = self._info(view, dict.fromkeys(REWARD_TERMS, np.zeros(n)), np.zeros(n, bool),
+                          np.zeros(n, bool), np.zeros(n, bool), np.zeros(n, bool))
+        return obs, info
+
+    def step(self, actions: np.ndarray) -> tuple[dict[str, np.ndarray], np.ndarray, np.ndarray, np.ndarray,
+                                                  dict[str, Any]]:
+        """One control step of every sub-env with ``actions`` (num_envs, action size) in [-1, 1]
+        (clipped; NaN or inf raise ValueError)."""
+        if not self._started:
+            raise RuntimeError("call reset() before step()")
+        n, dims = self.num_envs, self.single_action_space.shape[0]
+        a = np.asarray(actions, dtype=np.float64)
+        if a.shape != (n, dims):
+            raise ValueError(f"actions: expected shape ({n}, {dims}) in [-1, 1], got {a.shape}")
+        if not np.all(np.isfinite(a)):
+            bad = np.flatnonzero(~np.all(np.isfinite(a), axis=1)).tolist()
+            raise ValueError(f"actions: expected finite numbers in [-1, 1]; sub-envs {bad} got NaN or inf")
+        a = np.clip(a, -1.0, 1.0)
+        restart = self._needs_reset.copy() if self.autoreset_mode is AutoresetMode.NEXT_STEP else np.zeros(n, bool)
+
+        v_cmd, omega_cmd = a[:, 0] * self._limits[0], a[:, 1] * self._limits[1]
+        pan_rate, tilt_rate = self._head_rates(a, v_cmd, omega_cmd)
+        step_base(self._motion, self._x, self._y, self._yaw, self._v, self._omega, v_cmd, omega_cmd,
+                  out=(self._x, self._y, self._yaw, self._v, self._omega))
+        self._pan_joint, self._tilt, _, _ = step_head(self._motion, self._pan_joint, self._tilt, pan_rate,
+                                                      tilt_rate, self.camera.tilt_limits)
+        self._elapsed += 1
+        for i in np.flatnonzero(restart):               # NEXT_STEP: this step starts their new episode
+            self._reset_one(int(i))
+
+        obs, view = self._observe()
+        distance = view["distance"]
+        success = (distance <= self._tolerance) & ~restart
+        ws = self._workspace
+        outside = ~((self._x >= ws[0]) & (self._x <= ws[2]) & (self._y >= ws[1]) & (self._y <= ws[3])) & ~restart
+        collision = touching(self._x, self._y, self._yaw, self._robot, self._bank.rects[self._slot],
+                             self._bank.rect_parts[self._slot], self._bank.rect_valid[self._slot]) & ~restart
+        self._out_of_view_steps = np.where(view["cost"] > 0, self._out_of_view_steps + 1, 0)
+        self._out_of_view_steps[restart] = 0
+        k = self.config.termination.max_consecutive_out_of_view
+        lost = (self._out_of_view_steps >= k) & ~restart if k > 0 else np.zeros(n, bool)
+        rewards = reward_terms(self.config.reward, self._distance - distance, view["visible_fraction"],
+                               view["margins"].min(axis=1), view["in_rna"], success, collision | outside)
+        for term in rewards.values():
+            term[restart] = 0.0
+        self._distance = distance
+        terminated = success | collision | outside | lost
+        truncated = ~terminated & ~restart & (self._elapsed >= self.max_episode_steps
+                                              if self.max_episode_steps is not None else False)
+        reward = sum(rewards.values())
+        info = self._info(view, rewards, success, collision, outside, lost)
+        done = terminated | truncated
+        if self.autoreset_mode is AutoresetMode.SAME_STEP and done.any():
+            obs, info = self._same_step_reset(done, obs, info)
+        self._needs_reset = done
+        return obs, reward.astype(np.float64), terminated, truncated, info
+
+    def close_extras(self, **kwargs: Any) -> None:
+        """Nothing to release: no PyBullet client, no processes."""
+
+    # ------------------------------------------------------------------ resets
+    def _seeds(self, seed: int | list[int] | None) -> list[int | None]:
+        n = self.num_envs
+        if seed is None:
+            return [None] * n
+        if isinstance(seed, (int, np.integer)) and not isinstance(seed, bool):
+            return [int(seed) + i for i in range(n)]
+        seeds = list(seed)
+        if len(seeds) != n:
+            raise ValueError(f"seed: expected an int, None or {n} seeds, got {len(seeds)}")
+        return [None if s is None else int(s) for s in seeds]
+
+    def _reset_one(self, i: int) -> None:
+        """Sub-env ``i``'s new episode, drawn from its generator as the PyBullet env draws it:
+        the layout (random layouts), then the start pose, then the start view."""
+        rng = self._rngs[i]
+        drawn = self._layouts.draw(rng, self.config)
+        if drawn is not None:
+            self._use_layout(i, *drawn)
+        scenario = self.scenarios[i]
+        x, y, yaw = draw_start(rng, scenario, self.config.reset, self._layouts.workspace)
+        head = self._start_heads.get(self._slot[i])
+        pan, tilt = head.start_view(scenario, x, y)
+        self._x[i], self._y[i], self._yaw[i], self._v[i], self._omega[i] = x, y, yaw, 0.0, 0.0
+        self._pan_joint[i] = wrap_angle(pan - yaw)
+        self._tilt[i] = tilt
+        self._goal[i] = scenario.goal
+        self._tolerance[i] = scenario.goal_tolerance
+        self._distance[i] = math.hypot(scenario.goal[0] - x, scenario.goal[1] - y)
+        self._out_of_view_steps[i] = 0
+        self._elapsed[i] = 0
+
+    def _use_layout(self, i: int, scenario: Scenario, region) -> None:
+        random_layout, pooled = self._layouts.random, self._layouts.pooled
+        field = layout_field(scenario, random_layout, pooled)
+        in_use = np.zeros(self._bank.capacity, dtype=bool)
+        others = np.array([j for j in range(self.num_envs) if j != i and self.scenarios[j] is not None], dtype=np.int64)
+        in_use[self._slot[others]] = True
+        slot = self._bank.slot_for(scenario, region, field, in_use)
+        head = self._head_kind()
+        head.bind(scenario, self._world_cfg, random_layout, pooled)
+        self._start_heads[slot] = head
+        self._slot[i] = slot
+        self.scenarios[i] = scenario
+        self._regions[i] = region
+
+    def _same_step_reset(self, done: np.ndarray, obs: dict, info: dict) -> tuple[dict, dict]:
+        """SAME_STEP: keep the terminal observation and info, then reset the finished sub-envs."""
+        final_obs = {k: v.copy() for k, v in obs.items()}
+        final_info = info
+        for i in np.flatnonzero(done):
+            self._reset_one(int(i))
+        new_obs, view = self._observe()
+        new_info = self._info(view, {k: np.where(done, 0.0, v) for k, v in info["rewards"].items()},
+                              np.where(done, False, info["is_success"]), np.where(done, False, info["collision"]),
+                              np.where(done, False, info["out_of_workspace"]), np.where(done, False, info["lost_view"]))
+        new_info["final_obs"], new_info["_final_obs"] = final_obs, done.copy()
+        new_info["final_info"], new_info["_final_info"] = final_info, done.copy()
+        return new_obs, new_info
+
+    # ------------------------------------------------------------------ batched parts
+    def _head_rates(self, a: np.ndarray, v_cmd: np.ndarray, omega_cmd: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(pan joint rate, tilt joint rate), rad/s: the batched tracker (lead point half-way
+        through the step, commanded yaw rate fed forward, as
+        :meth:`fovgym.tracking.PanTiltTracker.step_rates`) or the agent's scaled actions."""
+        if self._head_kind.action_dim == 4:
+            return a[:, 2] * self._limits[2], a[:, 3] * self._limits[3]
+        dt = self._dt
+        heading = self._yaw + 0.5 * omega_cmd * dt
+        travel = 0.5 * (self._v + v_cmd) * dt
+        lead_x = self._x + travel * np.cos(heading)
+        lead_y = self._y + travel * np.sin(heading)
+        target_pan, target_tilt = self._bank.best_view(self._slot, lead_x, lead_y)
+        lo, hi = self.camera.tilt_limits
+        target_tilt = np.clip(target_tilt, lo, hi)
+        pan = wrap_angle(self._yaw + self._pan_joint)
+        pan_rate = wrap_angle(wrap_angle(target_pan) - pan) / dt - omega_cmd
+        tilt_rate = (target_tilt - self._tilt) / dt
+        return (np.clip(pan_rate, -self._limits[2], self._limits[2]),
+                np.clip(tilt_rate, -self._limits[3], self._limits[3]))
+
+    def _observe(self) -> tuple[dict[str, np.ndarray], dict[str, np.ndarray]]:
+        """The batched observation and the per-step quantities behind it (as FovNavEnv._observe)."""
+        cam = self.camera
+        n = self.num_envs
+        pan = wrap_angle(self._yaw + self._pan_joint)
+        cp, sp, ct, st = np.cos(pan), np.sin(pan), np.cos(self._tilt), np.sin(self._tilt)
+        h = cam.mount_height
+        pts = self._bank.points[self._slot]                             # (N, P, 3)
+        dx = pts[..., 0] - self._x[:, None]
+        dy = pts[..., 1] - self._y[:, None]
+        dz = pts[..., 2] - h
+        depth = (ct * cp)[:, None] * dx + (ct * sp)[:, None] * dy + st[:, None] * dz
+        front = depth > _MIN_DEPTH
+        safe = np.where(front, depth, 1.0)
+        u = np.where(front, cam.cx + cam.fx * (sp[:, None] * dx - cp[:, None] * dy) / safe, BEHIND_PX)
+        v = np.where(front, cam.cy + cam.fy * ((st * cp)[:, None] * dx + (st * sp)[:, None] * dy
+                                               - ct[:, None] * dz) / safe, BEHIND_PX)
+        behind = ~front
+        margins = np.stack([u.min(axis=1), cam.width - np.where(behind, -BEHIND_PX, u).max(axis=1),
+                            v.min(axis=1), cam.height - np.where(behind, -BEHIND_PX, v).max(axis=1)], axis=1)
+        valid = self._bank.point_valid[self._slot]
+        inside_img = (u >= 0) & (u <= cam.width) & (v >= 0) & (v <= cam.height) & valid
+        visible = inside_img.sum(axis=1) / self._bank.point_count[self._slot]
+
+        gx, gy = self._goal[:, 0] - self._x, self._goal[:, 1] - self._y
+        c, s = np.cos(self._yaw), np.sin(self._yaw)
+        distance = np.hypot(gx, gy)
+        heading_error = np.where(distance > 1e-9, wrap_angle(np.arctan2(gy, gx) - self._yaw), 0.0)
+        state = np.stack([c * gx + s * gy, -s * gx + c * gy, distance, heading_error, self._v, self._omega,
+                          wrap_angle(pan - self._yaw), self._tilt, margins[:, 0] / cam.width,
+                          margins[:, 1] / cam.width, margins[:, 2] / cam.height, margins[:, 3] / cam.height,
+                          visible], axis=1).astype(np.float32)
+        np.nan_to_num(state, copy=False, nan=0.0)
+        np.clip(state, self._state_low, self._state_high, out=state)
+        obs = {"state": state}
+        inside, sdf, ddx, ddy = self._bank.region_at(self._slot, self._x, self._y)
+        rna_obs = self.config.observation.rna
+        if rna_obs.raster:
+            obs["rna"] = self._bank.raster(self._slot, self._x, self._y, self._yaw,
+                                           np.empty((n, self._offsets.shape[0] * self._offsets.shape[1]), np.float32))
+        if rna_obs.sdf:
+            obs["rna_sdf"] = np.stack([np.clip(sdf, -FAR, FAR), c * ddx + s * ddy, -s * ddx + c * ddy],
+                                      axis=1).astype(np.float32)
+        cost = np.where((visible >= 1.0) & (margins.min(axis=1) >= 0.0), 0.0, 1.0)
+        view = {"margins": margins, "visible_fraction": visible, "in_rna": inside, "distance": distance,
+                "cost": cost, "pan": pan}
+        return obs, view
+
+    def _info(self, view: Mapping[str, np.ndarray], rewards: Mapping[str, np.ndarray], success: np.ndarray,
+              collision: np.ndarray, outside: np.ndarray, lost: np.ndarray) -> dict[str, Any]:
+        """The single env's info keys as (N, ...) arrays, each with gymnasium's ``_key`` mask."""
+        n = self.num_envs
+        info = {
+            "pose": np.stack([self._x, self._y, self._yaw], axis=1),
+            "pan_tilt": np.stack([view["pan"], self._tilt], axis=1),
+            "margins": view["margins"],
+            "visible_fraction": view["visible_fraction"],
+            "in_rna": view["in_rna"],
+            "cost": view["cost"],
+            "is_success": np.asarray(success, dtype=bool),
+            "rewards": {k: np.asarray(v, dtype=np.float64) for k, v in rewards.items()},
+            "collision": np.asarray(collision, dtype=bool),
+            "out_of_workspace": np.asarray(outside, dtype=bool),
+            "lost_view": np.asarray(lost, dtype=bool),
+            "goal": self._goal.copy(),
+            "camera_centre": np.stack([self._x, self._y, np.full(n, self.camera.mount_height)], axis=1),
+        }
+        mask = _ALL_TRUE.setdefault(n, np.ones(n, dtype=bool))
+        info["rewards"].update({f"_{k}": mask for k in list(info["rewards"])})
+        info.update({f"_{k}": mask for k in list(info)})
+        return info
+
+
+class FovNavPanTiltVectorEnv(FovNavVectorEnv):
+    """Batched ``fovgym/FovNavPanTilt-v0``: actions (v, omega, pan rate, tilt rate) per sub-env."""
+
+    variant = EnvVariant(FOVNAV_PANTILT_ID, head_actions=True)
+    head_control = AgentHead
+
+
+class FovNavRandomVectorEnv(FovNavVectorEnv):
+    """Batched ``fovgym/FovNavRandom-v0``: a random layout each reset, from the same pool."""
+
+    variant = EnvVariant(FOVNAV_RANDOM_ID, random_layout=True)
+
+    def __init__(self, num_envs: int = 1, scenario: str = RANDOM, config: Mapping[str, Any] | None = None,
+                 max_episode_steps: int | None = MAX_EPISODE_STEPS,
+                 autoreset_mode: "AutoresetMode | str" = AutoresetMode.NEXT_STEP,
+                 render_mode: str | None = None) -> None:
+        super().__init__(num_envs, scenario, config, max_episode_steps, autoreset_mode, render_mode)
