@@ -38,16 +38,21 @@ from fovgym.scenario import CameraSpec
 
 VERY_NEGATIVE_PX = -1.0e6
 """Margin reported where no tilt can put every point in front of the camera."""
-BEST_VIEW_VERSION = 2
+BEST_VIEW_VERSION = 3
 """Bump whenever best_view's answers change: the disk caches of what is computed from it
 (exact regions, best-view fields) key on it, so older entries are recomputed, not reused.
-2: float32 per-tilt passes and 10 scan halvings per pan-scan sample."""
+2: float32 per-tilt passes and 10 scan halvings per pan-scan sample.
+3: certified Newton polish of the tilt, pan refined by halving triples (no golden section)."""
 
-_TILT_BISECTIONS = 19
+_TILT_BISECTIONS = 19          # fallback bisection of the admissible tilts (~1e-6 rad)
+_COLD_BISECTIONS = 8           # halvings before the Newton polish when not warm-started
+_SCAN_BISECTIONS = 6           # the same for the coarse pan scan
+_NEWTON_STEPS = 3
+_ACTIVE_ROUNDS = 3            # bracket updates when the end terms' crossing is not the optimum
+_CERT_TOL = 1e-3               # px: certified tilts are optimal to within this
+_WARM_HALFWIDTH = 2e-3         # rad added to the neighbours' tilt difference for a warm bracket
 _PAN_SCAN = 20
-_SCAN_BISECTIONS = 10
-_PAN_GOLDEN = 20
-_GOLDEN = (np.sqrt(5.0) - 1.0) / 2.0
+_PAN_HALVINGS = 15             # one scan step (0.31 rad) down to ~1e-5 rad
 _EPS = 1e-12
 
 
@@ -63,71 +68,94 @@ class BestView:
 
 
 class _PointsFromCentres:
-    """Point offsets from each optical centre, in cylindrical form (M, N arrays)."""
+    """Point offsets from each optical centre (M, N arrays, world axes)."""
 
     def __init__(self, points: np.ndarray, centres: np.ndarray):
         rel = points[None, :, :] - centres[:, None, :]
-        self.h = np.hypot(rel[..., 0], rel[..., 1])
-        self.beta = np.arctan2(rel[..., 1], rel[..., 0])
+        self.x = np.ascontiguousarray(rel[..., 0])
+        self.y = np.ascontiguousarray(rel[..., 1])
         self.z = np.ascontiguousarray(rel[..., 2])
 
     def take(self, rows: np.ndarray) -> "_PointsFromCentres":
-        """The same points seen from a subset of the centres."""
+        """The same points seen from a subset of the centres (rows may repeat)."""
         sub = object.__new__(_PointsFromCentres)
-        sub.h, sub.beta, sub.z = self.h[rows], self.beta[rows], self.z[rows]
+        sub.x, sub.y, sub.z = self.x[rows], self.y[rows], self.z[rows]
         return sub
 
     def mean_azimuth(self) -> np.ndarray:
         """(M,) mean azimuth of the points seen from each centre, rad (0 if undefined)."""
-        return np.arctan2(np.sin(self.beta).sum(axis=1), np.cos(self.beta).sum(axis=1))
+        h = np.maximum(np.hypot(self.x, self.y), 1e-300)
+        return np.arctan2((self.y / h).sum(axis=1), (self.x / h).sum(axis=1))
 
 
 class _TiltProblem:
-    """For one pan per centre: the concave tilt problem max_tau min_i m_i(tau)."""
+    """For one pan per centre: the concave tilt problem max_tau min_k T_k(tau).
+
+    The terms are one horizontal term per point, T_i = cx - fx |l_i| / (f_i cos tau +
+    z_i sin tau), and the two vertical ones, T_up = cy - fy tan(eta_hi - tau) (rising in
+    tau) and T_down = cy - fy tan(tau - eta_lo) (falling)."""
 
     def __init__(self, cam: CameraSpec, pts: _PointsFromCentres, pan: np.ndarray):
-        delta = pts.beta - pan[:, None]
-        self.forward = pts.h * np.cos(delta)
-        self.abs_lateral = np.abs(pts.h * np.sin(delta))
+        cos_p, sin_p = np.cos(pan)[:, None], np.sin(pan)[:, None]
+        self.forward = pts.x * cos_p + pts.y * sin_p
         self.height = pts.z
-        self.eta = np.arctan2(pts.z, self.forward)
-        self.radius = np.hypot(self.forward, pts.z)
+        lateral = np.abs(pts.y * cos_p - pts.x * sin_p)
+        radius = np.hypot(self.forward, pts.z)
         # a point at the optical centre, or beside it at its height, can never be imaged
-        self.abs_lateral = np.where(self.radius > _EPS, self.abs_lateral, 1e12)
-        self.radius = np.maximum(self.radius, _EPS)
-        self._row_start = np.arange(self.eta.shape[0]) * self.eta.shape[1]
-        # float32 copies for the per-tilt passes: half the memory traffic; the tilt is
-        # still bisected in float64 and the reported margin comes from camera.project
+        self.abs_lateral = np.where(radius > _EPS, lateral, 1e12)
+        self.floor = 1e-12 * np.maximum(radius, _EPS)
+        eta = np.arctan2(pts.z, self.forward)
+        self.eta_lo = eta.min(axis=1)
+        self.eta_hi = eta.max(axis=1)
+        self.n_points = eta.shape[1]
+        self._row_start = np.arange(eta.shape[0]) * self.n_points
+        # float32 copies for the per-tilt passes that only steer the search (half the
+        # memory traffic); values that are reported or certified are computed in float64
         self._forward32 = self.forward.astype(np.float32)
         self._height32 = self.height.astype(np.float32)
         self._lateral32 = self.abs_lateral.astype(np.float32)
-        self._floor32 = (1e-12 * self.radius).astype(np.float32)
-        self.eta_lo = self.eta.min(axis=1)
-        self.eta_hi = self.eta.max(axis=1)
+        self._floor32 = self.floor.astype(np.float32)
         self.cam = cam
 
-    def value_and_rising(self, tau: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Smallest margin (px) at tilt ``tau`` (M,) and whether it rises with tau (the
-        sign of a supergradient: the active term's point lies above the axis).
+    def value_and_rising(self, tau: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Smallest margin (px, float32 accuracy) at tilt ``tau`` (M,), whether it rises
+        with tau (the sign of a supergradient) and the active term: the point index for a
+        horizontal term, N for T_up, N + 1 for T_down.
 
         Uses q sec(eta - tau) = |l| / (f cos tau + z sin tau): no trigonometry on (M, N)."""
         cam = self.cam
-        cos_tau, sin_tau = np.cos(tau)[:, None], np.sin(tau)[:, None]
-        depth = self._forward32 * cos_tau.astype(np.float32)
-        depth += self._height32 * sin_tau.astype(np.float32)
+        cos_tau, sin_tau = np.cos(tau), np.sin(tau)
+        depth = self._forward32 * cos_tau.astype(np.float32)[:, None]
+        depth += self._height32 * sin_tau.astype(np.float32)[:, None]
         np.maximum(depth, self._floor32, out=depth)
         sec_q = np.divide(self._lateral32, depth, out=depth)
         worst = np.argmax(sec_q, axis=1)
-        worst += self._row_start                                   # flat index of each row's worst point
-        h_min = cam.cx - cam.fx * sec_q.ravel()[worst].astype(np.float64)
-        f_w = self.forward.ravel()[worst]
-        z_w = self.height.ravel()[worst]
-        h_rising = z_w * cos_tau[:, 0] - f_w * sin_tau[:, 0] > 0     # worst point above the axis
+        flat = worst + self._row_start                             # flat index of each row's worst point
+        h_min = cam.cx - cam.fx * sec_q.ravel()[flat].astype(np.float64)
+        f_w = self.forward.ravel()[flat]
+        z_w = self.height.ravel()[flat]
+        h_rising = z_w * cos_tau - f_w * sin_tau > 0               # worst point above the axis
         up = self.eta_hi - tau                                     # > 0: a point above the axis
         down = tau - self.eta_lo
+        top = up >= down
         v_min = cam.cy - cam.fy * np.tan(np.clip(np.maximum(up, down), -1.5707963, 1.5707963))
         use_h = h_min < v_min
-        return np.where(use_h, h_min, v_min), np.where(use_h, h_rising, up >= down)
+        term = np.where(use_h, worst, np.where(top, self.n_points, self.n_points + 1))
+        return np.where(use_h, h_min, v_min), np.where(use_h, h_rising, top), term
+
+    def exact_value(self, tau: np.ndarray) -> np.ndarray:
+        """Smallest margin (px) at tilt ``tau`` (M,), in float64."""
+        cam = self.cam
+        depth = self.forward * np.cos(tau)[:, None] + self.height * np.sin(tau)[:, None]
+        np.maximum(depth, self.floor, out=depth)
+        h_min = cam.cx - cam.fx * (self.abs_lateral / depth).max(axis=1)
+        spread = np.maximum(self.eta_hi - tau, tau - self.eta_lo)
+        v_min = cam.cy - cam.fy * np.tan(np.clip(spread, -1.5707963, 1.5707963))
+        return np.minimum(h_min, v_min)
+
+    def terms(self, term: np.ndarray) -> "_Terms":
+        """The terms ``term`` (M,) of each row (see value_and_rising) in closed form."""
+        return _Terms(self, term)
 
     def limits(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(lo, hi, reachable): the tilts within the limits that keep every point in front."""
@@ -139,34 +167,197 @@ class _TiltProblem:
         lo = np.where(reachable, lo, np.clip(0.5 * (self.eta_lo + self.eta_hi), lo_lim, hi_lim))
         return lo, np.where(reachable, hi, lo), reachable
 
-    def solve(self, bisections: int, guess: np.ndarray | None = None,
-              halfwidth: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+    def _certify(self, tau, rise, fall, at_lo, at_hi, span):
+        """The exact margin at ``tau`` and whether it is the maximum (within _CERT_TOL px).
+
+        Certificate: every term is concave in tau on the admissible interval, so a term
+        lies below its tangent line. If the rising term's slope at tau is >= 0 and the
+        falling term's is <= 0, no tilt left of tau beats the rising term's value and no
+        tilt right of it beats the falling term's: max(T_rise(tau), T_fall(tau)) bounds
+        the optimum from above (a slope of the wrong sign is charged over the whole
+        admissible span). At a limit only the side inside the limits counts."""
+        value = self.exact_value(tau)
+        cos_tau, sin_tau = np.cos(tau), np.sin(tau)
+        t_r, s_r = rise.value_and_slope(cos_tau, sin_tau)
+        t_f, s_f = fall.value_and_slope(cos_tau, sin_tau)
+        left = np.where(at_lo, -np.inf, t_r + np.maximum(-s_r, 0.0) * span)
+        right = np.where(at_hi, -np.inf, t_f + np.maximum(s_f, 0.0) * span)
+        upper = np.maximum(left, right)
+        ok = upper - value <= _CERT_TOL + 1e-9 * np.abs(value)
+        return value, ok & np.isfinite(value)
+
+    def _polish(self, lo, hi, rise, fall, rise_term, fall_term):
+        """Tilt where the rising and the falling active term cross inside [lo, hi]
+        (Newton steps kept inside the bracket), or the peak of a horizontal term active
+        at both ends."""
+        tau = 0.5 * (lo + hi)
+        for _ in range(_NEWTON_STEPS):
+            cos_tau, sin_tau = np.cos(tau), np.sin(tau)
+            t_r, s_r = rise.value_and_slope(cos_tau, sin_tau)
+            t_f, s_f = fall.value_and_slope(cos_tau, sin_tau)
+            slope = s_r - s_f
+            positive = slope > 0
+            step = np.where(positive, (t_r - t_f) / np.where(positive, slope, 1.0), 0.0)
+            tau = np.clip(tau - step, lo, hi)
+        same = rise_term == fall_term
+        if np.any(same):
+            tau = np.where(same, np.clip(rise.peak(), lo, hi), tau)
+        return tau
+
+    def _polish_and_certify(self, lo, hi, term_lo, term_hi, at_lo, at_hi, lo_adm, hi_adm):
+        """Candidate tilt, its exact margin and whether it is certified optimal, from a
+        bracket [lo, hi] (margin rising at lo with active term ``term_lo``, falling at hi
+        with ``term_hi``) or an optimum at a limit (``at_lo`` / ``at_hi``).
+
+        When the crossing of the two end terms is not certified, a third term is lower
+        there: the bracket shrinks to the candidate (with that term at the end it
+        replaces) and the crossing is recomputed, up to _ACTIVE_ROUNDS times."""
+        span = hi_adm - lo_adm
+        limit = at_lo | at_hi
+        rise_term = np.where(at_hi, term_hi, term_lo)
+        fall_term = np.where(at_lo, term_lo, term_hi)
+        rise, fall = self.terms(rise_term), self.terms(fall_term)
+        cand = self._polish(lo, hi, rise, fall, rise_term, fall_term)
+        cand = np.where(at_lo, lo_adm, np.where(at_hi, hi_adm, cand))
+        value, ok = self._certify(cand, rise, fall, at_lo, at_hi, span)
+        for _ in range(_ACTIVE_ROUNDS):
+            redo = np.nonzero(~ok & ~limit)[0]
+            if redo.size == 0:
+                break
+            sub = self.take(redo)
+            c = cand[redo]
+            _, rising, term = sub.value_and_rising(c)
+            lo_r = np.where(rising, c, lo[redo])
+            hi_r = np.where(rising, hi[redo], c)
+            tl = np.where(rising, term, term_lo[redo])
+            th = np.where(rising, term_hi[redo], term)
+            lo[redo], hi[redo], term_lo[redo], term_hi[redo] = lo_r, hi_r, tl, th
+            r_terms, f_terms = sub.terms(tl), sub.terms(th)
+            c = sub._polish(lo_r, hi_r, r_terms, f_terms, tl, th)
+            false = np.zeros(redo.size, dtype=bool)
+            v, good = sub._certify(c, r_terms, f_terms, false, false, span[redo])
+            keep = v > value[redo]
+            cand[redo] = np.where(keep, c, cand[redo])
+            value[redo] = np.where(keep, v, value[redo])
+            ok[redo] = good
+        return cand, value, ok
+
+    def solve(self, bisections: int = _COLD_BISECTIONS, guess: np.ndarray | None = None,
+              halfwidth: np.ndarray | float = 0.0, fallback: bool = True) -> tuple[np.ndarray, np.ndarray]:
         """Best tilt (M,) and its margin (px).
 
-        With a ``guess``, the bisection starts from [guess - halfwidth, guess + halfwidth]
-        wherever the margin rises at its lower end and falls at its upper end: the concave
-        maximum then lies inside, so the narrow bracket is exact and needs fewer halvings.
-        Elsewhere it starts from the whole admissible interval.
-        """
-        lo, hi, reachable = self.limits()
+        A bracket [lo, hi] with the margin rising at lo and falling at hi holds the
+        maximum (concavity). It comes from ``guess`` +- ``halfwidth`` where that brackets
+        (warm start), else from ``bisections`` halvings of the admissible interval. The
+        crossing of the two active terms inside it is then found by Newton steps and
+        certified (see _certify); an optimum at a tilt limit is certified the same way.
+        Rows that fail the certificate are bisected to ~1e-6 rad as before
+        (``fallback=False`` keeps the uncertified candidate, a valid lower bound)."""
+        lo_adm, hi_adm, reachable = self.limits()
+        m = lo_adm.shape[0]
+        tau = np.empty(m)
+        value = np.empty(m)
         if guess is not None:
-            g_lo = np.clip(guess - halfwidth, lo, hi)
-            g_hi = np.clip(guess + halfwidth, lo, hi)
-            inside = ((self.value_and_rising(g_lo)[1] | (g_lo <= lo))
-                      & (~self.value_and_rising(g_hi)[1] | (g_hi >= hi)))
-            lo, hi = np.where(inside, g_lo, lo), np.where(inside, g_hi, hi)
-            if np.all(inside):
-                bisections = int(np.clip(np.ceil(np.log2(2 * halfwidth / 1e-6)), 1, bisections))
-        for _ in range(bisections):
-            mid = 0.5 * (lo + hi)
-            _, rising = self.value_and_rising(mid)
-            lo = np.where(rising, mid, lo)
-            hi = np.where(rising, hi, mid)
-        tau = 0.5 * (lo + hi)
-        value, _ = self.value_and_rising(tau)
+            lo = np.clip(guess - halfwidth, lo_adm, hi_adm)
+            hi = np.clip(guess + halfwidth, lo_adm, hi_adm)
+        else:
+            lo, hi = lo_adm.copy(), hi_adm.copy()
+        _, rise_lo, term_lo = self.value_and_rising(lo)
+        _, rise_hi, term_hi = self.value_and_rising(hi)
+        at_lo = ~rise_lo & (lo <= lo_adm)
+        at_hi = rise_hi & (hi >= hi_adm) & ~at_lo
+        inside = rise_lo & ~rise_hi
+        usable = (at_lo | at_hi | inside) & reachable
+        if guess is not None and not np.all(usable | ~reachable):
+            # the warm bracket does not hold the maximum: solve those rows cold
+            cold = np.nonzero(~usable & reachable)[0]
+            sub = self.take(cold)
+            tau[cold], value[cold] = sub.solve(bisections, fallback=fallback)
+        if guess is None:
+            for _ in range(bisections):
+                mid = 0.5 * (lo + hi)
+                _, rising, term = self.value_and_rising(mid)
+                go_up = rising & inside
+                go_down = ~rising & inside
+                lo = np.where(go_up, mid, lo)
+                hi = np.where(go_down, mid, hi)
+                term_lo = np.where(go_up, term, term_lo)
+                term_hi = np.where(go_down, term, term_hi)
+        rows = np.nonzero(usable)[0]
+        if rows.size:
+            full = rows.size == m
+            sub = self if full else self.take(rows)
+            lo_r, hi_r = (lo, hi) if full else (lo[rows], hi[rows])
+            t_lo, t_hi = (term_lo, term_hi) if full else (term_lo[rows], term_hi[rows])
+            a_lo, a_hi = (at_lo, at_hi) if full else (at_lo[rows], at_hi[rows])
+            lo_a, hi_a = (lo_adm, hi_adm) if full else (lo_adm[rows], hi_adm[rows])
+            cand, val, ok = sub._polish_and_certify(lo_r, hi_r, t_lo, t_hi, a_lo, a_hi, lo_a, hi_a)
+            tau[rows], value[rows] = cand, val
+            if fallback and not np.all(ok):
+                bad = rows[~ok]
+                tau[bad], value[bad] = self.take(bad)._bisect()
+        unreachable = np.nonzero(~reachable)[0]
+        if unreachable.size:
+            tau[unreachable] = lo_adm[unreachable]
         spread_penalty = VERY_NEGATIVE_PX * (1.0 + (self.eta_hi - self.eta_lo))
         value = np.where(reachable, np.maximum(value, VERY_NEGATIVE_PX), spread_penalty)
         return tau, value
+
+    def _bisect(self) -> tuple[np.ndarray, np.ndarray]:
+        """Plain bisection on the sign of a supergradient over the admissible interval."""
+        lo, hi, _ = self.limits()
+        for _ in range(_TILT_BISECTIONS):
+            mid = 0.5 * (lo + hi)
+            rising = self.value_and_rising(mid)[1]
+            lo = np.where(rising, mid, lo)
+            hi = np.where(rising, hi, mid)
+        tau = 0.5 * (lo + hi)
+        return tau, self.exact_value(tau)
+
+    def take(self, rows: np.ndarray) -> "_TiltProblem":
+        """The same problem for a subset of the rows."""
+        sub = object.__new__(_TiltProblem)
+        for name in ("forward", "height", "abs_lateral", "floor", "eta_lo", "eta_hi",
+                     "_forward32", "_height32", "_lateral32", "_floor32"):
+            setattr(sub, name, getattr(self, name)[rows])
+        sub.n_points = self.n_points
+        sub._row_start = np.arange(len(rows)) * self.n_points
+        sub.cam = self.cam
+        return sub
+
+
+class _Terms:
+    """One term per row in the form T(tau) = K - G (a cos tau + b sin tau + e) / (p cos tau
+    + q sin tau): a horizontal term (a = b = 0, e = |l|, (p, q) = (f, z)), T_up (tan of
+    eta_hi - tau) or T_down (tan of tau - eta_lo)."""
+
+    def __init__(self, problem: _TiltProblem, term: np.ndarray):
+        cam, n = problem.cam, problem.n_points
+        flat = np.minimum(term, n - 1) + problem._row_start
+        is_h, is_up = term < n, term == n
+        eta = np.where(is_up, problem.eta_hi, problem.eta_lo)
+        cos_e, sin_e = np.cos(eta), np.sin(eta)
+        self.k = np.where(is_h, cam.cx, cam.cy)
+        self.g = np.where(is_h, cam.fx, cam.fy)
+        zero = np.zeros(term.shape)
+        self.a = np.where(is_h, zero, np.where(is_up, sin_e, -sin_e))
+        self.b = np.where(is_h, zero, np.where(is_up, -cos_e, cos_e))
+        self.e = np.where(is_h, problem.abs_lateral.ravel()[flat], zero)
+        self.p = np.where(is_h, problem.forward.ravel()[flat], cos_e)
+        self.q = np.where(is_h, problem.height.ravel()[flat], sin_e)
+
+    def value_and_slope(self, cos_tau: np.ndarray, sin_tau: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """T and dT/dtau (px, px/rad) at the tilt with this cosine and sine."""
+        num = self.a * cos_tau + self.b * sin_tau + self.e
+        den = np.maximum(self.p * cos_tau + self.q * sin_tau, 1e-300)
+        d_num = self.b * cos_tau - self.a * sin_tau
+        d_den = self.q * cos_tau - self.p * sin_tau
+        ratio = num / den
+        return self.k - self.g * ratio, -self.g * (d_num - ratio * d_den) / den
+
+    def peak(self) -> np.ndarray:
+        """Tilt of the largest depth p cos tau + q sin tau (a horizontal term's maximum)."""
+        return np.arctan2(self.q, self.p)
 
 
 def hull_vertices(points: np.ndarray) -> np.ndarray:
@@ -191,10 +382,68 @@ def hull_vertices(points: np.ndarray) -> np.ndarray:
     return points[np.sort(hull.vertices)]
 
 
-def _best_tilt(cam: CameraSpec, pts: _PointsFromCentres, pan: np.ndarray,
-               bisections: int = _TILT_BISECTIONS, guess: np.ndarray | None = None,
-               halfwidth: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
-    return _TiltProblem(cam, pts, pan).solve(bisections, guess, halfwidth)
+_CHUNK_ROWS = 1 << 16
+
+
+def _solve_tilts(camera: CameraSpec, pts: _PointsFromCentres, rows: np.ndarray, pan: np.ndarray,
+                 bisections: int = _COLD_BISECTIONS, guess: np.ndarray | None = None,
+                 halfwidth: np.ndarray | None = None, fallback: bool = True) -> tuple[np.ndarray, np.ndarray]:
+    """Best tilt and margin for centre ``rows[k]`` at pan ``pan[k]`` (chunked rows)."""
+    tilt, value = np.empty(len(rows)), np.empty(len(rows))
+    for start in range(0, len(rows), _CHUNK_ROWS):
+        part = slice(start, start + _CHUNK_ROWS)
+        problem = _TiltProblem(camera, pts.take(rows[part]), pan[part])
+        tilt[part], value[part] = problem.solve(
+            bisections, None if guess is None else guess[part],
+            0.0 if halfwidth is None else halfwidth[part], fallback)
+    return tilt, value
+
+
+def _refine(camera: CameraSpec, pts: _PointsFromCentres, rows: np.ndarray, centre: np.ndarray,
+            samples: tuple[np.ndarray, ...], step: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Best pan within one scan step either side of the scan sample ``centre`` (R,) of
+    centre ``rows``: (pan, tilt, margin) of the best pose evaluated.
+
+    ``samples`` = (tilt, value) at centre - step, centre, centre + step (from the scan).
+    Each round evaluates the two midpoints of the current triple (left, middle, right),
+    spaced w apart, and keeps the best of the three inner points as the new middle with
+    its neighbours w/2 away: no unimodality over the whole bracket is assumed (two close
+    optima can share one scan step). Tilts are warm-started between the neighbours'."""
+    t_l, v_l, t_c, v_c, t_r, v_r = samples
+    width = np.full(len(rows), step)
+    best_pan = np.where(v_l > v_c, centre - step, centre)
+    best_tilt, best_val = np.where(v_l > v_c, t_l, t_c), np.maximum(v_l, v_c)
+    better = v_r > best_val
+    best_pan = np.where(better, centre + step, best_pan)
+    best_tilt, best_val = np.where(better, t_r, best_tilt), np.where(better, v_r, best_val)
+    both = np.concatenate([rows, rows])
+    for _ in range(_PAN_HALVINGS):
+        half = 0.5 * width
+        pans = np.concatenate([centre - half, centre + half])
+        guess = np.concatenate([0.5 * (t_l + t_c), 0.5 * (t_c + t_r)])
+        spread = np.concatenate([np.abs(t_l - t_c), np.abs(t_c - t_r)]) + _WARM_HALFWIDTH
+        tilts, values = _solve_tilts(camera, pts, both, pans, guess=guess, halfwidth=spread)
+        r = len(rows)
+        t_1, v_1, t_2, v_2 = tilts[:r], values[:r], tilts[r:], values[r:]
+        go_left = (v_1 > v_c) & (v_1 >= v_2)
+        go_right = (v_2 > v_c) & ~go_left
+        for moved, pan_k, t_k, v_k in ((go_left, centre - half, t_1, v_1), (go_right, centre + half, t_2, v_2)):
+            improved = moved & (v_k > best_val)
+            best_pan = np.where(improved, pan_k, best_pan)
+            best_tilt = np.where(improved, t_k, best_tilt)
+            best_val = np.where(improved, v_k, best_val)
+        stay = ~(go_left | go_right)
+        t_l, v_l, t_r, v_r, t_c, v_c, centre = (
+            np.where(go_left, t_l, np.where(go_right, t_c, t_1)),
+            np.where(go_left, v_l, np.where(go_right, v_c, v_1)),
+            np.where(go_left, t_c, np.where(go_right, t_r, t_2)),
+            np.where(go_left, v_c, np.where(go_right, v_r, v_2)),
+            np.where(go_left, t_1, np.where(go_right, t_2, t_c)),
+            np.where(go_left, v_1, np.where(go_right, v_2, v_c)),
+            np.where(go_left, centre - half, np.where(go_right, centre + half, centre)))
+        del stay
+        width = half
+    return best_pan, best_tilt, best_val
 
 
 def best_view(camera: CameraSpec, points: np.ndarray, centres: np.ndarray) -> BestView:
@@ -232,12 +481,12 @@ def best_view(camera: CameraSpec, points: np.ndarray, centres: np.ndarray) -> Be
     # Coarse scan over the whole circle of pans (under a steep tilt the pan acts almost
     # like a roll of the image, so the best pan can lie far from the points' azimuths).
     offsets = np.linspace(-np.pi, np.pi, _PAN_SCAN, endpoint=False)
-    scan_values = np.empty((m, _PAN_SCAN))
-    for k, offset in enumerate(offsets):
-        scan_values[:, k] = _best_tilt(camera, pts, centre_pan + offset, _SCAN_BISECTIONS)[1]
+    scan_rows = np.repeat(np.arange(m), _PAN_SCAN)
+    scan_pans = (centre_pan[:, None] + offsets[None, :]).ravel()
+    scan_tilt, scan_values = _solve_tilts(camera, pts, scan_rows, scan_pans, _SCAN_BISECTIONS, fallback=False)
+    scan_tilt, scan_values = scan_tilt.reshape(m, _PAN_SCAN), scan_values.reshape(m, _PAN_SCAN)
     step = 2 * np.pi / _PAN_SCAN
     best_k = np.argmax(scan_values, axis=1)
-    pan, value = _refine_around(camera, pts, centre_pan + offsets[best_k], step)
 
     # A second basin: the best other local maximum of the scan. Where there is one,
     # refine it as well and keep the better of the two optima.
@@ -247,12 +496,20 @@ def best_view(camera: CameraSpec, points: np.ndarray, centres: np.ndarray) -> Be
     others = np.where(is_peak & (distance > 1), scan_values, -np.inf)
     second_k = np.argmax(others, axis=1)
     has_second = np.isfinite(others[rows, second_k])
-    if np.any(has_second):
-        sub = np.nonzero(has_second)[0]
-        pan2, value2 = _refine_around(camera, pts.take(sub), centre_pan[sub] + offsets[second_k[sub]], step)
-        better = value2 > value[sub]
-        pan[sub[better]] = pan2[better]
-    tilt, _ = _best_tilt(camera, pts, pan)
+    sub = np.nonzero(has_second)[0]
+    basin_rows = np.concatenate([rows, sub])
+    basin_k = np.concatenate([best_k, second_k[sub]])
+    left, right = (basin_k - 1) % _PAN_SCAN, (basin_k + 1) % _PAN_SCAN
+    samples = (scan_tilt[basin_rows, left], scan_values[basin_rows, left],
+               scan_tilt[basin_rows, basin_k], scan_values[basin_rows, basin_k],
+               scan_tilt[basin_rows, right], scan_values[basin_rows, right])
+    pan_b, tilt_b, value_b = _refine(camera, pts, basin_rows, centre_pan[basin_rows] + offsets[basin_k],
+                                     samples, step)
+    pan, tilt, value = pan_b[:m], tilt_b[:m], value_b[:m]
+    if sub.size:
+        better = value_b[m:] > value[sub]
+        pan[sub[better]] = pan_b[m:][better]
+        tilt[sub[better]] = tilt_b[m:][better]
     pan = np.angle(np.exp(1j * pan))
     margin = _margin_at(camera, points, centres, pan, tilt)
     return BestView(pan=pan, tilt=tilt, margin=margin, feasible=margin >= 0.0)
@@ -295,42 +552,6 @@ def check_camera(camera: object, name: str = "camera") -> None:
     if not (np.isfinite(lo) and np.isfinite(hi) and -np.pi / 2 - 1e-9 <= lo <= hi <= np.pi / 2 + 1e-9):
         raise ValueError(f"{name}.tilt_limits: expected (min, max) with -pi/2 <= min <= max <= pi/2, "
                          f"got {camera.tilt_limits!r}")
-
-
-def _golden_pan(camera: CameraSpec, pts: "_PointsFromCentres", a: np.ndarray,
-                b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Golden-section search of the best pan in [a, b] per centre: (pan, best margin).
-
-    Every tilt is solved exactly; from the third evaluation on, the tilt bracket is
-    warm-started around the tilts of the two inner points (see _TiltProblem.solve)."""
-    x1 = b - _GOLDEN * (b - a)
-    x2 = a + _GOLDEN * (b - a)
-    t1, f1 = _best_tilt(camera, pts, x1)
-    t2, f2 = _best_tilt(camera, pts, x2)
-    for _ in range(_PAN_GOLDEN):
-        left = f1 >= f2                      # the maximum lies in [a, x2]
-        a, b = np.where(left, a, x1), np.where(left, x2, b)
-        new_x = np.where(left, b - _GOLDEN * (b - a), a + _GOLDEN * (b - a))
-        guess = 0.5 * (t1 + t2)
-        spread = float(np.max(np.abs(t1 - t2)))
-        new_t, new_f = _best_tilt(camera, pts, new_x, _TILT_BISECTIONS, guess, 2 * spread + 1e-4)
-        x1, x2 = np.where(left, new_x, x2), np.where(left, x1, new_x)
-        f1, f2 = np.where(left, new_f, f2), np.where(left, f1, new_f)
-        t1, t2 = np.where(left, new_t, t2), np.where(left, t1, new_t)
-    pan = 0.5 * (a + b)
-    return pan, _best_tilt(camera, pts, pan, _TILT_BISECTIONS, 0.5 * (t1 + t2),
-                           2 * float(np.max(np.abs(t1 - t2))) + 1e-4)[1]
-
-
-def _refine_around(camera: CameraSpec, pts: "_PointsFromCentres", sample: np.ndarray,
-                   step: float) -> tuple[np.ndarray, np.ndarray]:
-    """Best pan within one scan step either side of ``sample``: each half is searched
-    on its own, since two close optima can share one bracket (seen with points almost
-    straight above the camera)."""
-    pan_lo, val_lo = _golden_pan(camera, pts, sample - step, sample)
-    pan_hi, val_hi = _golden_pan(camera, pts, sample, sample + step)
-    upper = val_hi > val_lo
-    return np.where(upper, pan_hi, pan_lo), np.where(upper, val_hi, val_lo)
 
 
 def _margin_at(camera: CameraSpec, points: np.ndarray, centres: np.ndarray,
