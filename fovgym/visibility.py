@@ -54,6 +54,7 @@ _WARM_HALFWIDTH = 2e-3         # rad added to the neighbours' tilt difference fo
 _PAN_SCAN = 20
 _PAN_HALVINGS = 15             # one scan step (0.31 rad) down to ~1e-5 rad
 _EPS = 1e-12
+_FLOOR32 = np.float32(1e-30)
 
 
 @dataclass
@@ -75,11 +76,12 @@ class _PointsFromCentres:
         self.x = np.ascontiguousarray(rel[..., 0])
         self.y = np.ascontiguousarray(rel[..., 1])
         self.z = np.ascontiguousarray(rel[..., 2])
+        self.z32 = self.z.astype(np.float32)
 
     def take(self, rows: np.ndarray) -> "_PointsFromCentres":
         """The same points seen from a subset of the centres (rows may repeat)."""
         sub = object.__new__(_PointsFromCentres)
-        sub.x, sub.y, sub.z = self.x[rows], self.y[rows], self.z[rows]
+        sub.x, sub.y, sub.z, sub.z32 = self.x[rows], self.y[rows], self.z[rows], self.z32[rows]
         return sub
 
     def mean_azimuth(self) -> np.ndarray:
@@ -100,21 +102,21 @@ class _TiltProblem:
         self.forward = pts.x * cos_p + pts.y * sin_p
         self.height = pts.z
         lateral = np.abs(pts.y * cos_p - pts.x * sin_p)
-        radius = np.hypot(self.forward, pts.z)
-        # a point at the optical centre, or beside it at its height, can never be imaged
-        self.abs_lateral = np.where(radius > _EPS, lateral, 1e12)
-        self.floor = 1e-12 * np.maximum(radius, _EPS)
-        eta = np.arctan2(pts.z, self.forward)
-        self.eta_lo = eta.min(axis=1)
-        self.eta_hi = eta.max(axis=1)
-        self.n_points = eta.shape[1]
-        self._row_start = np.arange(eta.shape[0]) * self.n_points
         # float32 copies for the per-tilt passes that only steer the search (half the
         # memory traffic); values that are reported or certified are computed in float64
         self._forward32 = self.forward.astype(np.float32)
-        self._height32 = self.height.astype(np.float32)
-        self._lateral32 = self.abs_lateral.astype(np.float32)
-        self._floor32 = self.floor.astype(np.float32)
+        self._height32 = pts.z32
+        # a point at the optical centre, or beside it at its height, can never be imaged
+        near = self._forward32 * self._forward32 + self._height32 * self._height32 <= _EPS * _EPS
+        if near.any():
+            lateral[near] = 1e12
+        self.abs_lateral = lateral
+        self._lateral32 = lateral.astype(np.float32)
+        eta = np.arctan2(self._height32, self._forward32)     # elevations, float32 (~1e-7 rad)
+        self.eta_lo = eta.min(axis=1).astype(np.float64)
+        self.eta_hi = eta.max(axis=1).astype(np.float64)
+        self.n_points = eta.shape[1]
+        self._row_start = np.arange(eta.shape[0]) * self.n_points
         self.cam = cam
 
     def value_and_rising(self, tau: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -127,7 +129,7 @@ class _TiltProblem:
         cos_tau, sin_tau = np.cos(tau), np.sin(tau)
         depth = self._forward32 * cos_tau.astype(np.float32)[:, None]
         depth += self._height32 * sin_tau.astype(np.float32)[:, None]
-        np.maximum(depth, self._floor32, out=depth)
+        np.maximum(depth, _FLOOR32, out=depth)           # behind the camera: a huge ratio
         sec_q = np.divide(self._lateral32, depth, out=depth)
         worst = np.argmax(sec_q, axis=1)
         flat = worst + self._row_start                             # flat index of each row's worst point
@@ -147,7 +149,7 @@ class _TiltProblem:
         """Smallest margin (px) at tilt ``tau`` (M,), in float64."""
         cam = self.cam
         depth = self.forward * np.cos(tau)[:, None] + self.height * np.sin(tau)[:, None]
-        np.maximum(depth, self.floor, out=depth)
+        np.maximum(depth, 1e-300, out=depth)
         h_min = cam.cx - cam.fx * (self.abs_lateral / depth).max(axis=1)
         spread = np.maximum(self.eta_hi - tau, tau - self.eta_lo)
         v_min = cam.cy - cam.fy * np.tan(np.clip(spread, -1.5707963, 1.5707963))
@@ -317,8 +319,8 @@ class _TiltProblem:
     def take(self, rows: np.ndarray) -> "_TiltProblem":
         """The same problem for a subset of the rows."""
         sub = object.__new__(_TiltProblem)
-        for name in ("forward", "height", "abs_lateral", "floor", "eta_lo", "eta_hi",
-                     "_forward32", "_height32", "_lateral32", "_floor32"):
+        for name in ("forward", "height", "abs_lateral", "eta_lo", "eta_hi",
+                     "_forward32", "_height32", "_lateral32"):
             setattr(sub, name, getattr(self, name)[rows])
         sub.n_points = self.n_points
         sub._row_start = np.arange(len(rows)) * self.n_points
@@ -349,7 +351,7 @@ class _Terms:
     def value_and_slope(self, cos_tau: np.ndarray, sin_tau: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """T and dT/dtau (px, px/rad) at the tilt with this cosine and sine."""
         num = self.a * cos_tau + self.b * sin_tau + self.e
-        den = np.maximum(self.p * cos_tau + self.q * sin_tau, 1e-300)
+        den = np.maximum(self.p * cos_tau + self.q * sin_tau, 1e-100)
         d_num = self.b * cos_tau - self.a * sin_tau
         d_den = self.q * cos_tau - self.p * sin_tau
         ratio = num / den

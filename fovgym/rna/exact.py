@@ -30,6 +30,7 @@ from scipy.interpolate import RegularGridInterpolator
 from fovgym.rna import cache
 from fovgym.rna.region import RNARegion
 from fovgym.scenario import CameraSpec, Scenario, check_scenario
+from fovgym.camera import margins, project
 from fovgym.visibility import BEST_VIEW_VERSION, best_view
 
 COARSE = 4
@@ -70,10 +71,21 @@ def grid_axes(workspace: tuple[float, float, float, float], resolution: float) -
     return xmin + resolution * np.arange(nx), ymin + resolution * np.arange(ny)
 
 
-def _margins_at(camera: CameraSpec, points: np.ndarray, xs: np.ndarray, ys: np.ndarray) -> np.ndarray:
+def _views_at(camera: CameraSpec, points: np.ndarray, xs: np.ndarray, ys: np.ndarray):
     gx, gy = np.meshgrid(xs, ys)
     centres = np.column_stack([gx.ravel(), gy.ravel(), np.full(gx.size, camera.mount_height)])
-    return best_view(camera, points, centres).margin.reshape(gx.shape)
+    bv = best_view(camera, points, centres)
+    return bv.margin.reshape(gx.shape), bv.pan.reshape(gx.shape), bv.tilt.reshape(gx.shape)
+
+
+def _lower_bounds(camera: CameraSpec, points: np.ndarray, centres: np.ndarray,
+                  poses: list[tuple[np.ndarray, np.ndarray]]) -> np.ndarray:
+    """Largest margin (px) at ``centres`` over the given (pan, tilt) poses: a lower bound
+    on the best-view margin there (it is the margin of an actual view)."""
+    best = np.full(len(centres), -np.inf)
+    for pan, tilt in poses:
+        best = np.maximum(best, margins(camera, project(camera, points, centres, pan, tilt)).smallest())
+    return best
 
 
 def margin_field(camera: CameraSpec, points: np.ndarray, xs: np.ndarray, ys: np.ndarray) -> MarginField:
@@ -81,7 +93,8 @@ def margin_field(camera: CameraSpec, points: np.ndarray, xs: np.ndarray, ys: np.
     clip = float(max(camera.width, camera.height))
     ci = np.unique(np.r_[np.arange(0, len(xs), COARSE), len(xs) - 1])
     cj = np.unique(np.r_[np.arange(0, len(ys), COARSE), len(ys) - 1])
-    coarse = np.clip(_margins_at(camera, points, xs[ci], ys[cj]), -clip, clip)
+    coarse, coarse_pan, coarse_tilt = _views_at(camera, points, xs[ci], ys[cj])
+    coarse = np.clip(coarse, -clip, clip)
 
     corners = np.stack([coarse[:-1, :-1], coarse[1:, :-1], coarse[:-1, 1:], coarse[1:, 1:]])
     mixed = (corners.min(axis=0) < 0) & (corners.max(axis=0) >= 0)
@@ -99,20 +112,39 @@ def margin_field(camera: CameraSpec, points: np.ndarray, xs: np.ndarray, ys: np.
     # Map each fine node to the coarse cells around it; refine if any is flagged.
     cell_i = np.clip(np.searchsorted(ci, np.arange(len(xs)), side="right") - 1, 0, len(ci) - 2)
     cell_j = np.clip(np.searchsorted(cj, np.arange(len(ys)), side="right") - 1, 0, len(cj) - 2)
-    exact = flagged[cell_j][:, cell_i]
+    refine = flagged[cell_j][:, cell_i]
     # nodes on a coarse line also touch the neighbouring cell
     on_x = np.isin(np.arange(len(xs)), ci)
     on_y = np.isin(np.arange(len(ys)), cj)
     left_i = np.clip(cell_i - 1, 0, len(ci) - 2)
     low_j = np.clip(cell_j - 1, 0, len(cj) - 2)
-    exact |= on_x[None, :] & flagged[cell_j][:, left_i]
-    exact |= on_y[:, None] & flagged[low_j][:, cell_i]
-    exact |= on_x[None, :] & on_y[:, None] & flagged[low_j][:, left_i]
+    refine |= on_x[None, :] & flagged[cell_j][:, left_i]
+    refine |= on_y[:, None] & flagged[low_j][:, cell_i]
+    refine |= on_x[None, :] & on_y[:, None] & flagged[low_j][:, left_i]
 
-    rows, cols = np.nonzero(exact)
+    # Certified sign first: the best views of the four coarse corners of a node's cell,
+    # projected from the node, bound its margin from below. A node whose bound is >= 0
+    # is feasible; its exact value only matters to the zero contour when a grid
+    # neighbour (8-neighbourhood) may be negative, so only those nodes get best_view.
+    rows, cols = np.nonzero(refine)
+    exact = np.zeros_like(refine)
     if rows.size:
         centres = np.column_stack([xs[cols], ys[rows], np.full(rows.size, camera.mount_height)])
-        value[rows, cols] = np.clip(best_view(camera, points, centres).margin, -clip, clip)
+        cr, cc = cell_j[rows], cell_i[cols]
+        poses = [(coarse_pan[cr + dj, cc + di], coarse_tilt[cr + dj, cc + di]) for dj in (0, 1) for di in (0, 1)]
+        bound = _lower_bounds(camera, points, centres, poses)
+        certain = np.zeros_like(refine)
+        certain[rows, cols] = bound >= 0.0
+        # nodes not refined keep their interpolated value: certain where that is >= 0
+        certain |= ~refine & (value >= 0.0)
+        uncertain_near = ndimage.binary_dilation(~certain, structure=np.ones((3, 3), bool))
+        need = refine & uncertain_near
+        value[rows, cols] = np.clip(np.maximum(value[rows, cols], bound), -clip, clip)
+        er, ec = np.nonzero(need)
+        if er.size:
+            centres = np.column_stack([xs[ec], ys[er], np.full(er.size, camera.mount_height)])
+            value[er, ec] = np.clip(best_view(camera, points, centres).margin, -clip, clip)
+        exact = need
     return MarginField(xs=xs, ys=ys, value=value, exact=exact)
 
 
