@@ -31,7 +31,7 @@ from fovgym.rna import cache
 from fovgym.rna.region import RNARegion
 from fovgym.scenario import CameraSpec, Scenario, check_scenario
 from fovgym.camera import margins, project
-from fovgym.visibility import BEST_VIEW_VERSION, best_view
+from fovgym.visibility import BEST_VIEW_VERSION, best_view, hull_vertices
 
 COARSE = 4
 """Fine cells per coarse cell along each axis."""
@@ -88,6 +88,43 @@ def _lower_bounds(camera: CameraSpec, points: np.ndarray, centres: np.ndarray,
     return best
 
 
+def _certainly_infeasible(camera: CameraSpec, points: np.ndarray, centres: np.ndarray) -> np.ndarray:
+    """True where no pan/tilt can keep every point in view (a proof, not a guess).
+
+    Two relaxations of the margin, each an upper bound on it:
+
+    * horizontal: |u - cx| <= cx needs |l| <= t R cos(eta - tau) <= t R with t = tan(h_fov / 2),
+      R = hypot(f, z), l and f the point's lateral and forward offsets at pan psi. That
+      confines psi to two arcs of half-width w = asin(t hypot(h, z) / (h hypot(1, t))),
+      about the point's azimuth and its opposite (a steep tilt can bring a point behind
+      the vertical plane into view), h its horizontal distance; when two points' azimuths
+      differ by more than their w's summed, modulo pi, no pan is left;
+    * vertical: a point at or above the optical centre is seen at an elevation eta >= its
+      true elevation at every pan, one at or below at eta <= its own, so the spread of eta
+      is at least S = (highest such elevation above) - (lowest below), and the vertical
+      margin at best cy - fy tan(S / 2), negative when S > v_fov.
+    """
+    pts = hull_vertices(points)
+    rel = pts[None, :, :] - centres[:, None, :]
+    h = np.hypot(rel[..., 0], rel[..., 1])
+    z = rel[..., 2]
+    elevation = np.arctan2(z, h)
+    above = np.where(z >= 0, elevation, -np.inf).max(axis=1)
+    below = np.where(z <= 0, elevation, np.inf).min(axis=1)
+    infeasible = (above - below) > camera.v_fov
+    t = np.tan(camera.h_fov / 2)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        half = np.arcsin(np.clip(t * np.hypot(h, z) / (h * np.hypot(1.0, t)), 0.0, 1.0))
+    half = np.where(h > 1e-12, half, np.pi)               # straight above or below: any pan
+    azimuth = np.arctan2(rel[..., 1], rel[..., 0])
+    n = pts.shape[0]
+    for i in range(n):
+        for j in range(i + 1, n):
+            gap = 0.5 * np.abs(np.angle(np.exp(2j * (azimuth[:, i] - azimuth[:, j]))))   # modulo pi
+            infeasible |= gap > half[:, i] + half[:, j] + 1e-9
+    return infeasible
+
+
 def margin_field(camera: CameraSpec, points: np.ndarray, xs: np.ndarray, ys: np.ndarray) -> MarginField:
     """Best-view margin on the fine grid, exact wherever the sign could change."""
     clip = float(max(camera.width, camera.height))
@@ -122,10 +159,11 @@ def margin_field(camera: CameraSpec, points: np.ndarray, xs: np.ndarray, ys: np.
     refine |= on_y[:, None] & flagged[low_j][:, cell_i]
     refine |= on_x[None, :] & on_y[:, None] & flagged[low_j][:, left_i]
 
-    # Certified sign first: the best views of the four coarse corners of a node's cell,
-    # projected from the node, bound its margin from below. A node whose bound is >= 0
-    # is feasible; its exact value only matters to the zero contour when a grid
-    # neighbour (8-neighbourhood) may be negative, so only those nodes get best_view.
+    # Certified signs first. The best views of the four coarse corners of a node's cell,
+    # projected from the node, bound its margin from below: >= 0 proves it feasible.
+    # _certainly_infeasible proves the opposite. Only the values of nodes next to a sign
+    # change (8-neighbourhood) place the zero contour, so best_view runs on the refined
+    # nodes whose sign is unproven or that have a neighbour not proven of the same sign.
     rows, cols = np.nonzero(refine)
     exact = np.zeros_like(refine)
     if rows.size:
@@ -133,13 +171,21 @@ def margin_field(camera: CameraSpec, points: np.ndarray, xs: np.ndarray, ys: np.
         cr, cc = cell_j[rows], cell_i[cols]
         poses = [(coarse_pan[cr + dj, cc + di], coarse_tilt[cr + dj, cc + di]) for dj in (0, 1) for di in (0, 1)]
         bound = _lower_bounds(camera, points, centres, poses)
-        certain = np.zeros_like(refine)
-        certain[rows, cols] = bound >= 0.0
-        # nodes not refined keep their interpolated value: certain where that is >= 0
-        certain |= ~refine & (value >= 0.0)
-        uncertain_near = ndimage.binary_dilation(~certain, structure=np.ones((3, 3), bool))
-        need = refine & uncertain_near
-        value[rows, cols] = np.clip(np.maximum(value[rows, cols], bound), -clip, clip)
+        positive = bound >= 0.0
+        negative = np.zeros(rows.size, dtype=bool)
+        negative[~positive] = _certainly_infeasible(camera, points, centres[~positive])
+        feasible = ~refine & (value >= 0.0)          # outside the refined cells: interpolated
+        infeasible = ~refine & (value < 0.0)
+        feasible[rows, cols] = positive
+        infeasible[rows, cols] = negative
+        block = np.ones((3, 3), bool)
+        near_change = (~(feasible | infeasible)
+                       | (feasible & ndimage.binary_dilation(~feasible, structure=block))
+                       | (infeasible & ndimage.binary_dilation(~infeasible, structure=block)))
+        need = refine & near_change
+        value[rows, cols] = np.where(positive, np.maximum(value[rows, cols], bound),
+                                     np.where(negative, np.minimum(value[rows, cols], -1.0), value[rows, cols]))
+        value[rows, cols] = np.clip(value[rows, cols], -clip, clip)
         er, ec = np.nonzero(need)
         if er.size:
             centres = np.column_stack([xs[ec], ys[er], np.full(er.size, camera.mount_height)])
