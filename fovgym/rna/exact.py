@@ -52,6 +52,9 @@ class MarginField:
     ys: np.ndarray
     value: np.ndarray
     exact: np.ndarray
+    coarse_pan: np.ndarray | None = None
+    """Pan (rad) of the best view found at each coarse node (rows ys[::COARSE], ...)."""
+    coarse_tilt: np.ndarray | None = None
 
 
 def constraint_cameras(camera: CameraSpec) -> dict[str, CameraSpec]:
@@ -125,12 +128,31 @@ def _certainly_infeasible(camera: CameraSpec, points: np.ndarray, centres: np.nd
     return infeasible
 
 
-def margin_field(camera: CameraSpec, points: np.ndarray, xs: np.ndarray, ys: np.ndarray) -> MarginField:
-    """Best-view margin on the fine grid, exact wherever the sign could change."""
+def margin_field(camera: CameraSpec, points: np.ndarray, xs: np.ndarray, ys: np.ndarray,
+                 inside: MarginField | None = None) -> MarginField:
+    """Best-view margin on the fine grid, exact wherever the sign could change.
+
+    ``inside``: the field of a camera whose margin is nowhere larger (RNA's for the
+    relaxed RNH / RNV cameras). Its coarse views, seen with ``camera``, bound this
+    field's coarse margins from below: only coarse nodes where that bound is negative
+    get best_view. Such a region can only lie where ``inside`` is negative, so the
+    coarse cells around its negative nodes are refined as well."""
     clip = float(max(camera.width, camera.height))
     ci = np.unique(np.r_[np.arange(0, len(xs), COARSE), len(xs) - 1])
     cj = np.unique(np.r_[np.arange(0, len(ys), COARSE), len(ys) - 1])
-    coarse, coarse_pan, coarse_tilt = _views_at(camera, points, xs[ci], ys[cj])
+    if inside is None:
+        coarse, coarse_pan, coarse_tilt = _views_at(camera, points, xs[ci], ys[cj])
+    else:
+        gx, gy = np.meshgrid(xs[ci], ys[cj])
+        centres = np.column_stack([gx.ravel(), gy.ravel(), np.full(gx.size, camera.mount_height)])
+        coarse_pan, coarse_tilt = inside.coarse_pan.copy(), inside.coarse_tilt.copy()
+        coarse = _lower_bounds(camera, points, centres, [(coarse_pan.ravel(), coarse_tilt.ravel())])
+        coarse = coarse.reshape(gx.shape)
+        unsure = np.nonzero(coarse.ravel() < 0.0)[0]
+        if unsure.size:
+            bv = best_view(camera, points, centres[unsure])
+            for grid, new in ((coarse, bv.margin), (coarse_pan, bv.pan), (coarse_tilt, bv.tilt)):
+                grid.ravel()[unsure] = new
     coarse = np.clip(coarse, -clip, clip)
 
     corners = np.stack([coarse[:-1, :-1], coarse[1:, :-1], coarse[:-1, 1:], coarse[1:, 1:]])
@@ -140,7 +162,16 @@ def margin_field(camera: CameraSpec, points: np.ndarray, xs: np.ndarray, ys: np.
     # a steep cell (corners differing by more than the smallest |margin|) could hide a
     # sign change between its corners: refine it too
     steep = smallest < corners.max(axis=0) - corners.min(axis=0)
-    flagged = ndimage.binary_dilation(mixed | small | steep, structure=np.ones((3, 3), bool))
+    flagged = mixed | small | steep
+    if inside is not None:
+        negative = inside.value < 0
+        cells = np.zeros_like(flagged)
+        jj = np.clip(np.searchsorted(cj, np.arange(len(ys)), side="right") - 1, 0, len(cj) - 2)
+        ii = np.clip(np.searchsorted(ci, np.arange(len(xs)), side="right") - 1, 0, len(ci) - 2)
+        rows_n, cols_n = np.nonzero(negative)
+        cells[jj[rows_n], ii[cols_n]] = True
+        flagged |= cells
+    flagged = ndimage.binary_dilation(flagged, structure=np.ones((3, 3), bool))
 
     interp = RegularGridInterpolator((ys[cj], xs[ci]), coarse)
     gy, gx = np.meshgrid(ys, xs, indexing="ij")
@@ -191,7 +222,7 @@ def margin_field(camera: CameraSpec, points: np.ndarray, xs: np.ndarray, ys: np.
             centres = np.column_stack([xs[ec], ys[er], np.full(er.size, camera.mount_height)])
             value[er, ec] = np.clip(best_view(camera, points, centres).margin, -clip, clip)
         exact = need
-    return MarginField(xs=xs, ys=ys, value=value, exact=exact)
+    return MarginField(xs=xs, ys=ys, value=value, exact=exact, coarse_pan=coarse_pan, coarse_tilt=coarse_tilt)
 
 
 def negative_region(field: MarginField) -> shapely.Geometry:
@@ -259,7 +290,10 @@ def exact_rna(scenario: Scenario, resolution: float = 0.05, use_cache: bool = Tr
     camera = scenario.camera.for_planning()
     points = scenario.feature_points()
     xs, ys = grid_axes(scenario.workspace, resolution)
-    fields = {name: margin_field(cam, points, xs, ys) for name, cam in constraint_cameras(camera).items()}
+    cameras = constraint_cameras(camera)
+    fields = {"rna": margin_field(cameras["rna"], points, xs, ys)}
+    for name in ("rnh", "rnv"):       # relaxed cameras: their margin is >= RNA's everywhere
+        fields[name] = margin_field(cameras[name], points, xs, ys, inside=fields["rna"])
     # The last grid line can lie up to one cell beyond xmax / ymax (grid_axes keeps the
     # spacing); clip, so that the region lives on the workspace like the analytic one.
     box = shapely.box(*scenario.workspace)
