@@ -52,9 +52,11 @@ _ACTIVE_ROUNDS = 3            # bracket updates when the end terms' crossing is 
 _CERT_TOL = 1e-3               # px: certified tilts are optimal to within this
 _WARM_HALFWIDTH = 2e-3         # rad added to the neighbours' tilt difference for a warm bracket
 _PAN_SCAN = 20
-_PAN_HALVINGS = 15             # one scan step (0.31 rad) down to ~1e-5 rad
+_PAN_TOL = 1e-5                # rad: the pan refinement stops at this grid spacing
+_SMALL_BATCH = 256             # rows up to which the pan refinement splits by 8, not 2
+_TINY_BATCH = 8                # ... and by 32
 _EPS = 1e-12
-_FLOOR32 = np.float32(1e-30)
+_FLOOR32 = np.float32(1e-20)         # depth floor of the float32 passes: no overflow
 
 
 @dataclass
@@ -140,7 +142,7 @@ class _TiltProblem:
         up = self.eta_hi - tau                                     # > 0: a point above the axis
         down = tau - self.eta_lo
         top = up >= down
-        v_min = cam.cy - cam.fy * np.tan(np.clip(np.maximum(up, down), -1.5707963, 1.5707963))
+        v_min = cam.cy - cam.fy * np.tan(np.minimum(np.maximum(up, down), 1.5707963))
         use_h = h_min < v_min
         term = np.where(use_h, worst, np.where(top, self.n_points, self.n_points + 1))
         return np.where(use_h, h_min, v_min), np.where(use_h, h_rising, top), term
@@ -149,10 +151,10 @@ class _TiltProblem:
         """Smallest margin (px) at tilt ``tau`` (M,), in float64."""
         cam = self.cam
         depth = self.forward * np.cos(tau)[:, None] + self.height * np.sin(tau)[:, None]
-        np.maximum(depth, 1e-300, out=depth)
+        np.maximum(depth, 1e-200, out=depth)
         h_min = cam.cx - cam.fx * (self.abs_lateral / depth).max(axis=1)
         spread = np.maximum(self.eta_hi - tau, tau - self.eta_lo)
-        v_min = cam.cy - cam.fy * np.tan(np.clip(spread, -1.5707963, 1.5707963))
+        v_min = cam.cy - cam.fy * np.tan(np.minimum(spread, 1.5707963))
         return np.minimum(h_min, v_min)
 
     def terms(self, term: np.ndarray) -> "_Terms":
@@ -200,10 +202,10 @@ class _TiltProblem:
             slope = s_r - s_f
             positive = slope > 0
             step = np.where(positive, (t_r - t_f) / np.where(positive, slope, 1.0), 0.0)
-            tau = np.clip(tau - step, lo, hi)
+            tau = np.minimum(np.maximum(tau - step, lo), hi)
         same = rise_term == fall_term
         if np.any(same):
-            tau = np.where(same, np.clip(rise.peak(), lo, hi), tau)
+            tau = np.where(same, np.minimum(np.maximum(rise.peak(), lo), hi), tau)
         return tau
 
     def _polish_and_certify(self, lo, hi, term_lo, term_hi, at_lo, at_hi, lo_adm, hi_adm):
@@ -260,8 +262,8 @@ class _TiltProblem:
         tau = np.empty(m)
         value = np.empty(m)
         if guess is not None:
-            lo = np.clip(guess - halfwidth, lo_adm, hi_adm)
-            hi = np.clip(guess + halfwidth, lo_adm, hi_adm)
+            lo = np.minimum(np.maximum(guess - halfwidth, lo_adm), hi_adm)
+            hi = np.minimum(np.maximum(guess + halfwidth, lo_adm), hi_adm)
         else:
             lo, hi = lo_adm.copy(), hi_adm.copy()
         _, rise_lo, term_lo = self.value_and_rising(lo)
@@ -368,7 +370,23 @@ def hull_vertices(points: np.ndarray) -> np.ndarray:
     Margins are ratios of linear functions of a point's coordinates (X/Z, Y/Z), so over a
     convex set their extremes sit at vertices: interior points, such as a marker's centre
     or the middle of its 3x3 grid, can never be the binding ones and are dropped.
+    The last few answers are remembered (qhull costs ~0.2 ms, a one-centre call ~1 ms).
     """
+    key = (points.shape, points.tobytes())
+    hit = _HULLS.get(key)
+    if hit is None:
+        hit = np.array(_hull_vertices(points))          # a copy: the caller's array stays writable
+        hit.setflags(write=False)
+        if len(_HULLS) >= 16:
+            _HULLS.pop(next(iter(_HULLS)))
+        _HULLS[key] = hit
+    return hit
+
+
+_HULLS: dict[tuple, np.ndarray] = {}
+
+
+def _hull_vertices(points: np.ndarray) -> np.ndarray:
     if len(points) <= 4:
         return points
     centred = points - points.mean(axis=0)
@@ -407,44 +425,51 @@ def _refine(camera: CameraSpec, pts: _PointsFromCentres, rows: np.ndarray, centr
     centre ``rows``: (pan, tilt, margin) of the best pose evaluated.
 
     ``samples`` = (tilt, value) at centre - step, centre, centre + step (from the scan).
-    Each round evaluates the two midpoints of the current triple (left, middle, right),
-    spaced w apart, and keeps the best of the three inner points as the new middle with
-    its neighbours w/2 away: no unimodality over the whole bracket is assumed (two close
-    optima can share one scan step). Tilts are warm-started between the neighbours'."""
+    Each round evaluates 2 (S - 1) pans evenly between the current triple (left, middle,
+    right; the ends w from the middle) and keeps the best inner pan as the new middle,
+    with its grid neighbours (w / S away) as the new ends: no unimodality over the whole
+    bracket is assumed (two close optima can share one scan step). Large batches use
+    S = 2 (two new pans per halving, the least work); small ones S = 8 or 32 (a third or a
+    fifth of the rounds, each a single vectorised call). Tilts are warm-started between the
+    neighbours'."""
     t_l, v_l, t_c, v_c, t_r, v_r = samples
-    width = np.full(len(rows), step)
+    r = len(rows)
+    split = 2 if r > _SMALL_BATCH else (8 if r > _TINY_BATCH else 32)
+    rounds = int(np.ceil(np.log(step / _PAN_TOL) / np.log(split)))
     best_pan = np.where(v_l > v_c, centre - step, centre)
     best_tilt, best_val = np.where(v_l > v_c, t_l, t_c), np.maximum(v_l, v_c)
     better = v_r > best_val
     best_pan = np.where(better, centre + step, best_pan)
     best_tilt, best_val = np.where(better, t_r, best_tilt), np.where(better, v_r, best_val)
-    both = np.concatenate([rows, rows])
-    for _ in range(_PAN_HALVINGS):
-        half = 0.5 * width
-        pans = np.concatenate([centre - half, centre + half])
-        guess = np.concatenate([0.5 * (t_l + t_c), 0.5 * (t_c + t_r)])
-        spread = np.concatenate([np.abs(t_l - t_c), np.abs(t_c - t_r)]) + _WARM_HALFWIDTH
-        tilts, values = _solve_tilts(camera, pts, both, pans, guess=guess, halfwidth=spread)
-        r = len(rows)
-        t_1, v_1, t_2, v_2 = tilts[:r], values[:r], tilts[r:], values[r:]
-        go_left = (v_1 > v_c) & (v_1 >= v_2)
-        go_right = (v_2 > v_c) & ~go_left
-        for moved, pan_k, t_k, v_k in ((go_left, centre - half, t_1, v_1), (go_right, centre + half, t_2, v_2)):
-            improved = moved & (v_k > best_val)
-            best_pan = np.where(improved, pan_k, best_pan)
-            best_tilt = np.where(improved, t_k, best_tilt)
-            best_val = np.where(improved, v_k, best_val)
-        stay = ~(go_left | go_right)
-        t_l, v_l, t_r, v_r, t_c, v_c, centre = (
-            np.where(go_left, t_l, np.where(go_right, t_c, t_1)),
-            np.where(go_left, v_l, np.where(go_right, v_c, v_1)),
-            np.where(go_left, t_c, np.where(go_right, t_r, t_2)),
-            np.where(go_left, v_c, np.where(go_right, v_r, v_2)),
-            np.where(go_left, t_1, np.where(go_right, t_2, t_c)),
-            np.where(go_left, v_1, np.where(go_right, v_2, v_c)),
-            np.where(go_left, centre - half, np.where(go_right, centre + half, centre)))
-        del stay
-        width = half
+    frac = np.arange(1, split) / split                           # (S - 1,)
+    all_rows = np.tile(rows, 2 * (split - 1))
+    width = step
+    for _ in range(rounds):
+        # new pans, ordered from the left end to the right end: -(S-1) .. -1, 1 .. S-1
+        offsets = np.concatenate([-frac[::-1], frac]) * width      # (2S - 2,)
+        towards = np.concatenate([np.repeat(t_l[None], split - 1, 0), np.repeat(t_r[None], split - 1, 0)])
+        weights = np.concatenate([frac[::-1], frac])[:, None]
+        guess = t_c[None] + weights * (towards - t_c[None])        # (2S - 2, R)
+        spread = weights * np.abs(towards - t_c[None]) + _WARM_HALFWIDTH
+        pans = centre[None] + offsets[:, None]
+        tilts, values = _solve_tilts(camera, pts, all_rows, pans.ravel(), guess=guess.ravel(),
+                                     halfwidth=spread.ravel())
+        tilts, values = tilts.reshape(-1, r), values.reshape(-1, r)
+        # the full grid of 2S + 1 pans, with the known ends and middle
+        grid_t = np.concatenate([t_l[None], tilts[:split - 1], t_c[None], tilts[split - 1:], t_r[None]])
+        grid_v = np.concatenate([v_l[None], values[:split - 1], v_c[None], values[split - 1:], v_r[None]])
+        grid_p = centre[None] + np.concatenate([[-width], offsets[:split - 1], [0.0], offsets[split - 1:], [width]])[:, None]
+        cols = np.arange(r)
+        top = np.argmax(grid_v, axis=0)
+        improved = grid_v[top, cols] > best_val
+        best_pan = np.where(improved, grid_p[top, cols], best_pan)
+        best_tilt = np.where(improved, grid_t[top, cols], best_tilt)
+        best_val = np.where(improved, grid_v[top, cols], best_val)
+        j = 1 + np.argmax(grid_v[1:-1], axis=0)                   # best inner pan
+        t_l, v_l = grid_t[j - 1, cols], grid_v[j - 1, cols]
+        t_c, v_c, centre = grid_t[j, cols], grid_v[j, cols], grid_p[j, cols]
+        t_r, v_r = grid_t[j + 1, cols], grid_v[j + 1, cols]
+        width = width / split
     return best_pan, best_tilt, best_val
 
 
