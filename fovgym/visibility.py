@@ -46,7 +46,7 @@ BEST_VIEW_VERSION = 3
 
 _TILT_BISECTIONS = 19          # fallback bisection of the admissible tilts (~1e-6 rad)
 _COLD_BISECTIONS = 8           # halvings before the Newton polish when not warm-started
-_SCAN_BISECTIONS = 6           # the same for the coarse pan scan
+_SCAN_BISECTIONS = 3           # the same for the coarse pan scan
 _NEWTON_STEPS = 3
 _ACTIVE_ROUNDS = 3            # bracket updates when the end terms' crossing is not the optimum
 _CERT_TOL = 1e-3               # px: certified tilts are optimal to within this
@@ -114,11 +114,19 @@ class _TiltProblem:
             lateral[near] = 1e12
         self.abs_lateral = lateral
         self._lateral32 = lateral.astype(np.float32)
-        eta = np.arctan2(self._height32, self._forward32)     # elevations, float32 (~1e-7 rad)
-        self.eta_lo = eta.min(axis=1).astype(np.float64)
-        self.eta_hi = eta.max(axis=1).astype(np.float64)
-        self.n_points = eta.shape[1]
-        self._row_start = np.arange(eta.shape[0]) * self.n_points
+        # elevations eta = atan2(z, f) (float32, ~1e-7 rad): only the extremes are needed,
+        # and where every point is in front (f > 0) they are those of z / f
+        with np.errstate(divide="ignore", invalid="ignore"):
+            slope = self._height32 / self._forward32
+        self.eta_lo = np.arctan(slope.min(axis=1)).astype(np.float64)
+        self.eta_hi = np.arctan(slope.max(axis=1)).astype(np.float64)
+        behind = np.nonzero((self._forward32 <= 0).any(axis=1))[0]
+        if behind.size:
+            eta = np.arctan2(self._height32[behind], self._forward32[behind])
+            self.eta_lo[behind] = eta.min(axis=1)
+            self.eta_hi[behind] = eta.max(axis=1)
+        self.n_points = lateral.shape[1]
+        self._row_start = np.arange(lateral.shape[0]) * self.n_points
         self.cam = cam
 
     def value_and_rising(self, tau: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -208,16 +216,19 @@ class _TiltProblem:
             tau = np.where(same, np.minimum(np.maximum(rise.peak(), lo), hi), tau)
         return tau
 
-    def _polish_and_certify(self, lo, hi, term_lo, term_hi, at_lo, at_hi, lo_adm, hi_adm):
+    def _polish_and_certify(self, lo, hi, term_lo, term_hi, at_lo, at_hi, lo_adm, hi_adm, skip=None):
         """Candidate tilt, its exact margin and whether it is certified optimal, from a
         bracket [lo, hi] (margin rising at lo with active term ``term_lo``, falling at hi
         with ``term_hi``) or an optimum at a limit (``at_lo`` / ``at_hi``).
 
         When the crossing of the two end terms is not certified, a third term is lower
         there: the bracket shrinks to the candidate (with that term at the end it
-        replaces) and the crossing is recomputed, up to _ACTIVE_ROUNDS times."""
+        replaces) and the crossing is recomputed, up to _ACTIVE_ROUNDS times. Rows in
+        ``skip`` (no valid bracket) are left as they come out."""
         span = hi_adm - lo_adm
         limit = at_lo | at_hi
+        if skip is not None:
+            limit = limit | skip
         rise_term = np.where(at_hi, term_hi, term_lo)
         fall_term = np.where(at_lo, term_lo, term_hi)
         rise, fall = self.terms(rise_term), self.terms(fall_term)
@@ -289,13 +300,15 @@ class _TiltProblem:
                 term_hi = np.where(go_down, term, term_hi)
         rows = np.nonzero(usable)[0]
         if rows.size:
-            full = rows.size == m
+            # mostly usable: polish every row (cheaper than copying the usable ones out)
+            full = rows.size >= m // 2
             sub = self if full else self.take(rows)
-            lo_r, hi_r = (lo, hi) if full else (lo[rows], hi[rows])
-            t_lo, t_hi = (term_lo, term_hi) if full else (term_lo[rows], term_hi[rows])
-            a_lo, a_hi = (at_lo, at_hi) if full else (at_lo[rows], at_hi[rows])
-            lo_a, hi_a = (lo_adm, hi_adm) if full else (lo_adm[rows], hi_adm[rows])
-            cand, val, ok = sub._polish_and_certify(lo_r, hi_r, t_lo, t_hi, a_lo, a_hi, lo_a, hi_a)
+            pick = (lambda a: a) if full else (lambda a: a[rows])
+            cand, val, ok = sub._polish_and_certify(pick(lo), pick(hi), pick(term_lo), pick(term_hi),
+                                                    pick(at_lo), pick(at_hi), pick(lo_adm), pick(hi_adm),
+                                                    None if not full else ~usable)
+            if full:
+                cand, val, ok = cand[rows], val[rows], ok[rows]
             tau[rows], value[rows] = cand, val
             if fallback and not np.all(ok):
                 bad = rows[~ok]
