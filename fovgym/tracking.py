@@ -6,7 +6,7 @@ rate minus the base yaw rate. Tilt is the elevation of the optical axis (positiv
 equals the tilt joint angle.
 
 The target is the best view of the feature points. :func:`fovgym.visibility.best_view`
-costs tens of ms for a single optical centre, far too slow for every env step. On level
+costs a few ms for a single optical centre, too slow for every env step. On level
 ground the optical centre is always ``mount_height`` above the robot's reference point,
 so the best view depends on the ground position (x, y) alone: :class:`BestViewField`
 evaluates ``best_view`` once per layout on a grid (one vectorised call, cached in memory

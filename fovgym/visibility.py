@@ -12,17 +12,27 @@ eta = atan2(z, f) (elevation in that plane) and R = hypot(f, z), the tilt tau gi
 so the point's smallest margin is
 ``m(tau) = min(cx - fx q sec(eta - tau), cy - fy |tan(eta - tau)|)`` with q = |l| / R.
 Both terms are concave in tau wherever cos(eta - tau) > 0 (sec and |tan| are convex
-there), hence ``min_i m_i(tau)`` is concave and its maximum over the tilt limits is found
-by bisection on the sign of a supergradient (19 halvings of the admissible interval,
-or a warm-started bracket, down to ~1e-6 rad). The outer problem
-over the pan is one-dimensional: a coarse scan of 20 pans over the whole circle
-(under a steep tilt the pan acts almost like a roll of the image, so the best pan can
-lie far from the points' azimuths), then golden-section refinement around the best
-sample, each half of its bracket on its own (20 steps: 0.31 rad shrinks to ~2e-5 rad),
-and likewise around the best other local maximum of the scan where there is one. The
-pan search is not a proof of global optimality; it is checked against a dense
-brute-force search (tests/test_visibility.py: within 0.5 px on 220 random cases, worst
-gap seen in review runs 0.5 px only for hopeless views below -1000 px).
+there), hence ``min_i m_i(tau)`` is concave, and its maximum over the tilt limits is
+solved exactly rather than by blind bisection: a bracket with the margin rising at one
+end and falling at the other holds it (from a warm start between the tilts of
+neighbouring pans, else a few halvings); the active terms at the two ends cross at the
+maximum, found by Newton steps; and a certificate proves it (each term lies below its
+tangent line, so the larger of the two crossing terms' values bounds the optimum:
+certified to 1e-3 px). Where a third term is lower at the crossing, the bracket shrinks
+to that point and the crossing is recomputed; rows still uncertified are bisected to
+~1e-6 rad. The outer problem over the pan is one-dimensional: a coarse scan of 20 pans
+over the whole circle (under a steep tilt the pan acts almost like a roll of the image,
+so the best pan can lie far from the points' azimuths), then around the best sample,
+and the best other local maximum of the scan where there is one, a triple of pans one
+scan step apart is refined by evaluating evenly spaced pans between them and keeping the
+best inner one with its neighbours, down to 1e-5 rad (2 new pans per halving for large
+batches; 62 per round, 3 rounds, for one centre). The pan search is not a proof of global
+optimality; it is checked against a dense brute-force search (tests/test_visibility.py:
+within 0.5 px on 220 random cases).
+
+Speed (``fovgym bench geometry``, 10 points, 2-core machine): about 12,000 centres/s in
+large batches and ~3.5 ms CPU for one centre, against ~8,500 centres/s and ~31 ms before
+the certified tilt solve (see the README's benchmark table for the measured run).
 """
 
 from __future__ import annotations

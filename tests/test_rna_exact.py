@@ -187,3 +187,38 @@ def test_two_processes_racing_on_one_key_leave_a_valid_entry(tmp_path, monkeypat
         assert p.exitcode == 0
     assert cache.load("race", "same-key") is not None
     assert not list((tmp_path / "race").glob("*.tmp"))
+
+
+def test_infeasibility_proof_never_contradicts_best_view():
+    # exact_rna skips best_view where _certainly_infeasible proves a node infeasible:
+    # best_view must then find no view in either camera of each region
+    from fovgym.layouts import LayoutSettings, draw_markers, layout_scenario
+
+    rng = np.random.default_rng(11)
+    settings = LayoutSettings()
+    scenarios = [fovgym.load_scenario("paper_sim"), single_marker()]
+    scenarios += [layout_scenario(settings, draw_markers(rng, settings)) for _ in range(2)]
+    proven = 0
+    for sc in scenarios:
+        for cam in exact.constraint_cameras(sc.camera.for_planning()).values():
+            ws = sc.workspace
+            centres = np.column_stack([rng.uniform(ws[0], ws[2], 600), rng.uniform(ws[1], ws[3], 600),
+                                       np.full(600, cam.mount_height)])
+            infeasible = exact._certainly_infeasible(cam, sc.feature_points(), centres)
+            proven += int(infeasible.sum())
+            if infeasible.any():
+                assert not best_view(cam, sc.feature_points(), centres[infeasible]).feasible.any()
+    assert proven > 200          # the proof is exercised
+
+
+def test_exact_nodes_cover_every_sign_change(single_region):
+    # only nodes next to a sign change place the zero contour: they must all be exact
+    region = exact.margin_field(single_marker().camera, single_marker().feature_points(),
+                                *exact.grid_axes(single_marker().workspace, 0.05))
+    negative = region.value < 0
+    from scipy import ndimage
+    block = np.ones((3, 3), bool)
+    change = (negative & ndimage.binary_dilation(~negative, structure=block)) | \
+             (~negative & ndimage.binary_dilation(negative, structure=block))
+    assert change.any()
+    assert np.all(region.exact[change] | ~region.refined[change])

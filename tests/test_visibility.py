@@ -162,3 +162,25 @@ def test_two_close_optima_in_one_scan_bracket():
     points = np.vstack([[centre[0], centre[1], 0.7605467398262199], grid])
     bv = best_view(cam, points, centre)
     assert bv.margin[0] >= brute_force_margin(cam, points, centre) - 0.5
+
+
+def test_certified_tilts_match_plain_bisection():
+    # the Newton-polished, certified tilt optimum against 19 halvings of the admissible
+    # interval, for many pans of the random cases (cold and warm-started brackets)
+    from fovgym import visibility
+
+    rng = np.random.default_rng(7)
+    for _ in range(40):
+        cam, points, centre = random_case(rng)
+        pts = visibility._PointsFromCentres(visibility.hull_vertices(points), np.repeat(centre[None], 64, 0))
+        pan = rng.uniform(-math.pi, math.pi, 64)
+        problem = visibility._TiltProblem(cam, pts, pan)
+        reference_tau, reference = problem._bisect()
+        tau, value = problem.solve()
+        warm_tau, warm = problem.solve(guess=reference_tau + rng.normal(0, 0.01, 64),
+                                       halfwidth=np.full(64, 0.02))
+        lo, hi = cam.tilt_limits
+        for got, where in ((value, tau), (warm, warm_tau)):
+            ok = reference > VERY_NEGATIVE_PX
+            assert np.all(got[ok] >= reference[ok] - 1e-2 - 1e-6 * np.abs(reference[ok]))
+            assert np.all((where >= lo - 1e-12) & (where <= hi + 1e-12))

@@ -6,14 +6,27 @@ almost pi), RNV likewise for the vertical constraint. Optical centres lie at
 z = camera.mount_height; the planning apertures are used when the scenario has them.
 
 The margin field is computed coarse-to-fine: exactly on a grid ``COARSE`` times
-coarser, then exactly on the fine grid inside every coarse cell near a sign change,
-a small margin, or a steep one (corners differing by more than their smallest
-|margin|), dilated by one coarse cell; elsewhere the fine field is interpolated. This
-is a heuristic, not a proof: a region that fits between the nodes of a cell whose
+coarser, then on the fine grid inside every coarse cell near a sign change, a small
+margin, or a steep one (corners differing by more than their smallest |margin|),
+dilated by one coarse cell; elsewhere the fine field is interpolated. This choice of
+cells is a heuristic, not a proof: a region that fits between the nodes of a cell whose
 corners all show large, similar margins would be missed (none is in the shipped
-scenarios: there the field agrees in sign with a full fine best-view grid at every node). The boundary is the zero contour of
-the fine field (marching squares with linear interpolation along the grid edges),
-so it follows the true boundary to well within one cell instead of a staircase.
+scenarios: there the field agrees in sign with a full fine best-view grid at every node).
+
+Inside the refined cells the sign of most nodes is proven without best_view: the best
+views of the cell's coarse corners, projected from the node, bound its margin from below
+(>= 0: feasible), and two relaxations bound it from above (:func:`_certainly_infeasible`:
+no pan is left for the horizontal aperture, or the points' elevations spread wider than
+the vertical one). Only the values of nodes next to a sign change place the zero
+contour, so best_view runs only on refined nodes whose sign is unproven or that have a
+neighbour not proven of the same sign (paper_sim at 5 cm: 3.6k of the 17.4k refined
+nodes of the three fields). RNH and RNV, whose margins are never below RNA's, start from RNA's coarse views
+(best_view only at coarse nodes where those views fail) and refine the cells around
+RNA's negative nodes, where they alone can lie. The stored field is exact where
+``MarginField.exact``; elsewhere it holds interpolated values or those bounds. The
+boundary is the zero contour of the fine field (marching squares with linear
+interpolation along the grid edges), so it follows the true boundary to well within one
+cell instead of a staircase.
 """
 
 from __future__ import annotations
@@ -40,7 +53,7 @@ MAX_GRID_NODES = 4_000_000
 """Largest fine grid (nodes) exact_rna accepts: 2000 x 2000 (best_view works on (nodes, points) arrays)."""
 
 _OPEN_APERTURE = np.pi - 1e-6
-_CACHE_VERSION = "exact-v2"
+_CACHE_VERSION = "exact-v3"  # v3: certified signs (the stored field holds bounds off the contour)
 
 
 @dataclass
@@ -55,6 +68,8 @@ class MarginField:
     coarse_pan: np.ndarray | None = None
     """Pan (rad) of the best view found at each coarse node (rows ys[::COARSE], ...)."""
     coarse_tilt: np.ndarray | None = None
+    refined: np.ndarray | None = None
+    """The fine nodes inside refined cells (exact or sign-proven)."""
 
 
 def constraint_cameras(camera: CameraSpec) -> dict[str, CameraSpec]:
@@ -222,7 +237,8 @@ def margin_field(camera: CameraSpec, points: np.ndarray, xs: np.ndarray, ys: np.
             centres = np.column_stack([xs[ec], ys[er], np.full(er.size, camera.mount_height)])
             value[er, ec] = np.clip(best_view(camera, points, centres).margin, -clip, clip)
         exact = need
-    return MarginField(xs=xs, ys=ys, value=value, exact=exact, coarse_pan=coarse_pan, coarse_tilt=coarse_tilt)
+    return MarginField(xs=xs, ys=ys, value=value, exact=exact, coarse_pan=coarse_pan, coarse_tilt=coarse_tilt,
+                       refined=refine)
 
 
 def negative_region(field: MarginField) -> shapely.Geometry:
@@ -302,7 +318,8 @@ def exact_rna(scenario: Scenario, resolution: float = 0.05, use_cache: bool = Tr
                        workspace=scenario.workspace, method="exact",
                        margin_grid=(fields["rna"].xs, fields["rna"].ys, fields["rna"].value),
                        timings={"compute_s": time.perf_counter() - start,
-                                "exact_nodes": int(sum(f.exact.sum() for f in fields.values()))})
+                                "exact_nodes": int(sum(f.exact.sum() for f in fields.values())),
+                                "refined_nodes": int(sum(f.refined.sum() for f in fields.values()))})
     if use_cache:
         cache.store("rna", key, _region_to_arrays(region))
         _MEMORY[key] = region
