@@ -428,14 +428,17 @@ def _hull_vertices(points: np.ndarray) -> np.ndarray:
 _CHUNK_ROWS = 1 << 16
 
 
-def _solve_tilts(camera: CameraSpec, pts: _PointsFromCentres, rows: np.ndarray, pan: np.ndarray,
+def _solve_tilts(camera: CameraSpec, pts: _PointsFromCentres, rows: np.ndarray | None, pan: np.ndarray,
                  bisections: int = _COLD_BISECTIONS, guess: np.ndarray | None = None,
                  halfwidth: np.ndarray | None = None, fallback: bool = True) -> tuple[np.ndarray, np.ndarray]:
-    """Best tilt and margin for centre ``rows[k]`` at pan ``pan[k]`` (chunked rows)."""
-    tilt, value = np.empty(len(rows)), np.empty(len(rows))
-    for start in range(0, len(rows), _CHUNK_ROWS):
+    """Best tilt and margin for centre ``rows[k]`` (k itself if ``rows`` is None) at pan
+    ``pan[k]``, in chunks of rows."""
+    n = len(pan)
+    tilt, value = np.empty(n), np.empty(n)
+    for start in range(0, n, _CHUNK_ROWS):
         part = slice(start, start + _CHUNK_ROWS)
-        problem = _TiltProblem(camera, pts.take(rows[part]), pan[part])
+        sub = pts.take(part if rows is None else rows[part])
+        problem = _TiltProblem(camera, sub, pan[part])
         tilt[part], value[part] = problem.solve(
             bisections, None if guess is None else guess[part],
             0.0 if halfwidth is None else halfwidth[part], fallback)
@@ -465,7 +468,7 @@ def _refine(camera: CameraSpec, pts: _PointsFromCentres, rows: np.ndarray, centr
     best_pan = np.where(better, centre + step, best_pan)
     best_tilt, best_val = np.where(better, t_r, best_tilt), np.where(better, v_r, best_val)
     frac = np.arange(1, split) / split                           # (S - 1,)
-    all_rows = np.tile(rows, 2 * (split - 1))
+    repeated = pts.take(np.tile(rows, 2 * (split - 1)))            # the same rows every round
     width = step
     for _ in range(rounds):
         # new pans, ordered from the left end to the right end: -(S-1) .. -1, 1 .. S-1
@@ -475,7 +478,7 @@ def _refine(camera: CameraSpec, pts: _PointsFromCentres, rows: np.ndarray, centr
         guess = t_c[None] + weights * (towards - t_c[None])        # (2S - 2, R)
         spread = weights * np.abs(towards - t_c[None]) + _WARM_HALFWIDTH
         pans = centre[None] + offsets[:, None]
-        tilts, values = _solve_tilts(camera, pts, all_rows, pans.ravel(), guess=guess.ravel(),
+        tilts, values = _solve_tilts(camera, repeated, None, pans.ravel(), guess=guess.ravel(),
                                      halfwidth=spread.ravel())
         tilts, values = tilts.reshape(-1, r), values.reshape(-1, r)
         # the full grid of 2S + 1 pans, with the known ends and middle
