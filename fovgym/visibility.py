@@ -425,7 +425,7 @@ def _hull_vertices(points: np.ndarray) -> np.ndarray:
     return points[np.sort(hull.vertices)]
 
 
-_CHUNK_ROWS = 1 << 16
+_CHUNK_ROWS = 16384             # rows per tilt problem: its arrays stay in cache
 
 
 def _solve_tilts(camera: CameraSpec, pts: _PointsFromCentres, rows: np.ndarray | None, pan: np.ndarray,
