@@ -30,9 +30,9 @@ batches; 62 per round, 3 rounds, for one centre). The pan search is not a proof 
 optimality; it is checked against a dense brute-force search (tests/test_visibility.py:
 within 0.5 px on 220 random cases).
 
-Speed (``fovgym bench geometry``, 10 points, 2-core machine): about 12,000 centres/s in
-large batches and ~3.5 ms CPU for one centre, against ~8,500 centres/s and ~31 ms before
-the certified tilt solve (see the README's benchmark table for the measured run).
+Speed (10 points, the shared 2-core project machine, side by side with the code before
+the certified tilt solve): 11,000-17,000 centres/s in large batches (wall / CPU) against
+6,000-9,000, and 3.5-4 ms for one centre against 29-48 ms (README, benchmark section).
 """
 
 from __future__ import annotations
