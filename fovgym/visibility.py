@@ -425,6 +425,7 @@ def _hull_vertices(points: np.ndarray) -> np.ndarray:
     return points[np.sort(hull.vertices)]
 
 
+_CENTRE_BLOCK = 1 << 16          # centres per block of a large best_view call
 _CHUNK_ROWS = 16384             # rows per tilt problem: its arrays stay in cache
 
 
@@ -528,6 +529,18 @@ def best_view(camera: CameraSpec, points: np.ndarray, centres: np.ndarray) -> Be
     if m == 0:
         empty = np.zeros(0)
         return BestView(empty, empty, empty, np.zeros(0, dtype=bool))
+    if m > _CENTRE_BLOCK:
+        # centres are independent: blocks bound the memory (exact_rna asks for up to 4M)
+        # (equal blocks: none is small enough to switch the pan refinement to another split)
+        blocks = np.array_split(np.arange(m), -(-m // _CENTRE_BLOCK))
+        parts = [_best_view(camera, points, centres[block]) for block in blocks]
+        return BestView(*(np.concatenate([getattr(b, f) for b in parts]) for f in ("pan", "tilt", "margin", "feasible")))
+    return _best_view(camera, points, centres)
+
+
+def _best_view(camera: CameraSpec, points: np.ndarray, centres: np.ndarray) -> BestView:
+    """best_view on checked input with at least one centre."""
+    m = centres.shape[0]
     pts = _PointsFromCentres(hull_vertices(points), centres)
     centre_pan = pts.mean_azimuth()
 
