@@ -43,7 +43,6 @@ from scipy.interpolate import RegularGridInterpolator
 from fovgym.rna import cache
 from fovgym.rna.region import RNARegion
 from fovgym.scenario import CameraSpec, Scenario, check_scenario
-from fovgym.camera import margins, project
 from fovgym.visibility import BEST_VIEW_VERSION, best_view, hull_vertices
 
 COARSE = 4
@@ -99,10 +98,25 @@ def _views_at(camera: CameraSpec, points: np.ndarray, xs: np.ndarray, ys: np.nda
 def _lower_bounds(camera: CameraSpec, points: np.ndarray, centres: np.ndarray,
                   poses: list[tuple[np.ndarray, np.ndarray]]) -> np.ndarray:
     """Largest margin (px) at ``centres`` over the given (pan, tilt) poses: a lower bound
-    on the best-view margin there (it is the margin of an actual view)."""
+    on the best-view margin there (it is the margin of an actual view).
+
+    The projection of camera.project, written out for the points' hull vertices (the
+    margins' extremes, see hull_vertices); a point behind the camera gives -1e6 px."""
+    rel = hull_vertices(points)[None, :, :] - centres[:, None, :]
+    x, y, z = rel[..., 0], rel[..., 1], rel[..., 2]
     best = np.full(len(centres), -np.inf)
     for pan, tilt in poses:
-        best = np.maximum(best, margins(camera, project(camera, points, centres, pan, tilt)).smallest())
+        cos_p, sin_p = np.cos(pan)[:, None], np.sin(pan)[:, None]
+        cos_t, sin_t = np.cos(tilt)[:, None], np.sin(tilt)[:, None]
+        ahead = x * cos_p + y * sin_p
+        depth = ahead * cos_t + z * sin_t
+        front = depth > 1e-9
+        depth = np.where(front, depth, 1.0)
+        u = camera.cx + camera.fx * (x * sin_p - y * cos_p) / depth
+        v = camera.cy + camera.fy * (ahead * sin_t - z * cos_t) / depth
+        margin = np.minimum(np.minimum(u.min(axis=1), camera.width - u.max(axis=1)),
+                            np.minimum(v.min(axis=1), camera.height - v.max(axis=1)))
+        best = np.maximum(best, np.where(front.all(axis=1), margin, -1.0e6))
     return best
 
 
