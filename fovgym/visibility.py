@@ -31,8 +31,8 @@ optimality; it is checked against a dense brute-force search (tests/test_visibil
 within 0.5 px on 220 random cases).
 
 Speed (10 points, the shared 2-core project machine, side by side with the code before
-the certified tilt solve): 11,000-17,000 centres/s in large batches (wall / CPU) against
-6,000-9,000, and 3.5-4 ms for one centre against 29-48 ms (README, benchmark section).
+the certified tilt solve): ~17,000 centres/s in large batches against ~8,900, and
+~3.3 ms for one centre against ~26 ms (README, benchmark section).
 """
 
 from __future__ import annotations
