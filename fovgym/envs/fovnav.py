@@ -361,7 +361,8 @@ class FovNavEnv(gym.Env):
               lost_view: bool = False) -> dict[str, Any]:
         """The info dict: pose (x m, y m, yaw rad), pan_tilt (world pan, tilt; rad), margins
         (left, right, top, bottom; px), visible_fraction, in_rna, cost, is_success, rewards,
-        why an episode ended (collision, out_of_workspace, lost_view) and the goal (x, y) m."""
+        why an episode ended (collision, out_of_workspace, lost_view), the goal (x, y) m and
+        camera_centre (the optical centre the margins were computed from, world m)."""
         return {
             "pose": np.array((state.x, state.y, state.yaw)),
             "pan_tilt": np.array((state.pan, state.tilt)),
@@ -375,6 +376,7 @@ class FovNavEnv(gym.Env):
             "out_of_workspace": bool(out_of_workspace),
             "lost_view": bool(lost_view),
             "goal": np.array(self.scenario.goal, dtype=np.float64),
+            "camera_centre": np.array(state.centre, dtype=np.float64),
         }
 
 

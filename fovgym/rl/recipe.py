@@ -34,6 +34,9 @@ class VecEnvKind(str, Enum):
     DUMMY = "dummy"
     """all envs in the training process, stepped in turn (SB3 DummyVecEnv): no
     inter-process traffic, and one policy call serves all envs; faster on 2 cores."""
+    NATIVE = "native"
+    """the native batched env (:mod:`fovgym.envs.vector`: numpy, no PyBullet) in this
+    process, through :class:`fovgym.rl.sb3_vec.NativeVecEnv`; evaluation stays in PyBullet."""
 
 
 @dataclass(frozen=True)
@@ -130,7 +133,7 @@ class TrainConfig:
     device: str = option("cpu", "torch device")
     torch_threads: int = option(1, "torch intra-op threads (0: torch's default)", lo=0)
     progress_bar: bool = option(True, "show SB3's progress bar")
-    vec_env: VecEnvKind = option(VecEnvKind.SUBPROC, "subproc or dummy")
+    vec_env: VecEnvKind = option(VecEnvKind.SUBPROC, "subproc, dummy or native")
     env: EnvSettings = option(factory=EnvSettings, doc="the env")
     ppo: PPOSettings = option(factory=PPOSettings, doc="PPO hyperparameters")
     normalize: NormalizeSettings = option(factory=NormalizeSettings, doc="VecNormalize")

@@ -32,34 +32,63 @@ class SeedCycle(gym.Wrapper):
         return self.env.reset(seed=seed, options=options)
 
 
-def make_env_fn(settings: EnvSettings, rank: int = 0, seeds: Sequence[int] | None = None) -> Callable[[], gym.Env]:
-    """A picklable factory of one monitored env (for the vec envs)."""
+def make_env_fn(settings: EnvSettings, rank: int = 0, seeds: Sequence[int] | None = None,
+                monitor: bool = True) -> Callable[[], gym.Env]:
+    """A picklable factory of one env (for the vec envs), with SB3's Monitor unless the vec
+    env has its own (``monitor=False``: VecMonitor)."""
     def build() -> gym.Env:
         import fovgym  # noqa: F401  (registers the envs in a spawned process)
         from stable_baselines3.common.monitor import Monitor
         env = gym.make(settings.id, **settings.make_kwargs())
-        env = Monitor(env, info_keywords=("is_success",))
+        if monitor:
+            env = Monitor(env, info_keywords=("is_success",))
         return SeedCycle(env, seeds) if seeds is not None else env
     return build
 
 
-def make_vec_env(cfg: TrainConfig, n_envs: int | None = None):
-    """Training vec env: ``cfg.vec_env`` for more than one env (SubprocVecEnv with spawn,
-    or DummyVecEnv), a DummyVecEnv for one; env i is seeded with ``cfg.seed + i``."""
+def _pybullet_vec_env(cfg: TrainConfig, n: int):
     from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
-    n = cfg.n_envs if n_envs is None else n_envs
     fns = [make_env_fn(cfg.env, i) for i in range(n)]
     subproc = n > 1 and cfg.vec_env is VecEnvKind.SUBPROC
-    venv = SubprocVecEnv(fns, start_method="spawn") if subproc else DummyVecEnv(fns)
+    return SubprocVecEnv(fns, start_method="spawn") if subproc else DummyVecEnv(fns)
+
+
+def _native_vec_env(cfg: TrainConfig, n: int):
+    """The batched env (same-step autoreset) as an SB3 VecEnv, with episode statistics."""
+    from stable_baselines3.common.vec_env import VecMonitor
+
+    import fovgym  # noqa: F401  (registers the ids)
+    from fovgym.rl.sb3_vec import NativeVecEnv
+    venv = gym.make_vec(cfg.env.id, num_envs=n, vectorization_mode="vector_entry_point",
+                        autoreset_mode="SameStep", **cfg.env.make_kwargs())
+    return VecMonitor(NativeVecEnv(venv), info_keywords=("is_success",))
+
+
+VEC_ENV_BUILDERS: dict[VecEnvKind, Callable[[TrainConfig, int], object]] = {
+    VecEnvKind.SUBPROC: _pybullet_vec_env,
+    VecEnvKind.DUMMY: _pybullet_vec_env,
+    VecEnvKind.NATIVE: _native_vec_env,
+}
+"""How each ``vec_env`` kind builds the training envs."""
+
+
+def make_vec_env(cfg: TrainConfig, n_envs: int | None = None):
+    """Training vec env of ``cfg.vec_env`` (SubprocVecEnv with spawn, DummyVecEnv, or the
+    native batched env; one PyBullet env always runs in a DummyVecEnv); env i is seeded
+    with ``cfg.seed + i``."""
+    n = cfg.n_envs if n_envs is None else n_envs
+    venv = VEC_ENV_BUILDERS[cfg.vec_env](cfg, n)
     venv.seed(cfg.seed)
     return venv
 
 
 def make_eval_env(cfg: TrainConfig):
-    """One env cycling through the held-out seeds, wrapped like the training env."""
-    from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
+    """One PyBullet env cycling through the held-out seeds (also for native training: the
+    evaluation is sim-to-sim), wrapped at least as deep as the training env, which SB3's
+    normalisation sync walks in step (VecNormalize, VecMonitor, the envs)."""
+    from stable_baselines3.common.vec_env import DummyVecEnv, VecMonitor, VecNormalize
     seeds = list(range(cfg.eval.seed, cfg.eval.seed + cfg.eval.episodes))
-    venv = DummyVecEnv([make_env_fn(cfg.env, 0, seeds)])
+    venv = VecMonitor(DummyVecEnv([make_env_fn(cfg.env, 0, seeds, monitor=False)]), info_keywords=("is_success",))
     return VecNormalize(venv, training=False, norm_obs=cfg.normalize.norm_obs, norm_reward=False,
                         clip_obs=cfg.normalize.clip_obs)
 
