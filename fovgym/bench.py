@@ -1,9 +1,11 @@
-"""Benchmarks (``fovgym bench geometry|rna|env``): medians measured side by side in one run.
+"""Benchmarks (``fovgym bench geometry|rna|env|vector``): medians measured side by side in one run.
 
 Run as ``fovgym bench geometry`` or ``python -m fovgym.bench geometry``. Targets from the
-issues: best_view >= 10,000 centres/s for 10 points; analytic_rna <= 5 ms; exact_rna at
-5 cm over 6 m x 8 m <= 2 s cold and <= 10 ms from the cache; FovNav-v0 >= 5x the steps/s
-of panda-gym's PandaReach-v3 without rendering, <= 250 MB RSS per env.
+issues: best_view >= 50,000 centres/s for 10 points and <= 1 ms for one centre; analytic_rna
+<= 5 ms; exact_rna at 5 cm on paper_sim <= 0.5 s cold and a fresh random layout (region and
+tracker field) <= 0.3 s; FovNav-v0 >= 5x the steps/s of panda-gym's PandaReach-v3 without
+rendering, <= 250 MB RSS per env; the native batched env >= 100,000 steps/s at 256 sub-envs
+and >= 20x the PyBullet env.
 """
 
 from __future__ import annotations
@@ -221,10 +223,79 @@ def bench_env() -> list[tuple[str, str]]:
     return rows
 
 
+VECTOR_SIZES = (1, 16, 64, 256)
+"""Sub-env counts of ``fovgym bench vector``."""
+
+
+def _native_steps_per_second(env_id: str, n_envs: int, steps: int = 200, repeats: int = 3,
+                             config: dict | None = None) -> float:
+    """Median total steps/s of the native batched env with ``n_envs`` sub-envs (random
+    actions drawn up front; finished sub-envs autoreset on the next step)."""
+    import gymnasium as gym
+
+    import fovgym  # noqa: F401  (registers the ids)
+    venv = gym.make_vec(env_id, num_envs=n_envs, vectorization_mode="vector_entry_point", config=config or {})
+    venv.reset(seed=0)
+    actions = np.random.default_rng(0).uniform(-1.0, 1.0, (steps, n_envs, venv.single_action_space.shape[0]))
+    rates = []
+    for _ in range(repeats + 1):                           # the first repeat warms up
+        start = time.perf_counter()
+        for a in actions:
+            venv.step(a)
+        rates.append(steps * n_envs / (time.perf_counter() - start))
+    venv.close()
+    return statistics.median(rates[1:])
+
+
+def _native_mb_per_sub_env(small: int = 16, large: int = 256) -> float:
+    """RSS growth per extra sub-env of the native env, MB: (RSS with ``large`` - RSS with
+    ``small`` sub-envs, each made, reset and stepped) / (large - small)."""
+    import gc
+
+    import gymnasium as gym
+
+    import fovgym  # noqa: F401
+
+    def grown(n: int) -> float:
+        gc.collect()
+        before = rss_mb()
+        venv = gym.make_vec("fovgym/FovNav-v0", num_envs=n, vectorization_mode="vector_entry_point")
+        venv.reset(seed=0)
+        for _ in range(20):
+            venv.step(venv.action_space.sample())
+        after = rss_mb()
+        venv.close()
+        del venv
+        return after - before
+
+    grown(small)                                           # warm caches (region, field, tables)
+    return (grown(large) - grown(small)) / (large - small)
+
+
+def bench_vector() -> list[tuple[str, str]]:
+    """The native batched env at N = 1, 16, 64, 256 sub-envs (random actions) beside the
+    single PyBullet env in the same run; random layouts at 256; memory per sub-env.
+    Targets (issue #11): >= 100,000 steps/s at 256 sub-envs and >= 20x the PyBullet env."""
+    single = _env_steps_per_second(_make_fovnav)
+    rows = [(f"FovNav-v0, PyBullet env, 1 process (median of {ENV_REPEATS})", f"{single:,.0f} steps/s")]
+    rates = {}
+    for n in VECTOR_SIZES:
+        rates[n] = _native_steps_per_second("fovgym/FovNav-v0", n)
+        rows.append((f"FovNav-v0 native batched env, {n} sub-envs", f"{rates[n]:,.0f} steps/s"))
+    big = VECTOR_SIZES[-1]
+    rows.append((f"native at {big} / PyBullet env (target >= 20x)", f"{rates[big] / single:.1f}x"))
+    rows.append((f"native at {big} against the 100,000 steps/s target", f"{rates[big] / 1e5:.0%}"))
+    random_rate = _native_steps_per_second("fovgym/FovNavRandom-v0", big, config={"layout": {"pool_size": 32}})
+    rows.append((f"FovNavRandom-v0 native, {big} sub-envs, 32-layout pool", f"{random_rate:,.0f} steps/s"))
+    rows.append(("memory per native sub-env (RSS growth 16 -> 256)", f"{_native_mb_per_sub_env() * 1024:.1f} KB"))
+    return rows
+
+
 BENCHES: dict[str, Callable[[], list[tuple[str, str]]]] = {
     "geometry": bench_geometry,
     "rna": bench_rna,
     "env": bench_env,
+    "vector": bench_vector,
 }
 
 

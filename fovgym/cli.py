@@ -103,7 +103,8 @@ def _region_arguments(p: argparse.ArgumentParser, name: str) -> None:
 
 
 def _bench_arguments(p: argparse.ArgumentParser, name: str) -> None:
-    p.add_argument("names", nargs="*", default=["geometry", "rna", "env"])
+    p.add_argument("names", nargs="*", default=["geometry", "rna", "env", "vector"],
+                   help="any of geometry, rna, env, vector (default: all)")
 
 
 def _rl_command(name: str) -> tuple[Callable[[argparse.Namespace], None], str,

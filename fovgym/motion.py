@@ -375,3 +375,67 @@ def optical_centre(x, y, mount_height: float, out: Array | None = None) -> Array
 def world_pan(yaw, pan_joint) -> Array:
     """World yaw of the optical axis psi = yaw + pan_joint, wrapped to (-pi, pi], rad."""
     return wrap_angle(np.add(yaw, pan_joint))
+
+
+# ------------------------------------------------------------------------ one robot, fast
+def _impulses_one(params: MotionParams, du_l: float, du_r: float) -> tuple[float, float]:
+    """:func:`_wheel_impulses` for one robot with Python floats (same solution, no arrays)."""
+    a = 1.0 / params.mass
+    c = (params.track / 2) ** 2 / params.yaw_inertia
+    d, o = a + c, a - c
+    det = d * d - o * o
+    lam0_l = (d * du_l - o * du_r) / det
+    lam0_r = (d * du_r - o * du_l) / det
+    bound = params.wheel_force * params.physics_dt
+    if abs(lam0_l) <= bound and abs(lam0_r) <= bound:
+        return lam0_l, lam0_r
+    best = (math.inf, lam0_l, lam0_r)
+    for fixed_left in (True, False):
+        f0, g0 = (lam0_l, lam0_r) if fixed_left else (lam0_r, lam0_l)
+        for side in (-bound, bound):
+            df = side - f0
+            g = min(max(g0 - (o / d) * df, -bound), bound)
+            dg = g - g0
+            cost = d * df * df + 2 * o * df * dg + d * dg * dg
+            if cost < best[0]:
+                best = (cost, side, g) if fixed_left else (cost, g, side)
+    return best[1], best[2]
+
+
+def predict_one(params: MotionParams, yaw: float, v: float, omega: float, v_cmd: float, omega_cmd: float
+                ) -> tuple[float, float, float]:
+    """One robot over the next control step under (v_cmd, omega_cmd), with Python floats
+    (~20 us, for per-step use in the PyBullet env): (dx, dy, dyaw), the world displacement of
+    the reference point (m) and the turn (rad) over the step. The same model as
+    :func:`step_base` (tested equal)."""
+    vc = min(max(v_cmd, -params.max_linear_speed), params.max_linear_speed)
+    oc = min(max(omega_cmd, -params.max_yaw_rate), params.max_yaw_rate)
+    half = params.track / 2
+    tl, tr = vc - oc * half, vc + oc * half
+    h = params.physics_dt
+    moment = params.base_mass * params.com_offset
+    kv, kw = moment / params.mass * h, moment / params.yaw_inertia * h
+    arc = params.integration == "arc"
+    offset = params.com_offset
+    x = y = 0.0
+    heading = yaw
+    for _ in range(params.substeps):
+        if kv:
+            dv = kv * omega * omega
+            omega -= kw * v * omega
+            v += dv
+        lam_l, lam_r = _impulses_one(params, tl - (v - omega * half), tr - (v + omega * half))
+        v += (lam_l + lam_r) / params.mass
+        omega += (lam_r - lam_l) * half / params.yaw_inertia
+        dth = omega * h
+        if arc:
+            chord = v * h * (math.sin(0.5 * dth) / (0.5 * dth) if abs(dth) >= _SMALL_TURN else 1.0 - dth * dth / 24.0)
+            x += chord * math.cos(heading + 0.5 * dth)
+            y += chord * math.sin(heading + 0.5 * dth)
+        else:
+            c0, s0 = math.cos(heading), math.sin(heading)
+            c1, s1 = math.cos(heading + dth), math.sin(heading + dth)
+            x += v * h * c0 + offset * (c0 - c1 - dth * s0)
+            y += v * h * s0 + offset * (s0 - s1 + dth * c0)
+        heading += dth
+    return x, y, heading - yaw

@@ -23,6 +23,7 @@ from typing import Any, Callable
 import numpy as np
 
 from fovgym import cache
+from fovgym.motion import MotionParams, predict_one
 from fovgym.scenario import CameraSpec, Scenario
 from fovgym.visibility import BEST_VIEW_VERSION, best_view
 from fovgym.angles import wrap_angle
@@ -112,7 +113,8 @@ class PanTiltTracker:
     """
 
     def __init__(self, camera: CameraSpec, points: np.ndarray, max_pan_speed: float, max_tilt_speed: float,
-                 *, refresh_distance: float = 0.005, view: ViewFunction | None = None):
+                 *, refresh_distance: float = 0.005, view: ViewFunction | None = None,
+                 motion: MotionParams | None = None):
         pts = np.array(points, dtype=np.float64, copy=True).reshape(-1, 3)
         if len(pts) == 0 or not np.all(np.isfinite(pts)):
             raise ValueError("points: expected at least one finite (x, y, z) feature point")
@@ -128,6 +130,8 @@ class PanTiltTracker:
         self.max_tilt_speed = float(max_tilt_speed)
         self.refresh_distance = float(refresh_distance)
         self._view = view
+        self.motion = motion
+        """The robot's motion model, for :meth:`step_rates` (None: feed the command forward)."""
         self._tilt_lo, self._tilt_hi = (float(t) for t in camera.tilt_limits)
         self._centre = np.zeros((1, 3))           # reused input buffer for best_view
         self._lead = np.array([0.0, 0.0, float(camera.mount_height)])   # reused by step_rates
@@ -138,12 +142,12 @@ class PanTiltTracker:
 
     @classmethod
     def for_scenario(cls, scenario: Scenario, max_pan_speed: float, max_tilt_speed: float,
-                     resolution: float = FIELD_RESOLUTION) -> "PanTiltTracker":
+                     resolution: float = FIELD_RESOLUTION, motion: MotionParams | None = None) -> "PanTiltTracker":
         """A tracker whose targets come from the scenario's cached :class:`BestViewField`
         (a few microseconds per call)."""
         field = BestViewField.for_scenario(scenario, resolution)
         return cls(scenario.camera, scenario.feature_points(), max_pan_speed, max_tilt_speed,
-                   refresh_distance=0.0, view=lambda c: field.target(c[0], c[1]))
+                   refresh_distance=0.0, view=lambda c: field.target(c[0], c[1]), motion=motion)
 
     def reset(self) -> None:
         """Forget the cached target (call when the layout or the robot jumps)."""
@@ -192,13 +196,25 @@ class PanTiltTracker:
 
     def step_rates(self, state: Any, v: float, omega: float, dt: float) -> tuple[float, float]:
         """(pan joint rate, tilt joint rate), rad/s, for the control step about to start from
-        ``state`` (x, y m; yaw rad; v m/s; pan, tilt_joint rad: a RobotState) under the base
-        command ``(v m/s, omega rad/s)``: aimed from the optical centre expected half-way
-        through the step (lead), with the commanded yaw rate fed forward. The one place the
-        env's tracker head and the planners' head commands are computed."""
-        heading = state.yaw + 0.5 * omega * dt
-        travel = 0.5 * (state.v + v) * dt
+        ``state`` (x, y m; yaw rad; v m/s; omega rad/s; pan, tilt_joint rad: a RobotState)
+        under the base command ``(v m/s, omega rad/s)``, aimed at the best view from the optical
+        centre expected at the end of the step, where the step's margins are measured (lead).
+        The one place the env's tracker head and the planners' head commands are computed.
+
+        With the robot's motion model (``motion``), the end pose is predicted by it
+        (:func:`fovgym.motion.predict_one`) and the pan joint rate cancels the base's predicted
+        turn exactly: from standstill the base turns far less than the commanded rate (its
+        wheels are torque-limited), so feeding the command forward overturned the head and
+        lost points on the first step. Without it, the base is assumed to reach the commanded
+        speed at once (the average of the current and commanded speed over the step) and the
+        commanded yaw rate is fed forward."""
         lead = self._lead
-        lead[0] = state.x + travel * math.cos(heading)
-        lead[1] = state.y + travel * math.sin(heading)
-        return self.rates(lead, state.pan, state.tilt_joint, omega, dt)
+        if self.motion is None:
+            heading = state.yaw + 0.5 * omega * dt
+            travel = 0.5 * (state.v + v) * dt
+            lead[0] = state.x + travel * math.cos(heading)
+            lead[1] = state.y + travel * math.sin(heading)
+            return self.rates(lead, state.pan, state.tilt_joint, omega, dt)
+        dx, dy, turn = predict_one(self.motion, state.yaw, state.v, state.omega, v, omega)
+        lead[0], lead[1] = state.x + dx, state.y + dy
+        return self.rates(lead, state.pan, state.tilt_joint, turn / dt, dt)

@@ -254,6 +254,14 @@ def variant_of(env: "str | EnvVariant") -> EnvVariant:
     return VARIANTS[env]
 
 
+def config_for(env_id: str, scenario: Any = None, overrides: Mapping[str, Any] | None = None) -> FovNavConfig:
+    """The checked config ``gym.make(env_id, scenario=scenario, config=overrides)`` would use
+    (``scenario="random"`` gives the other ids random layouts as well)."""
+    base = variant_of(env_id)
+    random_layout = base.random_layout or (isinstance(scenario, str) and scenario == "random")
+    return parse_config(overrides, variant=replace(base, random_layout=random_layout))
+
+
 def base_config(variant: "str | EnvVariant" = EnvVariant()) -> FovNavConfig:
     """The documented defaults of an env id (or of a variant)."""
     variant = variant_of(variant)

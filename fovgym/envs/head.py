@@ -14,6 +14,7 @@ from typing import TYPE_CHECKING, Sequence
 import numpy as np
 
 from fovgym.angles import wrap_angle
+from fovgym.motion import MotionParams
 from fovgym.scenario import Scenario
 from fovgym.sim.config import WorldConfig
 from fovgym.tracking import BestViewField, PanTiltTracker
@@ -73,7 +74,8 @@ class TrackerHead(HeadControl):
         field = layout_field(scenario, random_layout, pooled)
         self._tracker = PanTiltTracker(scenario.camera, scenario.feature_points(), world.max_pan_speed,
                                        world.max_tilt_speed, refresh_distance=0.0,
-                                       view=lambda c: field.target(c[0], c[1]))
+                                       view=lambda c: field.target(c[0], c[1]),
+                                       motion=MotionParams.from_world_config(world))
         self._centre[2] = scenario.camera.mount_height
 
     @property

@@ -100,6 +100,9 @@ class LayoutBank:
         self._pad = int(math.ceil(reach / self.grid_resolution)) + 2        # as fovgym.envs.raster.EgoRaster
         self.raster_width = nx + 2 * self._pad
         self.raster_flat = np.zeros((c, (ny + 2 * self._pad) * self.raster_width), dtype=np.uint8)
+        if self.raster_flat.size >= 2 ** 31:
+            raise ValueError(f"layout bank: {c} slots of {self.raster_flat.shape[1]} raster cells overflow int32 "
+                             "indices; lower layout.pool_size or num_envs")
         self.raster_table = offset_table(np.asarray(self.offsets, dtype=np.float64), self.grid_resolution,
                                           self.raster_width)
         fy, fx = field.tilt.shape
@@ -180,7 +183,8 @@ class LayoutBank:
         i = np.clip(np.round((x - self.grid_origin[0]) / self.grid_resolution).astype(np.int64), 0, nx)
         j = np.clip(np.round((y - self.grid_origin[1]) / self.grid_resolution).astype(np.int64), 0, ny)
         k = np.mod(np.round(yaw * (HEADING_BINS / (2.0 * math.pi))).astype(np.int64), HEADING_BINS)
-        base = slots * self.raster_flat.shape[1] + (j + p) * self.raster_width + (i + p)
-        index = self.raster_table[k] + base[:, None]
+        base = (slots * self.raster_flat.shape[1] + (j + p) * self.raster_width + (i + p)).astype(np.int32)
+        index = self.raster_table[k]                       # (N, cells * cells) int32, a fresh gather
+        index += base[:, None]
         out[...] = self.raster_flat.reshape(-1).take(index)
         return out

@@ -138,3 +138,55 @@ class RandomLayouts(LayoutSource):
     def draw(self, rng: np.random.Generator, config: FovNavConfig) -> tuple[Scenario, RNARegion]:
         self._layout = config.layout          # reset options may change the generator (not its workspace)
         return random_scenario(rng, config.layout, self.region_fn(config))
+
+
+def _prepare_one(job: tuple[FovNavConfig, int]) -> int:
+    """Compute (and store in the disk caches) pool layout ``index``'s region and tracker field."""
+    from fovgym.envs.head import layout_field
+    from fovgym.layouts import layout_scenario, pool_layout
+
+    config, index = job
+    settings = config.layout
+    scenario = layout_scenario(settings, pool_layout(settings, index), f"random-pool{settings.pool_seed}-{index}")
+    RegionFn(config.rna.method, config.rna.resolution, use_cache=True)(scenario)
+    layout_field(scenario, random_layout=True, pooled=True)
+    return index
+
+
+def prepare_pool(config: FovNavConfig, workers: int = 1, progress: bool = True) -> int:
+    """Build every layout of a random-layout pool up front (regions and best-view fields into
+    the disk cache), so that training does not compute them in the middle of rollouts.
+
+    Args:
+        config: an env config with a ``layout`` section and a ``pool_size``.
+        workers: processes (``spawn``) computing layouts in parallel; 1 computes them here.
+        progress: show a progress bar (tqdm, when installed).
+
+    Returns:
+        The number of layouts in the pool (0 when the config has no pool).
+    """
+    if config.layout is None or config.layout.pool_size is None:
+        return 0
+    jobs = [(config, i) for i in range(config.layout.pool_size)]
+    bar = None
+    if progress:
+        try:
+            from tqdm import tqdm
+            bar = tqdm(total=len(jobs), desc="layout pool", unit="layout")
+        except ImportError:
+            bar = None
+    if workers > 1:
+        import multiprocessing
+        from concurrent.futures import ProcessPoolExecutor
+        with ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn")) as pool:
+            for _ in pool.map(_prepare_one, jobs, chunksize=4):
+                if bar is not None:
+                    bar.update()
+    else:
+        for job in jobs:
+            _prepare_one(job)
+            if bar is not None:
+                bar.update()
+    if bar is not None:
+        bar.close()
+    return len(jobs)

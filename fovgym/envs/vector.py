@@ -197,9 +197,7 @@ class FovNavVectorEnv(VectorEnv):
         restart = self._needs_reset.copy() if self.autoreset_mode is AutoresetMode.NEXT_STEP else np.zeros(n, bool)
 
         v_cmd, omega_cmd = a[:, 0] * self._limits[0], a[:, 1] * self._limits[1]
-        pan_rate, tilt_rate = self._head_rates(a, v_cmd, omega_cmd)
-        step_base(self._motion, self._x, self._y, self._yaw, self._v, self._omega, v_cmd, omega_cmd,
-                  out=(self._x, self._y, self._yaw, self._v, self._omega))
+        pan_rate, tilt_rate = self._move_base(a, v_cmd, omega_cmd)
         self._pan_joint, self._tilt, _, _ = step_head(self._motion, self._pan_joint, self._tilt, pan_rate,
                                                       tilt_rate, self.camera.tilt_limits)
         self._elapsed += 1
@@ -297,23 +295,24 @@ class FovNavVectorEnv(VectorEnv):
         return new_obs, new_info
 
     # ------------------------------------------------------------------ batched parts
-    def _head_rates(self, a: np.ndarray, v_cmd: np.ndarray, omega_cmd: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """(pan joint rate, tilt joint rate), rad/s: the batched tracker (lead point half-way
-        through the step, commanded yaw rate fed forward, as
-        :meth:`fovgym.tracking.PanTiltTracker.step_rates`) or the agent's scaled actions."""
+    def _move_base(self, a: np.ndarray, v_cmd: np.ndarray, omega_cmd: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Advance the bases one control step (the motion model) and return the head's
+        (pan joint rate, tilt joint rate), rad/s: the agent's scaled actions, or the batched
+        tracker, as :meth:`fovgym.tracking.PanTiltTracker.step_rates` with the motion model:
+        aimed at the best view from the optical centre at the step's end, the base's turn over
+        the step cancelled exactly."""
+        state = (self._x, self._y, self._yaw, self._v, self._omega)
         if self._head_kind.action_dim == 4:
+            step_base(self._motion, *state, v_cmd, omega_cmd, out=state)
             return a[:, 2] * self._limits[2], a[:, 3] * self._limits[3]
-        dt = self._dt
-        heading = self._yaw + 0.5 * omega_cmd * dt
-        travel = 0.5 * (self._v + v_cmd) * dt
-        lead_x = self._x + travel * np.cos(heading)
-        lead_y = self._y + travel * np.sin(heading)
-        target_pan, target_tilt = self._bank.best_view(self._slot, lead_x, lead_y)
+        yaw0 = self._yaw.copy()
+        pan0 = wrap_angle(yaw0 + self._pan_joint)
+        step_base(self._motion, *state, v_cmd, omega_cmd, out=state)
+        target_pan, target_tilt = self._bank.best_view(self._slot, self._x, self._y)   # at the step's end
+        turn = wrap_angle(self._yaw - yaw0)
         lo, hi = self.camera.tilt_limits
-        target_tilt = np.clip(target_tilt, lo, hi)
-        pan = wrap_angle(self._yaw + self._pan_joint)
-        pan_rate = wrap_angle(wrap_angle(target_pan) - pan) / dt - omega_cmd
-        tilt_rate = (target_tilt - self._tilt) / dt
+        pan_rate = (wrap_angle(wrap_angle(target_pan) - pan0) - turn) / self._dt
+        tilt_rate = (np.clip(target_tilt, lo, hi) - self._tilt) / self._dt
         return (np.clip(pan_rate, -self._limits[2], self._limits[2]),
                 np.clip(tilt_rate, -self._limits[3], self._limits[3]))
 

@@ -30,6 +30,7 @@ from typing import Any, Callable, Mapping
 import numpy as np
 import shapely
 
+from fovgym.motion import MotionParams
 from fovgym.planners.follower import PurePursuit, PursuitSettings
 from fovgym.planners.path import FreeSpace, NoPathError, PathPlan, PathSettings
 from fovgym.rna.region import RNARegion
@@ -169,7 +170,8 @@ class EnvPlanner:
         scenario = self.env.scenario
         if self.commands_head and self._tracker_scenario is not scenario:
             limits = self._limits
-            self._tracker = PanTiltTracker.for_scenario(scenario, limits.max_pan_speed, limits.max_tilt_speed)
+            self._tracker = PanTiltTracker.for_scenario(scenario, limits.max_pan_speed, limits.max_tilt_speed,
+                                                        motion=MotionParams.from_world_config(limits))
             self._tracker_scenario = scenario
         if self._tracker is not None:
             self._tracker.reset()

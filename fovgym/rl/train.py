@@ -132,6 +132,21 @@ def _build_model(cfg: TrainConfig, venv, run_dir: Path):
                tensorboard_log=str(run_dir / "tb"), seed=cfg.seed, device=cfg.device, verbose=0)
 
 
+def prepare_layouts(cfg: TrainConfig, progress: bool | None = None) -> int:
+    """Build the recipe's random-layout pool before training (regions and tracker fields into
+    the disk cache, with a progress bar), so that rollouts never stall on a new layout.
+    Two worker processes for pools of 64 layouts or more (measured here: 16 layouts take
+    5.1 s in one process and 5.9 s with two, spawn costs ~2 s; 256 layouts ~80 s in one).
+    Returns the pool size (0 without a pool)."""
+    from fovgym.envs.config import config_for
+    from fovgym.envs.layout_source import prepare_pool
+
+    env_cfg = config_for(cfg.env.id, cfg.env.scenario, cfg.env.config)
+    pool = env_cfg.layout.pool_size if env_cfg.layout is not None else None
+    workers = 2 if pool is not None and pool >= 64 else 1
+    return prepare_pool(env_cfg, workers=workers, progress=cfg.progress_bar if progress is None else progress)
+
+
 def train(cfg: TrainConfig, run_dir: str | Path | None = None, resume: bool = False,
           command: str | None = None) -> TrainResult:
     """Train (or, with ``resume``, continue) the run in ``run_dir``; see the module doc.
@@ -159,6 +174,7 @@ def train(cfg: TrainConfig, run_dir: str | Path | None = None, resume: bool = Fa
     if cfg.torch_threads > 0:
         import torch
         torch.set_num_threads(cfg.torch_threads)
+    prepare_layouts(cfg)
     venv = make_vec_env(cfg)
     eval_env = make_eval_env(cfg) if cfg.eval.freq > 0 else None
     try:

@@ -336,3 +336,18 @@ def test_the_model_loads_without_pybullet():
             "print('pybullet' in sys.modules)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "False"
+
+
+def test_predict_one_is_step_base_for_one_robot():
+    """The float fast path the PyBullet env's tracker uses per step equals the batched model."""
+    from fovgym.motion import predict_one
+
+    params = mo.MotionParams.from_world_config(WorldConfig(physics_hz=60, control_hz=10))
+    rng = np.random.default_rng(0)
+    for _ in range(200):
+        yaw, v, om, vc, oc = rng.uniform(-3, 3), rng.uniform(-1, 1), rng.uniform(-1.5, 1.5), \
+            rng.uniform(-1.3, 1.3), rng.uniform(-2, 2)
+        dx, dy, turn = predict_one(params, yaw, v, om, vc, oc)
+        x, y, yaw1, _, _ = mo.step_base(params, [0.0], [0.0], [yaw], [v], [om], [vc], [oc])
+        assert abs(dx - x[0]) < 1e-12 and abs(dy - y[0]) < 1e-12
+        assert abs(math.remainder(yaw + turn - yaw1[0], 2 * math.pi)) < 1e-12
