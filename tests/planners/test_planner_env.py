@@ -3,6 +3,8 @@ does not; plans stay out of the inflated RNA; episodes are detected; errors are 
 
 from __future__ import annotations
 
+import math
+
 import gymnasium as gym
 import numpy as np
 import pytest
@@ -140,3 +142,40 @@ def test_rna_planner_drives_the_head_in_the_pan_tilt_env():
         assert ep["margins"].min() > 0
     finally:
         env.close()
+
+
+def _smallest_margins(env, planner, seeds) -> dict[int, float]:
+    """Smallest pixel margin over every step of each seed's episode, first step included."""
+    out = {}
+    for seed in seeds:
+        obs, info = env.reset(seed=seed)
+        planner.reset()
+        smallest = math.inf
+        while True:
+            obs, _, terminated, truncated, info = env.step(planner.act(obs))
+            smallest = min(smallest, float(info["margins"].min()))
+            if terminated or truncated:
+                break
+        out[seed] = smallest
+    return out
+
+
+@pytest.mark.parametrize("scenario", fovgym.shipped_scenarios())
+def test_rna_planner_keeps_every_margin_positive_from_the_first_step(scenario):
+    env = gym.make("fovgym/FovNav-v0", scenario=scenario, config={"rna": {"resolution": 0.1}})
+    try:
+        smallest = _smallest_margins(env, RNAPlanner(env.unwrapped), range(3))
+    finally:
+        env.close()
+    assert min(smallest.values()) >= 0.0, smallest
+
+
+def test_rna_planner_keeps_every_margin_positive_on_the_random_test_seeds():
+    """The 100 random-layout test seeds of the README's tables (10000-10099), every step."""
+    env = gym.make("fovgym/FovNavRandom-v0")
+    try:
+        smallest = _smallest_margins(env, RNAPlanner(env.unwrapped), range(10_000, 10_100))
+    finally:
+        env.close()
+    below = {seed: round(m, 1) for seed, m in smallest.items() if m < 0}
+    assert not below, f"steps below 0 px: {below}"
