@@ -423,7 +423,7 @@ def random_scenario(rng: np.random.Generator, settings: LayoutSettings | None = 
         rng: the only source of randomness (same generator state -> same scenario).
         settings: the generator settings (defaults: :class:`LayoutSettings()`).
         region_fn: scenario -> RNARegion; default the exact region at
-            ``settings.resolution`` (about 0.4 s per fresh 6 m x 6 m layout at 0.1 m;
+            ``settings.resolution`` (about 0.2 s per fresh 6 m x 6 m layout at 0.1 m;
             ``analytic_rna`` takes about 2 ms). With a pool, regions are kept in memory
             per (settings, pool index, region_fn) and the default exact region also goes
             to exact_rna's disk cache; without a pool it is not cached anywhere.

@@ -148,9 +148,10 @@ class WorldSettings:
     """Simulation rates.
 
     physics_hz defaults to 60, not PyBullet's usual 240, for speed: one 0.1 s control step
-    of the world costs ~175 us at 60 Hz against ~400 us at 240 Hz (the sim benchmark; on
-    a loaded 2-core machine 280 vs 1210 us), and the world step is the largest part of an
-    env step. Set 240 where accuracy matters more than speed.
+    of the world costs ~150 us at 60 Hz with the 20 solver iterations the robot needs there
+    (docs/motion_model.md) against ~400 us at 240 Hz, and the world step is the largest part
+    of an env step. The PyBullet robot stays within 2 cm of the batched motion model over 200
+    steps at 60 Hz (0.2 cm at 240 Hz). Set 240 where accuracy matters more than speed.
     """
 
     physics_hz: int = option(60, "Hz, physics rate (a multiple of control_hz)", lo=1, hi=2000)

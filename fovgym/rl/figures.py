@@ -86,3 +86,46 @@ def margins_figure(episodes: Sequence[Episode], path: Path, width: int, height: 
     fig.tight_layout()
     return save_figure(fig, path)
 
+
+
+def training_time_figure(runs: dict[str, Path], path: Path, title: str = "") -> Path:
+    """Validation success and steps in view against wall-clock time since each run started,
+    one line per run {label: run directory}.
+
+    Reads each run's ``pick/pick.json`` (every checkpoint evaluated on the same validation
+    seeds, :mod:`fovgym.rl.pick`) and the checkpoints' manifests (their write time); a run's
+    start is when its ``config.yaml`` was written (the first thing training does).
+    """
+    import json
+
+    import matplotlib.pyplot as plt
+
+    from fovgym.plots import policy_colour, save_figure
+    from fovgym.rl.checkpoints import CHECKPOINTS, CONFIG_FILE
+
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2), dpi=110)
+    for label, run in runs.items():
+        run = Path(run)
+        rows = json.loads((run / "pick" / "pick.json").read_text())["rows"]
+        start = (run / CONFIG_FILE).stat().st_mtime
+        points = []
+        for row in rows:
+            manifest = run / CHECKPOINTS / f"step_{int(row['num_timesteps']):010d}.json"
+            written = json.loads(manifest.read_text())["time"]
+            points.append(((written - start) / 60.0, row["success_rate"], row["in_view_fraction"]))
+        points.sort()
+        minutes, success, in_view = (np.array(c) for c in zip(*points))
+        colour = policy_colour(label)
+        axes[0].plot(minutes, 100 * success, "o-", color=colour, ms=3, label=label)
+        axes[1].plot(minutes, 100 * in_view, "o-", color=colour, ms=3, label=label)
+    axes[0].set_ylabel("validation success (%)")
+    axes[1].set_ylabel("validation steps with every point in view (%)")
+    for ax in axes:
+        ax.set_xlabel("wall-clock time since the run started (min)")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8, loc="lower right")
+    axes[1].set_ylim(90, 100.5)
+    if title:
+        fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    return save_figure(fig, path)
