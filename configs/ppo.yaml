@@ -6,12 +6,14 @@
 # env.id: fovgym/FovNav-v0 and env.scenario: paper_sim (and drop env.config.layout).
 name: ppo_random
 seed: 0
-total_timesteps: 1500000    # env steps over all envs: 23 min (~1,070 steps/s) for two 32-layout runs
-                            # side by side on the 2-core project machine; the shipped 256-layout
-                            # runs took 40 min sharing it with evaluations as well
-n_envs: 4
-vec_env: dummy              # 4 envs in this process: 1,500 steps/s on the 2-core project
-                            # machine, against 940 with one env (subproc pays per-step IPC)
+total_timesteps: 1500000    # env steps over all envs: 8.2 min of training (3,070 steps/s) on the
+                            # native env, plus ~50 s to build the 256-layout pool, on the 2-core
+                            # project machine shared with other jobs; the PyBullet way
+                            # (--set vec_env=dummy --set n_envs=4 --set ppo.n_steps=512
+                            # --set ppo.batch_size=256) took 23-40 min
+n_envs: 32
+vec_env: native             # the batched numpy env (fovgym/envs/vector.py); evaluation runs in
+                            # the PyBullet env (sim-to-sim)
 checkpoint_freq: 100000     # env steps
 device: cpu
 torch_threads: 1            # small MLPs: more threads only contend with the env
@@ -32,8 +34,8 @@ env:
                             # layouts generalise better to unseen ones; ~3.5 MB each in memory
 ppo:
   learning_rate: 0.0003
-  n_steps: 512              # per env (2,048 per update)
-  batch_size: 256
+  n_steps: 128              # per env (4,096 per update)
+  batch_size: 1024
   n_epochs: 10
   gamma: 0.99
   gae_lambda: 0.95

@@ -65,13 +65,13 @@ from __future__ import annotations
 import math
 import time
 
-import contourpy
 import numpy as np
 import shapely
 
 from typing import NamedTuple
 
 from fovgym.rna.analytic import _clean, analytic_rna
+from fovgym.rna.contours import filled_polygons
 from fovgym.rna.region import RNARegion
 from fovgym.scenario import CameraSpec, Scenario, check_scenario
 from fovgym.visibility import hull_vertices
@@ -308,12 +308,5 @@ def _cells_polygon(kept: list[tuple[np.ndarray, float]], origin: tuple[float, fl
             nodes[1 + dj:ny + 1 + dj, 1 + di:nx + 1 + di] = np.maximum(nodes[1 + dj:ny + 1 + dj, 1 + di:nx + 1 + di], grid)
     xs = origin[0] + min_cell * (np.arange(nx + 3) - 1)
     ys = origin[1] + min_cell * (np.arange(ny + 3) - 1)
-    gen = contourpy.contour_generator(xs, ys, nodes, name="serial", fill_type=contourpy.FillType.OuterOffset)
-    points_list, offsets_list = gen.filled(0.5, 2.0)
-    polygons = []
-    for pts, offsets in zip(points_list, offsets_list):
-        rings = [pts[offsets[k]:offsets[k + 1]] for k in range(len(offsets) - 1)]
-        rings = [r for r in rings if len(r) >= 4]
-        if rings:
-            polygons.append(shapely.Polygon(rings[0], rings[1:]))
+    polygons = filled_polygons(xs, ys, nodes, 0.5, 2.0)
     return shapely.union_all(polygons) if len(polygons) > 1 else (polygons[0] if polygons else shapely.Polygon())

@@ -34,13 +34,13 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass, replace
 
-import contourpy
 import numpy as np
 import shapely
 from scipy import ndimage
 from scipy.interpolate import RegularGridInterpolator
 
 from fovgym import cache
+from fovgym.rna.contours import filled_polygons
 from fovgym.rna.region import RNARegion
 from fovgym.scenario import CameraSpec, Scenario, check_scenario
 from fovgym.visibility import BEST_VIEW_VERSION, best_view, hull_vertices
@@ -261,15 +261,7 @@ def negative_region(field: MarginField) -> shapely.Geometry:
     if not np.any(value < 0):
         return shapely.Polygon()
     low = float(value.min()) - 1.0
-    gen = contourpy.contour_generator(field.xs, field.ys, value, name="serial",
-                                      fill_type=contourpy.FillType.OuterOffset)
-    points_list, offsets_list = gen.filled(low, 0.0)
-    polygons = []
-    for pts, offsets in zip(points_list, offsets_list):
-        rings = [pts[offsets[k]:offsets[k + 1]] for k in range(len(offsets) - 1)]
-        rings = [r for r in rings if len(r) >= 4]
-        if rings:
-            polygons.append(shapely.Polygon(rings[0], rings[1:]))
+    polygons = filled_polygons(field.xs, field.ys, value, low, 0.0)
     geom = shapely.make_valid(shapely.union_all(polygons)) if polygons else shapely.Polygon()
     return _polygonal(geom)
 
