@@ -1,4 +1,4 @@
-"""Command lines of the RL library: ``fovgym train|eval`` and the scripts in ``agents/``
+"""Command lines of the RL library: ``fovgym train|eval|pick|ship|study|report`` and the scripts in ``agents/``
 (train_ppo, evaluate, pick_checkpoint, ship_policy) share these parsers and runners.
 
 Each command is a :class:`Command`: its help, how it adds its arguments and how it runs
@@ -157,11 +157,66 @@ def run_ship(args: argparse.Namespace, prog: str = "fovgym ship"):
     return info
 
 
+# ---------------------------------------------------------------------------- study, report
+def add_study_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--config", default="study",
+                        help="study config: a shipped name (study) or a YAML path (default study)")
+    parser.add_argument("--study-dir", default=None, help="study directory (default runs/study/<name>)")
+    parser.add_argument("--resume", metavar="STUDY_DIR", default=None,
+                        help="restore the study in STUDY_DIR after a stop (finished trials are not rerun)")
+    parser.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
+                        help="override a study key, e.g. seeds=[0,1] (repeatable)")
+    parser.add_argument("--address", default=None,
+                        help="Ray cluster address (HEAD:6379 or auto; default: a local Ray instance)")
+    parser.add_argument("--num-cpus", type=int, default=None, help="CPUs of the local Ray instance (default all)")
+    parser.add_argument("--verbose", type=int, default=1, help="Ray Tune verbosity 0-3 (default 1)")
+
+
+def run_study_command(args: argparse.Namespace, prog: str = "fovgym study"):
+    from fovgym.rl.report import make_report
+    from fovgym.rl.study import load_study, read_study_dir, run_study
+
+    if args.resume is not None:
+        study = read_study_dir(args.resume)
+        if args.overrides:
+            raise ConfigError("--set", "", "a resumed study keeps its own study.yaml; --set applies to new studies")
+        result = run_study(study, args.resume, resume=True, address=args.address, num_cpus=args.num_cpus,
+                           verbose=args.verbose)
+    else:
+        result = run_study(load_study(args.config, args.overrides), args.study_dir, address=args.address,
+                           num_cpus=args.num_cpus, verbose=args.verbose)
+    status = result.status
+    print(f"{result.study_dir}: {status['finished']}/{status['total']} trials finished "
+          f"({result.wall_time_s:.1f} s, Ray start {result.ray_init_s:.1f} s)")
+    for error in result.errors:
+        print(f"trial error: {error}", file=sys.stderr)
+    report = make_report(result.study_dir)
+    print(f"wrote {', '.join(str(p) for p in report.outputs.values())}")
+    return result
+
+
+def add_report_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("study_dir", type=Path, help="study directory (holds study.yaml, trials/)")
+    parser.add_argument("--no-figure", action="store_true", help="skip the performance-profile figure")
+
+
+def run_report(args: argparse.Namespace, prog: str = "fovgym report"):
+    from fovgym.rl.report import make_report
+
+    report = make_report(args.study_dir, figure=not args.no_figure)
+    print(report.markdown, end="")
+    print(f"wrote {', '.join(str(p) for p in report.outputs.values())}")
+    return report
+
+
 COMMANDS: dict[str, Command] = {
     "train": Command("train PPO on a recipe (default: the shipped configs/ppo.yaml)", add_train_arguments, run_train),
     "eval": Command("evaluate policies and planners on the same seeds", add_eval_arguments, run_eval),
     "pick": Command("pick a run's checkpoint on validation seeds", add_pick_arguments, run_pick),
     "ship": Command("copy a trained policy into fovgym/policies/", add_ship_arguments, run_ship),
+    "study": Command("variants x training seeds as Ray Tune trials (needs the [ray] extra)",
+                     add_study_arguments, run_study_command),
+    "report": Command("interval estimates and performance profiles of a study", add_report_arguments, run_report),
 }
 
 

@@ -1,0 +1,45 @@
+# The README's learned-vs-planned study (fovgym study --config study): the shipped recipe
+# (configs/ppo.yaml) and its ablation without the RNA channel, each trained with seeds 0-4
+# as Ray Tune trials (one CPU each), every final model evaluated on the validation set (the
+# shipped-seed pick: median, not best), the test seeds, unseen layouts and paper_sim; the
+# planners beside them. Then fovgym report runs/study/fovnav_study.
+# Cost: 10 runs x 1.5M steps. One run took ~23-40 min with two sharing the 2-core project
+# machine (~620-1,100 steps/s each), so the grid is ~2.5-3.5 h there with 2 trials at a time,
+# plus ~3 min of evaluation per trial (4 x 100-120 episodes); on a cluster with 10 free
+# cores it is one run's time (~25 min). A tiny end-to-end check (minutes):
+#   fovgym study --config study --study-dir runs/study/tiny --set seeds=[0,1] \
+#     --set 'overrides=[total_timesteps=2048, checkpoint_freq=1024, eval.freq=0, n_envs=2,
+#            ppo.n_steps=256, env.config.layout.pool_size=4]' \
+#     --set evaluation.validation.seeds=20000-20001 --set evaluation.sets.test.seeds=10000-10001 ...
+# Every key is checked (an unknown key is an error naming its path).
+name: fovnav_study
+recipe: ppo                 # base recipe: shipped name or YAML path
+overrides: []               # key.path=value applied to every variant before its own
+variants:                   # name -> overrides of the recipe
+  ppo_random: []
+  ppo_random_no_rna: [env.config.observation.rna=none]
+seeds: [0, 1, 2, 3, 4]      # training seeds (the recipe's seed key)
+cpus_per_trial: 1           # Ray CPUs per trial (the recipe's 4 envs run in one process)
+max_failures: 2             # retries of a failed trial (each continues from its checkpoint)
+max_concurrent: 0           # 0: as many trials as the CPUs allow
+evaluation:                 # each trial's final model; seeds like 10000-10099 or 1,2,3
+  validation:               # picks the shipped seed only (32 layouts no run trains on)
+    scenario: random
+    seeds: 20000-20099
+    env_config: {layout: {pool_seed: 2}}
+  sets:                     # the reported sets
+    test:                   # new starts and goals on the env's default 32 layouts
+      scenario: random
+      seeds: 10000-10099
+    unseen:                 # 32 layouts no run trained or validated on
+      scenario: random
+      seeds: 10000-10099
+      env_config: {layout: {pool_seed: 1}}
+    paper_sim:              # the paper's layout, never trained on
+      scenario: paper_sim
+      seeds: 10000-10019
+  baselines: [rna_planner, straight]   # evaluated once per set
+report:
+  comparisons: [[ppo_random, ppo_random_no_rna]]   # P(variant > other) per metric
+  confidence: 0.95
+  resamples: 2000
