@@ -13,6 +13,7 @@ Study directory (``--study-dir``, default ``runs/study/<name>``)::
     recipes/<variant>.yaml           each variant's full training config (without the seed)
     trials/<variant>/seed_<k>/       a fovgym run directory (config.yaml, checkpoints/, ...)
         eval/<set>/summary.json      the evaluation of its final model on each set
+        worker.json                  host and pid of the process running it (each start)
         trial.json                   written last: the trial's metrics (a finished trial)
     baselines/<set>/summary.json     the planners (rna_planner, straight) on each set
     tune/                            Ray Tune's experiment state (what --resume restores)
@@ -33,7 +34,9 @@ on a filesystem every node sees, and fovgym must be installed on every node.
 from __future__ import annotations
 
 import json
+import os
 import shutil
+import socket
 import statistics
 import time
 from dataclasses import dataclass, field
@@ -53,6 +56,7 @@ DEFAULT_STUDY = "study"
 DEFAULT_STUDIES = Path("runs") / "study"
 STUDY_FILE = "study.yaml"
 TRIAL_FILE = "trial.json"
+WORKER_FILE = "worker.json"
 TUNE_NAME = "tune"
 VALIDATION = "validation"
 """Name of the validation set (the shipped-seed pick uses it, the report does not)."""
@@ -324,13 +328,15 @@ def run_trial_dir(study: StudyConfig, variant: str, seed: int, study_dir: Path) 
     resume = latest_checkpoint(run) is not None
     if not resume and (run / CONFIG_FILE).exists():
         shutil.rmtree(run)          # killed before its first checkpoint: nothing to keep
+    worker = {"host": socket.gethostname(), "pid": os.getpid(), "started": time.time(), "resume": resume}
+    write_json_atomic(run / WORKER_FILE, worker)     # where the trial runs now (provenance, tests)
     trained = train(cfg, run, resume=resume, command=f"fovgym study: {variant} seed {seed}")
     sets = {VALIDATION: study.evaluation.validation, **study.evaluation.sets}
     metrics = {}
     for name, ev in sets.items():
         rows = _evaluate_set([f"{variant}={run}"], ev, run / "eval" / name, cfg.env.id)
         metrics[name] = {k: v for k, v in rows[0].items() if k != "policy"}
-    result = {"variant": variant, "seed": seed, "num_timesteps": trained.num_timesteps,
+    result = {"variant": variant, "seed": seed, "num_timesteps": trained.num_timesteps, "worker": worker,
               "resumed_from": trained.resumed_from, "train_steps_per_s": round(trained.steps_per_s, 1),
               "wall_time_s": round(time.perf_counter() - t0, 2), "metrics": metrics}
     write_json_atomic(run / TRIAL_FILE, result)
