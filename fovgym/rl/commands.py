@@ -61,12 +61,16 @@ def add_train_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--seed", type=int, default=None, help="override seed")
     parser.add_argument("--n-envs", type=int, default=None, help="override n_envs")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
+    parser.add_argument("--engine", choices=("sb3", "rllib"), default=None,
+                        help="training library (default: the recipe's engine, sb3); rllib needs the [ray] extra")
+    parser.add_argument("--address", default=None,
+                        help="engine rllib: Ray cluster address (HEAD:6379 or auto; default a local Ray instance)")
 
 
 def run_train(args: argparse.Namespace, prog: str = "fovgym train"):
     """Train as the command line says (``--resume`` reads the run's own config.yaml)."""
     from fovgym.rl.checkpoints import CONFIG_FILE
-    from fovgym.rl.recipe import load_recipe
+    from fovgym.rl.recipe import EngineKind, load_recipe
     from fovgym.rl.train import train
 
     overrides = list(args.overrides)
@@ -75,14 +79,21 @@ def run_train(args: argparse.Namespace, prog: str = "fovgym train"):
             overrides.append(f"{key}={value}")
     if args.no_progress:
         overrides.append("progress_bar=false")
+    if getattr(args, "engine", None) is not None:
+        overrides.append(f"engine={args.engine}")
     command = command_line(prog)
     if args.resume is not None:
         run_dir = Path(args.resume)
         if not (run_dir / CONFIG_FILE).is_file():
             raise FileNotFoundError(f"--resume {run_dir}: no {CONFIG_FILE} (is it a training run directory?)")
-        result = train(load_recipe(run_dir / CONFIG_FILE, overrides), run_dir, resume=True, command=command)
+        cfg, run_dir, resume = load_recipe(run_dir / CONFIG_FILE, overrides), run_dir, True
     else:
-        result = train(load_recipe(args.config, overrides), args.run_dir, command=command)
+        cfg, run_dir, resume = load_recipe(args.config, overrides), args.run_dir, False
+    if cfg.engine is EngineKind.RLLIB:
+        from fovgym.rl.rllib_train import train_rllib
+        result = train_rllib(cfg, run_dir, resume=resume, command=command, address=getattr(args, "address", None))
+    else:
+        result = train(cfg, run_dir, resume=resume, command=command)
     print(f"{result.run_dir}: {result.num_timesteps} steps ({result.steps_this_run} in this run, "
           f"{result.wall_time_s:.1f} s, {result.steps_per_s:.0f} steps/s)"
           + (f", resumed from {result.resumed_from}" if result.resumed_from is not None else ""))

@@ -4,6 +4,8 @@ runs/ppo/<run>`` (or ``python agents/evaluate.py ...``).
 A policy is named by a spec:
 
 - ``rna_planner`` or ``straight``: the planners of :mod:`fovgym.planners`;
+- an RLlib run directory (``fovgym train --engine rllib``; its newest complete
+  checkpoint, :class:`fovgym.rl.rllib_train.RLlibPolicy`; needs the ``[ray]`` extra);
 - a PPO run directory (its ``final_model.zip`` + ``vecnormalize.pkl``, or its newest
   complete checkpoint, and its ``config.yaml``) or a model zip (stats and env config found
   next to it, see :func:`fovgym.rl.policy.find_policy_files`);
@@ -49,7 +51,7 @@ from fovgym.errors import ConfigError
 from fovgym.planners import PLANNERS, RNAPlanner
 from fovgym.rl.episode import Episode, reference_lengths, run_episode
 from fovgym.rl.figures import layouts_trajectory_figure, margins_figure, trajectory_figure
-from fovgym.rl.policy import SHIPPED, Policy, PPOPolicy, PolicyFiles, find_policy_files, shipped_policies
+from fovgym.rl.policy import SHIPPED, Policy, PPOPolicy, PolicyFiles, find_policy_files, is_rllib_run, shipped_policies
 from fovgym.rl.summary import summarise, write_outputs
 from fovgym.video import write_gif
 
@@ -85,6 +87,18 @@ def _ppo_spec(label: str, spec: str, files: PolicyFiles) -> PolicySpec:
     return PolicySpec(label, spec, env_id=env.get("id") if env else None, observation=observation, build=build)
 
 
+def _rllib_spec(label: str, spec: str, path: Path) -> PolicySpec:
+    from fovgym.rl.rllib_train import RLlibPolicy
+    policy = RLlibPolicy(path)
+    env = policy.env
+    observation = dict(env.get("config", {}).get("observation", {})) if env else None
+
+    def build(e: gym.Env) -> Policy:
+        policy.check_env(e)
+        return policy
+    return PolicySpec(label, spec, env_id=env.get("id") if env else None, observation=observation, build=build)
+
+
 def parse_policy(text: str, planner_kwargs: Mapping[str, Any] | None = None) -> PolicySpec:
     """A :class:`PolicySpec` from ``[label=]spec`` (see the module doc)."""
     label, sep, spec = text.partition("=")
@@ -99,6 +113,8 @@ def parse_policy(text: str, planner_kwargs: Mapping[str, Any] | None = None) -> 
             raise FileNotFoundError(f"{spec}: no such shipped policy in {SHIPPED} (have: {names or 'none'})")
         return _ppo_spec(label or f"ppo:{name}", spec, find_policy_files(SHIPPED / f"{name}.zip"))
     path = Path(spec)
+    if path.exists() and is_rllib_run(path):
+        return _rllib_spec(label or f"rllib:{path.name}", spec, path)
     if path.exists():
         files = find_policy_files(path)
         default = f"ppo:{path.name if path.is_dir() else path.stem}"

@@ -120,6 +120,19 @@ class PPOPolicy:
         return np.asarray(action, dtype=np.float32)
 
 
+def is_rllib_run(path: "str | Path") -> bool:
+    """Whether ``path`` is a run directory of ``fovgym train --engine rllib`` (its
+    ``config.yaml`` says ``engine: rllib``); such a run is loaded by
+    :class:`fovgym.rl.rllib_train.RLlibPolicy` (the ``[ray]`` extra)."""
+    config = Path(path) / CONFIG_FILE
+    if not Path(path).is_dir() or not config.is_file():
+        return False
+    try:
+        return (yaml.safe_load(config.read_text()) or {}).get("engine") == "rllib"
+    except yaml.YAMLError:
+        return False
+
+
 def shipped_policies() -> list[str]:
     """Names of the policies in ``fovgym/policies/`` (``<name>.zip``)."""
     return sorted(p.stem for p in SHIPPED.glob("*.zip")) if SHIPPED.is_dir() else []

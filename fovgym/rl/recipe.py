@@ -36,6 +36,42 @@ class VecEnvKind(str, Enum):
     inter-process traffic, and one policy call serves all envs; faster on 2 cores."""
 
 
+class EngineKind(str, Enum):
+    """Which library trains (``fovgym train --engine``)."""
+
+    SB3 = "sb3"
+    """Stable-Baselines3 PPO in this process (:mod:`fovgym.rl.train`)."""
+    RLLIB = "rllib"
+    """RLlib PPO on Ray, env runners as Ray actors on one machine or a cluster
+    (:mod:`fovgym.rl.rllib_train`, the ``[ray]`` extra)."""
+
+
+@dataclass(frozen=True)
+class RLlibSettings:
+    """RLlib settings of ``engine: rllib`` (the PPO hyperparameters come from ``ppo``).
+
+    Attributes:
+        num_env_runners: Ray actors that sample (0: sample in the driver).
+        num_envs_per_env_runner: envs stepped in turn inside each env runner.
+        cpus_per_env_runner: CPUs Ray reserves per env runner.
+        train_batch_size: env steps per training iteration (over all env runners).
+        normalize_obs: a running mean/std filter after the flattening (like SB3's VecNormalize
+            on observations; rewards are not normalised).
+        restart_failed_env_runners: restart an env runner that crashed and go on sampling.
+        max_num_env_runner_restarts: restarts allowed over the run.
+        sample_timeout_s: how long an iteration waits for samples, s.
+    """
+
+    num_env_runners: int = option(2, "env runner actors (0: sample in the driver)", lo=0)
+    num_envs_per_env_runner: int = option(1, "envs per env runner", lo=1)
+    cpus_per_env_runner: float = option(1.0, "CPUs per env runner", lo=0.0)
+    train_batch_size: int = option(2048, "env steps per training iteration", lo=1)
+    normalize_obs: bool = option(True, "running mean/std filter on the flattened observation")
+    restart_failed_env_runners: bool = option(True, "restart crashed env runners")
+    max_num_env_runner_restarts: int = option(1000, "restarts allowed over the run", lo=0)
+    sample_timeout_s: float = option(300.0, "seconds an iteration waits for samples", lo=0.0, lo_open=True)
+
+
 @dataclass(frozen=True)
 class EnvSettings:
     """Which env to train on.
@@ -120,6 +156,8 @@ class TrainConfig:
             small MLPs on a shared machine: more threads only contend with the env.
         progress_bar: show SB3's progress bar (tqdm + rich).
         vec_env: how more than one env runs (:class:`VecEnvKind`).
+        engine: which library trains (:class:`EngineKind`); ``rllib`` uses ``rllib`` and
+            ``ppo`` and ignores ``n_envs``, ``vec_env``, ``normalize`` and ``eval``.
     """
 
     name: str = option("ppo", "run name")
@@ -135,9 +173,15 @@ class TrainConfig:
     ppo: PPOSettings = option(factory=PPOSettings, doc="PPO hyperparameters")
     normalize: NormalizeSettings = option(factory=NormalizeSettings, doc="VecNormalize")
     eval: EvalSettings = option(factory=EvalSettings, doc="held-out evaluation")
+    engine: EngineKind = option(EngineKind.SB3, "sb3 or rllib")
+    rllib: RLlibSettings = option(factory=RLlibSettings, doc="RLlib settings (engine: rllib)")
 
     def __post_init__(self) -> None:
-        if self.ppo.batch_size > self.ppo.n_steps * self.n_envs:
+        if self.engine is EngineKind.RLLIB:
+            if self.ppo.batch_size > self.rllib.train_batch_size:
+                raise ConfigError(SOURCE, "ppo.batch_size", f"expected at most rllib.train_batch_size = "
+                                  f"{self.rllib.train_batch_size}, got {self.ppo.batch_size}")
+        elif self.ppo.batch_size > self.ppo.n_steps * self.n_envs:
             raise ConfigError(SOURCE, "ppo.batch_size", f"expected at most n_steps * n_envs = "
                               f"{self.ppo.n_steps * self.n_envs}, got {self.ppo.batch_size}")
 
