@@ -1,4 +1,4 @@
-"""The ``fovgym`` command: demo, rna, bench, train, eval, pick, ship.
+"""The ``fovgym`` command: demo, rna, bench, train, eval, pick, ship, study, report.
 
 Heavy modules (PyBullet, torch, SB3) are imported by the commands that use them, so
 ``fovgym --help`` starts fast and prints nothing but the help.

@@ -170,7 +170,8 @@ def train_rllib(cfg: TrainConfig, run_dir: "str | Path | None" = None, resume: b
         FileExistsError: a fresh run into a directory that already holds a run.
         FileNotFoundError: ``resume`` without a complete checkpoint.
     """
-    import ray
+    from fovgym.rl.study import require_ray
+    ray = require_ray("fovgym train --engine rllib")
 
     run_dir = Path(run_dir) if run_dir is not None else DEFAULT_RUNS / cfg.name
     checkpoint = None

@@ -323,7 +323,12 @@ def run_trial_dir(study: StudyConfig, variant: str, seed: int, study_dir: Path) 
     if done is not None:
         return done
     t0 = time.perf_counter()
-    cfg = variant_recipe(study, variant, seed)
+    stored = Path(study_dir) / "recipes" / f"{variant}.yaml"      # the recipe the driver checked
+    if stored.is_file():
+        from fovgym.rl.recipe import load_recipe
+        cfg = load_recipe(stored, [f"name={variant}_seed{seed}", f"seed={seed}"])
+    else:
+        cfg = variant_recipe(study, variant, seed)
     run = trial_dir(study_dir, variant, seed)
     resume = latest_checkpoint(run) is not None
     if not resume and (run / CONFIG_FILE).exists():
@@ -343,10 +348,14 @@ def run_trial_dir(study: StudyConfig, variant: str, seed: int, study_dir: Path) 
     return result
 
 
-def tune_trial(config: dict, study: dict, study_dir: str) -> None:
+def tune_trial(config: dict, study: dict, study_dir: str, cwd: str | None = None) -> None:
     """Ray Tune function trainable: one (variant, seed) of the study; reports its metrics
-    flat (``<set>/<metric>``)."""
+    flat (``<set>/<metric>``). Runs in the driver's working directory ``cwd`` when that
+    exists on the node (Tune starts trials in their own folders), so relative scenario
+    paths mean what they meant to the driver."""
     from ray import tune
+    if cwd is not None and Path(cwd).is_dir():
+        os.chdir(cwd)
     cfg = parse_study_config(study)
     result = run_trial_dir(cfg, config["variant"], int(config["seed"]), Path(study_dir))
     flat = {f"{s}/{k}": v for s, row in result["metrics"].items() for k, v in row.items()
@@ -355,6 +364,16 @@ def tune_trial(config: dict, study: dict, study_dir: str) -> None:
 
 
 # ---------------------------------------------------------------------------- the study
+def require_ray(what: str):
+    """``import ray``, or a ConfigError saying that ``what`` needs the ``[ray]`` extra."""
+    try:
+        import ray
+    except ImportError:
+        raise ConfigError(what, "", "needs Ray: pip install 'fovgym[ray]' (in a venv of its own: ray[rllib] "
+                          "pins gymnasium)") from None
+    return ray
+
+
 def median_seed(scores: Mapping[int, float]) -> int:
     """The seed to ship: the one whose validation score is the median of the variant's seeds
     (not the best, so the shipped policy is typical of the recipe). With an even count the
@@ -433,7 +452,7 @@ def run_study(study: StudyConfig | None, study_dir: "str | Path | None" = None, 
         FileExistsError: a fresh study into a directory that already holds one.
         ConfigError: with ``resume``, a missing study directory or study.yaml.
     """
-    import ray
+    ray = require_ray("fovgym study")
     from ray import tune
 
     if resume:
@@ -463,7 +482,7 @@ def run_study(study: StudyConfig | None, study_dir: "str | Path | None" = None, 
     ray_init_s = time.perf_counter() - t0
     try:
         trainable = tune.with_resources(
-            tune.with_parameters(tune_trial, study=study.to_dict(), study_dir=str(study_dir)),
+            tune.with_parameters(tune_trial, study=study.to_dict(), study_dir=str(study_dir), cwd=os.getcwd()),
             {"cpu": study.cpus_per_trial})
         if resume and tune.Tuner.can_restore(str(experiment)):
             tuner = tune.Tuner.restore(str(experiment), trainable, resume_unfinished=True, resume_errored=True)
