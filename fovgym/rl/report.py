@@ -193,7 +193,7 @@ def profile_figure(data: Mapping[str, Any], path: Path, taus: np.ndarray | None 
         ax.set_title(label)
         ax.grid(alpha=0.3)
     np.atleast_1d(axes)[0].set_ylabel("fraction of run-set scores > threshold")
-    np.atleast_1d(axes)[-1].legend(fontsize=7, loc="lower left")
+    np.atleast_1d(axes)[-1].legend(fontsize=7, loc="best")
     fig.suptitle(f"{data['study']}: performance profiles over {', '.join(data['sets'])}", fontsize=9)
     fig.tight_layout()
     return save_figure(fig, path)
