@@ -1,4 +1,4 @@
-"""Command lines of the RL library: ``fovgym train|eval`` and the scripts in ``agents/``
+"""Command lines of the RL library: ``fovgym train|eval|pick|ship|study|report`` and the scripts in ``agents/``
 (train_ppo, evaluate, pick_checkpoint, ship_policy) share these parsers and runners.
 
 Each command is a :class:`Command`: its help, how it adds its arguments and how it runs
@@ -61,12 +61,16 @@ def add_train_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--seed", type=int, default=None, help="override seed")
     parser.add_argument("--n-envs", type=int, default=None, help="override n_envs")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
+    parser.add_argument("--engine", choices=("sb3", "rllib"), default=None,
+                        help="training library (default: the recipe's engine, sb3); rllib needs the [ray] extra")
+    parser.add_argument("--address", default=None,
+                        help="engine rllib: Ray cluster address (HEAD:6379 or auto; default a local Ray instance)")
 
 
 def run_train(args: argparse.Namespace, prog: str = "fovgym train"):
     """Train as the command line says (``--resume`` reads the run's own config.yaml)."""
     from fovgym.rl.checkpoints import CONFIG_FILE
-    from fovgym.rl.recipe import load_recipe
+    from fovgym.rl.recipe import EngineKind, load_recipe
     from fovgym.rl.train import train
 
     overrides = list(args.overrides)
@@ -75,14 +79,21 @@ def run_train(args: argparse.Namespace, prog: str = "fovgym train"):
             overrides.append(f"{key}={value}")
     if args.no_progress:
         overrides.append("progress_bar=false")
+    if getattr(args, "engine", None) is not None:
+        overrides.append(f"engine={args.engine}")
     command = command_line(prog)
     if args.resume is not None:
         run_dir = Path(args.resume)
         if not (run_dir / CONFIG_FILE).is_file():
             raise FileNotFoundError(f"--resume {run_dir}: no {CONFIG_FILE} (is it a training run directory?)")
-        result = train(load_recipe(run_dir / CONFIG_FILE, overrides), run_dir, resume=True, command=command)
+        cfg, run_dir, resume = load_recipe(run_dir / CONFIG_FILE, overrides), run_dir, True
     else:
-        result = train(load_recipe(args.config, overrides), args.run_dir, command=command)
+        cfg, run_dir, resume = load_recipe(args.config, overrides), args.run_dir, False
+    if cfg.engine is EngineKind.RLLIB:
+        from fovgym.rl.rllib_train import train_rllib
+        result = train_rllib(cfg, run_dir, resume=resume, command=command, address=getattr(args, "address", None))
+    else:
+        result = train(cfg, run_dir, resume=resume, command=command)
     print(f"{result.run_dir}: {result.num_timesteps} steps ({result.steps_this_run} in this run, "
           f"{result.wall_time_s:.1f} s, {result.steps_per_s:.0f} steps/s)"
           + (f", resumed from {result.resumed_from}" if result.resumed_from is not None else ""))
@@ -157,11 +168,66 @@ def run_ship(args: argparse.Namespace, prog: str = "fovgym ship"):
     return info
 
 
+# ---------------------------------------------------------------------------- study, report
+def add_study_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--config", default="study",
+                        help="study config: a shipped name (study) or a YAML path (default study)")
+    parser.add_argument("--study-dir", default=None, help="study directory (default runs/study/<name>)")
+    parser.add_argument("--resume", metavar="STUDY_DIR", default=None,
+                        help="restore the study in STUDY_DIR after a stop (finished trials are not rerun)")
+    parser.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
+                        help="override a study key, e.g. seeds=[0,1] (repeatable)")
+    parser.add_argument("--address", default=None,
+                        help="Ray cluster address (HEAD:6379 or auto; default: a local Ray instance)")
+    parser.add_argument("--num-cpus", type=int, default=None, help="CPUs of the local Ray instance (default all)")
+    parser.add_argument("--verbose", type=int, default=1, help="Ray Tune verbosity 0-3 (default 1)")
+
+
+def run_study_command(args: argparse.Namespace, prog: str = "fovgym study"):
+    from fovgym.rl.report import make_report
+    from fovgym.rl.study import load_study, read_study_dir, run_study
+
+    if args.resume is not None:
+        study = read_study_dir(args.resume)
+        if args.overrides:
+            raise ConfigError("--set", "", "a resumed study keeps its own study.yaml; --set applies to new studies")
+        result = run_study(study, args.resume, resume=True, address=args.address, num_cpus=args.num_cpus,
+                           verbose=args.verbose)
+    else:
+        result = run_study(load_study(args.config, args.overrides), args.study_dir, address=args.address,
+                           num_cpus=args.num_cpus, verbose=args.verbose)
+    status = result.status
+    print(f"{result.study_dir}: {status['finished']}/{status['total']} trials finished "
+          f"({result.wall_time_s:.1f} s, Ray start {result.ray_init_s:.1f} s)")
+    for error in result.errors:
+        print(f"trial error: {error}", file=sys.stderr)
+    report = make_report(result.study_dir)
+    print(f"wrote {', '.join(str(p) for p in report.outputs.values())}")
+    return result
+
+
+def add_report_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("study_dir", type=Path, help="study directory (holds study.yaml, trials/)")
+    parser.add_argument("--no-figure", action="store_true", help="skip the performance-profile figure")
+
+
+def run_report(args: argparse.Namespace, prog: str = "fovgym report"):
+    from fovgym.rl.report import make_report
+
+    report = make_report(args.study_dir, figure=not args.no_figure)
+    print(report.markdown, end="")
+    print(f"wrote {', '.join(str(p) for p in report.outputs.values())}")
+    return report
+
+
 COMMANDS: dict[str, Command] = {
     "train": Command("train PPO on a recipe (default: the shipped configs/ppo.yaml)", add_train_arguments, run_train),
     "eval": Command("evaluate policies and planners on the same seeds", add_eval_arguments, run_eval),
     "pick": Command("pick a run's checkpoint on validation seeds", add_pick_arguments, run_pick),
     "ship": Command("copy a trained policy into fovgym/policies/", add_ship_arguments, run_ship),
+    "study": Command("variants x training seeds as Ray Tune trials (needs the [ray] extra)",
+                     add_study_arguments, run_study_command),
+    "report": Command("interval estimates and performance profiles of a study", add_report_arguments, run_report),
 }
 
 
