@@ -110,7 +110,7 @@ def _bench_arguments(p: argparse.ArgumentParser, name: str) -> None:
 def _rl_command(name: str) -> tuple[Callable[[argparse.Namespace], None], str,
                                       Callable[[argparse.ArgumentParser, str], None]]:
     command = rl_commands.COMMANDS[name]
-    return (lambda args: command.run(args, f"fovgym {name}"), command.help,
+    return (lambda args: command.run(args, "fovgym"), command.help,
             lambda parser, _: command.add_arguments(parser))
 
 

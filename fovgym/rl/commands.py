@@ -44,7 +44,9 @@ def _env_config(text: str | None, flag: str = "--env-config") -> dict | None:
 
 
 def command_line(prog: str) -> str:
-    """The command line that started this process, as ``prog args...`` (for provenance)."""
+    """The command line that started this process, as ``prog args...`` (for provenance):
+    ``prog`` names the program (``fovgym``, ``python agents/train_ppo.py``), the arguments
+    (the sub-command included) are this process's."""
     return " ".join([prog, *(shlex.quote(a) for a in sys.argv[1:])])
 
 
@@ -67,7 +69,7 @@ def add_train_arguments(parser: argparse.ArgumentParser) -> None:
                         help="engine rllib: Ray cluster address (HEAD:6379 or auto; default a local Ray instance)")
 
 
-def run_train(args: argparse.Namespace, prog: str = "fovgym train"):
+def run_train(args: argparse.Namespace, prog: str = "fovgym"):
     """Train as the command line says (``--resume`` reads the run's own config.yaml)."""
     from fovgym.rl.checkpoints import CONFIG_FILE
     from fovgym.rl.recipe import EngineKind, load_recipe
@@ -117,7 +119,7 @@ def add_eval_arguments(parser: argparse.ArgumentParser) -> None:
                         help="also write camera_<scenario>_<policy>.gif (camera view and map, first seed)")
 
 
-def run_eval(args: argparse.Namespace, prog: str = "fovgym eval"):
+def run_eval(args: argparse.Namespace, prog: str = "fovgym"):
     from fovgym.rl.evaluate import default_policies, evaluate, parse_seeds
     from fovgym.rl.summary import markdown_table
 
@@ -138,7 +140,7 @@ def add_pick_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--env-config", default=None, help="evaluation env overrides as YAML/JSON text")
 
 
-def run_pick(args: argparse.Namespace, prog: str = "fovgym pick"):
+def run_pick(args: argparse.Namespace, prog: str = "fovgym"):
     from fovgym.rl.evaluate import parse_seeds
     from fovgym.rl.pick import pick
     from fovgym.rl.summary import markdown_table
@@ -160,7 +162,7 @@ def add_ship_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--notes", default="", help="free text stored with the policy")
 
 
-def run_ship(args: argparse.Namespace, prog: str = "fovgym ship"):
+def run_ship(args: argparse.Namespace, prog: str = "fovgym"):
     from fovgym.rl.ship import ship
 
     info = ship(args.run_dir, args.name, args.which, args.out, args.notes)
@@ -183,7 +185,7 @@ def add_study_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--verbose", type=int, default=1, help="Ray Tune verbosity 0-3 (default 1)")
 
 
-def run_study_command(args: argparse.Namespace, prog: str = "fovgym study"):
+def run_study_command(args: argparse.Namespace, prog: str = "fovgym"):
     from fovgym.rl.report import make_report
     from fovgym.rl.study import load_study, read_study_dir, run_study
 
@@ -211,7 +213,7 @@ def add_report_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--no-figure", action="store_true", help="skip the performance-profile figure")
 
 
-def run_report(args: argparse.Namespace, prog: str = "fovgym report"):
+def run_report(args: argparse.Namespace, prog: str = "fovgym"):
     from fovgym.rl.report import make_report
 
     report = make_report(args.study_dir, figure=not args.no_figure)

@@ -59,7 +59,8 @@ def margin_cell(row: Mapping[str, Any]) -> str:
     value, behind = row["min_margin_px"], row.get("behind_camera_steps", 0)
     text = "n/a" if not math.isfinite(value) else f"{value:.1f}"
     if behind:
-        text = f"{text}; {behind} steps behind camera" if math.isfinite(value) else f"{behind} steps behind camera"
+        note = f"{behind} step{'s' if behind != 1 else ''} behind camera"
+        text = f"{text}; {note}" if math.isfinite(value) else note
     return text
 
 

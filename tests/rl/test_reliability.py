@@ -227,6 +227,7 @@ def test_sigkill_resume_loses_at_most_one_interval_and_skips_a_torn_checkpoint(t
     assert f"resumed from {seen[-2]}" in out.stdout
     summary = json.loads((run / "summary.json").read_text())
     assert summary["resumed_from"] == seen[-2] and summary["num_timesteps"] >= CRASH_CONFIG["total_timesteps"]
+    assert summary["commands"][-1].startswith("fovgym train --no-progress --resume"), summary["commands"]
     model = PPO.load(str(run / "final_model.zip"), device="cpu")
     assert model.num_timesteps == summary["num_timesteps"]
     assert checkpoints.latest_checkpoint(run).num_timesteps == summary["num_timesteps"]

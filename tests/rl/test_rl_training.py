@@ -99,7 +99,7 @@ def test_config_errors_name_the_key():
     with pytest.raises(ConfigError, match=r"vec_env.*'subproc', 'dummy'.*'threads'"):
         recipe.parse_train_config({"vec_env": "threads"})
     shipped = recipe.load_recipe()                  # configs/ppo.yaml parses
-    assert shipped.env.id == "fovgym/FovNavRandom-v0" and shipped.vec_env == "dummy"
+    assert shipped.env.id == "fovgym/FovNavRandom-v0" and shipped.vec_env == "native"
 
 
 def test_pick_prefers_all_in_view_successes_then_steps_in_view_then_fewer_steps():
