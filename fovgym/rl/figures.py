@@ -100,11 +100,11 @@ def training_time_figure(runs: dict[str, Path], path: Path, title: str = "") -> 
 
     import matplotlib.pyplot as plt
 
-    from fovgym.plots import policy_colour, save_figure
+    from fovgym.plots import save_figure
     from fovgym.rl.checkpoints import CHECKPOINTS, CONFIG_FILE
 
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2), dpi=110)
-    for label, run in runs.items():
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.6), dpi=110)
+    for (label, run), colour in zip(runs.items(), ("tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple")):
         run = Path(run)
         rows = json.loads((run / "pick" / "pick.json").read_text())["rows"]
         start = (run / CONFIG_FILE).stat().st_mtime
@@ -115,7 +115,6 @@ def training_time_figure(runs: dict[str, Path], path: Path, title: str = "") -> 
             points.append(((written - start) / 60.0, row["success_rate"], row["in_view_fraction"]))
         points.sort()
         minutes, success, in_view = (np.array(c) for c in zip(*points))
-        colour = policy_colour(label)
         axes[0].plot(minutes, 100 * success, "o-", color=colour, ms=3, label=label)
         axes[1].plot(minutes, 100 * in_view, "o-", color=colour, ms=3, label=label)
     axes[0].set_ylabel("validation success (%)")
@@ -123,9 +122,10 @@ def training_time_figure(runs: dict[str, Path], path: Path, title: str = "") -> 
     for ax in axes:
         ax.set_xlabel("wall-clock time since the run started (min)")
         ax.grid(alpha=0.3)
-        ax.legend(fontsize=8, loc="lower right")
     axes[1].set_ylim(90, 100.5)
+    handles, labels = axes[0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", ncol=len(labels), fontsize=8, frameon=False)
     if title:
-        fig.suptitle(title, fontsize=10)
-    fig.tight_layout()
+        fig.suptitle(title, fontsize=9)
+    fig.tight_layout(rect=(0, 0.07, 1, 1))
     return save_figure(fig, path)
