@@ -247,29 +247,32 @@ def _native_steps_per_second(env_id: str, n_envs: int, steps: int = 200, repeats
     return statistics.median(rates[1:])
 
 
-def _native_mb_per_sub_env(small: int = 16, large: int = 256) -> float:
-    """RSS growth per extra sub-env of the native env, MB: (RSS with ``large`` - RSS with
-    ``small`` sub-envs, each made, reset and stepped) / (large - small)."""
+def _native_kb_per_sub_env(small: int = 16, large: int = 256) -> float:
+    """Memory per extra sub-env of the native env, KB: the Python/numpy allocations
+    (tracemalloc) live in an env made, reset and stepped 20 times with ``large`` sub-envs,
+    less those with ``small``, over (large - small). RSS is too coarse for this: a sub-env
+    costs a few KB."""
     import gc
+    import tracemalloc
 
     import gymnasium as gym
 
     import fovgym  # noqa: F401
 
-    def grown(n: int) -> float:
+    def held(n: int) -> int:
         gc.collect()
-        before = rss_mb()
+        tracemalloc.start()
         venv = gym.make_vec("fovgym/FovNav-v0", num_envs=n, vectorization_mode="vector_entry_point")
         venv.reset(seed=0)
         for _ in range(20):
             venv.step(venv.action_space.sample())
-        after = rss_mb()
+        size, _ = tracemalloc.get_traced_memory()
+        tracemalloc.stop()
         venv.close()
-        del venv
-        return after - before
+        return size
 
-    grown(small)                                           # warm caches (region, field, tables)
-    return (grown(large) - grown(small)) / (large - small)
+    held(small)                                            # warm caches (region, field, tables)
+    return (held(large) - held(small)) / (large - small) / 1024.0
 
 
 def bench_vector() -> list[tuple[str, str]]:
@@ -287,7 +290,7 @@ def bench_vector() -> list[tuple[str, str]]:
     rows.append((f"native at {big} against the 100,000 steps/s target", f"{rates[big] / 1e5:.0%}"))
     random_rate = _native_steps_per_second("fovgym/FovNavRandom-v0", big, config={"layout": {"pool_size": 32}})
     rows.append((f"FovNavRandom-v0 native, {big} sub-envs, 32-layout pool", f"{random_rate:,.0f} steps/s"))
-    rows.append(("memory per native sub-env (RSS growth 16 -> 256)", f"{_native_mb_per_sub_env() * 1024:.1f} KB"))
+    rows.append(("memory per native sub-env (allocations held, 16 -> 256)", f"{_native_kb_per_sub_env():.1f} KB"))
     return rows
 
 

@@ -329,3 +329,14 @@ def test_truncated_cache_files_are_never_loaded(tmp_path, monkeypatch, kind):
     for cut in (0, 1, 100, len(whole) // 2, len(whole) - 1):     # a torn write of any length
         path.write_bytes(whole[:cut])
         assert cache.load(kind, "key") is None, cut
+
+
+def test_atomic_writes_get_the_usual_file_mode(tmp_path):
+    """Outputs are readable like any file the user writes (mkstemp alone gives 0600)."""
+    import os
+    import stat
+
+    path = write_bytes_atomic(tmp_path / "out.json", b"{}")
+    mask = os.umask(0)
+    os.umask(mask)
+    assert stat.S_IMODE(path.stat().st_mode) == 0o666 & ~mask
