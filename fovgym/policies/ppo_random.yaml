@@ -12,25 +12,24 @@ env:
       pool_size: 256
   max_episode_steps: null
 trained:
-  run_dir: /tmp/runs/nat32
-  model: step:1300000
-  num_timesteps: 1300000
+  run_dir: runs/ppo/ppo_random256
+  model: step:1100000
+  num_timesteps: 1100000
   seed: 0
-  n_envs: 32
+  n_envs: 4
   commands:
-  - fovgym train --config ppo --set vec_env=native --set n_envs=32 --set ppo.n_steps=128
-    --set ppo.batch_size=1024 --set name=nat32 --run-dir /tmp/runs/nat32 --no-progress
-  wall_time_total_s: 489.17
-  steps_per_s: 3073.0
-  notes: 'native batched env (vec_env: native, 32 envs, n_steps 128, batch 1024),
-    1.5M steps in 489 s of training (3,073 steps/s) on the shared 2-core machine;
-    picked by fovgym pick on validation seeds 20000-20099 of 32 unseen layouts (pool_seed
-    2): 1.3M steps, 97% success with every point in view, 100.0% of steps in view,
-    smallest margin 16.3 px'
+  - python agents/train_ppo.py --config configs/ppo.yaml --no-progress --run-dir runs/ppo/ppo_random256
+  wall_time_total_s: 2417.58
+  steps_per_s: 620.9
+  notes: 'checkpoint at 1,100,000 of the 1,500,000-step run (wall time to it ~2,030
+    s of 2,418 s, two runs sharing the 2-core machine), picked with agents/pick_checkpoint.py
+    runs/ppo/ppo_random256 --env-config ''{layout: {pool_seed: 2}}'': validation seeds
+    20000-20099 on 32 layouts the run never saw; the test seeds 10000-10099 were not
+    used for the pick'
 ppo:
   learning_rate: 0.0003
-  n_steps: 128
-  batch_size: 1024
+  n_steps: 512
+  batch_size: 256
   n_epochs: 10
   gamma: 0.99
   gae_lambda: 0.95

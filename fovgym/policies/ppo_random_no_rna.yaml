@@ -12,24 +12,23 @@ env:
       pool_size: 256
   max_episode_steps: null
 trained:
-  run_dir: /tmp/runs/nat32_no_rna
-  model: step:1500000
-  num_timesteps: 1500000
+  run_dir: runs/ppo/ppo_random256_no_rna
+  model: step:1200000
+  num_timesteps: 1200000
   seed: 0
-  n_envs: 32
+  n_envs: 4
   commands:
-  - fovgym train --config ppo --set vec_env=native --set n_envs=32 --set ppo.n_steps=128
-    --set ppo.batch_size=1024 --set env.config.observation.rna=none --set name=nat32_no_rna
-    --run-dir /tmp/runs/nat32_no_rna --no-progress
-  wall_time_total_s: 827.91
-  steps_per_s: 1815.7
-  notes: 'ablation without the RNA channel (observation.rna: none), same recipe and
-    native env, 1.5M steps; picked by the same rule: 1.5M steps, 100% success with
-    every point in view, 100.0% of steps in view'
+  - python agents/train_ppo.py --config configs/ppo.yaml --set env.config.observation.rna=none
+    --set name=ppo_random256_no_rna --no-progress --run-dir runs/ppo/ppo_random256_no_rna
+  wall_time_total_s: 2350.64
+  steps_per_s: 638.6
+  notes: 'ablation: the same training with observation.rna none; checkpoint at 1,200,000
+    of 1,500,000 steps picked by the same rule (agents/pick_checkpoint.py runs/ppo/ppo_random256_no_rna
+    --env-config ''{layout: {pool_seed: 2}}'')'
 ppo:
   learning_rate: 0.0003
-  n_steps: 128
-  batch_size: 1024
+  n_steps: 512
+  batch_size: 256
   n_epochs: 10
   gamma: 0.99
   gae_lambda: 0.95
