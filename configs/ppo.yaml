@@ -1,6 +1,10 @@
-# PPO on random layouts (fovgym/FovNavRandom-v0): the recipe of the shipped ppo_random
-# policy (fovgym train --config ppo, or python agents/train_ppo.py --config ppo) and, with
-# --set env.config.observation.rna=none, of its ablation ppo_random_no_rna.
+# PPO on random layouts (fovgym/FovNavRandom-v0) on the native batched env: fovgym train
+# --config ppo (or python agents/train_ppo.py --config ppo); with
+# --set env.config.observation.rna=none, its ablation. The shipped policies
+# (fovgym/policies/*.yaml) were trained with this recipe the PyBullet way (--set vec_env=dummy
+# --set n_envs=4 --set ppo.n_steps=512 --set ppo.batch_size=256) before the robot's retune;
+# the native-trained runs of this file matched them on random layouts but not on paper_sim
+# (README, "Planners and learned policies"), so they were not shipped.
 # Every key is checked (an unknown key is an error naming its path and the key it probably
 # meant); command-line overrides: --set key.path=value. For a fixed scenario set
 # env.id: fovgym/FovNav-v0 and env.scenario: paper_sim (and drop env.config.layout).

@@ -3,10 +3,11 @@
 # as Ray Tune trials (one CPU each), every final model evaluated on the validation set (the
 # shipped-seed pick: median, not best), the test seeds, unseen layouts and paper_sim; the
 # planners beside them. Then fovgym report runs/study/fovnav_study.
-# Cost: 10 runs x 1.5M steps. One run took ~23-40 min with two sharing the 2-core project
-# machine (~620-1,100 steps/s each), so the grid is ~2.5-3.5 h there with 2 trials at a time,
-# plus ~3 min of evaluation per trial (4 x 100-120 episodes); on a cluster with 10 free
-# cores it is one run's time (~25 min). A tiny end-to-end check (minutes):
+# Cost: 10 runs x 1.5M steps. With the recipe on the native env one run trains in ~8 min on
+# the 2-core project machine (~3,000 steps/s; the PyBullet way took 23-40 min), so the grid is
+# roughly 10 x 8-15 min with 2 trials sharing 2 cores (~1-1.5 h, not run yet), plus ~1-2 min
+# of evaluation per trial (4 x 100-120 PyBullet episodes); on a cluster with 10 free cores it
+# is one run's time. A tiny end-to-end check (minutes):
 #   fovgym study --config study --study-dir runs/study/tiny --set seeds=[0,1] \
 #     --set 'overrides=[total_timesteps=2048, checkpoint_freq=1024, eval.freq=0, n_envs=2,
 #            ppo.n_steps=256, env.config.layout.pool_size=4]' \
@@ -19,7 +20,7 @@ variants:                   # name -> overrides of the recipe
   ppo_random: []
   ppo_random_no_rna: [env.config.observation.rna=none]
 seeds: [0, 1, 2, 3, 4]      # training seeds (the recipe's seed key)
-cpus_per_trial: 1           # Ray CPUs per trial (the recipe's 4 envs run in one process)
+cpus_per_trial: 1           # Ray CPUs per trial (the recipe's envs run in one process)
 max_failures: 2             # retries of a failed trial (each continues from its checkpoint)
 max_concurrent: 0           # 0: as many trials as the CPUs allow
 evaluation:                 # each trial's final model; seeds like 10000-10099 or 1,2,3

@@ -26,18 +26,34 @@ REGION_STYLE = {
 }
 
 
-PATH_COLOURS = ("magenta", "tab:purple", "tab:brown", "tab:cyan", "tab:olive", "tab:pink", "gold", "teal")
 KNOWN_COLOURS = {"straight": "tab:gray", "straight line": "tab:gray", "rna_planner": "magenta",
                  "ppo:ppo_random": "tab:purple", "ppo:ppo_random_no_rna": "tab:brown"}
-"""Colours of the policies every figure shows; other labels get one from PATH_COLOURS by a
-hash of the label, so a policy has the same colour in every figure."""
+"""Colours of the policies every figure shows."""
+PATH_COLOURS = ("tab:cyan", "tab:olive", "tab:orange", "tab:green", "tab:red", "tab:blue", "gold", "teal",
+                "navy", "tab:pink")
+"""Colours of other policies (none of them a known one's), picked by a hash of the label."""
 
 
-def policy_colour(label: str) -> str:
-    """The colour of policy ``label`` in every figure (fixed per name, not per position)."""
+def policy_colour(label: str, taken: "set[str] | frozenset[str]" = frozenset()) -> str:
+    """The colour of policy ``label`` in every figure (fixed per name, not per position):
+    known names have their own; others a hashed one from PATH_COLOURS, moved on to the next
+    when a figure already uses it (``taken``)."""
     if label in KNOWN_COLOURS:
         return KNOWN_COLOURS[label]
-    return PATH_COLOURS[zlib.crc32(label.encode()) % len(PATH_COLOURS)]
+    start = zlib.crc32(label.encode()) % len(PATH_COLOURS)
+    for k in range(len(PATH_COLOURS)):
+        colour = PATH_COLOURS[(start + k) % len(PATH_COLOURS)]
+        if colour not in taken:
+            return colour
+    return PATH_COLOURS[start]
+
+
+def _colours(labels) -> dict[str, str]:
+    """One distinct colour per label of a figure (known ones first, so they keep theirs)."""
+    out: dict[str, str] = {}
+    for label in sorted(labels, key=lambda name: name not in KNOWN_COLOURS):
+        out[label] = policy_colour(label, set(out.values()))
+    return out
 
 
 def view_limits(scenario: Scenario, pad: float = 0.2) -> tuple[float, float, float, float]:
@@ -104,8 +120,9 @@ def rna_map(scenario: Scenario, exact: RNARegion, analytic: RNARegion | None, pa
             for k, ring in enumerate(_rings(getattr(analytic, name))):
                 ax.plot(ring[:, 0], ring[:, 1], color=style["color"], lw=1.3, ls="--",
                         label=f"analytic {style['label']}" if k == 0 else None)
+    colours = _colours(paths or {})
     for label, xy in (paths or {}).items():
-        ax.plot(xy[:, 0], xy[:, 1], lw=2, color=policy_colour(label), label=label)
+        ax.plot(xy[:, 0], xy[:, 1], lw=2, color=colours[label], label=label)
     draw_scene(ax, scenario)
     _frame(ax, scenario)
     ax.set_xlabel("x (m)")
@@ -123,7 +140,7 @@ def layouts_figure(panels: Sequence[tuple[Scenario, RNARegion, Mapping[str, np.n
     if not panels:
         raise ValueError("panels: expected at least one (scenario, region, paths) panel")
     labels = list(dict.fromkeys(label for _, _, paths in panels for label in paths))
-    colours = {label: policy_colour(label) for label in labels}
+    colours = _colours(labels)
     rows = -(-len(panels) // columns)
     fig, axes = plt.subplots(rows, columns, figsize=(3.6 * columns, 3.6 * rows + 0.8), dpi=100, squeeze=False)
     for ax in axes.flat[len(panels):]:
