@@ -204,12 +204,19 @@ def load_recipe(name_or_path: "str | Path | None" = None, overrides: Sequence[st
     """Read a recipe (a shipped name such as ``ppo``, or a YAML path; default ``ppo``) and
     apply ``key.path=value`` overrides (values parsed as YAML, e.g.
     ``env.config.observation.rna=none``)."""
-    path = resolve_yaml(DEFAULT_RECIPE if name_or_path is None else name_or_path, DataKind.RECIPE)
+    data, source = read_config_yaml(DEFAULT_RECIPE if name_or_path is None else name_or_path, overrides)
+    return parse_train_config(data, source=source)
+
+
+def read_config_yaml(name_or_path: "str | Path", overrides: Sequence[str] = ()) -> tuple[dict, str]:
+    """The document of a shipped config (by name) or a YAML path, with ``key.path=value``
+    overrides applied, and its source for error messages (recipes and studies alike)."""
+    path = resolve_yaml(name_or_path, DataKind.RECIPE)
     try:
         data = yaml.safe_load(path.read_text(encoding="utf-8")) or {}
     except yaml.YAMLError as exc:
         raise ConfigError(str(path), "", f"not valid YAML: {exc}") from None
-    return parse_train_config(apply_overrides(data, overrides, str(path)), source=str(path))
+    return apply_overrides(data, overrides, str(path)), str(path)
 
 
 def apply_overrides(data: Mapping[str, Any], overrides: Sequence[str], source: str = SOURCE) -> dict:

@@ -43,12 +43,12 @@ import gymnasium as gym
 import numpy as np
 import yaml
 
-from fovgym.io import write_json_atomic, write_text_atomic
+from fovgym.io import write_json_atomic
 from fovgym.rl.checkpoints import CHECKPOINTS, CONFIG_FILE
 from fovgym.rl.policy import is_rllib_run  # noqa: F401  (re-exported)
 from fovgym.rl.recipe import EngineKind, TrainConfig
+from fovgym.rl.train import open_run_dir, write_summary
 
-DEFAULT_RUNS = Path("runs") / "ppo"
 MODULE_PATH = Path("learner_group") / "learner" / "rl_module" / "default_policy"
 ENV_TO_MODULE_PATH = Path("env_runner") / "env_to_module_connector"
 MODULE_TO_ENV_PATH = Path("env_runner") / "module_to_env_connector"
@@ -173,16 +173,7 @@ def train_rllib(cfg: TrainConfig, run_dir: "str | Path | None" = None, resume: b
     from fovgym.rl.study import require_ray
     ray = require_ray("fovgym train --engine rllib")
 
-    run_dir = Path(run_dir) if run_dir is not None else DEFAULT_RUNS / cfg.name
-    checkpoint = None
-    if resume:
-        checkpoint = latest_rllib_checkpoint(run_dir)
-        if checkpoint is None:
-            raise FileNotFoundError(f"--resume {run_dir}: no complete RLlib checkpoint in {run_dir / CHECKPOINTS}")
-    elif (run_dir / CONFIG_FILE).exists():
-        raise FileExistsError(f"{run_dir} already holds a run; pass --resume {run_dir} or another --run-dir")
-    run_dir.mkdir(parents=True, exist_ok=True)
-    write_text_atomic(run_dir / CONFIG_FILE, yaml.safe_dump(cfg.to_dict(), sort_keys=False))
+    run_dir, checkpoint = open_run_dir(cfg, run_dir, resume, latest_rllib_checkpoint, kind="RLlib ")
 
     started_here = not ray.is_initialized()
     t_init = time.perf_counter()
@@ -233,19 +224,7 @@ def train_rllib(cfg: TrainConfig, run_dir: "str | Path | None" = None, resume: b
                "num_envs_per_env_runner": cfg.rllib.num_envs_per_env_runner, "seed": cfg.seed,
                "iterations": iterations, "env_runner_restarts": result.env_runner_restarts,
                "healthy_env_runners": healthy}
-    previous = run_dir / "summary.json"
-    old_commands: list = []
-    total = wall
-    if previous.is_file():
-        try:
-            old = json.loads(previous.read_text())
-            old_commands = list(old.get("commands", []))
-            total += float(old.get("wall_time_total_s", 0.0))
-        except ValueError:
-            pass
-    summary["wall_time_total_s"] = round(total, 2)
-    summary["commands"] = old_commands + ([command] if command else [])
-    write_json_atomic(previous, summary)
+    write_summary(run_dir, summary, wall, command)
     return result
 
 

@@ -47,7 +47,6 @@ import yaml
 
 from fovgym.errors import ConfigError
 from fovgym.io import write_json_atomic, write_text_atomic
-from fovgym.resources import DataKind, resolve_yaml
 from fovgym.schema import Section, option, plain, read_dataclass
 
 SOURCE = "study config"
@@ -234,13 +233,9 @@ def parse_study_config(data: Mapping[str, Any] | None = None, source: str = SOUR
 
 def load_study(name_or_path: "str | Path | None" = None, overrides: Sequence[str] = ()) -> StudyConfig:
     """Read a study (shipped name such as ``study`` or a YAML path) with ``key.path=value`` overrides."""
-    from fovgym.rl.recipe import apply_overrides
-    path = resolve_yaml(DEFAULT_STUDY if name_or_path is None else name_or_path, DataKind.RECIPE)
-    try:
-        data = yaml.safe_load(path.read_text(encoding="utf-8")) or {}
-    except yaml.YAMLError as exc:
-        raise ConfigError(str(path), "", f"not valid YAML: {exc}") from None
-    return parse_study_config(apply_overrides(data, overrides, str(path)), source=str(path))
+    from fovgym.rl.recipe import read_config_yaml
+    data, source = read_config_yaml(DEFAULT_STUDY if name_or_path is None else name_or_path, overrides)
+    return parse_study_config(data, source=source)
 
 
 def variant_recipe(study: StudyConfig, variant: str, seed: int | None = None):

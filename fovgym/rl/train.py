@@ -29,6 +29,7 @@ import json
 import time
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any, Callable
 
 import numpy as np
 import yaml
@@ -132,6 +133,46 @@ def _build_model(cfg: TrainConfig, venv, run_dir: Path):
                tensorboard_log=str(run_dir / "tb"), seed=cfg.seed, device=cfg.device, verbose=0)
 
 
+def open_run_dir(cfg: TrainConfig, run_dir: "str | Path | None", resume: bool,
+                 find_checkpoint: Callable[[Path], Any], kind: str = "") -> tuple[Path, Any]:
+    """The run directory (default ``runs/ppo/<name>``) ready for training, with the
+    checkpoint to resume from (``find_checkpoint(run_dir)``, None for a fresh run); writes
+    the full config first. Shared by the SB3 and the RLlib trainer.
+
+    Raises:
+        FileExistsError: a fresh run into a directory that already holds a run.
+        FileNotFoundError: ``resume`` without a complete checkpoint in ``run_dir``.
+    """
+    run_dir = Path(run_dir) if run_dir is not None else DEFAULT_RUNS / cfg.name
+    checkpoint = None
+    if resume:
+        checkpoint = find_checkpoint(run_dir)
+        if checkpoint is None:
+            raise FileNotFoundError(f"--resume {run_dir}: no complete {kind}checkpoint in {run_dir / CHECKPOINTS}")
+    elif (run_dir / CONFIG_FILE).exists():
+        raise FileExistsError(f"{run_dir} already holds a run; pass --resume {run_dir} or another --run-dir")
+    run_dir.mkdir(parents=True, exist_ok=True)
+    write_text_atomic(run_dir / CONFIG_FILE, yaml.safe_dump(cfg.to_dict(), sort_keys=False))
+    return run_dir, checkpoint
+
+
+def write_summary(run_dir: Path, summary: dict, wall_s: float, command: str | None) -> None:
+    """Write ``summary.json`` of a run (atomically): ``summary`` plus the wall time over all
+    runs and resumes (s) and every command line so far (the run's provenance). Shared by the
+    SB3 and the RLlib trainer."""
+    path = run_dir / "summary.json"
+    total, commands = wall_s, []
+    if path.is_file():
+        try:
+            old = json.loads(path.read_text())
+            total += float(old.get("wall_time_total_s", old.get("wall_time_s", 0.0)))
+            commands = list(old.get("commands", []))
+        except ValueError:
+            pass
+    write_json_atomic(path, {**summary, "wall_time_total_s": round(total, 2),
+                             "commands": commands + ([command] if command else [])})
+
+
 def prepare_layouts(cfg: TrainConfig, progress: bool | None = None) -> int:
     """Build the recipe's random-layout pool before training (regions and tracker fields into
     the disk cache, with a progress bar), so that rollouts never stall on a new layout.
@@ -160,16 +201,7 @@ def train(cfg: TrainConfig, run_dir: str | Path | None = None, resume: bool = Fa
     from stable_baselines3 import PPO
     from stable_baselines3.common.vec_env import VecNormalize
 
-    run_dir = Path(run_dir) if run_dir is not None else DEFAULT_RUNS / cfg.name
-    checkpoint = None
-    if resume:
-        checkpoint = latest_checkpoint(run_dir)
-        if checkpoint is None:
-            raise FileNotFoundError(f"--resume {run_dir}: no complete checkpoint in {run_dir / CHECKPOINTS}")
-    elif (run_dir / CONFIG_FILE).exists():
-        raise FileExistsError(f"{run_dir} already holds a run; pass --resume {run_dir} or another --run-dir")
-    run_dir.mkdir(parents=True, exist_ok=True)
-    write_text_atomic(run_dir / CONFIG_FILE, yaml.safe_dump(cfg.to_dict(), sort_keys=False))
+    run_dir, checkpoint = open_run_dir(cfg, run_dir, resume, latest_checkpoint)
 
     if cfg.torch_threads > 0:
         import torch
@@ -208,17 +240,7 @@ def train(cfg: TrainConfig, run_dir: str | Path | None = None, resume: bool = Fa
                                     "mean_return": float(np.mean(ev["results"][-1])),
                                     **({"success_rate": float(np.mean(ev["successes"][-1]))}
                                        if "successes" in ev else {})}
-        previous = run_dir / "summary.json"
-        if previous.is_file():
-            try:
-                old = json.loads(previous.read_text())
-                summary["wall_time_total_s"] = round(old.get("wall_time_total_s", old.get("wall_time_s", 0)) + wall, 2)
-                summary["commands"] = list(old.get("commands", []))
-            except ValueError:
-                pass
-        summary.setdefault("wall_time_total_s", round(wall, 2))
-        summary["commands"] = summary.get("commands", []) + ([command] if command else [])
-        write_json_atomic(previous, summary)
+        write_summary(run_dir, summary, wall, command)
         return result
     finally:
         venv.close()

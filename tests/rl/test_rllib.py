@@ -32,14 +32,6 @@ TINY = {
 }
 
 
-@pytest.fixture
-def local_ray():
-    ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
-    try:
-        yield
-    finally:
-        ray.shutdown()
-
 
 def _runner_pids(algo) -> list[int]:
     return list(algo.env_runner_group.foreach_env_runner(lambda runner: os.getpid(), local_env_runner=False))

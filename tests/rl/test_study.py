@@ -46,15 +46,6 @@ def _study_yaml(tmp_path: Path, steps: int) -> Path:
     return path
 
 
-@pytest.fixture
-def local_ray():
-    """A local Ray instance of 2 CPUs for this test only."""
-    ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
-    try:
-        yield
-    finally:
-        ray.shutdown()
-
 
 def _trials(study_dir: Path) -> dict[tuple[str, int], Path]:
     return {(v, s): trial_dir(study_dir, v, s) for v in VARIANTS for s in (0, 1)}
