@@ -118,7 +118,7 @@ COMMANDS: dict[str, tuple[Callable[[argparse.Namespace], None], str,
                           Callable[[argparse.ArgumentParser, str], None]]] = {
     "demo": (cmd_demo, "paper_sim: regions, then straight line vs RNA planner vs shipped PPO", _region_arguments),
     "rna": (cmd_rna, "analytic vs exact RNA report and figure", _region_arguments),
-    "bench": (cmd_bench, "benchmarks: geometry, rna, env", _bench_arguments),
+    "bench": (cmd_bench, "benchmarks: geometry, rna, env, vector", _bench_arguments),
     **{name: _rl_command(name) for name in rl_commands.COMMANDS},
 }
 """Sub-commands: (handler, help, adds the sub-command's arguments)."""
