@@ -8,6 +8,8 @@ A policy is named by a spec:
   complete checkpoint, and its ``config.yaml``) or a model zip (stats and env config found
   next to it, see :func:`fovgym.rl.policy.find_policy_files`);
 - ``shipped`` (or ``shipped:<name>``): a policy shipped in ``fovgym/policies/``;
+- ``shielded:<spec>``: any of these with the RNA shield between it and the env
+  (:mod:`fovgym.rl.shielded`);
 - any of these prefixed with ``label=`` to name the policy in the tables.
 
 Every policy runs one episode per (scenario, seed). A PPO policy gets an env with its
@@ -90,6 +92,9 @@ def parse_policy(text: str, planner_kwargs: Mapping[str, Any] | None = None) -> 
     label, sep, spec = text.partition("=")
     if not sep:
         label, spec = "", text
+    if spec.startswith("shielded:"):            # the RNA shield around any spec (fovgym.rl.shielded)
+        from fovgym.rl.shielded import SHIELD_PREFIX, shielded_spec
+        return shielded_spec(label, spec, parse_policy(spec[len(SHIELD_PREFIX):], planner_kwargs))
     if spec in PLANNERS:
         return _planner_spec(label or spec, spec, planner_kwargs or {})
     if spec == "shipped" or spec.startswith("shipped:"):

@@ -18,6 +18,7 @@ from typing import Any, Mapping, Sequence
 import yaml
 
 from fovgym.errors import ConfigError
+from fovgym.rl.agent_settings import AgentSettings
 from fovgym.resources import DataKind, resolve_yaml
 from fovgym.schema import Section, option, plain, read_dataclass
 
@@ -123,6 +124,8 @@ class TrainConfig:
             small MLPs on a shared machine: more threads only contend with the env.
         progress_bar: show SB3's progress bar (tqdm + rich).
         vec_env: how more than one env runs (:class:`VecEnvKind`).
+        agent: PPO-Lagrangian, the CNN extractor, the training-time shield
+            (:class:`fovgym.rl.agent_settings.AgentSettings`).
     """
 
     name: str = option("ppo", "run name")
@@ -138,6 +141,8 @@ class TrainConfig:
     ppo: PPOSettings = option(factory=PPOSettings, doc="PPO hyperparameters")
     normalize: NormalizeSettings = option(factory=NormalizeSettings, doc="VecNormalize")
     eval: EvalSettings = option(factory=EvalSettings, doc="held-out evaluation")
+    agent: AgentSettings = option(factory=AgentSettings, doc="algorithm, features extractor, training shield "
+                                  "(fovgym.rl.agent_settings; default: plain PPO)")
 
     def __post_init__(self) -> None:
         if self.ppo.batch_size > self.ppo.n_steps * self.n_envs:

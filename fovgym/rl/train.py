@@ -123,13 +123,15 @@ class TrainResult:
 
 
 def _build_model(cfg: TrainConfig, venv, run_dir: Path):
-    from stable_baselines3 import PPO
+    from fovgym.rl.agents import algorithm_class, policy_and_kwargs
     p = cfg.ppo
-    return PPO("MultiInputPolicy", venv, learning_rate=p.learning_rate, n_steps=p.n_steps,
-               batch_size=p.batch_size, n_epochs=p.n_epochs, gamma=p.gamma, gae_lambda=p.gae_lambda,
-               clip_range=p.clip_range, ent_coef=p.ent_coef, vf_coef=p.vf_coef, max_grad_norm=p.max_grad_norm,
-               policy_kwargs={"net_arch": list(p.net_arch), "log_std_init": p.log_std_init},
-               tensorboard_log=str(run_dir / "tb"), seed=cfg.seed, device=cfg.device, verbose=0)
+    policy, extra_policy_kwargs, extra_kwargs = policy_and_kwargs(cfg)
+    return algorithm_class(cfg)(
+        policy, venv, learning_rate=p.learning_rate, n_steps=p.n_steps,
+        batch_size=p.batch_size, n_epochs=p.n_epochs, gamma=p.gamma, gae_lambda=p.gae_lambda,
+        clip_range=p.clip_range, ent_coef=p.ent_coef, vf_coef=p.vf_coef, max_grad_norm=p.max_grad_norm,
+        policy_kwargs={"net_arch": list(p.net_arch), "log_std_init": p.log_std_init, **extra_policy_kwargs},
+        tensorboard_log=str(run_dir / "tb"), seed=cfg.seed, device=cfg.device, verbose=0, **extra_kwargs)
 
 
 def prepare_layouts(cfg: TrainConfig, progress: bool | None = None) -> int:
@@ -157,7 +159,6 @@ def train(cfg: TrainConfig, run_dir: str | Path | None = None, resume: bool = Fa
         FileExistsError: a fresh run into a directory that already holds a run.
         FileNotFoundError: ``resume`` without a complete checkpoint in ``run_dir``.
     """
-    from stable_baselines3 import PPO
     from stable_baselines3.common.vec_env import VecNormalize
 
     run_dir = Path(run_dir) if run_dir is not None else DEFAULT_RUNS / cfg.name
@@ -175,18 +176,20 @@ def train(cfg: TrainConfig, run_dir: str | Path | None = None, resume: bool = Fa
         import torch
         torch.set_num_threads(cfg.torch_threads)
     prepare_layouts(cfg)
+    from fovgym.rl.agents import algorithm_class, norm_obs_keys, wrap_envs
     venv = make_vec_env(cfg)
     eval_env = make_eval_env(cfg) if cfg.eval.freq > 0 else None
+    venv, eval_env = wrap_envs(cfg, venv, eval_env)
     try:
         if checkpoint is not None:
             venv = VecNormalize.load(str(checkpoint.stats), venv)
             venv.training = True
-            model = PPO.load(str(checkpoint.model), env=venv, device=cfg.device,
+            model = algorithm_class(cfg).load(str(checkpoint.model), env=venv, device=cfg.device,
                              tensorboard_log=str(run_dir / "tb"))
         else:
             n = cfg.normalize
             venv = VecNormalize(venv, norm_obs=n.norm_obs, norm_reward=n.norm_reward, clip_obs=n.clip_obs,
-                                clip_reward=n.clip_reward, gamma=cfg.ppo.gamma)
+                                clip_reward=n.clip_reward, gamma=cfg.ppo.gamma, norm_obs_keys=norm_obs_keys(cfg, venv))
             model = _build_model(cfg, venv, run_dir)
         start_steps = int(model.num_timesteps)
         remaining = cfg.total_timesteps - start_steps

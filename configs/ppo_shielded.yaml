@@ -1,0 +1,56 @@
+# PPO trained with the RNA shield inside the env (fovgym.shield; the eval env is shielded too)
+# and a penalty of 0.2 on every step whose action the shield replaced (so the policy learns
+# not to lean on it); otherwise configs/ppo_native.yaml.
+#   fovgym train --config ppo_shielded
+name: ppo_shielded
+seed: 0
+total_timesteps: 1000000
+n_envs: 32
+vec_env: native
+checkpoint_freq: 100000
+device: cpu
+torch_threads: 1
+progress_bar: true
+env:
+  id: fovgym/FovNavRandom-v0
+  scenario: random
+  max_episode_steps: null
+  config:
+    observation:
+      rna: sdf
+    reward:
+      out_of_view: 3.0
+      low_margin: 0.5
+      in_rna: 2.0
+    layout:
+      pool_size: 256
+ppo:
+  learning_rate: 0.0003
+  n_steps: 128
+  batch_size: 1024
+  n_epochs: 10
+  gamma: 0.99
+  gae_lambda: 0.95
+  clip_range: 0.2
+  ent_coef: 0.0
+  vf_coef: 0.5
+  max_grad_norm: 0.5
+  net_arch:
+  - 64
+  - 64
+  log_std_init: -0.5
+normalize:
+  norm_obs: true
+  norm_reward: true
+  clip_obs: 10.0
+  clip_reward: 10.0
+eval:
+  freq: 100000
+  episodes: 20
+  seed: 20000
+agent:
+  shield_training: true
+  shield:
+    margin: 0.15
+    gamma: 0.5
+    penalty: 0.2
