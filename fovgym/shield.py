@@ -69,8 +69,8 @@ class ShieldSettings:
     margin: float = option(0.15, "RNA is inflated by this much, m", lo=0.0)
     gamma: float = option(0.5, "barrier rate: h(next) >= (1 - gamma) h(now)", lo=0.0, hi=1.0, lo_open=True)
     brake_steps: int = option(4, "control steps of the braking backup checked after each action", lo=1)
-    v_levels: int = option(9, "candidate forward speeds in [-1, 1]", lo=2)
-    omega_levels: int = option(9, "candidate yaw rates in [-1, 1]", lo=2)
+    v_levels: int = option(5, "candidate forward speeds in [-1, 1]", lo=2)
+    omega_levels: int = option(7, "candidate yaw rates in [-1, 1]", lo=2)
     omega_weight: float = option(0.5, "weight of the yaw-rate change in 'closest' (v has 1): below 1 the shield "
                                  "turns rather than brakes", lo=0.0)
     penalty: float = option(0.0, "reward subtracted on a step the shield replaced the action (training)", lo=0.0)
@@ -140,11 +140,23 @@ class ShieldCore:
         v = np.linspace(-1.0, 1.0, s.v_levels)
         w = np.linspace(-1.0, 1.0, s.omega_levels)
         self.grid_actions = np.stack(np.meshgrid(v, w, indexing="ij"), axis=-1).reshape(-1, 2)
-        step = motion.control_dt * motion.max_linear_speed * 1.05 + 2 * abs(motion.com_offset)
+        dt = motion.control_dt
+        step = motion.max_linear_speed * dt * 1.05 + abs(motion.com_offset) * (motion.max_yaw_rate * dt) ** 2 + 1e-3
         self.step_reach = step + 2 * grid_resolution
-        """Largest change of h over one step, m (a bound)."""
-        self.check_distance = max((1 + s.brake_steps) * step + 2 * grid_resolution, self.step_reach / s.gamma)
+        """Largest change of h over one control step, m (a bound: travel plus grid error)."""
+        self.brake_reach = 1.25 * self._brake_distance()
+        """Bound on the distance braking covers from any speed, m (simulated from the corners, +25%)."""
+        self.check_distance = max(step + self.brake_reach + 2 * grid_resolution, self.step_reach / s.gamma)
         """Beyond h > this (m) every action is admissible: no prediction needed."""
+
+    def _brake_distance(self) -> float:
+        """Largest displacement of braking (commands 0, 0) from the corners of the speed box, m."""
+        m = self.motion
+        vs, ws = (m.max_linear_speed, -m.max_linear_speed), (m.max_yaw_rate, 0.0, -m.max_yaw_rate)
+        n = len(vs) * len(ws)
+        st = [np.zeros(n), np.zeros(n), np.zeros(n), np.repeat(vs, len(ws)).astype(float), np.tile(ws, len(vs))]
+        st = step_base(m, *st, 0.0, 0.0, dt=m.control_dt * self.settings.brake_steps)
+        return float(np.max(np.hypot(st[0], st[1])))
 
     def _steps_to_stop(self) -> int:
         m = self.motion
@@ -190,30 +202,32 @@ class ShieldCore:
         near = np.flatnonzero(h0 <= self.check_distance)
         if near.size == 0:
             return ShieldResult(out, replaced, level, h0)
-        # one prediction for each near robot: its own action, its v scaled down, the (v, omega) grid
-        k = near.size
-        own = a[near][:, None, :] * np.array([[1.0, 1.0]] + [[sc, 1.0] for sc in _SCALES])[None]
+        # first the policy's own action for the near robots, then candidates for those it fails
+        g1n = (1.0 - s.gamma) * h0[near]
+        h1, hmin = self.predict(x[near], y[near], yaw[near], v[near], omega[near], a[near], sdf, near)
+        fails = ~((h1 >= g1n) & (hmin >= np.minimum(g1n, 0.0)))
+        bad = near[fails]
+        if bad.size == 0:
+            return ShieldResult(out, replaced, level, h0)
+        k = bad.size
+        own = a[bad][:, None, :] * np.array([[sc, 1.0] for sc in _SCALES])[None]
         cands = np.concatenate([own, np.broadcast_to(self.grid_actions, (k,) + self.grid_actions.shape)], axis=1)
         c = cands.shape[1]
-        rep = np.repeat(near, c)
+        rep = np.repeat(bad, c)
         h1c, hminc = self.predict(x[rep], y[rep], yaw[rep], v[rep], omega[rep], cands.reshape(-1, 2), sdf, rep)
         h1c, hminc = h1c.reshape(k, c), hminc.reshape(k, c)
-        g1 = ((1.0 - s.gamma) * h0[near])[:, None]
-        g2 = np.minimum(g1, 0.0)
-        ok2 = hminc >= g2
+        g1 = ((1.0 - s.gamma) * h0[bad])[:, None]
+        ok2 = hminc >= np.minimum(g1, 0.0)
         ok1 = (h1c >= g1) & ok2
-        passed = ok1[:, 0]
-        diff = cands - a[near][:, None, :]
+        diff = cands - a[bad][:, None, :]
         dist = np.hypot(diff[..., 0], s.omega_weight * diff[..., 1])
         any1, any2 = ok1.any(axis=1), ok2.any(axis=1)
         choice = np.where(any1, np.argmin(np.where(ok1, dist, np.inf), axis=1),
                           np.where(any2, np.argmin(np.where(ok2, dist, np.inf), axis=1),
                                    np.argmax(hminc - 1e-6 * dist, axis=1)))
-        choice[passed] = 0
-        out[near] = cands[np.arange(k), choice]
-        replaced[near] = ~passed
-        level[near] = np.where(passed, LEVEL_PASSED, np.where(any1, LEVEL_BARRIER,
-                                                              np.where(any2, LEVEL_BACKUP, LEVEL_BEST_EFFORT)))
+        out[bad] = cands[np.arange(k), choice]
+        replaced[bad] = True
+        level[bad] = np.where(any1, LEVEL_BARRIER, np.where(any2, LEVEL_BACKUP, LEVEL_BEST_EFFORT))
         return ShieldResult(out, replaced, level, h0)
 
 
