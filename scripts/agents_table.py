@@ -1,0 +1,47 @@
+"""The agents table of docs/agents.md from ``fovgym eval`` outputs (summary.json of each
+evaluation folder): success, success with all in view, steps in view, smallest margin,
+steps out of view (all episodes), cost per episode, SPL, time to goal, per policy.
+
+    python scripts/agents_table.py EVAL_DIR [EVAL_DIR ...] --out docs/agents_table.md
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+from pathlib import Path
+
+from fovgym.io import write_text_atomic
+from fovgym.rl.summary import margin_cell
+
+
+def table(rows: list[dict]) -> str:
+    """Markdown table of the summary rows."""
+    def f(r: dict, key: str, fmt: str) -> str:
+        v = r.get(key, float("nan"))
+        return "n/a" if isinstance(v, float) and not math.isfinite(v) else format(v, fmt)
+    lines = ["| policy | success | success, all in view | steps in view | steps out of view | min margin px "
+             "| cost/ep | SPL | time to goal s |", "|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        lines.append(f"| {r['policy']} | {f(r, 'success_rate', '.0%')} | {f(r, 'success_in_view_rate', '.0%')} "
+                     f"| {f(r, 'in_view_fraction', '.1%')} | {round(r['mean_cost'] * r['episodes'])} | {margin_cell(r)} | {f(r, 'mean_cost', '.2f')} "
+                     f"| {f(r, 'spl', '.2f')} | {f(r, 'mean_time_to_goal_s', '.1f')} |")
+    return "\n".join(lines) + "\n"
+
+
+def main() -> None:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("evals", nargs="+", type=Path)
+    p.add_argument("--out", type=Path, required=True)
+    args = p.parse_args()
+    parts = []
+    for folder in args.evals:
+        data = json.loads((folder / "summary.json").read_text())
+        parts.append(f"### {folder.name}\n\n" + table(data["summary"]))
+    write_text_atomic(args.out, "\n".join(parts))
+    print("\n".join(parts))
+
+
+if __name__ == "__main__":
+    main()
