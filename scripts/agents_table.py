@@ -20,7 +20,7 @@ def table(rows: list[dict]) -> str:
     """Markdown table of the summary rows."""
     def f(r: dict, key: str, fmt: str) -> str:
         v = r.get(key, float("nan"))
-        return "n/a" if isinstance(v, float) and not math.isfinite(v) else format(v, fmt)
+        return "n/a" if v is None or (isinstance(v, float) and not math.isfinite(v)) else format(v, fmt)
     lines = ["| policy | success | success, all in view | steps in view | steps out of view | min margin px "
              "| cost/ep | SPL | time to goal s |", "|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
