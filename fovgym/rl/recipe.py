@@ -18,6 +18,7 @@ from typing import Any, Mapping, Sequence
 import yaml
 
 from fovgym.errors import ConfigError
+from fovgym.rl.agent_settings import AgentSettings
 from fovgym.resources import DataKind, resolve_yaml
 from fovgym.schema import Section, option, plain, read_dataclass
 
@@ -161,6 +162,8 @@ class TrainConfig:
         vec_env: how more than one env runs (:class:`VecEnvKind`).
         engine: which library trains (:class:`EngineKind`); ``rllib`` uses ``rllib`` and
             ``ppo`` and ignores ``n_envs``, ``vec_env``, ``normalize`` and ``eval``.
+        agent: PPO-Lagrangian, the CNN extractor, the training-time shield
+            (:class:`fovgym.rl.agent_settings.AgentSettings`).
     """
 
     name: str = option("ppo", "run name")
@@ -178,6 +181,8 @@ class TrainConfig:
     eval: EvalSettings = option(factory=EvalSettings, doc="held-out evaluation")
     engine: EngineKind = option(EngineKind.SB3, "sb3 or rllib")
     rllib: RLlibSettings = option(factory=RLlibSettings, doc="RLlib settings (engine: rllib)")
+    agent: AgentSettings = option(factory=AgentSettings, doc="algorithm, features extractor, training shield "
+                                  "(fovgym.rl.agent_settings; default: plain PPO)")
 
     def __post_init__(self) -> None:
         if self.engine is EngineKind.RLLIB:
