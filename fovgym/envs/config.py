@@ -57,7 +57,7 @@ from __future__ import annotations
 
 from dataclasses import MISSING, asdict, dataclass, field, fields, replace
 from enum import Enum
-from typing import Any, Callable, Mapping
+from typing import Any, Mapping
 
 from fovgym.errors import ScenarioError
 from fovgym.layouts import LayoutSettings

@@ -10,7 +10,7 @@ checked by :func:`fovgym.schema.read_dataclass`: an unknown key is a
 from __future__ import annotations
 
 import copy
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from enum import Enum
 from pathlib import Path
 from typing import Any, Mapping, Sequence

@@ -37,7 +37,6 @@ import json
 import os
 import shutil
 import socket
-import statistics
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
