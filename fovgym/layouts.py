@@ -35,7 +35,8 @@ import shapely
 
 from fovgym.errors import ScenarioError
 from fovgym.rna import RNARegion, exact_rna
-from fovgym.scenario import CameraSpec, Scenario, _parse_camera, load_scenario
+from fovgym.scenario import CameraSpec, Obstacle, Scenario, _parse_camera, load_scenario
+from fovgym.sim.markers import plate_footprint
 from fovgym.schema import Section, option, read_dataclass
 
 RegionFn = Callable[[Scenario], RNARegion]
@@ -83,7 +84,11 @@ class LayoutSettings:
             a window of this length, m (so that a layout is one group, as in the paper).
         corner_margin: markers keep this distance from the corners along their side, m.
         boundary_offset: (min, max) distance of a marker's centre outside the boundary
-            line of its side, m (0 = on the boundary).
+            line of its side, m (0 = on the boundary, negative = inside the workspace,
+            where its plate is an obstacle the robot can hit).
+        plate_clearance: start and goal keep this distance from the ground footprint of
+            every marker plate, m; must be > 0 when ``boundary_offset`` lets markers stand
+            inside the workspace (0 = no such check, the default for markers outside).
         yaw_jitter: largest angle between the horizontal part of a marker's normal and the
             inward normal of its side, rad, in [0, pi/2).
         min_marker_separation: smallest distance between two marker centres, m.
@@ -110,6 +115,7 @@ class LayoutSettings:
     marker_spread: float = 3.0
     corner_margin: float = 0.5
     boundary_offset: tuple[float, float] = (0.0, 0.3)
+    plate_clearance: float = 0.0
     yaw_jitter: float = math.radians(20.0)
     min_marker_separation: float = 0.6
     cross_share: float = 0.5
@@ -173,7 +179,13 @@ class LayoutSettings:
                  f"{self.edge_margin} m); lower it or enlarge the workspace")
         if not 0.0 <= self.cross_share <= 1.0:
             fail("cross_share", f"expected a number in [0, 1], got {self.cross_share}")
-        for key in ("marker_spread", "min_marker_separation", "min_start_goal_distance", "clearance"):
+        if self.boundary_offset[0] < 0 and self.plate_clearance <= 0:
+            fail("plate_clearance", f"expected a number > 0 m when boundary_offset[0] < 0 "
+                                    f"({self.boundary_offset[0]} m puts markers inside the workspace, so a "
+                                    "start could lie inside a plate), got {self.plate_clearance}; "
+                                    f"0.45 m keeps the whole robot clear")
+        for key in ("marker_spread", "min_marker_separation", "min_start_goal_distance", "clearance",
+                    "plate_clearance"):
             if getattr(self, key) < 0:
                 fail(key, f"expected a number >= 0 m, got {getattr(self, key)}")
         if self.goal_tolerance <= 0:
@@ -343,12 +355,27 @@ class _Failures:
     no_straight: int = 0
 
 
+def distance_to_boxes(points: np.ndarray, boxes: "list[Obstacle] | tuple[Obstacle, ...]") -> np.ndarray:
+    """(K, 2) world points, m -> (K,) distance to the nearest box footprint, m (0 inside;
+    +inf with no boxes)."""
+    out = np.full(len(points), np.inf)
+    for box in boxes:
+        c, s = math.cos(box.yaw), math.sin(box.yaw)
+        d = points - box.center
+        local = np.abs(np.stack([c * d[:, 0] + s * d[:, 1], -s * d[:, 0] + c * d[:, 1]], axis=1))
+        gap = np.maximum(local - np.asarray(box.size) / 2, 0.0)
+        np.minimum(out, np.hypot(gap[:, 0], gap[:, 1]), out=out)
+    return out
+
+
 def draw_start_goal(rng: np.random.Generator, settings: LayoutSettings, region: RNARegion, cross: bool,
-                    failures: _Failures | None = None) -> tuple[np.ndarray, np.ndarray] | None:
+                    failures: _Failures | None = None,
+                    keep_out: "tuple[Obstacle, ...]" = ()) -> tuple[np.ndarray, np.ndarray] | None:
     """Start (x, y, yaw) and goal (x, y), world frame, m and rad, for ``region``.
 
     Both lie in the workspace shrunk by ``edge_margin``, with ``signed_distance > clearance``
-    from RNA and at least ``min_start_goal_distance`` apart; the straight segment between
+    from RNA, ``plate_clearance`` from every box of ``keep_out`` (the plates' footprints)
+    and at least ``min_start_goal_distance`` apart; the straight segment between
     them crosses RNA iff ``cross``. The yaw is uniform in [-pi, pi). Candidates are drawn
     in a bounded number of batches; returns None when none fits (the layout cannot give
     such a pair, as far as the search can tell).
@@ -360,6 +387,8 @@ def draw_start_goal(rng: np.random.Generator, settings: LayoutSettings, region: 
     for _ in range(_PAIR_ROUNDS):
         pts = rng.uniform(lo, hi, size=(_PAIR_BATCH, 2))
         free = pts[region.signed_distance(pts) > settings.clearance]
+        if keep_out:
+            free = free[distance_to_boxes(free, keep_out) >= settings.plate_clearance]
         k = len(free) // 2
         if k == 0:
             continue
@@ -440,7 +469,10 @@ def random_scenario(rng: np.random.Generator, settings: LayoutSettings | None = 
     failures = _Failures()
     for _ in range(settings.max_layout_tries):
         markers, region, name = _layout(rng, settings, region_fn)
-        pair = draw_start_goal(rng, settings, region, cross, failures)
+        keep_out = ()
+        if settings.plate_clearance > 0:
+            keep_out = tuple(plate_footprint(m) for m in layout_scenario(settings, markers, name).markers)
+        pair = draw_start_goal(rng, settings, region, cross, failures, keep_out)
         if pair is not None:
             start, goal = pair
             # start and goal were drawn outside RNA by a clearance: no need to check them again

@@ -181,3 +181,28 @@ def test_from_dict_reads_values_and_rejects_unknown_keys():
         LayoutSettings.from_dict({"n_markers": [1, 4]})
     with pytest.raises(fovgym.ScenarioError, match="sides"):
         LayoutSettings.from_dict({"sides": "left"})
+
+
+def test_markers_inside_the_workspace_keep_start_and_goal_clear_of_their_plates():
+    """boundary_offset < 0 puts plates inside the workspace (as paper_sim has them): start
+    and goal then keep plate_clearance from every plate footprint (checked with shapely,
+    independently of the numpy distance the generator uses)."""
+    import shapely
+    from fovgym.sim.markers import plate_footprint
+
+    s = LayoutSettings(boundary_offset=(-1.0, 0.3), plate_clearance=0.45)
+    xmin, ymin, xmax, ymax = s.workspace
+    inside = 0
+    for seed in range(30):
+        sc, _ = draw(seed, s)
+        for m in sc.markers:
+            x, y = m.center[:2]
+            inside += bool(xmin < x < xmax and ymin < y < ymax)
+            plate = shapely.Polygon(plate_footprint(m).footprint())
+            for point in (sc.start[:2], sc.goal):
+                assert plate.distance(shapely.Point(point)) >= s.plate_clearance - 1e-9
+    assert inside >= 10
+    with pytest.raises(fovgym.ScenarioError, match="plate_clearance"):
+        LayoutSettings(boundary_offset=(-1.0, 0.3))
+    with pytest.raises(fovgym.ScenarioError, match="plate_clearance"):
+        LayoutSettings(plate_clearance=-0.1)
