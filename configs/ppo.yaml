@@ -1,10 +1,8 @@
 # PPO on random layouts (fovgym/FovNavRandom-v0) on the native batched env: fovgym train
 # --config ppo (or python agents/train_ppo.py --config ppo); with
 # --set env.config.observation.rna=none, its ablation. The shipped policies
-# (fovgym/policies/*.yaml) were trained with this recipe the PyBullet way (--set vec_env=dummy
-# --set n_envs=4 --set ppo.n_steps=512 --set ppo.batch_size=256) before the robot's retune;
-# the native-trained runs of this file matched them on random layouts but not on paper_sim
-# (README, "Planners and learned policies"), so they were not shipped.
+# (fovgym/policies/*.yaml) are the median-validation seeds of the study of this recipe
+# (configs/study.yaml, README "Planners and learned policies").
 # Every key is checked (an unknown key is an error naming its path and the key it probably
 # meant); command-line overrides: --set key.path=value. For a fixed scenario set
 # env.id: fovgym/FovNav-v0 and env.scenario: paper_sim (and drop env.config.layout).
@@ -36,6 +34,11 @@ env:
     layout:
       pool_size: 256        # marker layouts trained on (the env's default pool is 32): more
                             # layouts generalise better to unseen ones; ~3.5 MB each in memory
+      boundary_offset: [-1.0, 0.3]  # marker centres up to 1 m inside the workspace (the env's
+                            # default: 0-0.3 m outside), so training meets plates it can hit, as
+                            # in paper_sim; without them the policy drove into paper_sim's low
+                            # plate (README)
+      plate_clearance: 0.45 # start and goal this far from every plate footprint, m
 ppo:
   learning_rate: 0.0003
   n_steps: 128              # per env (4,096 per update)

@@ -29,10 +29,12 @@ evaluation:                 # each trial's final model; seeds like 10000-10099 o
     seeds: 20000-20099
     env_config: {layout: {pool_seed: 2}}
   sets:                     # the reported sets
-    test:                   # new starts and goals on the env's default 32 layouts
+    test:                   # new starts and goals on the recipe's 256 trained layouts
       scenario: random
       seeds: 10000-10099
-    unseen:                 # 32 layouts no run trained or validated on
+      env_config: {layout: {pool_size: 256, boundary_offset: [-1.0, 0.3], plate_clearance: 0.45}}
+    unseen:                 # the env's default layout family (markers outside the workspace,
+                            # never trained on): 32 layouts no run trained or validated on
       scenario: random
       seeds: 10000-10099
       env_config: {layout: {pool_seed: 1}}
