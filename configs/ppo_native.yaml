@@ -1,7 +1,8 @@
-# The shipped PPO recipe (configs/ppo.yaml: reward-shaped view terms, rna: sdf, 256 layouts) on
-# the native batched env: the baseline the recipes of docs/agents.md compare with at equal steps.
-#   fovgym train --config ppo_native      (~= --config ppo --set vec_env=native --set n_envs=32
-#                                             --set ppo.n_steps=128 --set ppo.batch_size=1024)
+# The baseline the agent recipes of docs/agents.md compare with at equal steps (1M): the shipped
+# recipe's reward-shaped view terms, rna: sdf and 256 layouts on the native batched env, on the
+# env's default layout family (markers outside the workspace). configs/ppo.yaml has since moved
+# to layouts with plates inside the workspace and 1.5M steps; these agents were trained before.
+#   fovgym train --config ppo_native
 name: ppo_native
 seed: 0
 total_timesteps: 1000000

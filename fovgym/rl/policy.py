@@ -76,6 +76,12 @@ def find_policy_files(spec: str | Path) -> PolicyFiles:
     return PolicyFiles(path, stats, env)
 
 
+def _same_shape(trained: tuple, env: tuple) -> bool:
+    """Whether a trained key's shape fits the env's: equal, or an (H, W, C) image that SB3
+    trained channel-first as (C, H, W) (VecTransposeImage; ``predict`` transposes it back)."""
+    return trained == env or (len(env) == 3 and trained == (env[2], env[0], env[1]))
+
+
 class PPOPolicy:
     """A trained SB3 PPO policy: normalises the observation with the training stats and
     acts deterministically.
@@ -101,7 +107,8 @@ class PPOPolicy:
         if isinstance(want, gym.spaces.Dict) and isinstance(have, gym.spaces.Dict):
             mismatch = {k: (want[k].shape if k in want.spaces else None, have[k].shape if k in have.spaces else None)
                         for k in set(want.spaces) | set(have.spaces)
-                        if k not in want.spaces or k not in have.spaces or want[k].shape != have[k].shape}
+                        if k not in want.spaces or k not in have.spaces
+                        or not _same_shape(want[k].shape, have[k].shape)}
         else:
             mismatch = {} if want.shape == have.shape else {"obs": (want.shape, have.shape)}
         if mismatch or self.model.action_space.shape != env.action_space.shape:
