@@ -10,26 +10,30 @@ env:
       in_rna: 2.0
     layout:
       pool_size: 256
+      boundary_offset:
+      - -1.0
+      - 0.3
+      plate_clearance: 0.45
   max_episode_steps: null
 trained:
-  run_dir: runs/ppo/ppo_random256
-  model: step:1100000
-  num_timesteps: 1100000
-  seed: 0
-  n_envs: 4
+  run_dir: runs/study/fovnav_study/trials/ppo_random/seed_3
+  model: final
+  num_timesteps: 1503232
+  seed: 3
+  n_envs: 32
   commands:
-  - python agents/train_ppo.py --config configs/ppo.yaml --no-progress --run-dir runs/ppo/ppo_random256
-  wall_time_total_s: 2417.58
-  steps_per_s: 620.9
-  notes: 'checkpoint at 1,100,000 of the 1,500,000-step run (wall time to it ~2,030
-    s of 2,418 s, two runs sharing the 2-core machine), picked with agents/pick_checkpoint.py
-    runs/ppo/ppo_random256 --env-config ''{layout: {pool_seed: 2}}'': validation seeds
-    20000-20099 on 32 layouts the run never saw; the test seeds 10000-10099 were not
-    used for the pick'
+  - 'fovgym study: ppo_random seed 3'
+  wall_time_total_s: 340.49
+  steps_per_s: 4414.9
+  notes: 'seed 3 of 0-4 of the study configs/study.yaml (fovgym study --config study):
+    the median validation score (successes with every point in view on seeds 20000-20099,
+    pool_seed 2: 93%, 98%, 99%, 96%, 93% for seeds 0-4), not the best; final model
+    of the 1.5M-step run, trained on the native batched env with the other trials
+    sharing the 2-core machine'
 ppo:
   learning_rate: 0.0003
-  n_steps: 512
-  batch_size: 256
+  n_steps: 128
+  batch_size: 1024
   n_epochs: 10
   gamma: 0.99
   gae_lambda: 0.95

@@ -10,25 +10,30 @@ env:
       in_rna: 2.0
     layout:
       pool_size: 256
+      boundary_offset:
+      - -1.0
+      - 0.3
+      plate_clearance: 0.45
   max_episode_steps: null
 trained:
-  run_dir: runs/ppo/ppo_random256_no_rna
-  model: step:1200000
-  num_timesteps: 1200000
-  seed: 0
-  n_envs: 4
+  run_dir: runs/study/fovnav_study/trials/ppo_random_no_rna/seed_3
+  model: final
+  num_timesteps: 1503232
+  seed: 3
+  n_envs: 32
   commands:
-  - python agents/train_ppo.py --config configs/ppo.yaml --set env.config.observation.rna=none
-    --set name=ppo_random256_no_rna --no-progress --run-dir runs/ppo/ppo_random256_no_rna
-  wall_time_total_s: 2350.64
-  steps_per_s: 638.6
-  notes: 'ablation: the same training with observation.rna none; checkpoint at 1,200,000
-    of 1,500,000 steps picked by the same rule (agents/pick_checkpoint.py runs/ppo/ppo_random256_no_rna
-    --env-config ''{layout: {pool_seed: 2}}'')'
+  - 'fovgym study: ppo_random_no_rna seed 3'
+  wall_time_total_s: 366.42
+  steps_per_s: 4102.4
+  notes: 'seed 3 of 0-4 of the study configs/study.yaml (fovgym study --config study):
+    the median validation score (successes with every point in view on seeds 20000-20099,
+    pool_seed 2: 99%, 99%, 95%, 98%, 96% for seeds 0-4), not the best; final model of
+    the 1.5M-step run, trained on the native batched env with the other trials sharing
+    the 2-core machine'
 ppo:
   learning_rate: 0.0003
-  n_steps: 512
-  batch_size: 256
+  n_steps: 128
+  batch_size: 1024
   n_epochs: 10
   gamma: 0.99
   gae_lambda: 0.95
