@@ -8,11 +8,11 @@
 # env.id: fovgym/FovNav-v0 and env.scenario: paper_sim (and drop env.config.layout).
 name: ppo_random
 seed: 0
-total_timesteps: 1500000    # env steps over all envs: 8.2 min of training (3,070 steps/s) on the
-                            # native env, plus ~50 s to build the 256-layout pool, on the 2-core
-                            # project machine shared with other jobs; the PyBullet way
-                            # (--set vec_env=dummy --set n_envs=4 --set ppo.n_steps=512
-                            # --set ppo.batch_size=256) took 23-40 min
+total_timesteps: 1500000    # env steps over all envs: 5.6-6.6 min of training (4,100-4,800
+                            # steps/s) on the native env with one other run beside it on the
+                            # 2-core project machine; the PyBullet way (--set vec_env=dummy
+                            # --set n_envs=4 --set ppo.n_steps=512 --set ppo.batch_size=256)
+                            # took 23-40 min
 n_envs: 32
 vec_env: native             # the batched numpy env (fovgym/envs/vector.py); evaluation runs in
                             # the PyBullet env (sim-to-sim)

@@ -3,11 +3,10 @@
 # as Ray Tune trials (one CPU each), every final model evaluated on the validation set (the
 # shipped-seed pick: median, not best), the test seeds, unseen layouts and paper_sim; the
 # planners beside them. Then fovgym report runs/study/fovnav_study.
-# Cost: 10 runs x 1.5M steps. With the recipe on the native env one run trains in ~8 min on
-# the 2-core project machine (~3,000 steps/s; the PyBullet way took 23-40 min), so the grid is
-# roughly 10 x 8-15 min with 2 trials sharing 2 cores (~1-1.5 h, not run yet), plus ~1-2 min
-# of evaluation per trial (4 x 100-120 PyBullet episodes); on a cluster with 10 free cores it
-# is one run's time. A tiny end-to-end check (minutes):
+# Cost: 10 runs x 1.5M steps. Measured on the 2-core project machine (native env, two trials at
+# a time): 5.6-6.6 min of training per run plus ~1 min of evaluation (4 x 20-100 PyBullet
+# episodes), 40 min for the whole grid including a Ctrl-C stop and a SIGKILL, each resumed with
+# --resume; on a cluster with 10 free cores it is one run's time. A tiny end-to-end check (minutes):
 #   fovgym study --config study --study-dir runs/study/tiny --set seeds=[0,1] \
 #     --set 'overrides=[total_timesteps=2048, checkpoint_freq=1024, eval.freq=0, n_envs=2,
 #            ppo.n_steps=256, env.config.layout.pool_size=4]' \
