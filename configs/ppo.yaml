@@ -36,7 +36,7 @@ env:
                             # layouts generalise better to unseen ones; ~3.5 MB each in memory
       boundary_offset: [-1.0, 0.3]  # marker centres up to 1 m inside the workspace (the env's
                             # default: 0-0.3 m outside), so training meets plates it can hit, as
-                            # in paper_sim; without them the policy drove into paper_sim's low
+                            # in paper_sim; one run without them drove into paper_sim's low
                             # plate (README)
       plate_clearance: 0.45 # start and goal this far from every plate footprint, m
 ppo:
