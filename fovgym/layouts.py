@@ -182,8 +182,8 @@ class LayoutSettings:
         if self.boundary_offset[0] < 0 and self.plate_clearance <= 0:
             fail("plate_clearance", f"expected a number > 0 m when boundary_offset[0] < 0 "
                                     f"({self.boundary_offset[0]} m puts markers inside the workspace, so a "
-                                    "start could lie inside a plate), got {self.plate_clearance}; "
-                                    f"0.45 m keeps the whole robot clear")
+                                    f"start could lie inside a plate), got {self.plate_clearance}; "
+                                    "0.45 m keeps the whole robot clear")
         for key in ("marker_spread", "min_marker_separation", "min_start_goal_distance", "clearance",
                     "plate_clearance"):
             if getattr(self, key) < 0:

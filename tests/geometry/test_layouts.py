@@ -202,7 +202,7 @@ def test_markers_inside_the_workspace_keep_start_and_goal_clear_of_their_plates(
             for point in (sc.start[:2], sc.goal):
                 assert plate.distance(shapely.Point(point)) >= s.plate_clearance - 1e-9
     assert inside >= 10
-    with pytest.raises(fovgym.ScenarioError, match="plate_clearance"):
+    with pytest.raises(fovgym.ScenarioError, match=r"plate_clearance.*got 0\.0;"):
         LayoutSettings(boundary_offset=(-1.0, 0.3))
     with pytest.raises(fovgym.ScenarioError, match="plate_clearance"):
         LayoutSettings(plate_clearance=-0.1)
