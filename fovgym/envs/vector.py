@@ -36,7 +36,7 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
 from fovgym.angles import wrap_angle
-from fovgym.camera import BEHIND_PX
+from fovgym.camera import margins as camera_margins, project
 from fovgym.envs import FOVNAV_ID, FOVNAV_PANTILT_ID, FOVNAV_RANDOM_ID, MAX_EPISODE_STEPS
 from fovgym.envs.config import EnvVariant, FovNavConfig, parse_config
 from fovgym.envs.contact import RobotFootprint, touching
@@ -50,7 +50,6 @@ from fovgym.rna import raster_offsets
 from fovgym.rna.region import FAR
 from fovgym.scenario import Scenario, load_scenario
 
-_MIN_DEPTH = 1e-9      # as fovgym.camera
 _ALL_TRUE: dict[int, np.ndarray] = {}
 
 
@@ -321,21 +320,10 @@ class FovNavVectorEnv(VectorEnv):
         cam = self.camera
         n = self.num_envs
         pan = wrap_angle(self._yaw + self._pan_joint)
-        cp, sp, ct, st = np.cos(pan), np.sin(pan), np.cos(self._tilt), np.sin(self._tilt)
-        h = cam.mount_height
-        pts = self._bank.points[self._slot]                             # (N, P, 3)
-        dx = pts[..., 0] - self._x[:, None]
-        dy = pts[..., 1] - self._y[:, None]
-        dz = pts[..., 2] - h
-        depth = (ct * cp)[:, None] * dx + (ct * sp)[:, None] * dy + st[:, None] * dz
-        front = depth > _MIN_DEPTH
-        safe = np.where(front, depth, 1.0)
-        u = np.where(front, cam.cx + cam.fx * (sp[:, None] * dx - cp[:, None] * dy) / safe, BEHIND_PX)
-        v = np.where(front, cam.cy + cam.fy * ((st * cp)[:, None] * dx + (st * sp)[:, None] * dy
-                                               - ct[:, None] * dz) / safe, BEHIND_PX)
-        behind = ~front
-        margins = np.stack([u.min(axis=1), cam.width - np.where(behind, -BEHIND_PX, u).max(axis=1),
-                            v.min(axis=1), cam.height - np.where(behind, -BEHIND_PX, v).max(axis=1)], axis=1)
+        centre = np.stack([self._x, self._y, np.full(n, cam.mount_height)], axis=1)
+        uv = project(cam, self._bank.points[self._slot], centre, pan, self._tilt)      # (N, P, 2)
+        margins = np.stack(camera_margins(cam, uv), axis=1)     # padded points repeat a real one
+        u, v = uv[..., 0], uv[..., 1]
         valid = self._bank.point_valid[self._slot]
         inside_img = (u >= 0) & (u <= cam.width) & (v >= 0) & (v <= cam.height) & valid
         visible = inside_img.sum(axis=1) / self._bank.point_count[self._slot]
@@ -361,7 +349,7 @@ class FovNavVectorEnv(VectorEnv):
                                       axis=1).astype(np.float32)
         cost = np.where((visible >= 1.0) & (margins.min(axis=1) >= 0.0), 0.0, 1.0)
         view = {"margins": margins, "visible_fraction": visible, "in_rna": inside, "distance": distance,
-                "cost": cost, "pan": pan}
+                "cost": cost, "pan": pan, "centre": centre}
         return obs, view
 
     def _info(self, view: Mapping[str, np.ndarray], rewards: Mapping[str, np.ndarray], success: np.ndarray,
@@ -381,7 +369,7 @@ class FovNavVectorEnv(VectorEnv):
             "out_of_workspace": np.asarray(outside, dtype=bool),
             "lost_view": np.asarray(lost, dtype=bool),
             "goal": self._goal.copy(),
-            "camera_centre": np.stack([self._x, self._y, np.full(n, self.camera.mount_height)], axis=1),
+            "camera_centre": view["centre"],
         }
         mask = _ALL_TRUE.setdefault(n, np.ones(n, dtype=bool))
         info["rewards"].update({f"_{k}": mask for k in list(info["rewards"])})
