@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import math
 from collections import OrderedDict
+from typing import Callable
 
 import numpy as np
 
@@ -49,9 +50,10 @@ class LayoutBank:
         self.rect_valid = np.zeros((self.capacity, 0), dtype=bool)
 
     # ------------------------------------------------------------------ slots
-    def slot_for(self, scenario: Scenario, region: RNARegion, field: BestViewField, in_use: np.ndarray) -> int:
-        """The slot holding ``scenario``'s layout (filled on first sight); ``in_use`` (capacity,)
-        bool marks slots a sub-env still reads."""
+    def slot_for(self, scenario: Scenario, region: RNARegion, field: BestViewField,
+                 in_use: Callable[[], np.ndarray]) -> int:
+        """The slot holding ``scenario``'s layout (filled on first sight); ``in_use()`` gives the
+        (capacity,) bool mask of slots a sub-env still reads (asked only when one must be evicted)."""
         key = scenario.content_hash(("camera", "markers", "workspace", "obstacles"))
         slot = self._keys.get(key)
         if slot is not None:
@@ -60,7 +62,8 @@ class LayoutBank:
         if self._free:
             slot = self._free.pop(0)
         else:
-            old = next((k for k, s in self._keys.items() if not in_use[s]), None)
+            busy = in_use()
+            old = next((k for k, s in self._keys.items() if not busy[s]), None)
             if old is None:
                 raise RuntimeError(f"layout bank: all {self.capacity} slots are in use")
             slot = self._keys.pop(old)

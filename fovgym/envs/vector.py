@@ -268,9 +268,12 @@ class FovNavVectorEnv(VectorEnv):
     def _use_layout(self, i: int, scenario: Scenario, region) -> None:
         random_layout, pooled = self._layouts.random, self._layouts.pooled
         field = layout_field(scenario, random_layout, pooled)
-        in_use = np.zeros(self._bank.capacity, dtype=bool)
-        others = np.array([j for j in range(self.num_envs) if j != i and self.scenarios[j] is not None], dtype=np.int64)
-        in_use[self._slot[others]] = True
+        def in_use() -> np.ndarray:
+            busy = np.zeros(self._bank.capacity, dtype=bool)
+            others = [j for j in range(self.num_envs) if j != i and self.scenarios[j] is not None]
+            busy[self._slot[others]] = True
+            return busy
+
         slot = self._bank.slot_for(scenario, region, field, in_use)
         head = self._head_kind()
         head.bind(scenario, self._world_cfg, random_layout, pooled)

@@ -66,6 +66,21 @@ def test_sub_env_i_starts_where_the_single_env_starts_with_seed_s_plus_i(env_id)
         single.close()
 
 
+def test_a_full_layout_bank_evicts_a_slot_no_sub_env_reads():
+    """One env over a 12-layout pool: the bank holds 10 (2 n + 8), so cycling the pool evicts
+    slots; a layout loaded again after eviction gives the same start as the first time."""
+    venv = make_native(FOVNAV_RANDOM_ID, 1, config={"layout": {"pool_size": 12}})
+    assert venv.unwrapped._bank.capacity == 10
+    first = {}
+    for seed in list(range(30)) + list(range(30)):
+        obs, info = venv.reset(seed=seed)
+        key = (seed, venv.scenarios[0].content_hash())
+        if key in first:
+            np.testing.assert_array_equal(obs["state"], first[key])
+        first.setdefault(key, obs["state"].copy())
+    assert len({k[1] for k in first}) > 10                         # more layouts than slots were used
+
+
 CASES = [(FOVNAV_ID, name) for name in fovgym.shipped_scenarios()] + [(FOVNAV_RANDOM_ID, "random"),
                                                                        (FOVNAV_PANTILT_ID, "paper_sim")]
 
