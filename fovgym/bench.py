@@ -22,9 +22,22 @@ import numpy as np
 
 from fovgym.camera import margins, project
 from fovgym.scenario import load_scenario
-from fovgym.soak import rss_mb
 from fovgym.timing import median_seconds
 from fovgym.visibility import best_view
+
+
+def rss_mb() -> float:
+    """Resident set size of this process, MB (Linux /proc; else the peak from getrusage)."""
+    try:
+        with open("/proc/self/status") as f:
+            for line in f:
+                if line.startswith("VmRSS:"):
+                    return int(line.split()[1]) / 1024.0
+    except OSError:
+        pass
+    import resource
+    peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    return peak / (1024.0 * 1024.0) if sys.platform == "darwin" else peak / 1024.0
 
 
 def bench_geometry(repeats: int = 5) -> list[tuple[str, str]]:

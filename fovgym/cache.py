@@ -2,7 +2,7 @@
 files (robot URDFs, meshes, textures), keyed by what determines their content.
 
 The folder is ``$FOVGYM_CACHE`` if set, else ``$XDG_CACHE_HOME/fovgym`` (default
-``~/.cache/fovgym``). Writes go through :func:`fovgym.io.atomic_write`, so parallel
+``~/.cache/fovgym``). Writes go through :func:`fovgym.atomic_files.atomic_write`, so parallel
 processes never read a half-written entry. An array entry is one ``.npz`` holding the
 arrays plus a SHA-256 checksum of them; one that fails to load or whose checksum does not
 match is treated as absent (and overwritten). When the folder is not writable, arrays are
@@ -19,7 +19,7 @@ from typing import Callable
 
 import numpy as np
 
-from fovgym.io import atomic_write, write_bytes_atomic
+from fovgym.atomic_files import atomic_write, write_bytes_atomic
 
 
 def cache_dir() -> Path:

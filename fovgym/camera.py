@@ -7,11 +7,57 @@ Y down. u = cx + fx X/Z, v = cy + fy Y/Z in px, u from the left edge, v from the
 
 from __future__ import annotations
 
+import math
+from dataclasses import dataclass, replace
 from typing import NamedTuple
 
 import numpy as np
 
-from fovgym.scenario import CameraSpec
+
+@dataclass(frozen=True)
+class CameraSpec:
+    """Pinhole pan-tilt camera.
+
+    Attributes:
+        h_fov: full horizontal aperture theta, rad, in (0, pi).
+        v_fov: full vertical aperture phi, rad, in (0, pi).
+        width, height: image size, px.
+        mount_height: optical centre above the ground h_c, m.
+        tilt_limits: (min, max) elevation of the optical axis, rad, within [-pi/2, pi/2].
+        planning_fov: optional (theta, phi) used for planning (RNA) instead of the real
+            apertures; smaller values add tolerance, as in the paper's experiment.
+    """
+
+    h_fov: float
+    v_fov: float
+    width: int
+    height: int
+    mount_height: float
+    tilt_limits: tuple[float, float] = (-math.pi / 2, math.pi / 2)
+    planning_fov: tuple[float, float] | None = None
+
+    @property
+    def fx(self) -> float:
+        return (self.width / 2) / math.tan(self.h_fov / 2)
+
+    @property
+    def fy(self) -> float:
+        return (self.height / 2) / math.tan(self.v_fov / 2)
+
+    @property
+    def cx(self) -> float:
+        return self.width / 2
+
+    @property
+    def cy(self) -> float:
+        return self.height / 2
+
+    def for_planning(self) -> "CameraSpec":
+        """This camera with the planning apertures (itself when none are set)."""
+        if self.planning_fov is None:
+            return self
+        return replace(self, h_fov=self.planning_fov[0], v_fov=self.planning_fov[1], planning_fov=None)
+
 
 BEHIND_PX = -1.0e6
 """Pixel coordinate given to points behind (or on) the camera plane: margins become

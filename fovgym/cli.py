@@ -61,9 +61,9 @@ def _demo_policies(args: argparse.Namespace) -> None:
 
 
 def _region_outputs(sc, out: Path, resolution: float) -> None:
-    from fovgym.plots import rna_map
-    from fovgym.io import write_json_atomic
-    from fovgym.report import RegionReport, compare_regions, report_dict
+    from fovgym.region_maps import rna_map
+    from fovgym.atomic_files import write_json_atomic
+    from fovgym.rna.accuracy import RegionReport, compare_regions, report_dict
 
     report, exact, analytic = compare_regions(sc, resolution)
     print()

@@ -19,9 +19,11 @@ from typing import Any, Mapping
 import numpy as np
 import yaml
 
+from fovgym.camera import CameraSpec
 from fovgym.errors import ScenarioError
 from fovgym.resources import DataKind, resolve_yaml, shipped_names
 from fovgym.schema import Section, check_vector
+from fovgym.visibility import best_view
 
 
 POINT_LAYOUTS = (4, 5, 9)
@@ -69,51 +71,6 @@ class ScenarioWarning(UserWarning):
 
 def _points_key(points: "int | np.ndarray") -> Any:
     return tuple(map(tuple, points.tolist())) if isinstance(points, np.ndarray) else points
-
-
-@dataclass(frozen=True)
-class CameraSpec:
-    """Pinhole pan-tilt camera.
-
-    Attributes:
-        h_fov: full horizontal aperture theta, rad, in (0, pi).
-        v_fov: full vertical aperture phi, rad, in (0, pi).
-        width, height: image size, px.
-        mount_height: optical centre above the ground h_c, m.
-        tilt_limits: (min, max) elevation of the optical axis, rad, within [-pi/2, pi/2].
-        planning_fov: optional (theta, phi) used for planning (RNA) instead of the real
-            apertures; smaller values add tolerance, as in the paper's experiment.
-    """
-
-    h_fov: float
-    v_fov: float
-    width: int
-    height: int
-    mount_height: float
-    tilt_limits: tuple[float, float] = (-math.pi / 2, math.pi / 2)
-    planning_fov: tuple[float, float] | None = None
-
-    @property
-    def fx(self) -> float:
-        return (self.width / 2) / math.tan(self.h_fov / 2)
-
-    @property
-    def fy(self) -> float:
-        return (self.height / 2) / math.tan(self.v_fov / 2)
-
-    @property
-    def cx(self) -> float:
-        return self.width / 2
-
-    @property
-    def cy(self) -> float:
-        return self.height / 2
-
-    def for_planning(self) -> "CameraSpec":
-        """This camera with the planning apertures (itself when none are set)."""
-        if self.planning_fov is None:
-            return self
-        return replace(self, h_fov=self.planning_fov[0], v_fov=self.planning_fov[1], planning_fov=None)
 
 
 @dataclass(frozen=True)
@@ -287,8 +244,6 @@ def load_scenario(src: "str | Path | Mapping[str, Any] | Scenario", *, warn_infe
 
 def warn_if_infeasible(scenario: "Scenario") -> None:
     """Warn (:class:`ScenarioWarning`) for a start or goal inside the exact RNA."""
-    from fovgym.visibility import best_view      # visibility builds on this module
-
     h_c = scenario.camera.mount_height
     centres = np.array([[scenario.start[0], scenario.start[1], h_c], [scenario.goal[0], scenario.goal[1], h_c]])
     margin = best_view(scenario.camera, scenario.feature_points(), centres).margin

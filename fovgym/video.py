@@ -7,7 +7,7 @@ from typing import Sequence
 
 import numpy as np
 
-from fovgym.io import atomic_write
+from fovgym.atomic_files import atomic_write
 
 
 def write_gif(frames: Sequence[np.ndarray], path: str | Path, fps: float, every: int = 1) -> Path:

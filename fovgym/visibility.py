@@ -43,8 +43,7 @@ import numpy as np
 
 from scipy.spatial import ConvexHull, QhullError
 
-from fovgym.camera import margins, project
-from fovgym.scenario import CameraSpec
+from fovgym.camera import CameraSpec, margins, project
 
 VERY_NEGATIVE_PX = -1.0e6
 """Margin reported where no tilt can put every point in front of the camera."""

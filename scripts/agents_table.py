@@ -12,7 +12,7 @@ import json
 import math
 from pathlib import Path
 
-from fovgym.io import write_text_atomic
+from fovgym.atomic_files import write_text_atomic
 from fovgym.rl.summary import margin_cell
 
 

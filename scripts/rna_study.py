@@ -35,9 +35,9 @@ from pathlib import Path
 import numpy as np
 import shapely
 
-from fovgym.io import write_json_atomic, write_text_atomic
+from fovgym.atomic_files import write_json_atomic, write_text_atomic
 from fovgym.layouts import DEFAULT_CAMERA, LayoutSettings, layout_scenario, marker_normal, pool_layout
-from fovgym.plots import save_figure
+from fovgym.region_maps import save_figure
 from fovgym.rna import analytic_rna, exact_rna
 from fovgym.rna.conservative import conservative_rna
 from fovgym.rna.fidelity import fidelity, front_of_markers

@@ -18,7 +18,7 @@ import gymnasium as gym
 import numpy as np
 
 import fovgym  # noqa: F401
-from fovgym.io import write_json_atomic
+from fovgym.atomic_files import write_json_atomic
 from fovgym.planners import StraightLinePlanner
 from fovgym.rl.evaluate import parse_seeds
 from fovgym.shield import RNAShield, ShieldSettings, grid_sdf

@@ -13,7 +13,7 @@ from pathlib import Path
 import gymnasium as gym
 
 import fovgym  # noqa: F401
-from fovgym.io import write_json_atomic
+from fovgym.atomic_files import write_json_atomic
 from fovgym.rl.episode import run_episode
 from fovgym.rl.evaluate import env_id_for, parse_policy, parse_seeds
 from fovgym.rl.shielded import ShieldedPolicy

@@ -13,7 +13,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from fovgym.rl.figures import training_time_figure
+from fovgym.rl.result_figures import training_time_figure
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -48,7 +48,7 @@ from gymnasium import spaces
 
 from fovgym.envs import FOVNAV_ID, FOVNAV_PANTILT_ID, FOVNAV_RANDOM_ID
 from fovgym.envs.config import EnvVariant, FovNavConfig, parse_config
-from fovgym.envs.drawing import MapPainter
+from fovgym.envs.topdown_map import MapPainter
 from fovgym.envs.spaces import REWARD_TERMS, STATE_FIELDS, observation_space, reward_terms  # noqa: F401
 from fovgym.envs.head import AgentHead, HeadControl, TrackerHead
 from fovgym.envs.layout_source import RANDOM, FixedLayout, LayoutSource, RandomLayouts, draw_start
@@ -233,7 +233,7 @@ class FovNavEnv(gym.Env):
 
     def render(self) -> np.ndarray | None:
         """``rgb_array``: the camera view (240 px wide) beside a top-down map of the same
-        height (see :class:`fovgym.envs.drawing.MapPainter`). ``human``: the PyBullet GUI
+        height (see :class:`fovgym.envs.topdown_map.MapPainter`). ``human``: the PyBullet GUI
         shows the world live; returns None."""
         if self.render_mode != "rgb_array":
             return None

@@ -16,7 +16,7 @@ import numpy as np
 from fovgym.angles import wrap_angle
 from fovgym.envs.config import FovNavConfig, RegionMethod, ResetConfig
 from fovgym.layouts import random_scenario
-from fovgym.rna import RNARegion, analytic_rna, exact_rna
+from fovgym.rna import RNARegion, analytic_rna, conservative_rna, exact_rna
 from fovgym.scenario import CameraSpec, Scenario
 
 RANDOM = "random"
@@ -57,7 +57,7 @@ class RegionFn:
 REGION_BUILDERS: dict[RegionMethod, Callable[[Scenario, float, bool], RNARegion]] = {
     RegionMethod.EXACT: lambda sc, resolution, use_cache: exact_rna(sc, resolution=resolution, use_cache=use_cache),
     RegionMethod.ANALYTIC: lambda sc, resolution, use_cache: analytic_rna(sc),
-    RegionMethod.CONSERVATIVE: lambda sc, resolution, use_cache: analytic_rna(sc, conservative=True),
+    RegionMethod.CONSERVATIVE: lambda sc, resolution, use_cache: conservative_rna(sc),
 }
 """How each ``rna.method`` builds the region (resolution and caching apply to the exact one)."""
 

@@ -1,5 +1,5 @@
 """Checkpoints of a training run: model zip, VecNormalize stats and a manifest, each written
-atomically (:func:`fovgym.io.atomic_write`); the manifest (file names, sizes, SHA-256) comes
+atomically (:func:`fovgym.atomic_files.atomic_write`); the manifest (file names, sizes, SHA-256) comes
 last, so a half-written checkpoint (no manifest, or files that do not match it) is never
 loaded. Also the EvalCallback log, which SB3 writes in place.
 """
@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from fovgym.io import write_bytes_atomic, write_json_atomic
+from fovgym.atomic_files import write_bytes_atomic, write_json_atomic
 
 CHECKPOINTS = "checkpoints"
 MODEL_FILE = "final_model.zip"

@@ -31,7 +31,7 @@ episodes); the mean return.
 
 Outputs in ``out`` (each written atomically): ``summary.csv``, ``summary.json`` (with
 every episode), ``summary.md`` (the Markdown table) and per scenario the figures
-``trajectories_<scenario>.png`` and ``margins_<scenario>.png`` (:mod:`fovgym.rl.figures`);
+``trajectories_<scenario>.png`` and ``margins_<scenario>.png`` (:mod:`fovgym.rl.result_figures`);
 with ``gif`` also ``camera_<scenario>_<policy>.gif`` per policy (the camera view beside the
 top-down map, first seed).
 """
@@ -52,7 +52,7 @@ from fovgym.envs import FOVNAV_ID, FOVNAV_RANDOM_ID
 from fovgym.errors import ConfigError
 from fovgym.planners import PLANNERS, RNAPlanner
 from fovgym.rl.episode import Episode, reference_lengths, run_episode
-from fovgym.rl.figures import layouts_trajectory_figure, margins_figure, trajectory_figure
+from fovgym.rl.result_figures import layouts_trajectory_figure, margins_figure, trajectory_figure
 from fovgym.rl.policy import SHIPPED, Policy, PPOPolicy, PolicyFiles, find_policy_files, is_rllib_run, shipped_policies
 from fovgym.rl.summary import summarise, write_outputs
 from fovgym.video import write_gif

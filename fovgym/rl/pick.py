@@ -16,7 +16,7 @@ from typing import Any, Mapping, Sequence
 import yaml
 
 from fovgym.envs import FOVNAV_ID, FOVNAV_RANDOM_ID
-from fovgym.io import write_json_atomic
+from fovgym.atomic_files import write_json_atomic
 from fovgym.rl.checkpoints import CONFIG_FILE, complete_checkpoints
 from fovgym.rl.evaluate import RANDOM_SCENARIO, evaluate
 

@@ -24,7 +24,7 @@ from typing import Any, Mapping
 
 import numpy as np
 
-from fovgym.io import write_json_atomic, write_text_atomic
+from fovgym.atomic_files import write_json_atomic, write_text_atomic
 from fovgym.rl import intervals
 from fovgym.rl.study import StudyConfig, read_baseline, read_study_dir, read_trial, study_status
 
@@ -172,7 +172,7 @@ def markdown(data: Mapping[str, Any]) -> str:
 def profile_figure(data: Mapping[str, Any], path: Path, taus: np.ndarray | None = None) -> Path:
     """Performance profiles: per metric, the fraction of (run, set) scores above each
     threshold, with the bootstrap band; planners dashed."""
-    from fovgym.plots import plt, policy_colour, save_figure
+    from fovgym.region_maps import plt, policy_colour, save_figure
 
     taus = np.linspace(0.0, 1.0, 101) if taus is None else taus
     fig, axes = plt.subplots(1, len(METRICS), figsize=(4.0 * len(METRICS), 3.4), sharey=True)

@@ -43,7 +43,7 @@ import gymnasium as gym
 import numpy as np
 import yaml
 
-from fovgym.io import write_json_atomic
+from fovgym.atomic_files import write_json_atomic
 from fovgym.rl.checkpoints import CHECKPOINTS, CONFIG_FILE
 from fovgym.rl.policy import is_rllib_run  # noqa: F401  (re-exported)
 from fovgym.rl.recipe import EngineKind, TrainConfig

@@ -20,7 +20,7 @@ from typing import Any
 
 import yaml
 
-from fovgym.io import write_bytes_atomic, write_text_atomic
+from fovgym.atomic_files import write_bytes_atomic, write_text_atomic
 from fovgym.rl.checkpoints import CONFIG_FILE, MODEL_FILE, STATS_FILE, checkpoint_at, latest_checkpoint, model_bytes
 from fovgym.rl.policy import SHIPPED
 

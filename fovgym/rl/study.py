@@ -45,7 +45,7 @@ from typing import Any, Mapping, Sequence
 import yaml
 
 from fovgym.errors import ConfigError
-from fovgym.io import write_json_atomic, write_text_atomic
+from fovgym.atomic_files import write_json_atomic, write_text_atomic
 from fovgym.schema import Section, option, plain, read_dataclass
 
 SOURCE = "study config"

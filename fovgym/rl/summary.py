@@ -16,7 +16,7 @@ from typing import Any, Mapping, Sequence
 
 import numpy as np
 
-from fovgym.io import write_json_atomic, write_text_atomic
+from fovgym.atomic_files import write_json_atomic, write_text_atomic
 from fovgym.rl.episode import Episode
 
 SUMMARY_COLUMNS = ("policy", "episodes", "success_rate", "success_in_view_rate", "collision_rate",

@@ -35,7 +35,7 @@ import numpy as np
 import yaml
 
 import fovgym  # noqa: F401  (registers the envs)
-from fovgym.io import write_json_atomic, write_text_atomic
+from fovgym.atomic_files import write_json_atomic, write_text_atomic
 from fovgym.rl.checkpoints import (CHECKPOINTS, CONFIG_FILE, MODEL_FILE, STATS_FILE, latest_checkpoint,
                                    read_eval_log, save_checkpoint, save_model_and_stats)
 from fovgym.rl.recipe import TrainConfig

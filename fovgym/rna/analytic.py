@@ -82,7 +82,7 @@ import shapely
 from shapely.geometry import Polygon
 from shapely.geometry.base import BaseGeometry
 
-from fovgym.rna.region import RNARegion
+from fovgym.rna.region import MIN_AREA, RNARegion, clean_area
 from fovgym.scenario import Marker, Scenario, check_scenario
 
 ARC_SEGMENTS = 64
@@ -93,7 +93,6 @@ circumscribed."""
 MIN_SIN_ALPHA = 1e-3
 """Floor of sin(alpha) in a = r/sin(alpha), c = d/sin(alpha) (the cap cuts the rest)."""
 
-_MIN_AREA = 1e-12
 _Z = np.array([0.0, 0.0, 1.0])
 
 
@@ -273,7 +272,7 @@ class PlaneH:
         poly = Polygon(self.to_world(local))
         if not poly.is_valid:
             poly = shapely.make_valid(poly)
-        return poly if poly.area > _MIN_AREA else Polygon()
+        return poly if poly.area > MIN_AREA else Polygon()
 
 
 def plane_h(box: ConstraintBox, frame: BoxFrame, h_c: float) -> PlaneH:
@@ -403,17 +402,16 @@ def rnv_polygon(box: ConstraintBox, frame: BoxFrame, circle: CircleParameters, p
 
 
 # ---------------------------------------------------------------------------- RNA
-def analytic_rna(scenario: Scenario, conservative: bool = False) -> RNARegion:
+def analytic_rna(scenario: Scenario, conservative: object = None) -> RNARegion:
     """The paper's RNA = RNH u RNV for ``scenario`` (planning apertures), clipped to the
     workspace; shapely geometries on the ground plane, world x, y in m.
 
-    With ``conservative=True``: :func:`fovgym.rna.conservative.conservative_rna`, a region
-    proven to hold the true RNA (the paper's one does not; see that module)."""
-    if not isinstance(conservative, (bool, np.bool_)):
-        raise ValueError(f"conservative: expected True or False, got {conservative!r}")
-    if conservative:
-        from fovgym.rna.conservative import conservative_rna   # it builds on this module
-        return conservative_rna(scenario)
+    The region proven to hold the true RNA (the paper's one does not) is
+    :func:`fovgym.rna.conservative_rna`; ``conservative=`` was its switch here until 0.1
+    and now raises a ``TypeError`` that says so (one function per region)."""
+    if conservative is not None:
+        raise TypeError("analytic_rna(conservative=...) was removed in fovgym 0.2: call "
+                        "fovgym.rna.conservative_rna(scenario) for the conservative region")
     check_scenario(scenario)
     t_start = time.perf_counter()
     cam = scenario.camera.for_planning()
@@ -428,19 +426,9 @@ def analytic_rna(scenario: Scenario, conservative: bool = False) -> RNARegion:
     t_rnh = time.perf_counter()
     rnv = shapely.intersection(rnv_polygon(box, frame, circle_parameters(box.height, cam.v_fov), plane), workspace)
     t_rnv = time.perf_counter()
-    rna = _clean(shapely.union(rnh, rnv))
+    rna = clean_area(shapely.union(rnh, rnv))
     t_end = time.perf_counter()
     timings = {"boxes": t_box - t_start, "rnh": t_rnh - t_box, "rnv": t_rnv - t_rnh,
                "union": t_end - t_rnv, "total": t_end - t_start}
-    return RNARegion(rna=rna, rnh=_clean(rnh), rnv=_clean(rnv), workspace=tuple(scenario.workspace),
+    return RNARegion(rna=rna, rnh=clean_area(rnh), rnv=clean_area(rnv), workspace=tuple(scenario.workspace),
                      method="analytic", timings=timings)
-
-
-def _clean(geom: BaseGeometry) -> BaseGeometry:
-    """Valid areal geometry (polygonal parts only), or an empty Polygon when no area is left."""
-    if not geom.is_valid:
-        geom = shapely.make_valid(geom)
-    parts = [g for g in shapely.get_parts(geom) if g.geom_type in ("Polygon", "MultiPolygon")]
-    if not parts or sum(g.area for g in parts) <= _MIN_AREA:
-        return Polygon()
-    return parts[0] if len(parts) == 1 else shapely.union_all(parts)

@@ -70,9 +70,9 @@ import shapely
 
 from typing import NamedTuple
 
-from fovgym.rna.analytic import _clean, analytic_rna
+from fovgym.rna.analytic import analytic_rna
 from fovgym.rna.contours import filled_polygons
-from fovgym.rna.region import RNARegion
+from fovgym.rna.region import RNARegion, clean_area
 from fovgym.scenario import CameraSpec, Scenario, check_scenario
 from fovgym.visibility import hull_vertices
 
@@ -274,7 +274,7 @@ def conservative_rna(scenario: Scenario, min_cell: float = MIN_CELL, top_cell: f
 
     cells = _cells_polygon(kept, (xmin, ymin), min_cell, nx * 2 ** levels, ny * 2 ** levels)
     workspace = shapely.box(*scenario.workspace)
-    rna = _clean(shapely.intersection(shapely.union(paper.rna, cells) if with_paper else cells, workspace))
+    rna = clean_area(shapely.intersection(shapely.union(paper.rna, cells) if with_paper else cells, workspace))
     t_end = time.perf_counter()
     timings = {"paper": t_paper - t_start, "certify": t_cert - t_paper, "union": t_end - t_cert,
                "total": t_end - t_start, "evaluated_cells": float(evaluated)}

@@ -20,6 +20,8 @@ GRID_PADDING = 3.0
 """How far the grid reaches beyond the workspace, m (the egocentric raster looks out)."""
 FAR = 10.0
 """Signed distance reported far from any region (and everywhere when RNA is empty), m."""
+MIN_AREA = 1e-12
+"""Area below which a region counts as empty, m^2."""
 
 
 @dataclass
@@ -176,3 +178,13 @@ def raster_offsets(cells: int, cell_size: float) -> np.ndarray:
     left = (half - np.arange(cells) - 0.5) * cell_size
     f, l = np.meshgrid(forward, left, indexing="ij")
     return np.stack([f, l], axis=-1)
+
+
+def clean_area(geom: BaseGeometry) -> BaseGeometry:
+    """Valid areal geometry (polygonal parts only), or an empty Polygon when no area is left."""
+    if not geom.is_valid:
+        geom = shapely.make_valid(geom)
+    parts = [g for g in shapely.get_parts(geom) if g.geom_type in ("Polygon", "MultiPolygon")]
+    if not parts or sum(g.area for g in parts) <= MIN_AREA:
+        return shapely.Polygon()
+    return parts[0] if len(parts) == 1 else shapely.union_all(parts)

@@ -455,7 +455,7 @@ def _colour_share(img: np.ndarray, colour: tuple[int, int, int], tol: int = 12) 
 
 
 def test_render_frame_shows_camera_and_map(env):
-    from fovgym.envs import drawing
+    from fovgym.envs import topdown_map
     from fovgym.envs.fovnav import CAMERA_VIEW_PX
 
     env.reset(seed=0)
@@ -466,10 +466,10 @@ def test_render_frame_shows_camera_and_map(env):
     camera, world_map = frame[:, :CAMERA_VIEW_PX], frame[:, CAMERA_VIEW_PX:]
     assert camera.std() > 10                                   # floor, sky and markers
     assert (camera.max(axis=-1) < 60).mean() > 0.001           # black marker pattern in view
-    assert _colour_share(world_map, drawing.RNA_FILL) > 0.05   # paper_sim's RNA is large
-    assert _colour_share(world_map, drawing.ROBOT, 4) > 0.0005
-    assert _colour_share(world_map, drawing.GOAL, 4) > 0.0002
-    assert _colour_share(world_map, drawing.MARKER, 4) > 0.0002
+    assert _colour_share(world_map, topdown_map.RNA_FILL) > 0.05   # paper_sim's RNA is large
+    assert _colour_share(world_map, topdown_map.ROBOT, 4) > 0.0005
+    assert _colour_share(world_map, topdown_map.GOAL, 4) > 0.0002
+    assert _colour_share(world_map, topdown_map.MARKER, 4) > 0.0002
 
 
 def test_human_render_mode_needs_a_display(monkeypatch):
@@ -568,7 +568,7 @@ def test_bench_env_reports_a_note_without_panda_gym(monkeypatch):
 
 
 def test_random_render_shows_the_current_goal():
-    from fovgym.envs import drawing
+    from fovgym.envs import topdown_map
     from fovgym.envs.fovnav import CAMERA_VIEW_PX
 
     e = make_id(FOVNAV_RANDOM_ID, layout={"pool_size": 1})
@@ -578,7 +578,7 @@ def test_random_render_shows_the_current_goal():
             inner = e.unwrapped
             world_map = e.render()[:, CAMERA_VIEW_PX:]
             col, row = inner._painter.to_px(*inner.scenario.goal)
-            assert tuple(world_map[int(row), int(col)]) == drawing.GOAL
+            assert tuple(world_map[int(row), int(col)]) == topdown_map.GOAL
     finally:
         e.close()
 

@@ -121,15 +121,15 @@ def test_aimed_view_matches_camera_projection():
     assert np.allclose(per_point[front], ref[front], atol=1e-6)
 
 
-def test_analytic_rna_conservative_flag_and_bad_input():
+def test_conservative_rna_is_its_own_function_and_bad_input():
     sc = load_scenario("paper_sim")
-    region = analytic_rna(sc, conservative=True)
+    region = conservative_rna(sc)
     assert region.method == "conservative"
     assert region.contains(np.array([[2.0, 0.0]])).shape == (1,)
     assert np.isfinite(region.signed_distance(np.array([2.0, 0.0]))).all()
     assert not region.rnh.is_empty and region.timings["total"] > 0
-    with pytest.raises(ValueError, match="conservative"):
-        analytic_rna(sc, conservative="yes")
+    with pytest.raises(TypeError, match="conservative_rna"):      # the old switch says where to go
+        analytic_rna(sc, conservative=True)
     with pytest.raises(ValueError, match="min_cell"):
         conservative_rna(sc, min_cell=0.0)
     with pytest.raises(ValueError, match="min_cell"):

@@ -38,8 +38,7 @@ import yaml
 import fovgym  # noqa: F401  (registers the ids)
 from fovgym.envs import FOVNAV_ID
 
-from fovgym import soak
-from fovgym.io import write_bytes_atomic
+from fovgym.atomic_files import write_bytes_atomic
 from fovgym.rl import checkpoints, summary
 from fovgym.sim import connected_clients
 
@@ -65,8 +64,19 @@ def make_env(max_episode_steps: int | None = None) -> gym.Env:
 
 
 # ============================================================================ long runs
+def _long_run_script():
+    """scripts/long_run.py as a module (the script is not part of the installed package)."""
+    import importlib.util
+
+    path = Path(__file__).resolve().parents[2] / "scripts" / "long_run.py"
+    spec = importlib.util.spec_from_file_location("long_run", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
 def test_20000_steps_flat_memory_and_no_client_leak(capsys):
-    result = soak.run(FOVNAV_ID, 20_000, 2_000, seed=1, config={})
+    result = _long_run_script().run(FOVNAV_ID, 20_000, 2_000, seed=1, config={})
     assert result["lines"][-1]["steps"] == 20_000 and result["lines"][-1]["episodes"] > 20
     # after the first 2,000 steps (allocator pools, caches warm) the RSS stays flat
     assert result["rss_end_mb"] - result["rss_warm_mb"] < 5.0, capsys.readouterr().out

@@ -207,6 +207,6 @@ def test_shipped_policy_on_random_layouts_with_the_layout_figure(tmp_path):
 
 
 def test_layouts_figure_needs_a_panel(tmp_path):
-    from fovgym.plots import layouts_figure
+    from fovgym.region_maps import layouts_figure
     with pytest.raises(ValueError, match="at least one"):
         layouts_figure([], tmp_path / "x.png")

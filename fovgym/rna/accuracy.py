@@ -7,7 +7,8 @@ from dataclasses import asdict, dataclass
 
 import shapely
 
-from fovgym.rna import analytic_rna, exact_rna
+from fovgym.rna.analytic import analytic_rna
+from fovgym.rna.exact import exact_rna
 from fovgym.rna import exact as exact_module
 from fovgym.scenario import Scenario
 from fovgym.timing import median_seconds

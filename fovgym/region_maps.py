@@ -15,7 +15,7 @@ import numpy as np  # noqa: E402
 import shapely  # noqa: E402
 from matplotlib.colors import TwoSlopeNorm  # noqa: E402
 
-from fovgym.io import atomic_write  # noqa: E402
+from fovgym.atomic_files import atomic_write  # noqa: E402
 from fovgym.rna.region import RNARegion  # noqa: E402
 from fovgym.scenario import Scenario  # noqa: E402
 

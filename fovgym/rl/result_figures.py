@@ -1,5 +1,5 @@
 """Figures of an evaluation: trajectories over the RNA map and pixel margins over time.
-Each policy keeps its colour in every figure (:func:`fovgym.plots.policy_colour`)."""
+Each policy keeps its colour in every figure (:func:`fovgym.region_maps.policy_colour`)."""
 
 from __future__ import annotations
 
@@ -17,7 +17,7 @@ MARGIN_NAMES = ("left", "right", "top", "bottom")
 
 def trajectory_figure(scenario, episodes: Sequence[Episode], path: Path, resolution: float = 0.05) -> Path:
     """Every policy's trajectories (all seeds, one colour per policy) over the RNA map."""
-    from fovgym.plots import rna_map
+    from fovgym.region_maps import rna_map
     from fovgym.rna import analytic_rna, exact_rna
     paths: dict[str, np.ndarray] = {}
     for label in dict.fromkeys(e.policy for e in episodes):
@@ -39,7 +39,7 @@ def layouts_trajectory_figure(env: gym.Env, episodes: Sequence[Episode], seeds: 
     :data:`LAYOUT_PANELS` seeds whose straight start-goal segment crosses RNA (the layouts
     where policies differ), then the other seeds in order if there are too few."""
     from fovgym.layouts import crosses
-    from fovgym.plots import layouts_figure
+    from fovgym.region_maps import layouts_figure
     crossing, clear = [], []
     for seed in seeds:
         env.reset(seed=seed)                      # the seed's layout (start, goal, markers)
@@ -60,7 +60,7 @@ def margins_figure(episodes: Sequence[Episode], path: Path, width: int, height: 
     """The four pixel margins over time, one panel per policy (like the paper's Fig. 8(c, d))."""
     import matplotlib.pyplot as plt
 
-    from fovgym.plots import save_figure
+    from fovgym.region_maps import save_figure
 
     firsts = {}
     for e in episodes:
@@ -100,7 +100,7 @@ def training_time_figure(runs: dict[str, Path], path: Path, title: str = "") -> 
 
     import matplotlib.pyplot as plt
 
-    from fovgym.plots import save_figure
+    from fovgym.region_maps import save_figure
     from fovgym.rl.checkpoints import CHECKPOINTS, CONFIG_FILE
 
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.6), dpi=110)
