@@ -20,6 +20,7 @@ import numpy as np
 import yaml
 
 from fovgym.camera import CameraSpec
+from fovgym.detection import Box, DetectionSpec
 from fovgym.errors import ScenarioError
 from fovgym.resources import DataKind, resolve_yaml, shipped_names
 from fovgym.schema import Section, check_vector
@@ -27,6 +28,10 @@ from fovgym.visibility import best_view
 
 
 POINT_LAYOUTS = (4, 5, 9)
+PLATE_QUIET_ZONE = 0.15
+"""White border around a marker's square on its plate, per side, in units of the marker size."""
+PLATE_THICKNESS = 0.01
+"""m: a marker plate reaches this far behind the marker plane."""
 
 
 class _YamlLoader(yaml.SafeLoader):
@@ -132,6 +137,19 @@ class Marker:
         return replace(self, points=4).feature_points()
 
     @property
+    def plate_half_side(self) -> float:
+        """Half the side of the plate that carries the square and its quiet zone, m."""
+        return self.size * (0.5 + PLATE_QUIET_ZONE)
+
+    def plate_box(self) -> Box:
+        """The plate as a solid: the square with its quiet zone, ``PLATE_THICKNESS`` deep
+        behind the marker plane (the PyBullet world's collision box; it occludes)."""
+        u, w = self.axes()
+        half = self.plate_half_side
+        return Box(centre=self.center - 0.5 * PLATE_THICKNESS * self.normal, axes=np.stack([u, w, self.normal]),
+                   half=np.array([half, half, 0.5 * PLATE_THICKNESS]))
+
+    @property
     def inclination(self) -> float:
         """Inclination alpha of the marker plane to the ground plane, rad in [0, pi].
 
@@ -169,6 +187,13 @@ class Obstacle:
         rot = np.array([[c, -s], [s, c]])
         return local @ rot.T + self.center
 
+    def box(self) -> Box:
+        """The obstacle as a solid: its footprint from z = 0 to ``height``, m."""
+        c, s = math.cos(self.yaw), math.sin(self.yaw)
+        return Box(centre=np.array([self.center[0], self.center[1], 0.5 * self.height]),
+                   axes=np.array([[c, s, 0.0], [-s, c, 0.0], [0.0, 0.0, 1.0]]),
+                   half=np.array([0.5 * self.size[0], 0.5 * self.size[1], 0.5 * self.height]))
+
     def contains(self, xy: np.ndarray) -> bool:
         c, s = math.cos(self.yaw), math.sin(self.yaw)
         d = np.asarray(xy, dtype=float) - self.center
@@ -188,6 +213,7 @@ class Scenario:
     goal_tolerance: float = 0.15
     workspace: tuple[float, float, float, float] = (-5.0, -5.0, 5.0, 5.0)
     obstacles: tuple[Obstacle, ...] = ()
+    detection: DetectionSpec = DetectionSpec()
     description: str = ""
     source: str = field(default="<dict>", compare=False)  # where it came from, not content
 
@@ -214,6 +240,8 @@ class Scenario:
             "workspace": list(self.workspace),
             "obstacles": [{"center": o.center.tolist(), "size": o.size.tolist(), "yaw": o.yaw,
                            "height": o.height} for o in self.obstacles],
+            "detection": {"max_view_angle": self.detection.max_view_angle,
+                          "min_marker_px": self.detection.min_marker_px},
         }
 
     def content_hash(self, keys: tuple[str, ...] = ("camera", "markers", "workspace")) -> str:
@@ -313,10 +341,11 @@ def parse_scenario(data: Any, source: str = "<dict>") -> Scenario:
             if obs.contains(xy):
                 raise root.fail(f"obstacles[{i}]", f"the obstacle covers the {key} {xy.tolist()}; "
                                                    f"move it or the {key}")
+    detection = _parse_detection(root.section("detection", {}))
     root.done()
     return Scenario(name=name, camera=camera, markers=markers, start=tuple(start.tolist()),
                     goal=tuple(goal.tolist()), goal_tolerance=goal_tolerance,
-                    workspace=tuple(workspace.tolist()), obstacles=obstacles,
+                    workspace=tuple(workspace.tolist()), obstacles=obstacles, detection=detection,
                     description=description, source=source)
 
 
@@ -424,3 +453,15 @@ def _parse_obstacle(sec: Section) -> Obstacle:
     height = sec.number("height", 0.5, lo=0.0, lo_open=True)
     sec.done()
     return Obstacle(center=center, size=size, yaw=yaw, height=height)
+
+
+def _parse_detection(sec: Section) -> DetectionSpec:
+    default = DetectionSpec()
+    max_view_angle = sec.number("max_view_angle", default.max_view_angle, lo=0.0, lo_open=True)
+    if max_view_angle > math.pi / 2 + 1e-4:       # 1.5708, pi/2 as written, is accepted and clipped
+        raise sec.fail("max_view_angle", f"expected a number in (0, pi/2 = 1.5708] rad (a plate is seen "
+                                         f"from its front only), got {max_view_angle:g}")
+    max_view_angle = min(max_view_angle, math.pi / 2)
+    min_marker_px = sec.number("min_marker_px", default.min_marker_px, lo=0.0)
+    sec.done()
+    return DetectionSpec(max_view_angle=max_view_angle, min_marker_px=min_marker_px)

@@ -44,6 +44,7 @@ import numpy as np
 from scipy.spatial import ConvexHull, QhullError
 
 from fovgym.camera import CameraSpec, margins, project
+from fovgym.detection import detectable  # noqa: F401  (which points can be seen at all: fovgym.detection)
 
 VERY_NEGATIVE_PX = -1.0e6
 """Margin reported where no tilt can put every point in front of the camera."""

@@ -95,3 +95,30 @@ def trajectory_hash(env_id: str, seed: int, steps: int = 150) -> str:
     finally:
         env.close()
     return digest.hexdigest()
+
+
+def random_occluded_scenario(rng: np.random.Generator, detection: dict | None = None, obstacles: tuple = (1, 4)):
+    """A random layout for the camera model: 1-3 markers anywhere in the middle of a 10 m
+    workspace, facing any way, and box obstacles (``obstacles`` = [lo, hi) count)."""
+    while True:
+        markers = []
+        for _ in range(rng.integers(1, 4)):
+            yaw, lean = rng.uniform(-np.pi, np.pi), rng.uniform(-0.4, 0.4)
+            markers.append({"center": [float(rng.uniform(-3, 3)), float(rng.uniform(-3, 3)), float(rng.uniform(0.35, 1.5))],
+                            "normal": [float(np.cos(yaw) * np.cos(lean)), float(np.sin(yaw) * np.cos(lean)),
+                                       float(np.sin(lean))],
+                            "size": float(rng.uniform(0.2, 0.5)), "points": int(rng.choice([4, 5, 9]))})
+        boxes = [{"center": [float(rng.uniform(-4, 4)), float(rng.uniform(-4, 4))],
+                  "size": [float(rng.uniform(0.2, 1.5)), float(rng.uniform(0.2, 1.5))],
+                  "yaw": float(rng.uniform(-3, 3)), "height": float(rng.uniform(0.2, 1.6))}
+                 for _ in range(rng.integers(*obstacles))]
+        doc = {"name": "random-occluded", "camera": {"h_fov": 1.1, "v_fov": 0.85, "width": 640, "height": 480,
+                                                     "mount_height": float(rng.uniform(0.3, 0.9))},
+               "markers": markers, "obstacles": boxes, "workspace": [-5, -5, 5, 5],
+               "start": [4.9, 4.9, 0.0], "goal": [-4.9, -4.9]}
+        if detection is not None:
+            doc["detection"] = detection
+        try:
+            return fovgym.load_scenario(doc, warn_infeasible=False)
+        except fovgym.ScenarioError:          # a box over the start or goal: draw again
+            continue

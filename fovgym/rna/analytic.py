@@ -82,6 +82,8 @@ import shapely
 from shapely.geometry import Polygon
 from shapely.geometry.base import BaseGeometry
 
+from fovgym.detection import VisibilityModel, parse_model
+from fovgym.rna.hidden import with_camera_model
 from fovgym.rna.region import MIN_AREA, RNARegion, clean_area
 from fovgym.scenario import Marker, Scenario, check_scenario
 
@@ -402,9 +404,11 @@ def rnv_polygon(box: ConstraintBox, frame: BoxFrame, circle: CircleParameters, p
 
 
 # ---------------------------------------------------------------------------- RNA
-def analytic_rna(scenario: Scenario, conservative: object = None) -> RNARegion:
+def analytic_rna(scenario: Scenario, conservative: object = None,
+                 model: "VisibilityModel | str" = VisibilityModel.FOV) -> RNARegion:
     """The paper's RNA = RNH u RNV for ``scenario`` (planning apertures), clipped to the
-    workspace; shapely geometries on the ground plane, world x, y in m.
+    workspace; shapely geometries on the ground plane, world x, y in m. ``model="camera"``
+    unites the exact hidden region (:mod:`fovgym.rna.hidden`).
 
     The region proven to hold the true RNA (the paper's one does not) is
     :func:`fovgym.rna.conservative_rna`; ``conservative=`` was its switch here until 0.1
@@ -412,6 +416,10 @@ def analytic_rna(scenario: Scenario, conservative: object = None) -> RNARegion:
     if conservative is not None:
         raise TypeError("analytic_rna(conservative=...) was removed in fovgym 0.2: call "
                         "fovgym.rna.conservative_rna(scenario) for the conservative region")
+    return with_camera_model(_analytic_fov_rna(scenario), scenario, parse_model(model))
+
+
+def _analytic_fov_rna(scenario: Scenario) -> RNARegion:
     check_scenario(scenario)
     t_start = time.perf_counter()
     cam = scenario.camera.for_planning()

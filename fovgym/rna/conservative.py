@@ -72,6 +72,8 @@ from typing import NamedTuple
 
 from fovgym.rna.analytic import analytic_rna
 from fovgym.rna.contours import filled_polygons
+from fovgym.detection import VisibilityModel, parse_model
+from fovgym.rna.hidden import with_camera_model
 from fovgym.rna.region import RNARegion, clean_area
 from fovgym.scenario import CameraSpec, Scenario, check_scenario
 from fovgym.visibility import hull_vertices
@@ -208,12 +210,19 @@ def certified(camera: CameraSpec, points: np.ndarray, centres_xy: np.ndarray,
 
 
 def conservative_rna(scenario: Scenario, min_cell: float = MIN_CELL, top_cell: float = TOP_CELL,
-                     with_paper: bool = False) -> RNARegion:
+                     with_paper: bool = False, model: "VisibilityModel | str" = VisibilityModel.FOV) -> RNARegion:
     """The uncertified quadtree cells (module notes): a superset of the true RNA on the
     workspace. With ``with_paper`` the paper's RNA is added (union), as step 4 of the
     module notes; by default it is not, because it overshoots the exact region by up to
     half its area on the shipped scenarios (README) and adds nothing to the coverage.
-    Same interface as the other regions; ``method`` is "conservative"."""
+    ``model="camera"`` unites the exact hidden region (:mod:`fovgym.rna.hidden`), which
+    keeps the guarantee under the camera model. Same interface as the other regions;
+    ``method`` is "conservative"."""
+    model = parse_model(model)
+    return with_camera_model(_conservative_fov_rna(scenario, min_cell, top_cell, with_paper), scenario, model)
+
+
+def _conservative_fov_rna(scenario: Scenario, min_cell: float, top_cell: float, with_paper: bool) -> RNARegion:
     check_scenario(scenario)
     for name, value in (("min_cell", min_cell), ("top_cell", top_cell)):
         if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) or value <= 0:

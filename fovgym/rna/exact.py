@@ -41,6 +41,8 @@ from scipy.interpolate import RegularGridInterpolator
 
 from fovgym import cache
 from fovgym.rna.contours import filled_polygons
+from fovgym.detection import VisibilityModel, parse_model
+from fovgym.rna.hidden import with_camera_model
 from fovgym.rna.region import RNARegion
 from fovgym.scenario import CameraSpec, Scenario, check_scenario
 from fovgym.visibility import BEST_VIEW_VERSION, best_view, hull_vertices
@@ -277,12 +279,21 @@ def _polygonal(geom: shapely.Geometry) -> shapely.Geometry:
     return parts[0] if len(parts) == 1 else shapely.union_all(parts)
 
 
-def exact_rna(scenario: Scenario, resolution: float = 0.05, use_cache: bool = True) -> RNARegion:
+def exact_rna(scenario: Scenario, resolution: float = 0.05, use_cache: bool = True,
+              model: "VisibilityModel | str" = VisibilityModel.FOV) -> RNARegion:
     """Exact RNA, RNH and RNV of ``scenario`` over its workspace at ``resolution`` m.
 
-    Results are cached in memory and on disk (see :mod:`fovgym.cache`) by a hash of
-    the camera, markers, workspace and resolution.
+    ``model="fov"`` (the default) is the paper's model; ``model="camera"`` adds the
+    positions from which some feature point is undetectable (:mod:`fovgym.rna.hidden`,
+    computed exactly, not on the grid). Results are cached in memory and on disk (see
+    :mod:`fovgym.cache`) by a hash of the camera, markers, workspace and resolution (and,
+    for the camera model, the obstacles and detection limits).
     """
+    model = parse_model(model)
+    return with_camera_model(_exact_fov_rna(scenario, resolution, use_cache), scenario, model, use_cache)
+
+
+def _exact_fov_rna(scenario: Scenario, resolution: float, use_cache: bool) -> RNARegion:
     if (isinstance(resolution, (bool, np.bool_)) or not isinstance(resolution, (int, float, np.integer, np.floating))
             or not np.isfinite(resolution) or resolution <= 0):
         raise ValueError(f"resolution: expected a positive number of metres, got {resolution!r}")

@@ -79,8 +79,15 @@ class DistanceGrid:
 class RNARegion:
     """Regions on the ground plane (world x, y in m) where the camera cannot keep all
     feature points in view: ``rnh`` (horizontal constraint), ``rnv`` (vertical) and ``rna``
-    (both together). ``method`` says how they were built ("analytic" or "exact");
-    ``margin_grid`` optionally holds the best-view margin grid (xs, ys, margin px)."""
+    (both together). ``method`` says how they were built ("analytic", "exact" or
+    "conservative"); ``margin_grid`` optionally holds the best-view margin grid (xs, ys,
+    margin px).
+
+    ``model`` is the visibility model (:class:`fovgym.detection.VisibilityModel` value):
+    "fov", the paper's (a point is in view when it projects inside the image), or
+    "camera", where ``hidden`` holds the positions from which some feature point is
+    undetectable (behind its plate, beyond the view angle, too small, or occluded) and
+    ``rna`` is the FOV region united with it. ``rnh`` and ``rnv`` stay the FOV ones."""
 
     rna: BaseGeometry
     rnh: BaseGeometry
@@ -89,6 +96,8 @@ class RNARegion:
     method: str
     margin_grid: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
     timings: dict[str, float] = field(default_factory=dict)
+    model: str = "fov"
+    hidden: BaseGeometry = field(default_factory=shapely.Polygon)
     _shared: dict = field(default_factory=dict, compare=False, repr=False)
     """Lazily built data shared by the copies of one region (the distance grid)."""
 

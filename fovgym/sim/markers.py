@@ -17,11 +17,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from fovgym.scenario import Marker, Obstacle
+from fovgym.scenario import PLATE_QUIET_ZONE, PLATE_THICKNESS, Marker, Obstacle
 
-QUIET_ZONE = 0.15        # quiet-zone width per side, in units of the marker size
+QUIET_ZONE = PLATE_QUIET_ZONE   # quiet-zone width per side, in units of the marker size
 DOT_RADIUS = 0.05        # feature-point disc radius, in units of the marker size
-THICKNESS = 0.01         # m, plate thickness behind the marker plane
+THICKNESS = PLATE_THICKNESS     # m, plate thickness behind the marker plane
 TEXTURE_PX = 512         # texture side, px
 FACE_GRID = 8            # front face subdivided into FACE_GRID^2 quads (accurate texturing)
 DOT_RGB = (255, 0, 0)
@@ -69,7 +69,7 @@ def marker_visual(marker: Marker, pattern_seed: int) -> MarkerVisual:
     """Plate size, dots and orientation of ``marker``; ``pattern_seed`` picks the bits."""
     u, w = marker.axes()
     n = marker.normal
-    half = marker.size * (0.5 + QUIET_ZONE)
+    half = marker.plate_half_side
     pts = marker.feature_points()
     rel = pts - marker.center
     a, b, depth = rel @ u, rel @ w, rel @ n

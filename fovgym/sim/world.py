@@ -376,17 +376,67 @@ class World:
         (see :meth:`camera_at`); ``height=None`` keeps the camera's aspect ratio. Row 0 is
         the top of the image, column 0 its left edge. Rendered with ER_TINY_RENDERER.
         """
+        rgba, _ = self._camera_image(width, height, segmentation=False)
+        return np.ascontiguousarray(rgba[:, :, :3], dtype=np.uint8)
+
+    def segmentation(self, width: int = 256, height: int | None = None) -> np.ndarray:
+        """(height, width) int: the PyBullet body id seen at each pixel of the camera image
+        of :meth:`render_camera` (-1 where no body is seen; ``marker_ids``, ``obstacle_ids``)."""
+        _, seg = self._camera_image(width, height, segmentation=True)
+        return seg
+
+    def _camera_image(self, width: int, height: int | None, segmentation: bool) -> tuple[np.ndarray, np.ndarray | None]:
         cid = self._cid()
         cam = camera_at_resolution(self.scenario.camera, width, height)
         link = p.getLinkState(self.robot_id, self._camera_link, computeForwardKinematics=True,
                               physicsClientId=cid)
         rot = p.getMatrixFromQuaternion(link[5], physicsClientId=cid)
-        _, _, rgba, _, _ = p.getCameraImage(
+        _, _, rgba, _, seg = p.getCameraImage(
             cam.width, cam.height, viewMatrix=view_matrix(link[4], rot), projectionMatrix=projection_matrix(cam),
-            renderer=p.ER_TINY_RENDERER, flags=p.ER_NO_SEGMENTATION_MASK, shadow=0,
+            renderer=p.ER_TINY_RENDERER, flags=0 if segmentation else p.ER_NO_SEGMENTATION_MASK, shadow=0,
             lightDirection=[0.4, -0.3, 1.0], lightAmbientCoeff=0.6, lightDiffuseCoeff=0.4,
             lightSpecularCoeff=0.0, physicsClientId=cid)
-        return np.ascontiguousarray(np.reshape(rgba, (cam.height, cam.width, 4))[:, :, :3], dtype=np.uint8)
+        rgba = np.reshape(rgba, (cam.height, cam.width, 4))
+        return rgba, (np.reshape(np.asarray(seg, dtype=np.int64), (cam.height, cam.width)) if segmentation else None)
+
+    def first_hits(self, targets: np.ndarray, beyond: float = 0.005) -> tuple[np.ndarray, np.ndarray]:
+        """PyBullet ray tests from the optical centre towards world points ``targets`` (N, 3).
+
+        Each ray runs ``beyond`` m past its target. Returns, per ray, the body id of the
+        first thing it hits that is not the robot itself (-1 for none) and the distance of
+        that hit from the optical centre, m (inf for none). The robot's own links are
+        skipped (the camera sits on top of them): a ray that hits one is continued from past
+        the hit (at least 5 mm further: a ray starting inside the camera's own box may report
+        a hit at its start)."""
+        cid = self._cid()
+        targets = np.asarray(targets, dtype=np.float64).reshape(-1, 3)
+        start = np.array(self.state().centre, dtype=np.float64)
+        direction = targets - start
+        length = np.linalg.norm(direction, axis=1)
+        unit = direction / np.maximum(length, 1e-12)[:, None]
+        end = start + unit * (length + beyond)[:, None]
+        body = np.full(len(targets), -1, dtype=np.int64)
+        dist = np.full(len(targets), np.inf)
+        offset = np.zeros(len(targets))
+        todo = np.arange(len(targets))
+        for _ in range(64):                                  # robot links met along one ray
+            if not len(todo):
+                break
+            froms = start + unit[todo] * offset[todo, None]
+            hits = []
+            for lo in range(0, len(todo), p.MAX_RAY_INTERSECTION_BATCH_SIZE):
+                hits += p.rayTestBatch(froms[lo:lo + p.MAX_RAY_INTERSECTION_BATCH_SIZE].tolist(),
+                                       end[todo[lo:lo + p.MAX_RAY_INTERSECTION_BATCH_SIZE]].tolist(),
+                                       physicsClientId=cid)
+            again = []
+            for k, hit in zip(todo, hits):
+                if hit[0] == self.robot_id:
+                    offset[k] = max(offset[k] + 0.005, float(np.dot(np.asarray(hit[3]) - start, unit[k])) + 1e-4)
+                    again.append(k)
+                elif hit[0] >= 0:
+                    body[k], dist[k] = hit[0], float(np.linalg.norm(np.asarray(hit[3]) - start))
+            todo = np.array(again, dtype=np.intp)
+        return body, dist
 
     def camera_at(self, width: int, height: int | None = None) -> CameraSpec:
         """The camera model of a :meth:`render_camera` image of that size (for ``fovgym.camera.project``)."""

@@ -20,7 +20,7 @@ LAYERS: list[tuple[str, ...]] = [
     ("fovgym.errors", "fovgym.atomic_files", "fovgym.cache", "fovgym.angles", "fovgym.timing",
      "fovgym.resources", "fovgym.schema", "fovgym.progress"),
     ("fovgym.camera",),
-    ("fovgym.visibility", "fovgym.occlusion"),
+    ("fovgym.visibility", "fovgym.detection"),
     ("fovgym.scenario",),
     ("fovgym.rna", "fovgym.sim"),
     ("fovgym.motion", "fovgym.layouts", "fovgym.tracking", "fovgym.region_maps", "fovgym.video"),
