@@ -66,7 +66,7 @@ def bench_rna(repeats: int = 3) -> list[tuple[str, str]]:
     env makes it (exact region at the layout resolution and the tracker's best-view
     field), target issue #12: exact_rna cold <= 0.5 s, random layout <= 0.3 s."""
     from fovgym.envs.head import RANDOM_FIELD_RESOLUTION
-    from fovgym.layouts import LayoutSettings, draw_markers, layout_scenario
+    from fovgym.layouts import LayoutSettings, draw_layout, layout_scenario
     from fovgym.rna import analytic_rna, exact_rna
     from fovgym.tracking import BestViewField
 
@@ -87,7 +87,7 @@ def bench_rna(repeats: int = 3) -> list[tuple[str, str]]:
     layouts = 9
 
     def fresh_layout():
-        layout = layout_scenario(settings, draw_markers(rng, settings))
+        layout = layout_scenario(settings, draw_layout(rng, settings))
         exact_rna(layout, resolution=settings.resolution, use_cache=False)
         BestViewField.compute(layout, RANDOM_FIELD_RESOLUTION)
 

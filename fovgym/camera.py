@@ -118,10 +118,13 @@ def project(camera: CameraSpec, points: np.ndarray, centre: np.ndarray, pan, til
     return np.stack([u, v], axis=-1)
 
 
-def margins(camera: CameraSpec, uv: np.ndarray) -> Margins:
+def margins(camera: CameraSpec, uv: np.ndarray, over: np.ndarray | None = None) -> Margins:
     """The paper's pixel distances: left = min u, right = W - max u, top = min v,
-    bottom = H - max v, over the points of ``uv`` (..., N, 2). A point behind the
-    camera (``BEHIND_PX``) makes all four margins very negative (about -1e6 px)."""
+    bottom = H - max v, over the points of ``uv`` (..., N, 2). A point behind the camera
+    (``BEHIND_PX``) makes all four margins very negative (about -1e6 px).
+
+    ``over`` (..., N) bool, optional: only those points count (the camera model takes the
+    margins over the detectable points); where none is left, all four are ``BEHIND_PX``."""
     uv = np.asarray(uv, dtype=np.float64)
     if uv.ndim < 2 or uv.shape[-1] != 2 or uv.shape[-2] == 0:
         raise ValueError(f"uv: expected (..., N, 2) pixel coordinates with N >= 1, got shape {uv.shape}")
@@ -129,14 +132,25 @@ def margins(camera: CameraSpec, uv: np.ndarray) -> Margins:
     # Behind points carry the exact sentinel in both coordinates; a point in front that is
     # merely far off to the left must still count in max u (right = W - max u).
     behind = (u == BEHIND_PX) & (v == BEHIND_PX)
-    u_max = np.where(behind, -BEHIND_PX, u).max(axis=-1)
-    v_max = np.where(behind, -BEHIND_PX, v).max(axis=-1)
-    return Margins(left=u.min(axis=-1), right=camera.width - u_max,
-                   top=v.min(axis=-1), bottom=camera.height - v_max)
+    u_hi, v_hi = np.where(behind, -BEHIND_PX, u), np.where(behind, -BEHIND_PX, v)
+    if over is None:
+        return Margins(left=u.min(axis=-1), right=camera.width - u_hi.max(axis=-1),
+                       top=v.min(axis=-1), bottom=camera.height - v_hi.max(axis=-1))
+    over = np.broadcast_to(np.asarray(over, dtype=bool), u.shape)
+    some = over.any(axis=-1)
+    left = np.where(over, u, np.inf).min(axis=-1)
+    right = camera.width - np.where(over, u_hi, -np.inf).max(axis=-1)
+    top = np.where(over, v, np.inf).min(axis=-1)
+    bottom = camera.height - np.where(over, v_hi, -np.inf).max(axis=-1)
+    return Margins(*(np.where(some, m, BEHIND_PX) for m in (left, right, top, bottom)))
+
+
+def in_image(camera: CameraSpec, uv: np.ndarray) -> np.ndarray:
+    """(..., N) bool: the points of ``uv`` (..., N, 2) that project inside the image."""
+    u, v = uv[..., 0], uv[..., 1]
+    return (u >= 0) & (u <= camera.width) & (v >= 0) & (v <= camera.height)
 
 
 def visible_fraction(camera: CameraSpec, uv: np.ndarray) -> np.ndarray:
     """Share of the points of ``uv`` (..., N, 2) that lie inside the image."""
-    u, v = uv[..., 0], uv[..., 1]
-    inside = (u >= 0) & (u <= camera.width) & (v >= 0) & (v <= camera.height)
-    return inside.mean(axis=-1)
+    return in_image(camera, uv).mean(axis=-1)

@@ -1,5 +1,5 @@
-"""Random layouts for ``FovNavRandom-v0``: markers near the workspace boundary facing
-inwards, and a start and goal outside RNA.
+"""Random layouts for ``FovNavRandom-v*``: markers near the workspace boundary facing
+inwards, optional box obstacles, and a start and goal outside RNA.
 
 World frame as everywhere in fovgym: z up, ground z = 0, yaw from +x towards +y;
 metres and radians. One call of :func:`random_scenario` draws, from the generator it is
@@ -8,10 +8,15 @@ given and nothing else,
 1. the markers (:func:`draw_markers`): 1-3 squares on one side of the workspace (or on
    any sides), their centres a little outside the boundary, their normals pointing into
    the workspace with a random inclination alpha = acos(n_z);
+   Then, only when ``n_obstacles`` allows boxes (FovNavRandom-v1), the boxes
+   (:func:`draw_obstacles`): standing on the ground, ``obstacle_gap`` away from every plate
+   and from each other;
 2. the region, computed by ``region_fn(scenario)`` (the exact RNA by default);
 3. the start pose and the goal (:func:`draw_start_goal`): outside RNA by a clearance,
    inside the workspace, far enough apart, and with the straight start-goal segment
-   crossing RNA in a share ``cross_share`` of the calls.
+   crossing RNA in a share ``cross_share`` of the calls. With boxes, the RNA planner's
+   graph (:func:`fovgym.paths.plan_path`) must find a path between them, around the
+   region and every box and plate.
 
 When the layout cannot give the pair asked for (say a crossing when RNA is empty), the
 layout is redrawn; after ``max_layout_tries`` layouts a :class:`RuntimeError` names the
@@ -27,15 +32,16 @@ from __future__ import annotations
 
 import math
 from collections import OrderedDict
-from dataclasses import dataclass, fields
+from dataclasses import dataclass, fields, replace
 from typing import Any, Callable, Mapping
 
 import numpy as np
 import shapely
 
 from fovgym.errors import ScenarioError
+from fovgym.paths import NoPathError, plan_path
 from fovgym.rna import RNARegion, exact_rna
-from fovgym.scenario import CameraSpec, Obstacle, Scenario, _parse_camera, load_scenario
+from fovgym.scenario import CameraSpec, Marker, Obstacle, Scenario, _parse_camera, load_scenario
 from fovgym.sim.markers import plate_footprint
 from fovgym.schema import Section, option, read_dataclass
 
@@ -87,8 +93,15 @@ class LayoutSettings:
             line of its side, m (0 = on the boundary, negative = inside the workspace,
             where its plate is an obstacle the robot can hit).
         plate_clearance: start and goal keep this distance from the ground footprint of
-            every marker plate, m; must be > 0 when ``boundary_offset`` lets markers stand
-            inside the workspace (0 = no such check, the default for markers outside).
+            every marker plate and box obstacle, m; must be > 0 when ``boundary_offset``
+            lets markers stand inside the workspace or ``n_obstacles`` allows boxes (0 = no
+            such check, the default for markers outside and no boxes).
+        n_obstacles: (min, max) box obstacles per layout, inclusive, within 0..6
+            (default (0, 0): none, and nothing drawn for them).
+        obstacle_size: (min, max) side of a box's footprint, m (each side drawn apart).
+        obstacle_height: (min, max) height of a box, m.
+        obstacle_gap: boxes keep this distance from every plate footprint and from each
+            other, m.
         yaw_jitter: largest angle between the horizontal part of a marker's normal and the
             inward normal of its side, rad, in [0, pi/2).
         min_marker_separation: smallest distance between two marker centres, m.
@@ -116,6 +129,10 @@ class LayoutSettings:
     corner_margin: float = 0.5
     boundary_offset: tuple[float, float] = (0.0, 0.3)
     plate_clearance: float = 0.0
+    n_obstacles: tuple[int, int] = (0, 0)
+    obstacle_size: tuple[float, float] = (0.3, 1.2)
+    obstacle_height: tuple[float, float] = (0.3, 1.5)
+    obstacle_gap: float = 0.4
     yaw_jitter: float = math.radians(20.0)
     min_marker_separation: float = 0.6
     cross_share: float = 0.5
@@ -130,8 +147,8 @@ class LayoutSettings:
     def __post_init__(self) -> None:
         # lists (from code or YAML) become tuples, so settings stay hashable (pool cache key)
         for key in ("workspace", "n_markers", "marker_size", "marker_height", "inclination",
-                    "boundary_offset"):
-            cast = int if key == "n_markers" else float
+                    "boundary_offset", "n_obstacles", "obstacle_size", "obstacle_height"):
+            cast = int if key in ("n_markers", "n_obstacles") else float
             object.__setattr__(self, key, tuple(cast(v) for v in getattr(self, key)))
         self.check("LayoutSettings")
 
@@ -144,12 +161,22 @@ class LayoutSettings:
         xmin, ymin, xmax, ymax = self.workspace
         if not (xmin < xmax and ymin < ymax):
             fail("workspace", f"expected xmin < xmax and ymin < ymax, got {list(self.workspace)}")
-        for key in ("n_markers", "marker_size", "marker_height", "inclination", "boundary_offset"):
+        for key in ("n_markers", "marker_size", "marker_height", "inclination", "boundary_offset",
+                    "n_obstacles", "obstacle_size", "obstacle_height"):
             lo, hi = getattr(self, key)
             if lo > hi:
                 fail(key, f"expected [min, max] with min <= max, got [{lo}, {hi}]")
         if not 1 <= self.n_markers[0] <= self.n_markers[1] <= 3:
             fail("n_markers", f"expected 1 <= min <= max <= 3, got {list(self.n_markers)}")
+        if not 0 <= self.n_obstacles[0] <= self.n_obstacles[1] <= 6:
+            fail("n_obstacles", f"expected 0 <= min <= max <= 6, got {list(self.n_obstacles)}")
+        for key in ("obstacle_size", "obstacle_height"):
+            if getattr(self, key)[0] <= 0:
+                fail(key, f"expected lengths > 0 m, got {list(getattr(self, key))}")
+        if self.n_obstacles[1] > 0 and self.plate_clearance <= 0:
+            fail("plate_clearance", f"expected a number > 0 m when n_obstacles allows boxes "
+                                    f"({list(self.n_obstacles)}), so that no start lies inside a box, got "
+                                    f"{self.plate_clearance}; 0.45 m keeps the whole robot clear")
         if self.marker_size[0] <= 0:
             fail("marker_size", f"expected sizes > 0 m, got {list(self.marker_size)}")
         if self.marker_height[0] < self.marker_size[1] / 2:
@@ -185,7 +212,7 @@ class LayoutSettings:
                                     f"start could lie inside a plate), got {self.plate_clearance}; "
                                     "0.45 m keeps the whole robot clear")
         for key in ("marker_spread", "min_marker_separation", "min_start_goal_distance", "clearance",
-                    "plate_clearance"):
+                    "plate_clearance", "obstacle_gap"):
             if getattr(self, key) < 0:
                 fail(key, f"expected a number >= 0 m, got {getattr(self, key)}")
         if self.goal_tolerance <= 0:
@@ -320,21 +347,78 @@ def draw_markers(rng: np.random.Generator, settings: LayoutSettings) -> list[dic
         "lower min_marker_separation or n_markers, or widen marker_spread")
 
 
+@dataclass(frozen=True)
+class Layout:
+    """What a layout draws before its start and goal: marker dicts and box-obstacle dicts
+    of the scenario schema (world frame, m, rad)."""
+
+    markers: tuple[dict[str, Any], ...]
+    obstacles: tuple[dict[str, Any], ...] = ()
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "markers", tuple(self.markers))
+        object.__setattr__(self, "obstacles", tuple(self.obstacles))
+
+
+def draw_obstacles(rng: np.random.Generator, settings: LayoutSettings,
+                   markers: "list[dict[str, Any]] | tuple[dict[str, Any], ...]") -> list[dict[str, Any]]:
+    """Box-obstacle dicts: a count uniform in ``n_obstacles``; each box's centre uniform in
+    the workspace less ``edge_margin``, its sides uniform in ``obstacle_size``, its height in
+    ``obstacle_height`` and its yaw in [0, pi/2). A box whose footprint comes within
+    ``obstacle_gap`` of a plate footprint or of an earlier box is drawn again, up to
+    ``_MARKER_TRIES`` times; a box that finds no place is left out (the layout has fewer)."""
+    count = int(rng.integers(settings.n_obstacles[0], settings.n_obstacles[1] + 1))
+    xmin, ymin, xmax, ymax = settings.workspace
+    m = settings.edge_margin
+    taken = [shapely.Polygon(plate_footprint(_marker_of(d)).footprint()) for d in markers]
+    boxes: list[dict[str, Any]] = []
+    for _ in range(count):
+        for _ in range(_MARKER_TRIES):
+            box = {"center": [float(rng.uniform(xmin + m, xmax - m)), float(rng.uniform(ymin + m, ymax - m))],
+                   "size": [float(rng.uniform(*settings.obstacle_size)), float(rng.uniform(*settings.obstacle_size))],
+                   "yaw": float(rng.uniform(0.0, math.pi / 2)), "height": float(rng.uniform(*settings.obstacle_height))}
+            footprint = shapely.Polygon(Obstacle(center=np.array(box["center"]), size=np.array(box["size"]),
+                                                 yaw=box["yaw"]).footprint())
+            if all(footprint.distance(other) >= settings.obstacle_gap for other in taken):
+                taken.append(footprint)
+                boxes.append(box)
+                break
+    return boxes
+
+
+def _marker_of(d: dict[str, Any]) -> Marker:
+    return Marker(center=np.asarray(d["center"], dtype=np.float64), normal=np.asarray(d["normal"], dtype=np.float64),
+                  size=float(d["size"]), points=d["points"])
+
+
+def draw_layout(rng: np.random.Generator, settings: LayoutSettings) -> Layout:
+    """The markers (:func:`draw_markers`) and, when ``n_obstacles`` allows any, the boxes
+    (:func:`draw_obstacles`) of one layout; without boxes nothing more is drawn from ``rng``."""
+    markers = draw_markers(rng, settings)
+    obstacles = draw_obstacles(rng, settings, markers) if settings.n_obstacles[1] > 0 else []
+    return Layout(markers=markers, obstacles=obstacles)
+
+
 # ---------------------------------------------------------------------------- scenarios
-def _scenario_dict(settings: LayoutSettings, markers: list[dict[str, Any]], start: Any, goal: Any,
-                   name: str) -> dict[str, Any]:
+def _scenario_dict(settings: LayoutSettings, layout: Layout, start: Any, goal: Any, name: str) -> dict[str, Any]:
     return {"name": name, "description": "random layout (fovgym.layouts)",
-            "camera": _camera_dict(settings.camera), "markers": markers,
+            "camera": _camera_dict(settings.camera), "markers": list(layout.markers),
+            "obstacles": list(layout.obstacles),
             "start": [float(v) for v in start], "goal": [float(v) for v in goal],
             "goal_tolerance": settings.goal_tolerance, "workspace": list(settings.workspace)}
 
 
-def layout_scenario(settings: LayoutSettings, markers: list[dict[str, Any]], name: str = "random") -> Scenario:
-    """A validated scenario of ``markers`` with placeholder start and goal at the workspace
-    centre (the region depends only on camera, markers and workspace)."""
+def layout_scenario(settings: LayoutSettings, layout: Layout, name: str = "random") -> Scenario:
+    """A validated scenario of ``layout`` with a placeholder start and goal: the workspace
+    centre, or the first corner (less ``edge_margin``) that no box covers (the region
+    depends on the camera, markers, obstacles and workspace only)."""
     xmin, ymin, xmax, ymax = settings.workspace
-    centre = ((xmin + xmax) / 2, (ymin + ymax) / 2)
-    return load_scenario(_scenario_dict(settings, markers, (*centre, 0.0), centre, name), warn_infeasible=False)
+    m = settings.edge_margin
+    boxes = [Obstacle(center=np.array(b["center"]), size=np.array(b["size"]), yaw=b["yaw"]) for b in layout.obstacles]
+    candidates = [((xmin + xmax) / 2, (ymin + ymax) / 2), (xmin + m, ymin + m), (xmax - m, ymin + m),
+                  (xmin + m, ymax - m), (xmax - m, ymax - m)]
+    spot = next((xy for xy in candidates if not any(b.contains(xy) for b in boxes)), candidates[0])
+    return load_scenario(_scenario_dict(settings, layout, (*spot, 0.0), spot, name), warn_infeasible=False)
 
 
 def crosses(region: RNARegion, starts: np.ndarray, goals: np.ndarray) -> np.ndarray:
@@ -353,6 +437,7 @@ class _Failures:
     too_close: int = 0
     no_crossing: int = 0
     no_straight: int = 0
+    no_path: int = 0
 
 
 def distance_to_boxes(points: np.ndarray, boxes: "list[Obstacle] | tuple[Obstacle, ...]") -> np.ndarray:
@@ -413,35 +498,47 @@ def draw_start_goal(rng: np.random.Generator, settings: LayoutSettings, region: 
 _POOL_CACHE: OrderedDict[tuple, tuple[list[dict[str, Any]], RNARegion]] = OrderedDict()
 
 
-def pool_layout(settings: LayoutSettings, index: int) -> list[dict[str, Any]]:
-    """Markers of layout ``index`` of the pool (drawn from seed (pool_seed, index))."""
+def pool_layout(settings: LayoutSettings, index: int) -> Layout:
+    """Layout ``index`` of the pool (drawn from seed (pool_seed, index))."""
     seq = np.random.SeedSequence([_POOL_SALT, settings.pool_seed, index])
-    return draw_markers(np.random.default_rng(seq), settings)
+    return draw_layout(np.random.default_rng(seq), settings)
 
 
 def _layout(rng: np.random.Generator, settings: LayoutSettings,
-            region_fn: RegionFn | None) -> tuple[list[dict[str, Any]], RNARegion, str]:
+            region_fn: RegionFn | None) -> tuple[Layout, RNARegion, str]:
     """Draw (or pick from the pool) one layout and its region."""
     # Fresh layouts are never seen twice: keep them out of exact_rna's memory and disk
     # caches, which would otherwise grow by one entry per episode.
     cached = settings.pool_size is not None
     compute = region_fn or (lambda sc: exact_rna(sc, resolution=settings.resolution, use_cache=cached))
     if settings.pool_size is None:
-        markers = draw_markers(rng, settings)
-        return markers, compute(layout_scenario(settings, markers)), "random"
+        layout = draw_layout(rng, settings)
+        return layout, compute(layout_scenario(settings, layout)), "random"
     index = int(rng.integers(settings.pool_size))
     name = f"random-pool{settings.pool_seed}-{index}"
     key = (settings, index, region_fn)
     hit = _POOL_CACHE.get(key)
     if hit is None:
-        markers = pool_layout(settings, index)
-        hit = (markers, compute(layout_scenario(settings, markers, name)))
+        layout = pool_layout(settings, index)
+        hit = (layout, compute(layout_scenario(settings, layout, name)))
         _POOL_CACHE[key] = hit
         if len(_POOL_CACHE) > _POOL_CACHE_SIZE:
             _POOL_CACHE.popitem(last=False)
     else:
         _POOL_CACHE.move_to_end(key)
     return hit[0], hit[1], name
+
+
+def path_exists(scenario: Scenario, region: RNARegion) -> bool:
+    """Whether the RNA planner's graph (:func:`fovgym.paths.plan_path`, default settings)
+    finds a path from the scenario's start to its goal around ``region``, its boxes and
+    its marker plates (their footprints count as boxes here)."""
+    plates = tuple(plate_footprint(m) for m in scenario.markers)
+    try:
+        plan_path(replace(scenario, obstacles=tuple(scenario.obstacles) + plates), region)
+    except NoPathError:
+        return False
+    return True
 
 
 def random_scenario(rng: np.random.Generator, settings: LayoutSettings | None = None,
@@ -468,15 +565,20 @@ def random_scenario(rng: np.random.Generator, settings: LayoutSettings | None = 
     cross = bool(rng.random() < settings.cross_share)
     failures = _Failures()
     for _ in range(settings.max_layout_tries):
-        markers, region, name = _layout(rng, settings, region_fn)
-        keep_out = ()
+        layout, region, name = _layout(rng, settings, region_fn)
+        keep_out: tuple[Obstacle, ...] = ()
         if settings.plate_clearance > 0:
-            keep_out = tuple(plate_footprint(m) for m in layout_scenario(settings, markers, name).markers)
+            placed = layout_scenario(settings, layout, name)
+            keep_out = tuple(plate_footprint(m) for m in placed.markers) + tuple(placed.obstacles)
         pair = draw_start_goal(rng, settings, region, cross, failures, keep_out)
         if pair is not None:
             start, goal = pair
             # start and goal were drawn outside RNA by a clearance: no need to check them again
-            return load_scenario(_scenario_dict(settings, markers, start, goal, name), warn_infeasible=False), region
+            scenario = load_scenario(_scenario_dict(settings, layout, start, goal, name), warn_infeasible=False)
+            if layout.obstacles and not path_exists(scenario, region):
+                failures.no_path += 1
+                continue
+            return scenario, region
     raise RuntimeError(_impossible_message(settings, cross, failures))
 
 
@@ -499,8 +601,13 @@ def _impossible_message(settings: LayoutSettings, cross: bool, f: _Failures) -> 
         lines.append(f"  {f.no_straight} layouts had no straight line clear of RNA (RNA too large); raise "
                      f"cross_share={settings.cross_share} or use fewer/smaller markers, or a larger "
                      f"workspace")
+    if f.no_path:
+        lines.append(f"  {f.no_path} layouts had boxes that left the RNA planner no path from start to goal; "
+                     f"lower n_obstacles={list(settings.n_obstacles)} or obstacle_size="
+                     f"{list(settings.obstacle_size)}")
     return "\n".join(lines)
 
 
-__all__ = ["DEFAULT_CAMERA", "LayoutSettings", "SIDES", "crosses", "draw_markers", "draw_start_goal",
-           "layout_scenario", "marker_normal", "pool_layout", "random_scenario"]
+__all__ = ["DEFAULT_CAMERA", "Layout", "LayoutSettings", "SIDES", "crosses", "draw_layout", "draw_markers",
+           "draw_obstacles", "draw_start_goal", "layout_scenario", "marker_normal", "path_exists", "pool_layout",
+           "random_scenario"]

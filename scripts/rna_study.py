@@ -36,7 +36,7 @@ import numpy as np
 import shapely
 
 from fovgym.atomic_files import write_json_atomic, write_text_atomic
-from fovgym.layouts import DEFAULT_CAMERA, LayoutSettings, layout_scenario, marker_normal, pool_layout
+from fovgym.layouts import DEFAULT_CAMERA, Layout, LayoutSettings, layout_scenario, marker_normal, pool_layout
 from fovgym.region_maps import save_figure
 from fovgym.rna import analytic_rna, exact_rna
 from fovgym.rna.conservative import conservative_rna
@@ -77,14 +77,14 @@ def family_layout(family: str, index: int) -> Scenario:
                     math.radians(rng.uniform(75, 105)), rng.uniform(0.4, 1.4))
         b = _marker(rng, (xmin + rng.uniform(0.5, 1.6), ymin), (0.0, 1.0),
                     math.radians(rng.uniform(75, 105)), rng.uniform(0.4, 1.4))
-        return layout_scenario(settings, [a, b], f"perpendicular-{index}")
+        return layout_scenario(settings, Layout(markers=[a, b]), f"perpendicular-{index}")
     if family == "obtuse":
         # two markers on one wall leaning forward past vertical, one of them high
         y0 = rng.uniform(-1.5, 0.5)
         a = _marker(rng, (xmin, y0), (1.0, 0.0), math.radians(rng.uniform(100, 130)), rng.uniform(0.3, 0.8))
         b = _marker(rng, (xmin, y0 + rng.uniform(0.7, 1.5)), (1.0, 0.0), math.radians(rng.uniform(100, 130)),
                     rng.uniform(1.2, 1.6))
-        return layout_scenario(settings, [a, b], f"obtuse-{index}")
+        return layout_scenario(settings, Layout(markers=[a, b]), f"obtuse-{index}")
     if family == "narrow":
         h_fov = float(rng.uniform(0.5, 0.85))
         v_fov = 2.0 * math.atan(math.tan(h_fov / 2) * DEFAULT_CAMERA.height / DEFAULT_CAMERA.width)

@@ -1,11 +1,20 @@
 """Gymnasium envs of fovgym, registered on ``import fovgym``.
 
-- ``fovgym/FovNav-v0``: :class:`fovgym.envs.fovnav.FovNavEnv`, actions (v, omega), the
+- ``fovgym/FovNav-v*``: :class:`fovgym.envs.fovnav.FovNavEnv`, actions (v, omega), the
   pan-tilt head driven by the best-view tracker.
-- ``fovgym/FovNavPanTilt-v0``: :class:`fovgym.envs.fovnav.FovNavPanTiltEnv`, actions
+- ``fovgym/FovNavPanTilt-v*``: :class:`fovgym.envs.fovnav.FovNavPanTiltEnv`, actions
   (v, omega, pan rate, tilt rate), the agent drives the head.
-- ``fovgym/FovNavRandom-v0``: :class:`fovgym.envs.fovnav.FovNavRandomEnv`, FovNav-v0 on a
+- ``fovgym/FovNavRandom-v*``: :class:`fovgym.envs.fovnav.FovNavRandomEnv`, FovNav on a
   random layout (:mod:`fovgym.layouts`) each reset.
+
+Versions (Gymnasium's convention: a change that alters results gets a new version):
+
+- ``v0``: the paper's visibility model: a feature point is in view when it projects
+  inside the image (through walls and from behind its plate).
+- ``v1``: the camera model (:mod:`fovgym.detection`): a point must also be detectable,
+  i.e. seen from the front of its plate within the detector's view angle and not hidden
+  by an obstacle or another plate. The RNA channel, cost, reward and termination follow
+  it; FovNavRandom-v1 draws 0-3 box obstacles and plates that stand inside the workspace.
 
 Each id also has a native batched env (:mod:`fovgym.envs.vector`, no PyBullet):
 ``gym.make_vec(id, num_envs=N, vectorization_mode="vector_entry_point")``.
@@ -22,6 +31,9 @@ import gymnasium
 FOVNAV_ID = "fovgym/FovNav-v0"
 FOVNAV_PANTILT_ID = "fovgym/FovNavPanTilt-v0"
 FOVNAV_RANDOM_ID = "fovgym/FovNavRandom-v0"
+FOVNAV_V1_ID = "fovgym/FovNav-v1"
+FOVNAV_PANTILT_V1_ID = "fovgym/FovNavPanTilt-v1"
+FOVNAV_RANDOM_V1_ID = "fovgym/FovNavRandom-v1"
 MAX_EPISODE_STEPS = 600
 """Time limit of every id: 600 steps = 60 s at the default 10 Hz control rate."""
 
@@ -29,14 +41,25 @@ ENV_IDS: dict[str, str] = {
     FOVNAV_ID: "fovgym.envs.fovnav:FovNavEnv",
     FOVNAV_PANTILT_ID: "fovgym.envs.fovnav:FovNavPanTiltEnv",
     FOVNAV_RANDOM_ID: "fovgym.envs.fovnav:FovNavRandomEnv",
+    FOVNAV_V1_ID: "fovgym.envs.fovnav:FovNavV1Env",
+    FOVNAV_PANTILT_V1_ID: "fovgym.envs.fovnav:FovNavPanTiltV1Env",
+    FOVNAV_RANDOM_V1_ID: "fovgym.envs.fovnav:FovNavRandomV1Env",
 }
 """Registered ids and their entry points."""
 VECTOR_ENTRY_POINTS: dict[str, str] = {
     FOVNAV_ID: "fovgym.envs.vector:FovNavVectorEnv",
     FOVNAV_PANTILT_ID: "fovgym.envs.vector:FovNavPanTiltVectorEnv",
     FOVNAV_RANDOM_ID: "fovgym.envs.vector:FovNavRandomVectorEnv",
+    FOVNAV_V1_ID: "fovgym.envs.vector:FovNavV1VectorEnv",
+    FOVNAV_PANTILT_V1_ID: "fovgym.envs.vector:FovNavPanTiltV1VectorEnv",
+    FOVNAV_RANDOM_V1_ID: "fovgym.envs.vector:FovNavRandomV1VectorEnv",
 }
 """The native batched env of each id (``gym.make_vec(..., vectorization_mode="vector_entry_point")``)."""
+
+
+def env_version(env_id: str) -> int:
+    """The version number of a fovgym env id (``"fovgym/FovNav-v1"`` -> 1)."""
+    return int(env_id.rsplit("-v", 1)[1])
 
 
 def register_envs() -> None:
@@ -47,7 +70,8 @@ def register_envs() -> None:
                                max_episode_steps=MAX_EPISODE_STEPS)
 
 
-_LAZY = ("FovNavEnv", "FovNavPanTiltEnv", "FovNavRandomEnv")
+_LAZY = ("FovNavEnv", "FovNavPanTiltEnv", "FovNavRandomEnv", "FovNavV1Env", "FovNavPanTiltV1Env",
+         "FovNavRandomV1Env")
 
 
 def __getattr__(name: str) -> Any:
@@ -57,5 +81,5 @@ def __getattr__(name: str) -> Any:
     raise AttributeError(f"module 'fovgym.envs' has no attribute {name!r}")
 
 
-__all__ = ["ENV_IDS", "VECTOR_ENTRY_POINTS", "FOVNAV_ID", "FOVNAV_PANTILT_ID", "FOVNAV_RANDOM_ID", "MAX_EPISODE_STEPS",
-           "register_envs", *_LAZY]
+__all__ = ["ENV_IDS", "VECTOR_ENTRY_POINTS", "FOVNAV_ID", "FOVNAV_PANTILT_ID", "FOVNAV_RANDOM_ID", "FOVNAV_V1_ID",
+           "FOVNAV_PANTILT_V1_ID", "FOVNAV_RANDOM_V1_ID", "MAX_EPISODE_STEPS", "env_version", "register_envs", *_LAZY]

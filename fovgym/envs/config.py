@@ -15,6 +15,11 @@ Default config (units in brackets)::
       image: false               # add the camera image obs["image"], uint8 (H, W, 3)
       image_width: 64            # [px] width W of the image observation
       image_height: 64           # [px] height H of the image observation
+    visibility:
+      model: fov                 # v0 ids: "fov", the paper's model (a point is in view when it
+                                 # projects inside the image); v1 ids: "camera" (it must also be
+                                 # detectable: in front of its plate within the view angle, not
+                                 # hidden by a box or another plate; fovgym.detection)
     rna:
       method: exact              # "exact" | "analytic" (the paper's construction) | "conservative"
       resolution: 0.05           # [m] grid step of the exact region
@@ -42,12 +47,14 @@ Only in ``fovgym/FovNavPanTilt-v0`` (the agent drives the head)::
       max_pan_rate: 2.0          # [rad/s] pan joint rate of action[2] = +-1
       max_tilt_rate: 2.0         # [rad/s] tilt joint rate of action[3] = +-1
 
-Only with random layouts (``fovgym/FovNavRandom-v0``, or ``scenario="random"``)::
+Only with random layouts (``fovgym/FovNavRandom-v*``, or ``scenario="random"``)::
 
     layout: {...}                # fovgym.layouts.LayoutSettings keys (LayoutSettings.from_dict);
                                  # the env's default sets pool_size: 32, resolution: 0.1;
                                  # the env's exact region uses rna.resolution (0.1 m here),
-                                 # not layout.resolution
+                                 # not layout.resolution. FovNavRandom-v1 also sets
+                                 # n_obstacles: [0, 3], boundary_offset: [-1.0, 0.3] (plates
+                                 # may stand inside the workspace), plate_clearance: 0.45
 
 A section given to an env that does not use it (``action`` for FovNav-v0, ``layout`` for
 a fixed scenario) raises :class:`fovgym.ScenarioError` naming the key and the env id.
@@ -59,6 +66,7 @@ from dataclasses import MISSING, asdict, dataclass, field, fields, replace
 from enum import Enum
 from typing import Any, Mapping
 
+from fovgym.detection import VisibilityModel
 from fovgym.errors import ScenarioError
 from fovgym.layouts import LayoutSettings
 from fovgym.schema import Section, option, read_dataclass
@@ -74,6 +82,10 @@ whose regions and best-view fields are computed once (about 1-3 s each) and cach
 Each layout kept in memory costs ~3.5 MB (mostly the region's 2.5 cm distance grid), so
 32 keep a random env within the 250 MB per env budget; raise ``pool_size`` for more
 variety at that memory cost, or set it to null for fresh (uncached) layouts."""
+RANDOM_LAYOUT_V1_DEFAULTS = {**RANDOM_LAYOUT_DEFAULTS, "n_obstacles": (0, 3), "boundary_offset": (-1.0, 0.3),
+                             "plate_clearance": 0.45}
+"""FovNavRandom-v1's layouts: 0-3 box obstacles, and markers up to 1 m inside the workspace
+(their plates are obstacles; start and goal keep 0.45 m from plates and boxes)."""
 
 
 class RnaObservation(str, Enum):
@@ -111,6 +123,13 @@ class ObservationConfig:
     image: bool = option(False, "add the camera image obs['image'], uint8 (H, W, 3)")
     image_width: int = option(64, "px, width of the image observation", lo=8, hi=1024)
     image_height: int = option(64, "px, height of the image observation", lo=8, hi=1024)
+
+
+@dataclass(frozen=True)
+class VisibilityConfig:
+    """What "in view" means (the v0 ids default to the paper's model, the v1 ids to the camera)."""
+
+    model: VisibilityModel = option(VisibilityModel.FOV, "fov (in the image) or camera (also detectable)")
 
 
 @dataclass(frozen=True)
@@ -179,6 +198,7 @@ class FovNavConfig:
     """The whole FovNav config; build it with :func:`parse_config`."""
 
     observation: ObservationConfig = field(default_factory=ObservationConfig)
+    visibility: VisibilityConfig = field(default_factory=VisibilityConfig)
     rna: RegionConfig = field(default_factory=RegionConfig)
     reward: RewardConfig = field(default_factory=RewardConfig)
     termination: TerminationConfig = field(default_factory=TerminationConfig)
@@ -217,11 +237,14 @@ class EnvVariant:
         env_id: the Gymnasium id, for error messages.
         head_actions: the agent drives the head (the ``action`` section applies).
         random_layout: layouts are drawn each reset (the ``layout`` section applies).
+        version: the id's version: 0 the paper's visibility model, 1 the camera model (and,
+            for random layouts, boxes and plates inside the workspace).
     """
 
     env_id: str = "fovgym/FovNav-v0"
     head_actions: bool = False
     random_layout: bool = False
+    version: int = 0
 
     @property
     def source(self) -> str:
@@ -229,8 +252,8 @@ class EnvVariant:
 
 
 _SECTION_OWNERS = {
-    "action": "fovgym/FovNavPanTilt-v0 (the agent drives the pan-tilt head)",
-    "layout": "fovgym/FovNavRandom-v0 or scenario='random' (random layouts)",
+    "action": "fovgym/FovNavPanTilt-v* (the agent drives the pan-tilt head)",
+    "layout": "fovgym/FovNavRandom-v* or scenario='random' (random layouts)",
 }
 
 
@@ -238,6 +261,9 @@ VARIANTS: dict[str, EnvVariant] = {
     "fovgym/FovNav-v0": EnvVariant("fovgym/FovNav-v0"),
     "fovgym/FovNavPanTilt-v0": EnvVariant("fovgym/FovNavPanTilt-v0", head_actions=True),
     "fovgym/FovNavRandom-v0": EnvVariant("fovgym/FovNavRandom-v0", random_layout=True),
+    "fovgym/FovNav-v1": EnvVariant("fovgym/FovNav-v1", version=1),
+    "fovgym/FovNavPanTilt-v1": EnvVariant("fovgym/FovNavPanTilt-v1", head_actions=True, version=1),
+    "fovgym/FovNavRandom-v1": EnvVariant("fovgym/FovNavRandom-v1", random_layout=True, version=1),
 }
 """The config variant of each registered env id."""
 
@@ -267,11 +293,14 @@ def base_config(variant: "str | EnvVariant" = EnvVariant()) -> FovNavConfig:
     """The documented defaults of an env id (or of a variant)."""
     variant = variant_of(variant)
     config = FovNavConfig()
+    if variant.version >= 1:
+        config = replace(config, visibility=VisibilityConfig(model=VisibilityModel.CAMERA))
     if variant.head_actions:
         config = replace(config, action=ActionConfig())
     if variant.random_layout:
-        config = replace(config, layout=LayoutSettings(**RANDOM_LAYOUT_DEFAULTS),
-                         rna=replace(config.rna, resolution=RANDOM_LAYOUT_DEFAULTS["resolution"]))
+        defaults = RANDOM_LAYOUT_V1_DEFAULTS if variant.version >= 1 else RANDOM_LAYOUT_DEFAULTS
+        config = replace(config, layout=LayoutSettings(**defaults),
+                         rna=replace(config.rna, resolution=defaults["resolution"]))
     return config
 
 

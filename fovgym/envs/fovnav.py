@@ -40,13 +40,16 @@ import math
 import os
 import sys
 from collections import deque
+from dataclasses import replace
 from typing import Any, Mapping
 
 import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from fovgym.envs import FOVNAV_ID, FOVNAV_PANTILT_ID, FOVNAV_RANDOM_ID
+from fovgym.detection import VisibilityModel
+from fovgym.envs import (FOVNAV_ID, FOVNAV_PANTILT_ID, FOVNAV_PANTILT_V1_ID, FOVNAV_RANDOM_ID, FOVNAV_RANDOM_V1_ID,
+                         FOVNAV_V1_ID)
 from fovgym.envs.config import EnvVariant, FovNavConfig, parse_config
 from fovgym.envs.topdown_map import MapPainter
 from fovgym.envs.spaces import REWARD_TERMS, STATE_FIELDS, observation_space, reward_terms  # noqa: F401
@@ -56,6 +59,7 @@ from fovgym.envs.raster import EgoRaster
 from fovgym.envs.view import ViewProbe
 from fovgym.errors import ScenarioError
 from fovgym.rna import RNARegion, raster_offsets
+from fovgym.rna.hidden import detectability_grid
 from fovgym.rna.region import FAR
 from fovgym.scenario import CameraSpec, Scenario, load_scenario
 from fovgym.schema import Section
@@ -113,7 +117,7 @@ class FovNavEnv(gym.Env):
             raise ScenarioError(f"{env_id} config", "scenario",
                                 f"{env_id} draws a random layout each reset: leave scenario out (or pass "
                                 "'random') and set the generator with config={'layout': {...}}")
-        self._variant = EnvVariant(env_id, type(self).variant.head_actions, random_layout)
+        self._variant = replace(type(self).variant, random_layout=random_layout)
         self.config: FovNavConfig = parse_config(config, variant=self._variant)
         # "human" is declared on the instance only where a display exists, so checkers that
         # try every declared mode (gymnasium's check_env) work headless
@@ -127,6 +131,7 @@ class FovNavEnv(gym.Env):
         self._layout_key: str | None = None
         self._workspace = self._layouts.workspace
         self._camera: CameraSpec = self._layouts.camera
+        self._max_points = self._layouts.max_points
         world_cfg = cfg.world_config()
         self._limits = (world_cfg.max_linear_speed, world_cfg.max_yaw_rate,
                         world_cfg.max_pan_speed, world_cfg.max_tilt_speed)
@@ -169,6 +174,8 @@ class FovNavEnv(gym.Env):
         self._world = World(scenario, world_cfg, connection=connection)
         self._layout_key = key
         self._probe = ViewProbe(scenario.camera, scenario.feature_points())
+        self._detect = (detectability_grid(scenario, use_cache=self._layouts.pooled)
+                        if self.config.visibility.model is VisibilityModel.CAMERA else None)
         self._painter = None
         self._head.bind(scenario, world_cfg, self.random_layout, self._layouts.pooled)
 
@@ -303,7 +310,7 @@ class FovNavEnv(gym.Env):
             self.metadata = {**self.metadata, "render_fps": new.world.control_hz}
             world_cfg = new.world_config()
             self._dt = world_cfg.control_dt
-        if new.rna != old.rna or new.world != old.world:
+        if new.rna != old.rna or new.world != old.world or new.visibility != old.visibility:
             self._close_world()
             first = self._layouts.first(new)
             if first is not None:
@@ -323,7 +330,11 @@ class FovNavEnv(gym.Env):
     def _observe(self, state: RobotState) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
         """Observation dict and the per-step quantities behind it (distance, margins, ...)."""
         cam = self._camera
-        px, visible = self._probe(state.centre, state.pan, state.tilt)
+        seen = self._detect.lookup(state.x, state.y) if self._detect is not None else None
+        px, in_view = self._probe(state.centre, state.pan, state.tilt, seen)
+        visible = float(in_view.mean())
+        if len(in_view) < self._max_points:          # random layouts: one length for every layout
+            in_view = np.concatenate([in_view, np.zeros(self._max_points - len(in_view), dtype=bool)])
         gx, gy = self.scenario.goal
         dx, dy = gx - state.x, gy - state.y
         c, s = math.cos(state.yaw), math.sin(state.yaw)
@@ -347,8 +358,8 @@ class FovNavEnv(gym.Env):
                                       dtype=np.float32)
         if obs_cfg.image:
             obs["image"] = self._world.render_camera(obs_cfg.image_width, obs_cfg.image_height)
-        view = {"margins": px, "visible_fraction": visible, "in_rna": bool(inside), "distance": distance,
-                "cost": 0.0 if visible >= 1.0 and px.min() >= 0.0 else 1.0}
+        view = {"margins": px, "visible_fraction": visible, "visible": in_view, "in_rna": bool(inside),
+                "distance": distance, "cost": 0.0 if visible >= 1.0 and px.min() >= 0.0 else 1.0}
         return obs, view
 
     def _rewards(self, view: Mapping[str, Any], success: bool, crashed: bool) -> dict[str, float]:
@@ -360,13 +371,18 @@ class FovNavEnv(gym.Env):
               success: bool, collision: bool = False, out_of_workspace: bool = False,
               lost_view: bool = False) -> dict[str, Any]:
         """The info dict: pose (x m, y m, yaw rad), pan_tilt (world pan, tilt; rad), margins
-        (left, right, top, bottom; px), visible_fraction, in_rna, cost, is_success, rewards,
-        why an episode ended (collision, out_of_workspace, lost_view), the goal (x, y) m and
-        camera_centre (the optical centre the margins were computed from, world m)."""
+        (left, right, top, bottom; px, over the detectable points under the camera model),
+        visible ((N,) bool: each feature point in the image, and detectable under the camera
+        model; on random layouts N is the generator's most points, n_markers max x
+        marker_points, and the points a layout lacks read False), visible_fraction (of the
+        layout's own points), in_rna, cost, is_success, rewards, why an episode ended
+        (collision, out_of_workspace, lost_view), the goal (x, y) m and camera_centre (the
+        optical centre the margins were computed from, world m)."""
         return {
             "pose": np.array((state.x, state.y, state.yaw)),
             "pan_tilt": np.array((state.pan, state.tilt)),
             "margins": view["margins"],
+            "visible": view["visible"],
             "visible_fraction": view["visible_fraction"],
             "in_rna": view["in_rna"],
             "cost": view["cost"],
@@ -396,3 +412,22 @@ class FovNavRandomEnv(FovNavEnv):
     def __init__(self, scenario: str = "random", render_mode: str | None = None,
                  config: Mapping[str, Any] | None = None) -> None:
         super().__init__(scenario, render_mode, config)
+
+
+class FovNavV1Env(FovNavEnv):
+    """``fovgym/FovNav-v1``: FovNav under the camera model (:mod:`fovgym.envs`, "Versions")."""
+
+    variant = EnvVariant(FOVNAV_V1_ID, version=1)
+
+
+class FovNavPanTiltV1Env(FovNavPanTiltEnv):
+    """``fovgym/FovNavPanTilt-v1``: FovNavPanTilt under the camera model."""
+
+    variant = EnvVariant(FOVNAV_PANTILT_V1_ID, head_actions=True, version=1)
+
+
+class FovNavRandomV1Env(FovNavRandomEnv):
+    """``fovgym/FovNavRandom-v1``: the camera model on random layouts with boxes and plates
+    inside the workspace."""
+
+    variant = EnvVariant(FOVNAV_RANDOM_V1_ID, random_layout=True, version=1)

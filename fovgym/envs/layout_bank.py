@@ -3,7 +3,8 @@ layouts are looked up with one gather each (pure numpy; no PyBullet).
 
 A slot holds one layout's feature points, its best-view field (the tracker's targets), its
 RNA distance grid (occupancy, signed distance, direction to the boundary), the zero-padded
-occupancy the egocentric raster reads, and the rectangles the robot can hit. Every layout
+occupancy the egocentric raster reads, the rectangles the robot can hit and, under the
+camera model, its detectability grid (which points are detectable above each cell). Every layout
 of one env shares the workspace and the grid steps, so all slots have one shape. Sub-env i
 reads slot ``slot[i]``; a layout seen again reuses its slot, and when the bank is full the
 oldest slot no sub-env uses is given to the new layout.
@@ -20,6 +21,7 @@ import numpy as np
 from fovgym.envs.contact import obstacle_rectangles
 from fovgym.envs.raster import HEADING_BINS, offset_table
 from fovgym.rna import RNARegion
+from fovgym.rna.hidden import DetectabilityGrid
 from fovgym.rna.region import FAR
 from fovgym.scenario import Scenario
 from fovgym.sim.config import WorldConfig
@@ -33,27 +35,31 @@ class LayoutBank:
         capacity: number of slots.
         offsets: (cells, cells, 2) robot-frame raster cell centres, m (:func:`fovgym.rna.raster_offsets`).
         world: the world settings (robot size, for the contact rectangles).
+        points: room for this many feature points per layout (the most a layout can have);
+            a layout with more widens every slot.
     """
 
-    def __init__(self, capacity: int, offsets: np.ndarray, world: WorldConfig) -> None:
+    def __init__(self, capacity: int, offsets: np.ndarray, world: WorldConfig, points: int = 1) -> None:
         self.capacity = int(capacity)
         self.offsets = offsets
         self.world = world
         self._keys: OrderedDict[str, int] = OrderedDict()
         self._free = list(range(self.capacity))
         self._shape_ready = False
-        self.points = np.zeros((self.capacity, 1, 3))
+        self.points = np.zeros((self.capacity, max(1, int(points)), 3))
         self.point_count = np.ones(self.capacity, dtype=np.int64)
-        self.point_valid = np.zeros((self.capacity, 1), dtype=bool)
+        self.point_valid = np.zeros((self.capacity, max(1, int(points))), dtype=bool)
         self.rects = np.zeros((self.capacity, 0, 5))
         self.rect_parts = np.zeros((self.capacity, 0), dtype=np.int64)
         self.rect_valid = np.zeros((self.capacity, 0), dtype=bool)
+        self.detect_bits: np.ndarray | None = None
 
     # ------------------------------------------------------------------ slots
     def slot_for(self, scenario: Scenario, region: RNARegion, field: BestViewField,
-                 in_use: Callable[[], np.ndarray]) -> int:
+                 in_use: Callable[[], np.ndarray], detect: DetectabilityGrid | None = None) -> int:
         """The slot holding ``scenario``'s layout (filled on first sight); ``in_use()`` gives the
-        (capacity,) bool mask of slots a sub-env still reads (asked only when one must be evicted)."""
+        (capacity,) bool mask of slots a sub-env still reads (asked only when one must be evicted).
+        ``detect``: the layout's detectability grid (camera model), or None (FOV model)."""
         key = scenario.content_hash(("camera", "markers", "workspace", "obstacles"))
         slot = self._keys.get(key)
         if slot is not None:
@@ -67,11 +73,12 @@ class LayoutBank:
             if old is None:
                 raise RuntimeError(f"layout bank: all {self.capacity} slots are in use")
             slot = self._keys.pop(old)
-        self._fill(slot, scenario, region, field)
+        self._fill(slot, scenario, region, field, detect)
         self._keys[key] = slot
         return slot
 
-    def _fill(self, slot: int, scenario: Scenario, region: RNARegion, field: BestViewField) -> None:
+    def _fill(self, slot: int, scenario: Scenario, region: RNARegion, field: BestViewField,
+              detect: DetectabilityGrid | None) -> None:
         grid = region.grid
         if not self._shape_ready:
             self._allocate(grid, field)
@@ -90,6 +97,8 @@ class LayoutBank:
         self._set_points(slot, scenario.feature_points())
         rects, parts = obstacle_rectangles(scenario, self.world)
         self._set_rects(slot, rects, parts)
+        if detect is not None:
+            self._set_detect(slot, detect)
 
     def _allocate(self, grid, field: BestViewField) -> None:
         c = self.capacity
@@ -130,6 +139,24 @@ class LayoutBank:
         self.point_valid[slot] = np.arange(width) < n
         self.point_count[slot] = n
 
+    def _set_detect(self, slot: int, detect: DetectabilityGrid) -> None:
+        width = self.points.shape[1]
+        if self.detect_bits is None:
+            self.detect_origin = np.asarray(detect.origin, dtype=np.float64)
+            self.detect_resolution = float(detect.resolution)
+            self.detect_bits = np.zeros((self.capacity, *detect.shape, (width + 7) // 8), dtype=np.uint8)
+        if detect.shape != self.detect_bits.shape[1:3] or detect.resolution != self.detect_resolution:
+            raise ValueError("layout bank: every layout of one env must share the detectability grid "
+                             f"(got {detect.shape} cells of {detect.resolution} m, expected "
+                             f"{self.detect_bits.shape[1:3]} of {self.detect_resolution} m)")
+        need = (width + 7) // 8
+        if need > self.detect_bits.shape[3]:                 # more points: widen every slot's bits
+            grown = np.zeros((*self.detect_bits.shape[:3], need), dtype=np.uint8)
+            grown[..., :self.detect_bits.shape[3]] = self.detect_bits
+            self.detect_bits = grown
+        self.detect_bits[slot] = 0
+        self.detect_bits[slot, ..., :detect.bits.shape[2]] = detect.bits
+
     def _set_rects(self, slot: int, rects: np.ndarray, parts: np.ndarray) -> None:
         k = len(rects)
         if k > self.rects.shape[1]:
@@ -160,6 +187,16 @@ class LayoutBank:
                     + w11 * a[slots, j + 1, i + 1])
 
         return np.arctan2(lerp(self.field_sin), lerp(self.field_cos)), lerp(self.field_tilt)
+
+    def detectable(self, slots: np.ndarray, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+        """(N, points) bool: which of each sub-env's feature points are detectable from above
+        (x, y), m (the batched :meth:`fovgym.rna.hidden.DetectabilityGrid.lookup`; padding
+        points read False)."""
+        ny, nx = self.detect_bits.shape[1:3]
+        i = np.clip(np.floor((x - self.detect_origin[0]) / self.detect_resolution).astype(np.int64), 0, nx - 1)
+        j = np.clip(np.floor((y - self.detect_origin[1]) / self.detect_resolution).astype(np.int64), 0, ny - 1)
+        bits = np.unpackbits(self.detect_bits[slots, j, i], axis=-1, count=self.points.shape[1], bitorder="little")
+        return bits.astype(bool) & self.point_valid[slots]
 
     def region_at(self, slots: np.ndarray, x: np.ndarray, y: np.ndarray
                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:

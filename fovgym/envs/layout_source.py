@@ -14,9 +14,11 @@ from typing import Callable
 import numpy as np
 
 from fovgym.angles import wrap_angle
+from fovgym.detection import VisibilityModel
 from fovgym.envs.config import FovNavConfig, RegionMethod, ResetConfig
 from fovgym.layouts import random_scenario
 from fovgym.rna import RNARegion, analytic_rna, conservative_rna, exact_rna
+from fovgym.rna.hidden import detectability_grid
 from fovgym.scenario import CameraSpec, Scenario
 
 RANDOM = "random"
@@ -49,17 +51,25 @@ class RegionFn:
     method: RegionMethod
     resolution: float
     use_cache: bool = True
+    model: VisibilityModel = VisibilityModel.FOV
 
     def __call__(self, scenario: Scenario) -> RNARegion:
-        return REGION_BUILDERS[self.method](scenario, self.resolution, self.use_cache)
+        return REGION_BUILDERS[self.method](scenario, self.resolution, self.use_cache, self.model)
+
+    @classmethod
+    def of(cls, config: FovNavConfig, use_cache: bool = True) -> "RegionFn":
+        """The region an env with ``config`` uses (its method, resolution and visibility model)."""
+        return cls(config.rna.method, config.rna.resolution, use_cache, config.visibility.model)
 
 
-REGION_BUILDERS: dict[RegionMethod, Callable[[Scenario, float, bool], RNARegion]] = {
-    RegionMethod.EXACT: lambda sc, resolution, use_cache: exact_rna(sc, resolution=resolution, use_cache=use_cache),
-    RegionMethod.ANALYTIC: lambda sc, resolution, use_cache: analytic_rna(sc),
-    RegionMethod.CONSERVATIVE: lambda sc, resolution, use_cache: conservative_rna(sc),
+REGION_BUILDERS: dict[RegionMethod, Callable[[Scenario, float, bool, VisibilityModel], RNARegion]] = {
+    RegionMethod.EXACT: lambda sc, resolution, use_cache, model: exact_rna(sc, resolution=resolution,
+                                                                           use_cache=use_cache, model=model),
+    RegionMethod.ANALYTIC: lambda sc, resolution, use_cache, model: analytic_rna(sc, model=model),
+    RegionMethod.CONSERVATIVE: lambda sc, resolution, use_cache, model: conservative_rna(sc, model=model),
 }
-"""How each ``rna.method`` builds the region (resolution and caching apply to the exact one)."""
+"""How each ``rna.method`` builds the region (resolution and caching apply to the exact one;
+the visibility model to all three)."""
 
 
 class LayoutSource:
@@ -81,8 +91,13 @@ class LayoutSource:
         """Whether layouts come back (so their regions and fields are worth caching)."""
         return True
 
+    @property
+    def max_points(self) -> int:
+        """The most feature points a layout of this source has (the length of ``info["visible"]``)."""
+        raise NotImplementedError
+
     def region_fn(self, config: FovNavConfig) -> RegionFn:
-        return RegionFn(config.rna.method, config.rna.resolution, use_cache=self.pooled)
+        return RegionFn.of(config, use_cache=self.pooled)
 
     def first(self, config: FovNavConfig) -> tuple[Scenario, RNARegion] | None:
         """The layout known at construction (None: the first comes with the first reset)."""
@@ -106,6 +121,10 @@ class FixedLayout(LayoutSource):
     @property
     def camera(self) -> CameraSpec:
         return self.scenario.camera
+
+    @property
+    def max_points(self) -> int:
+        return len(self.scenario.feature_points())
 
     def first(self, config: FovNavConfig) -> tuple[Scenario, RNARegion]:
         return self.scenario, self.region_fn(config)(self.scenario)
@@ -135,20 +154,27 @@ class RandomLayouts(LayoutSource):
     def pooled(self) -> bool:
         return self._layout.pool_size is not None
 
+    @property
+    def max_points(self) -> int:
+        return self._layout.n_markers[1] * self._layout.marker_points
+
     def draw(self, rng: np.random.Generator, config: FovNavConfig) -> tuple[Scenario, RNARegion]:
         self._layout = config.layout          # reset options may change the generator (not its workspace)
         return random_scenario(rng, config.layout, self.region_fn(config))
 
 
 def _prepare_one(job: tuple[FovNavConfig, int]) -> int:
-    """Compute (and store in the disk caches) pool layout ``index``'s region and tracker field."""
+    """Compute (and store in the disk caches) pool layout ``index``'s region, detectability
+    grid (camera model) and tracker field."""
     from fovgym.envs.head import layout_field
     from fovgym.layouts import layout_scenario, pool_layout
 
     config, index = job
     settings = config.layout
     scenario = layout_scenario(settings, pool_layout(settings, index), f"random-pool{settings.pool_seed}-{index}")
-    RegionFn(config.rna.method, config.rna.resolution, use_cache=True)(scenario)
+    RegionFn.of(config)(scenario)
+    if config.visibility.model is VisibilityModel.CAMERA:
+        detectability_grid(scenario)
     layout_field(scenario, random_layout=True, pooled=True)
     return index
 

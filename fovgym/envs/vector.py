@@ -27,6 +27,7 @@ loop over the sub-envs being reset.
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 from typing import Any, Mapping
 
 import numpy as np
@@ -36,8 +37,10 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
 from fovgym.angles import wrap_angle
-from fovgym.camera import margins as camera_margins, project
-from fovgym.envs import FOVNAV_ID, FOVNAV_PANTILT_ID, FOVNAV_RANDOM_ID, MAX_EPISODE_STEPS
+from fovgym.camera import in_image, margins as camera_margins, project
+from fovgym.detection import VisibilityModel
+from fovgym.envs import (FOVNAV_ID, FOVNAV_PANTILT_ID, FOVNAV_PANTILT_V1_ID, FOVNAV_RANDOM_ID, FOVNAV_RANDOM_V1_ID,
+                         FOVNAV_V1_ID, MAX_EPISODE_STEPS)
 from fovgym.envs.config import EnvVariant, FovNavConfig, parse_config
 from fovgym.envs.contact import RobotFootprint, touching
 from fovgym.envs.head import AgentHead, HeadControl, TrackerHead, layout_field
@@ -47,6 +50,7 @@ from fovgym.envs.spaces import REWARD_TERMS, observation_space, reward_terms
 from fovgym.errors import ScenarioError
 from fovgym.motion import MotionParams, step_base, step_head
 from fovgym.rna import raster_offsets
+from fovgym.rna.hidden import detectability_grid
 from fovgym.rna.region import FAR
 from fovgym.scenario import Scenario, load_scenario
 
@@ -93,7 +97,7 @@ class FovNavVectorEnv(VectorEnv):
                                 f"{env_id} draws a random layout each reset: leave scenario out (or pass "
                                 "'random') and set the generator with config={'layout': {...}}")
         random_layout = type(self).variant.random_layout or wants_random
-        self._variant = EnvVariant(env_id, type(self).variant.head_actions, random_layout)
+        self._variant = replace(type(self).variant, random_layout=random_layout)
         self.config: FovNavConfig = parse_config(config, variant=self._variant)
         if self.config.observation.image:
             raise ScenarioError(self._variant.source, "observation.image",
@@ -116,6 +120,7 @@ class FovNavVectorEnv(VectorEnv):
         self._workspace = np.array(self._layouts.workspace, dtype=np.float64)
         self.camera = self._layouts.camera
         self._robot = RobotFootprint.of(self._world_cfg)
+        self._camera_model = cfg.visibility.model is VisibilityModel.CAMERA
 
         self.single_observation_space = observation_space(cfg, self._layouts.workspace, self.camera,
                                                           *self._limits[:2])
@@ -129,7 +134,7 @@ class FovNavVectorEnv(VectorEnv):
         pool = cfg.layout.pool_size if cfg.layout is not None else None
         capacity = 1 if not random_layout else (min(pool, 2 * n + 8) if pool is not None else 2 * n + 8)
         self._offsets = raster_offsets(cfg.observation.raster_cells, cfg.observation.raster_cell_size)
-        self._bank = LayoutBank(capacity, self._offsets, self._world_cfg)
+        self._bank = LayoutBank(capacity, self._offsets, self._world_cfg, points=self._layouts.max_points)
         self._rngs: list[np.random.Generator | None] = [None] * n
         self.scenarios: list[Scenario | None] = [None] * n
         """The current layout (start and goal included) of each sub-env."""
@@ -274,7 +279,9 @@ class FovNavVectorEnv(VectorEnv):
             busy[self._slot[others]] = True
             return busy
 
-        slot = self._bank.slot_for(scenario, region, field, in_use)
+        detect = (detectability_grid(scenario, use_cache=pooled)
+                  if self.config.visibility.model is VisibilityModel.CAMERA else None)
+        slot = self._bank.slot_for(scenario, region, field, in_use, detect)
         head = self._head_kind()
         head.bind(scenario, self._world_cfg, random_layout, pooled)
         self._start_heads[slot] = head
@@ -325,11 +332,14 @@ class FovNavVectorEnv(VectorEnv):
         pan = wrap_angle(self._yaw + self._pan_joint)
         centre = np.stack([self._x, self._y, np.full(n, cam.mount_height)], axis=1)
         uv = project(cam, self._bank.points[self._slot], centre, pan, self._tilt)      # (N, P, 2)
-        margins = np.stack(camera_margins(cam, uv), axis=1)     # padded points repeat a real one
-        u, v = uv[..., 0], uv[..., 1]
-        valid = self._bank.point_valid[self._slot]
-        inside_img = (u >= 0) & (u <= cam.width) & (v >= 0) & (v <= cam.height) & valid
-        visible = inside_img.sum(axis=1) / self._bank.point_count[self._slot]
+        if self._camera_model:                                  # margins over the detectable points
+            seen = self._bank.detectable(self._slot, self._x, self._y)
+            margins = np.stack(camera_margins(cam, uv, over=seen), axis=1)
+        else:                                                   # padded points repeat a real one
+            seen = self._bank.point_valid[self._slot]
+            margins = np.stack(camera_margins(cam, uv), axis=1)
+        in_view = in_image(cam, uv) & seen
+        visible = in_view.sum(axis=1) / self._bank.point_count[self._slot]
 
         gx, gy = self._goal[:, 0] - self._x, self._goal[:, 1] - self._y
         c, s = np.cos(self._yaw), np.sin(self._yaw)
@@ -351,8 +361,8 @@ class FovNavVectorEnv(VectorEnv):
             obs["rna_sdf"] = np.stack([np.clip(sdf, -FAR, FAR), c * ddx + s * ddy, -s * ddx + c * ddy],
                                       axis=1).astype(np.float32)
         cost = np.where((visible >= 1.0) & (margins.min(axis=1) >= 0.0), 0.0, 1.0)
-        view = {"margins": margins, "visible_fraction": visible, "in_rna": inside, "distance": distance,
-                "cost": cost, "pan": pan, "centre": centre}
+        view = {"margins": margins, "visible_fraction": visible, "visible": in_view, "in_rna": inside,
+                "distance": distance, "cost": cost, "pan": pan, "centre": centre}
         return obs, view
 
     def _info(self, view: Mapping[str, np.ndarray], rewards: Mapping[str, np.ndarray], success: np.ndarray,
@@ -363,6 +373,7 @@ class FovNavVectorEnv(VectorEnv):
             "pose": np.stack([self._x, self._y, self._yaw], axis=1),
             "pan_tilt": np.stack([view["pan"], self._tilt], axis=1),
             "margins": view["margins"],
+            "visible": view["visible"],
             "visible_fraction": view["visible_fraction"],
             "in_rna": view["in_rna"],
             "cost": view["cost"],
@@ -397,3 +408,21 @@ class FovNavRandomVectorEnv(FovNavVectorEnv):
                  autoreset_mode: "AutoresetMode | str" = AutoresetMode.NEXT_STEP,
                  render_mode: str | None = None) -> None:
         super().__init__(num_envs, scenario, config, max_episode_steps, autoreset_mode, render_mode)
+
+
+class FovNavV1VectorEnv(FovNavVectorEnv):
+    """Batched ``fovgym/FovNav-v1`` (the camera model)."""
+
+    variant = EnvVariant(FOVNAV_V1_ID, version=1)
+
+
+class FovNavPanTiltV1VectorEnv(FovNavPanTiltVectorEnv):
+    """Batched ``fovgym/FovNavPanTilt-v1`` (the camera model)."""
+
+    variant = EnvVariant(FOVNAV_PANTILT_V1_ID, head_actions=True, version=1)
+
+
+class FovNavRandomV1VectorEnv(FovNavRandomVectorEnv):
+    """Batched ``fovgym/FovNavRandom-v1`` (the camera model, boxes and plates inside the workspace)."""
+
+    variant = EnvVariant(FOVNAV_RANDOM_V1_ID, random_layout=True, version=1)

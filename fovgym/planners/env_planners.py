@@ -32,7 +32,7 @@ import shapely
 
 from fovgym.motion import MotionParams
 from fovgym.planners.follower import PurePursuit, PursuitSettings
-from fovgym.planners.path import FreeSpace, NoPathError, PathPlan, PathSettings
+from fovgym.paths import FreeSpace, NoPathError, PathPlan, PathSettings
 from fovgym.rna.region import RNARegion
 from fovgym.scenario import Marker, Obstacle, Scenario
 from fovgym.sim.markers import plate_footprint as marker_footprint
@@ -198,7 +198,7 @@ class RNAPlanner(EnvPlanner):
     goal on the env's own region (``env.region``: exact or analytic, whatever the env's
     ``rna.method`` says), inside the workspace and around the obstacles, then follows the
     path within the robot's speed limits. A start or goal in the inflation zone is joined
-    to the free space by its shortest way out (see :mod:`fovgym.planners.path`).
+    to the free space by its shortest way out (see :mod:`fovgym.paths`).
 
     Args:
         env: the FovNav env (wrapped or not).

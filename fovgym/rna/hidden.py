@@ -30,7 +30,7 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import replace
+from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -39,7 +39,7 @@ from shapely.geometry.base import BaseGeometry
 
 from fovgym import cache
 from fovgym.detection import Box, DetectionModel, VisibilityModel, parse_model
-from fovgym.rna.region import RNARegion, clean_area
+from fovgym.rna.region import GRID_RESOLUTION, RNARegion, clean_area
 
 if TYPE_CHECKING:
     from fovgym.scenario import Scenario
@@ -244,3 +244,81 @@ def with_camera_model(region: RNARegion, scenario: "Scenario", model: "Visibilit
     rna = clean_area(shapely.union(region.rna, hidden))
     timings = dict(region.timings, hidden_s=time.perf_counter() - start)
     return replace(region, rna=rna, hidden=hidden, model=model.value, timings=timings, _shared={})
+
+
+@dataclass(frozen=True)
+class DetectabilityGrid:
+    """Which feature points are detectable from the optical centre above each cell of a
+    grid over the workspace (the envs' per-step look-up: no geometry per step).
+
+    Cell (row j, column i) covers ``origin + resolution * ([i, i + 1), [j, j + 1))`` (world
+    x, y, m); its verdict is the exact one at the cell's centre (the hidden polygons, so
+    within one cell of a shadow's edge it can differ from :func:`fovgym.detection.detectable`
+    at the robot's true position). ``bits`` packs the (ny, nx, points) booleans along the
+    last axis (``numpy.packbits``, little bit order). Positions outside the grid read the
+    nearest cell (the robot leaves the workspace only when its episode ends)."""
+
+    origin: np.ndarray
+    resolution: float
+    points: int
+    bits: np.ndarray
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        return self.bits.shape[0], self.bits.shape[1]
+
+    def cells(self, x: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(row, column) of the cells holding world points (x, y), m, clipped to the grid."""
+        ny, nx = self.shape
+        i = np.clip(np.floor((np.asarray(x) - self.origin[0]) / self.resolution).astype(np.intp), 0, nx - 1)
+        j = np.clip(np.floor((np.asarray(y) - self.origin[1]) / self.resolution).astype(np.intp), 0, ny - 1)
+        return j, i
+
+    def lookup(self, x: "np.ndarray | float", y: "np.ndarray | float") -> np.ndarray:
+        """(..., points) bool: detectable from above world points (x, y), m."""
+        j, i = self.cells(x, y)
+        return np.unpackbits(self.bits[j, i], axis=-1, count=self.points, bitorder="little").astype(bool)
+
+
+GRID_VERSION = 1
+"""Bump when the detectability grid's answers change (its disk cache keys on it)."""
+
+
+def detectability_grid(scenario: "Scenario", resolution: float = GRID_RESOLUTION,
+                       use_cache: bool = True) -> DetectabilityGrid:
+    """The :class:`DetectabilityGrid` of ``scenario`` over its workspace at ``resolution`` m
+    (default the region grid's 2.5 cm), from the exact hidden polygons. Cached in memory and
+    on disk like :func:`hidden_region`."""
+    key = (scenario.content_hash(("camera", "markers", "workspace", "obstacles", "detection"))
+           + f"-{resolution:.6g}-detect-v{GRID_VERSION}-hidden-v{HIDDEN_VERSION}")
+    xmin, ymin, xmax, ymax = scenario.workspace
+    origin = np.array([xmin, ymin], dtype=np.float64)
+    points = len(scenario.feature_points())
+    if use_cache:
+        hit = _GRIDS.get(key)
+        if hit is None:
+            stored = cache.load("detect", key)
+            if stored is not None and "bits" in stored and stored["bits"].ndim == 3:
+                hit = DetectabilityGrid(origin, float(resolution), points, stored["bits"])
+        if hit is not None:
+            _GRIDS[key] = hit
+            return hit
+    nx = int(math.ceil((xmax - xmin) / resolution - 1e-9))
+    ny = int(math.ceil((ymax - ymin) / resolution - 1e-9))
+    cx = xmin + resolution * (np.arange(nx) + 0.5)
+    cy = ymin + resolution * (np.arange(ny) + 0.5)
+    gx, gy = np.meshgrid(cx, cy)
+    model = DetectionModel.from_scenario(scenario)
+    seen = np.ones((ny, nx, points), dtype=bool)
+    for k, polygon in enumerate(hidden_polygons(model, scenario.camera.mount_height, scenario.workspace)):
+        if not polygon.is_empty:
+            shapely.prepare(polygon)
+            seen[..., k] = ~shapely.contains_xy(polygon, gx, gy)
+    grid = DetectabilityGrid(origin, float(resolution), points, np.packbits(seen, axis=-1, bitorder="little"))
+    if use_cache:
+        cache.store("detect", key, {"bits": grid.bits})
+        _GRIDS[key] = grid
+    return grid
+
+
+_GRIDS: dict[str, DetectabilityGrid] = {}

@@ -283,10 +283,15 @@ def test_registered_time_limit_truncates(env):
     assert truncated
 
 
-def test_wrapped_env_runs_without_warnings():
+@pytest.mark.parametrize("env_id", ["fovgym/FovNav-v1", FOVNAV_ID])
+def test_wrapped_env_runs_without_warnings(env_id):
+    # v0 gets Gymnasium's one "out of date" notice (a newer version is registered), nothing else
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        e = make()
+        if env_id == FOVNAV_ID:
+            warnings.filterwarnings("ignore", message=r".*fovgym/FovNav-v0 is out of date.*upgrading to version `v1`",
+                                    category=DeprecationWarning)
+        e = gym.make(env_id, scenario="paper_sim", render_mode="rgb_array")
         try:
             e.reset(seed=0)
             e.step(e.action_space.sample())
@@ -511,20 +516,22 @@ def test_fast_raster_matches_the_exact_raster():
 
 
 def test_view_probe_matches_camera_project():
-    from fovgym.camera import margins, project, visible_fraction
+    from fovgym.camera import in_image, margins, project
     from fovgym.envs.view import ViewProbe
 
     sc = fovgym.load_scenario("three_markers")
     points, cam = sc.feature_points(), sc.camera
     probe = ViewProbe(cam, points)
     rng = np.random.default_rng(1)
-    for _ in range(200):
+    for k in range(300):
         centre = np.array([rng.uniform(-4, 4), rng.uniform(-4, 4), cam.mount_height])
         pan, tilt = rng.uniform(-np.pi, np.pi), rng.uniform(-1.2, 1.2)
-        m, vis = probe(centre, pan, tilt)
+        seen = None if k % 3 == 0 else rng.random(len(points)) < (0.0 if k % 3 == 1 and k % 7 == 0 else 0.6)
+        m, vis = probe(centre, pan, tilt, seen)
         uv = project(cam, points, centre, pan, tilt)
-        np.testing.assert_allclose(m, np.array(margins(cam, uv), dtype=float), rtol=1e-12, atol=1e-6)
-        assert vis == pytest.approx(float(visible_fraction(cam, uv)))
+        np.testing.assert_allclose(m, np.array(margins(cam, uv, over=seen), dtype=float), rtol=1e-12, atol=1e-6)
+        expected = in_image(cam, uv) if seen is None else in_image(cam, uv) & seen
+        np.testing.assert_array_equal(vis, expected)
 
 
 def test_fast_lookup_matches_region_lookup():

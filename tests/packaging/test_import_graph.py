@@ -23,6 +23,7 @@ LAYERS: list[tuple[str, ...]] = [
     ("fovgym.visibility", "fovgym.detection"),
     ("fovgym.scenario",),
     ("fovgym.rna", "fovgym.sim"),
+    ("fovgym.paths",),
     ("fovgym.motion", "fovgym.layouts", "fovgym.tracking", "fovgym.region_maps", "fovgym.video"),
     ("fovgym.envs",),
     ("fovgym.planners", "fovgym.shield"),
@@ -30,7 +31,7 @@ LAYERS: list[tuple[str, ...]] = [
     ("fovgym.bench", "fovgym.cli", "fovgym.__main__"),
 ]
 """Bottom first. A module belongs to the entry that is its longest prefix."""
-PACKAGE_INIT_LAYER = 6
+PACKAGE_INIT_LAYER = 7
 """``fovgym/__init__.py`` registers the env ids, so it sits with ``fovgym.envs``."""
 
 
