@@ -36,7 +36,11 @@ limits); the margin covers the first two, the third is measured. The shield know
 of obstacles or the workspace; a policy that drives the head itself (FovNavPanTilt-v0)
 gets its position shielded but not its view.
 
-``info["shield"]`` is 1.0 on a step whose action the shield replaced, else 0.0.
+``info["shield"]`` is 1.0 on a step whose action the shield replaced, else 0.0. Every
+wrapper goes through :class:`Shield` (decide, count, penalise, flag); they differ only in
+their env's API: :class:`RNAShield` (one PyBullet env), :class:`RNAShieldVector` (the
+native batched env), and in :mod:`fovgym.rl` the SB3 ``VecEnvWrapper`` of training and the
+shielded policies of ``fovgym eval shielded:SPEC``.
 """
 
 from __future__ import annotations
@@ -47,6 +51,7 @@ from typing import Any, Callable, Mapping
 import gymnasium as gym
 import numpy as np
 
+from fovgym.envs.vector import FovNavVectorEnv
 from fovgym.errors import ConfigError
 from fovgym.motion import MotionParams, step_base
 from fovgym.rna.region import FAR, DistanceGrid
@@ -236,7 +241,128 @@ def motion_of(env: Any) -> MotionParams:
     return MotionParams.from_world_config(env.unwrapped.config.world_config())
 
 
-class RNAShield(gym.Wrapper):
+# ------------------------------------------------------------------ the robots' states
+def require_fovgym_env(env: Any) -> None:
+    """Raise TypeError unless ``env`` is a fovgym PyBullet env (possibly wrapped)."""
+    for attr in ("world", "region", "config"):
+        if not (hasattr(type(env.unwrapped), attr) or attr in vars(env.unwrapped)):
+            raise TypeError(f"env: expected a fovgym env (with .{attr}), got {type(env.unwrapped).__name__}")
+
+
+def env_state(env: Any) -> tuple[tuple[np.ndarray, ...], SdfFunction]:
+    """The robot of one fovgym PyBullet env as one row: its state (x, y, yaw, v, omega;
+    (1,) arrays, world m, rad, m/s, rad/s) and the signed distance of its region's grid."""
+    u = env.unwrapped
+    st = u.world.state()
+    state = tuple(np.array([value], dtype=np.float64) for value in (st.x, st.y, st.yaw, st.v, st.omega))
+    return state, grid_sdf(u.region.grid)
+
+
+def vector_state(venv: Any) -> tuple[tuple[np.ndarray, ...], SdfFunction]:
+    """The batched env's robot states (x, y, yaw, v, omega; (N,) arrays, world m, rad, m/s,
+    rad/s) and the signed distance of each sub-env's layout, for :meth:`ShieldCore.filter`.
+    The one place that reads :class:`fovgym.envs.vector.FovNavVectorEnv`'s internals."""
+    inner = getattr(venv, "unwrapped", venv)
+    if not isinstance(inner, FovNavVectorEnv):
+        raise TypeError(f"venv: expected a fovgym batched env (FovNavVectorEnv), got {type(inner).__name__}")
+    slots, bank = inner._slot, inner._bank
+
+    def sdf(idx: np.ndarray, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+        return bank.region_at(slots[idx], x, y)[1]
+    return (inner._x, inner._y, inner._yaw, inner._v, inner._omega), sdf
+
+
+def robot_state(env: Any) -> tuple[tuple[np.ndarray, ...], SdfFunction]:
+    """:func:`vector_state` of a batched env (N sub-envs), else :func:`env_state` (N = 1)."""
+    return vector_state(env) if isinstance(getattr(env, "unwrapped", env), FovNavVectorEnv) else env_state(env)
+
+
+def _apply(core: ShieldCore, state: tuple[np.ndarray, ...], sdf: SdfFunction, actions: np.ndarray
+           ) -> tuple[np.ndarray, ShieldResult]:
+    """Shield the (N, action size) actions of N robots: the actions to apply (float32, the
+    head part clipped to [-1, 1] and otherwise unchanged) and the decision."""
+    a = np.asarray(actions, dtype=np.float64)
+    n = state[0].shape[0]
+    if a.ndim != 2 or a.shape[0] != n or a.shape[1] < 2:
+        raise ValueError(f"actions: expected shape ({n}, action size >= 2), got {a.shape}")
+    res = core.filter(*state, a[:, :2], sdf)
+    out = np.clip(a, -1.0, 1.0)
+    out[:, :2] = res.actions
+    return out.astype(np.float32), res
+
+
+def shield_batch(venv: Any, actions: np.ndarray, core: ShieldCore) -> tuple[np.ndarray, ShieldResult]:
+    """Shield the actions (N, action size) of a native batched env (before its ``step``):
+    the actions to pass on (float32, head part unchanged) and the decision. Counts nothing
+    and changes no reward (:class:`Shield` does)."""
+    return _apply(core, *vector_state(venv), actions)
+
+
+# ------------------------------------------------------------------ the shield around steps
+class Shield:
+    """The RNA shield around the steps of N robots, as every shield wrapper uses it: before a
+    step :meth:`before_step` shields the policy's actions (:class:`ShieldCore`) and counts the
+    actions and the replaced ones; after it :meth:`after_step` lowers the reward of each step
+    whose action was replaced by ``settings.penalty`` and gives ``info["shield"]`` (1.0
+    replaced, else 0.0). The wrappers (:class:`RNAShield`, :class:`RNAShieldVector`, and for
+    training and evaluation :mod:`fovgym.rl.sb3_shield` and :class:`fovgym.rl.policy_specs.ShieldedPolicy`)
+    only adapt this to their APIs.
+
+    Args:
+        settings: :class:`ShieldSettings` or a mapping of them.
+    """
+
+    def __init__(self, settings: "ShieldSettings | Mapping | None" = None) -> None:
+        self.settings = ShieldSettings.read(settings)
+        self.steps = 0
+        """Actions shielded (every robot, all episodes)."""
+        self.interventions = 0
+        """Actions the shield replaced."""
+        self._core: ShieldCore | None = None
+        self._world: Any = None
+
+    def core_for(self, env: Any) -> ShieldCore:
+        """The decision part for ``env``'s robot (a PyBullet or batched fovgym env), rebuilt
+        when the env's world settings change."""
+        world = env.unwrapped.config.world
+        if self._core is None or self._world != world:
+            self._core = ShieldCore(motion_of(env), self.settings)
+            self._world = world
+        return self._core
+
+    def before_step(self, env: Any, actions: np.ndarray) -> tuple[np.ndarray, ShieldResult]:
+        """The actions ``env`` is to get for the policy's (N, action size) ``actions`` (N = 1
+        for a PyBullet env, the sub-envs of a batched one; float32) and the decision."""
+        safe, res = _apply(self.core_for(env), *robot_state(env), actions)
+        self.steps += len(res.replaced)
+        self.interventions += int(res.replaced.sum())
+        return safe, res
+
+    def after_step(self, rewards: np.ndarray, replaced: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The (N,) rewards of the step taken, less ``penalty`` where the action was
+        ``replaced`` (their dtype kept), and ``info["shield"]``: (N,) 1.0 replaced, else 0.0."""
+        rewards = np.asarray(rewards)
+        if self.settings.penalty > 0:
+            rewards = rewards - rewards.dtype.type(self.settings.penalty) * replaced
+        return rewards, replaced.astype(np.float64)
+
+
+class ShieldCounts:
+    """``steps`` (actions shielded) and ``interventions`` (actions replaced) of a wrapper's
+    :class:`Shield` (its ``shield``), over the wrapper's life."""
+
+    shield: Shield
+
+    @property
+    def steps(self) -> int:
+        return self.shield.steps
+
+    @property
+    def interventions(self) -> int:
+        return self.shield.interventions
+
+
+class RNAShield(ShieldCounts, gym.Wrapper):
     """Wrap any fovgym PyBullet env: each action's (v, omega) goes through the RNA shield
     (see the module doc) before the env applies it; the head part of a FovNavPanTilt-v0
     action passes unchanged. ``RNAShield(env).unwrapped`` is the env (planners still see it).
@@ -252,102 +378,57 @@ class RNAShield(gym.Wrapper):
 
     def __init__(self, env: gym.Env, settings: "ShieldSettings | Mapping | None" = None) -> None:
         super().__init__(env)
-        for attr in ("world", "region", "config"):
-            if not (hasattr(type(env.unwrapped), attr) or attr in vars(env.unwrapped)):
-                raise TypeError(f"env: expected a fovgym env (with .{attr}), got {type(env.unwrapped).__name__}")
-        self.settings = ShieldSettings.read(settings)
-        self._core: ShieldCore | None = None
-        self._core_key: Any = None
-        self.steps = 0
-        """Steps taken through the shield (all episodes)."""
-        self.interventions = 0
-        """Steps whose action the shield replaced (all episodes)."""
+        require_fovgym_env(env)
+        self.shield = Shield(settings)
+        self.settings = self.shield.settings
 
     @property
     def core(self) -> ShieldCore:
         """The decision part, rebuilt when the env's world settings change."""
-        cfg = self.env.unwrapped.config.world
-        if self._core is None or self._core_key != cfg:
-            self._core = ShieldCore(motion_of(self.env), self.settings)
-            self._core_key = cfg
-        return self._core
+        return self.shield.core_for(self.env)
 
     def shield_action(self, action: np.ndarray) -> tuple[np.ndarray, ShieldResult]:
         """The action the env will get for ``action`` (same shape, float32) and the decision."""
-        env = self.env.unwrapped
         a = np.asarray(action, dtype=np.float64).reshape(-1)
-        dims = env.action_space.shape[0]
+        dims = self.env.unwrapped.action_space.shape[0]
         if a.shape != (dims,):
             raise ValueError(f"action: expected {dims} numbers in [-1, 1], got shape {np.shape(action)}")
-        st = env.world.state()
-        res = self.core.filter([st.x], [st.y], [st.yaw], [st.v], [st.omega], a[None, :2], grid_sdf(env.region.grid))
-        out = np.clip(a, -1.0, 1.0)
-        out[:2] = res.actions[0]
-        return out.astype(np.float32), res
+        safe, res = self.shield.before_step(self.env, a[None, :])
+        return safe[0], res
 
     def step(self, action: np.ndarray):
         safe, res = self.shield_action(action)
         obs, reward, terminated, truncated, info = self.env.step(safe)
-        replaced = bool(res.replaced[0])
-        self.steps += 1
-        self.interventions += replaced
-        if replaced and self.settings.penalty > 0:
-            reward = float(reward) - self.settings.penalty
+        rewards, flags = self.shield.after_step(np.array([reward], dtype=np.float64), res.replaced)
         info = dict(info)
-        info["shield"] = 1.0 if replaced else 0.0
+        info["shield"] = float(flags[0])
         info["shield_level"] = int(res.level[0])
         info["shield_h"] = float(res.h[0])
-        return obs, reward, terminated, truncated, info
+        return obs, float(rewards[0]), terminated, truncated, info
 
 
-# ------------------------------------------------------------------ batched (native vector env)
-def vector_state(venv: Any) -> tuple[tuple[np.ndarray, ...], SdfFunction]:
-    """The batched env's robot states (x, y, yaw, v, omega; (N,) arrays, world m, rad, m/s,
-    rad/s) and the signed distance of each sub-env's layout, for :meth:`ShieldCore.filter`.
-    The one place that reads :class:`fovgym.envs.vector.FovNavVectorEnv`'s internals."""
-    from fovgym.envs.vector import FovNavVectorEnv
-    inner = getattr(venv, "unwrapped", venv)
-    if not isinstance(inner, FovNavVectorEnv):
-        raise TypeError(f"venv: expected a fovgym batched env (FovNavVectorEnv), got {type(inner).__name__}")
-    slots, bank = inner._slot, inner._bank
-
-    def sdf(idx: np.ndarray, x: np.ndarray, y: np.ndarray) -> np.ndarray:
-        return bank.region_at(slots[idx], x, y)[1]
-    return (inner._x, inner._y, inner._yaw, inner._v, inner._omega), sdf
-
-
-def shield_batch(venv: Any, actions: np.ndarray, core: ShieldCore) -> tuple[np.ndarray, ShieldResult]:
-    """Shield the actions (N, action size) of a native batched env (before its ``step``):
-    the actions to pass on (float32, head part unchanged) and the decision."""
-    state, sdf = vector_state(venv)
-    a = np.asarray(actions, dtype=np.float64)
-    n = state[0].shape[0]
-    if a.ndim != 2 or a.shape[0] != n or a.shape[1] < 2:
-        raise ValueError(f"actions: expected shape ({n}, action size >= 2), got {a.shape}")
-    res = core.filter(*state, a[:, :2], sdf)
-    out = np.clip(a, -1.0, 1.0)
-    out[:, :2] = res.actions
-    return out.astype(np.float32), res
-
-
-class RNAShieldVector(gym.vector.VectorWrapper):
+class RNAShieldVector(ShieldCounts, gym.vector.VectorWrapper):
     """The RNA shield around a native batched env (``gym.make_vec(..., vectorization_mode=
     "vector_entry_point")``): info gains ``shield`` (N,) 1.0 where the action was replaced.
     With ``penalty`` > 0 the rewards of replaced steps are lowered by it."""
 
     def __init__(self, env: gym.vector.VectorEnv, settings: "ShieldSettings | Mapping | None" = None) -> None:
         super().__init__(env)
-        self.settings = ShieldSettings.read(settings)
-        self.core = ShieldCore(motion_of(env), self.settings)
         vector_state(env)                  # fails early on anything but a fovgym batched env
+        self.shield = Shield(settings)
+        self.settings = self.shield.settings
+        self.shield.core_for(env)          # and on settings this robot cannot brake with
+
+    @property
+    def core(self) -> ShieldCore:
+        """The decision part, rebuilt when the env's world settings change."""
+        return self.shield.core_for(self.env)
 
     def step(self, actions: np.ndarray):
-        safe, res = shield_batch(self.env, actions, self.core)
+        safe, res = self.shield.before_step(self.env, actions)
         obs, reward, terminated, truncated, info = self.env.step(safe)
-        if self.settings.penalty > 0:
-            reward = reward - self.settings.penalty * res.replaced
+        reward, flags = self.shield.after_step(reward, res.replaced)
         info = dict(info)
-        info["shield"] = res.replaced.astype(np.float64)
+        info["shield"] = flags
         info["_shield"] = np.ones(res.replaced.shape, dtype=bool)
         return obs, reward, terminated, truncated, info
-
