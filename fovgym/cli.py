@@ -46,8 +46,9 @@ def cmd_demo(args: argparse.Namespace) -> None:
 
 
 def _demo_policies(args: argparse.Namespace) -> None:
-    from fovgym.rl.evaluate import evaluate, parse_seeds
+    from fovgym.rl.evaluate import evaluate
     from fovgym.rl.policy import shipped_policies
+    from fovgym.rl.seeds import parse_seeds
     from fovgym.rl.summary import markdown_table
 
     policies = ["straight", "rna_planner"] + [f"shipped:{n}" for n in shipped_policies()]

@@ -20,7 +20,7 @@ import numpy as np
 import fovgym  # noqa: F401
 from fovgym.atomic_files import write_json_atomic
 from fovgym.planners import StraightLinePlanner
-from fovgym.rl.evaluate import parse_seeds
+from fovgym.rl.seeds import parse_seeds
 from fovgym.shield import RNAShield, ShieldSettings, grid_sdf
 
 SHIPPED = ("paper_sim", "paper_experiment", "tilted_acute", "tilted_obtuse", "three_markers")

@@ -15,8 +15,9 @@ import gymnasium as gym
 import fovgym  # noqa: F401
 from fovgym.atomic_files import write_json_atomic
 from fovgym.rl.episode import run_episode
-from fovgym.rl.evaluate import env_id_for, parse_policy, parse_seeds
-from fovgym.rl.shielded import ShieldedPolicy
+from fovgym.rl.evaluate import env_id_for
+from fovgym.rl.policy_specs import ShieldedPolicy, parse_policy
+from fovgym.rl.seeds import parse_seeds
 
 
 def main() -> None:

@@ -1,28 +1,38 @@
-"""Checkpoints of a training run: model zip, VecNormalize stats and a manifest, each written
-atomically (:func:`fovgym.atomic_files.atomic_write`); the manifest (file names, sizes, SHA-256) comes
-last, so a half-written checkpoint (no manifest, or files that do not match it) is never
-loaded. Also the EvalCallback log, which SB3 writes in place.
+"""Checkpoints of an SB3 training run: model zip, VecNormalize stats and the manifest
+(:mod:`fovgym.rl.runs`), each written atomically (:func:`fovgym.atomic_files.atomic_write`);
+the manifest (file names, sizes, SHA-256) comes last, so a half-written checkpoint (no
+manifest, or files that do not match it) is never loaded. Also the EvalCallback log, which
+SB3 writes in place.
+
+Files of the checkpoint at N steps, in ``checkpoints/``: ``step_<N>.zip``,
+``step_<N>.vecnormalize.pkl`` and ``step_<N>.json`` (the manifest).
 """
 
 from __future__ import annotations
 
 import hashlib
 import io
-import json
 import pickle
-import time
 import zipfile
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from fovgym.atomic_files import write_bytes_atomic, write_json_atomic
+from fovgym.atomic_files import write_bytes_atomic
+from fovgym.rl.runs import (checkpoint_folder, checkpoint_stem, manifest_path, read_manifest, read_manifests,
+                            write_manifest)
+from fovgym.rl.runs import CHECKPOINTS, CONFIG_FILE  # noqa: F401  (fovgym.rl.result_figures imports them from here)
 
-CHECKPOINTS = "checkpoints"
 MODEL_FILE = "final_model.zip"
 STATS_FILE = "vecnormalize.pkl"
-CONFIG_FILE = "config.yaml"
+EVAL_DIR = "eval"
+"""The EvalCallback's folder: ``evaluations.npz`` and the best model so far."""
+BEST_MODEL = f"{EVAL_DIR}/best_model.zip"
+BEST_STATS = f"{EVAL_DIR}/best_vecnormalize.pkl"
+EVAL_LOG = f"{EVAL_DIR}/evaluations.npz"
+STATS_SUFFIX = ".vecnormalize.pkl"
+"""A checkpoint's (or a shipped policy's) stats file: ``<stem>.vecnormalize.pkl`` beside ``<stem>.zip``."""
 
 
 def read_eval_log(path: Path) -> dict[str, np.ndarray] | None:
@@ -60,11 +70,9 @@ def save_model_and_stats(model, vec_normalize, model_path: Path, stats_path: Pat
 
 def save_checkpoint(run_dir: Path, model, vec_normalize) -> Path:
     """Checkpoint at ``model.num_timesteps``: model, stats, then the manifest (atomic each)."""
-    folder = Path(run_dir) / CHECKPOINTS
-    stem = f"step_{model.num_timesteps:010d}"
-    files = save_model_and_stats(model, vec_normalize, folder / f"{stem}.zip", folder / f"{stem}.vecnormalize.pkl")
-    manifest = {"num_timesteps": int(model.num_timesteps), "files": files, "time": time.time()}
-    write_json_atomic(folder / f"{stem}.json", manifest)
+    folder, stem = checkpoint_folder(run_dir), checkpoint_stem(model.num_timesteps)
+    files = save_model_and_stats(model, vec_normalize, folder / f"{stem}.zip", folder / f"{stem}{STATS_SUFFIX}")
+    write_manifest(run_dir, model.num_timesteps, {"files": files})
     return folder / f"{stem}.zip"
 
 
@@ -77,12 +85,12 @@ class Checkpoint:
     num_timesteps: int
 
 
-def _manifest_ok(manifest_path: Path) -> Checkpoint | None:
+def _complete(manifest_path: Path, manifest: dict) -> Checkpoint | None:
+    """The checkpoint of ``manifest`` if its files match it (sizes and SHA-256), else None."""
     try:
-        manifest = json.loads(manifest_path.read_text())
         files = manifest["files"]
         stem = manifest_path.stem
-        model, stats = manifest_path.with_name(f"{stem}.zip"), manifest_path.with_name(f"{stem}.vecnormalize.pkl")
+        model, stats = manifest_path.with_name(f"{stem}.zip"), manifest_path.with_name(f"{stem}{STATS_SUFFIX}")
         for path in (model, stats):
             data = path.read_bytes()
             entry = files[path.name]
@@ -95,12 +103,14 @@ def _manifest_ok(manifest_path: Path) -> Checkpoint | None:
 
 def checkpoint_at(run_dir: Path, num_timesteps: int) -> Checkpoint | None:
     """The complete checkpoint of ``run_dir`` at ``num_timesteps`` steps, or None."""
-    return _manifest_ok(Path(run_dir) / CHECKPOINTS / f"step_{num_timesteps:010d}.json")
+    path = manifest_path(run_dir, num_timesteps)
+    manifest = read_manifest(path)
+    return _complete(path, manifest) if manifest is not None else None
 
 
 def complete_checkpoints(run_dir: Path) -> list[Checkpoint]:
     """The complete checkpoints of ``run_dir`` (half-written ones are skipped), oldest first."""
-    found = (_manifest_ok(m) for m in sorted((Path(run_dir) / CHECKPOINTS).glob("step_*.json")))
+    found = (_complete(path, manifest) for path, manifest in read_manifests(run_dir))
     return [c for c in found if c is not None]
 
 
@@ -108,4 +118,3 @@ def latest_checkpoint(run_dir: Path) -> Checkpoint | None:
     """The newest complete checkpoint of ``run_dir`` (half-written ones are skipped), or None."""
     complete = complete_checkpoints(run_dir)
     return complete[-1] if complete else None
-

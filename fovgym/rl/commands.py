@@ -5,6 +5,10 @@ Each command is a :class:`Command`: its help, how it adds its arguments and how 
 parsed arguments. :func:`script_main` runs one as a script: exit status 0, or 2 with a
 one-line ``prog: message`` on stderr for bad input (:class:`fovgym.errors.ConfigError`,
 missing or existing files, bad values).
+
+The modules behind a command are imported when it runs (recipes and studies bring shapely
+and scipy, training and evaluation PyBullet, torch, SB3 and Ray), so ``fovgym --help``
+starts fast and ``fovgym report`` loads neither PyBullet nor torch nor Ray.
 """
 
 from __future__ import annotations
@@ -19,6 +23,11 @@ from typing import Any, Callable
 import yaml
 
 from fovgym.errors import ConfigError
+from fovgym.rl.policy import SHIPPED
+from fovgym.rl.runs import CONFIG_FILE
+from fovgym.rl.seeds import parse_seeds
+from fovgym.rl.summary import markdown_table
+from fovgym.rl.validation import VALIDATION_SEEDS
 
 EXPECTED_ERRORS = (ConfigError, FileNotFoundError, FileExistsError, ValueError)
 """Errors reported as one line (exit status 2) instead of a traceback."""
@@ -71,9 +80,7 @@ def add_train_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run_train(args: argparse.Namespace, prog: str = "fovgym"):
     """Train as the command line says (``--resume`` reads the run's own config.yaml)."""
-    from fovgym.rl.checkpoints import CONFIG_FILE
-    from fovgym.rl.recipe import EngineKind, load_recipe
-    from fovgym.rl.train import train
+    from fovgym.rl.recipe import EngineKind, load_recipe     # shapely, scipy (the shield's geometry)
 
     overrides = list(args.overrides)
     for key, value in (("total_timesteps", args.steps), ("seed", args.seed), ("n_envs", args.n_envs)):
@@ -92,9 +99,10 @@ def run_train(args: argparse.Namespace, prog: str = "fovgym"):
     else:
         cfg, run_dir, resume = load_recipe(args.config, overrides), args.run_dir, False
     if cfg.engine is EngineKind.RLLIB:
-        from fovgym.rl.rllib_train import train_rllib
+        from fovgym.rl.rllib.trainer import train_rllib
         result = train_rllib(cfg, run_dir, resume=resume, command=command, address=getattr(args, "address", None))
     else:
+        from fovgym.rl.train import train           # SB3 and torch
         result = train(cfg, run_dir, resume=resume, command=command)
     print(f"{result.run_dir}: {result.num_timesteps} steps ({result.steps_this_run} in this run, "
           f"{result.wall_time_s:.1f} s, {result.steps_per_s:.0f} steps/s)"
@@ -120,8 +128,8 @@ def add_eval_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run_eval(args: argparse.Namespace, prog: str = "fovgym"):
-    from fovgym.rl.evaluate import default_policies, evaluate, parse_seeds
-    from fovgym.rl.summary import markdown_table
+    from fovgym.rl.evaluate import evaluate                 # PyBullet and the planners
+    from fovgym.rl.policy_specs import default_policies
 
     planner_kwargs = {} if args.safety_margin is None else {"safety_margin": args.safety_margin}
     result = evaluate(args.policies or default_policies(), scenarios=args.scenario or ["paper_sim"],
@@ -136,14 +144,12 @@ def run_eval(args: argparse.Namespace, prog: str = "fovgym"):
 # ---------------------------------------------------------------------------- pick, ship
 def add_pick_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("run_dir", type=Path, help="training run directory (holds config.yaml, checkpoints/)")
-    parser.add_argument("--seeds", default="20000-20099", help="validation seeds (default 20000-20099)")
+    parser.add_argument("--seeds", default=VALIDATION_SEEDS, help="validation seeds (default 20000-20099)")
     parser.add_argument("--env-config", default=None, help="evaluation env overrides as YAML/JSON text")
 
 
 def run_pick(args: argparse.Namespace, prog: str = "fovgym"):
-    from fovgym.rl.evaluate import parse_seeds
-    from fovgym.rl.pick import pick
-    from fovgym.rl.summary import markdown_table
+    from fovgym.rl.pick import pick                          # PyBullet and the planners
 
     chosen = pick(args.run_dir, parse_seeds(args.seeds), _env_config(args.env_config))
     print(markdown_table(chosen["rows"]), end="")
@@ -153,8 +159,6 @@ def run_pick(args: argparse.Namespace, prog: str = "fovgym"):
 
 
 def add_ship_arguments(parser: argparse.ArgumentParser) -> None:
-    from fovgym.rl.policy import SHIPPED
-
     parser.add_argument("run_dir", type=Path)
     parser.add_argument("--name", required=True, help="policy name (file stem in fovgym/policies/)")
     parser.add_argument("--which", default="best", help="final, best, latest or step:N (default best)")
@@ -163,7 +167,7 @@ def add_ship_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run_ship(args: argparse.Namespace, prog: str = "fovgym"):
-    from fovgym.rl.ship import ship
+    from fovgym.rl.ship import ship                          # SB3 and torch
 
     info = ship(args.run_dir, args.name, args.which, args.out, args.notes)
     print(f"shipped {args.out / args.name}.zip ({info['trained']['num_timesteps']} steps, {args.which})")
@@ -186,8 +190,10 @@ def add_study_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run_study_command(args: argparse.Namespace, prog: str = "fovgym"):
-    from fovgym.rl.report import make_report
-    from fovgym.rl.study import load_study, read_study_dir, run_study
+    from fovgym.rl.study.config import load_study           # shapely, scipy
+    from fovgym.rl.study.report import make_report
+    from fovgym.rl.study.results import read_study_dir
+    from fovgym.rl.study.runner import run_study             # Ray, SB3, PyBullet
 
     if args.resume is not None:
         study = read_study_dir(args.resume)
@@ -214,7 +220,7 @@ def add_report_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run_report(args: argparse.Namespace, prog: str = "fovgym"):
-    from fovgym.rl.report import make_report
+    from fovgym.rl.study.report import make_report           # scipy; matplotlib for the figure
 
     report = make_report(args.study_dir, figure=not args.no_figure)
     print(report.markdown, end="")

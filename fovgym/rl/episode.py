@@ -4,14 +4,16 @@ from __future__ import annotations
 
 import math
 from dataclasses import asdict, dataclass, field
-from typing import Any, Sequence
+from typing import TYPE_CHECKING, Any, Sequence
 
 import gymnasium as gym
 import numpy as np
 
 from fovgym.camera import BEHIND_PX
 from fovgym.planners import NoPathError, RNAPlanner
-from fovgym.rl.policy import Policy
+
+if TYPE_CHECKING:
+    from fovgym.rl.policy import Policy
 
 BEHIND_CAMERA_PX = BEHIND_PX / 2
 """A step whose smallest margin is at or below this (px) had a point behind the camera

@@ -1,18 +1,8 @@
 """Evaluate policies on the same scenarios and seeds: ``fovgym eval rna_planner straight
 runs/ppo/<run>`` (or ``python agents/evaluate.py ...``).
 
-A policy is named by a spec:
-
-- ``rna_planner`` or ``straight``: the planners of :mod:`fovgym.planners`;
-- an RLlib run directory (``fovgym train --engine rllib``; its newest complete
-  checkpoint, :class:`fovgym.rl.rllib_train.RLlibPolicy`; needs the ``[ray]`` extra);
-- a PPO run directory (its ``final_model.zip`` + ``vecnormalize.pkl``, or its newest
-  complete checkpoint, and its ``config.yaml``) or a model zip (stats and env config found
-  next to it, see :func:`fovgym.rl.policy.find_policy_files`);
-- ``shipped`` (or ``shipped:<name>``): a policy shipped in ``fovgym/policies/``;
-- ``shielded:<spec>``: any of these with the RNA shield between it and the env
-  (:mod:`fovgym.rl.shielded`);
-- any of these prefixed with ``label=`` to name the policy in the tables.
+A policy is named by a spec (:mod:`fovgym.rl.policy_specs`: planners, SB3 and RLlib runs,
+shipped policies, ``shielded:<spec>``, each optionally ``label=spec``).
 
 Every policy runs one episode per (scenario, seed). A PPO policy gets an env with its
 training env id (``FovNav-v0`` for a fixed scenario when it was trained on
@@ -43,89 +33,23 @@ import sys
 import time
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Callable, Mapping, Sequence
+from typing import Any, Mapping, Sequence
 
 import gymnasium as gym
 
 import fovgym  # noqa: F401  (registers the envs)
 from fovgym.envs import FOVNAV_ID, FOVNAV_RANDOM_ID
 from fovgym.errors import ConfigError
-from fovgym.planners import PLANNERS, RNAPlanner
+from fovgym.planners import RNAPlanner
 from fovgym.rl.episode import Episode, reference_lengths, run_episode
+from fovgym.rl.policy_specs import PolicySpec, parse_policy
 from fovgym.rl.result_figures import layouts_trajectory_figure, margins_figure, trajectory_figure
-from fovgym.rl.policy import SHIPPED, Policy, PPOPolicy, PolicyFiles, find_policy_files, is_rllib_run, shipped_policies
 from fovgym.rl.summary import summarise, write_outputs
 from fovgym.video import write_gif
 
 DEFAULT_ENV = FOVNAV_ID
 RANDOM_SCENARIO = "random"
 """The scenario name of random layouts (``fovgym/FovNavRandom-v0``): a new layout per seed."""
-
-
-@dataclass
-class PolicySpec:
-    """One policy to evaluate: its label, the env settings it needs, and how to build it."""
-
-    label: str
-    spec: str
-    env_id: str | None = None                    # None: the evaluation's env id
-    observation: dict | None = None              # observation config the policy needs
-    build: Callable[[gym.Env], Policy] | None = None
-
-
-def _planner_spec(label: str, name: str, planner_kwargs: Mapping[str, Any]) -> PolicySpec:
-    kwargs = dict(planner_kwargs) if name == RNAPlanner.name else {}
-    return PolicySpec(label, name, build=lambda env: PLANNERS[name](env.unwrapped, **kwargs))
-
-
-def _ppo_spec(label: str, spec: str, files: PolicyFiles) -> PolicySpec:
-    env = files.env
-    observation = dict(env.get("config", {}).get("observation", {})) if env else None
-    policy = PPOPolicy(files)
-
-    def build(e: gym.Env) -> Policy:
-        policy.check_env(e)
-        return policy
-    return PolicySpec(label, spec, env_id=env.get("id") if env else None, observation=observation, build=build)
-
-
-def _rllib_spec(label: str, spec: str, path: Path) -> PolicySpec:
-    from fovgym.rl.rllib_train import RLlibPolicy
-    policy = RLlibPolicy(path)
-    env = policy.env
-    observation = dict(env.get("config", {}).get("observation", {})) if env else None
-
-    def build(e: gym.Env) -> Policy:
-        policy.check_env(e)
-        return policy
-    return PolicySpec(label, spec, env_id=env.get("id") if env else None, observation=observation, build=build)
-
-
-def parse_policy(text: str, planner_kwargs: Mapping[str, Any] | None = None) -> PolicySpec:
-    """A :class:`PolicySpec` from ``[label=]spec`` (see the module doc)."""
-    label, sep, spec = text.partition("=")
-    if not sep:
-        label, spec = "", text
-    if spec.startswith("shielded:"):            # the RNA shield around any spec (fovgym.rl.shielded)
-        from fovgym.rl.shielded import SHIELD_PREFIX, shielded_spec
-        return shielded_spec(label, spec, parse_policy(spec[len(SHIELD_PREFIX):], planner_kwargs))
-    if spec in PLANNERS:
-        return _planner_spec(label or spec, spec, planner_kwargs or {})
-    if spec == "shipped" or spec.startswith("shipped:"):
-        names = shipped_policies()
-        name = spec.partition(":")[2] or (names[0] if names else "")
-        if name not in names:
-            raise FileNotFoundError(f"{spec}: no such shipped policy in {SHIPPED} (have: {names or 'none'})")
-        return _ppo_spec(label or f"ppo:{name}", spec, find_policy_files(SHIPPED / f"{name}.zip"))
-    path = Path(spec)
-    if path.exists() and is_rllib_run(path):
-        return _rllib_spec(label or f"rllib:{path.name}", spec, path)
-    if path.exists():
-        files = find_policy_files(path)
-        default = f"ppo:{path.name if path.is_dir() else path.stem}"
-        return _ppo_spec(label or default, spec, files)
-    raise ConfigError("policies", spec, f"unknown policy: expected one of {sorted(PLANNERS)}, 'shipped', "
-                        "a PPO run directory or a model .zip (optionally label=spec)")
 
 
 @dataclass
@@ -185,7 +109,7 @@ def evaluate(policies: Sequence[str | PolicySpec], scenarios: Sequence[str] = ("
             return envs[key]
 
         for scenario in scenarios:
-            ref_env = env_for(PolicySpec("reference", "rna_planner"), scenario)
+            ref_env = env_for(PolicySpec("reference", RNAPlanner.name), scenario)
             refs = reference_lengths(ref_env, seeds)
             scenario_eps = []
             for spec in specs:
@@ -221,17 +145,3 @@ def evaluate(policies: Sequence[str | PolicySpec], scenarios: Sequence[str] = ("
             "wall_time_s": round(time.perf_counter() - t0, 2)}
     outputs.update(write_outputs(out, rows, episodes, meta))
     return EvalResult(rows, episodes, outputs, time.perf_counter() - t0)
-
-
-def parse_seeds(text: str) -> list[int]:
-    """``0-9``, ``0,3,5`` or ``10000-10099``."""
-    out: list[int] = []
-    for part in text.split(","):
-        lo, sep, hi = part.partition("-")
-        out.extend(range(int(lo), int(hi) + 1) if sep else [int(lo)])
-    return out
-
-
-def default_policies() -> list[str]:
-    return ["rna_planner", "straight"] + [f"shipped:{n}" for n in shipped_policies()]
-

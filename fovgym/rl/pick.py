@@ -1,10 +1,10 @@
 """Pick a run's checkpoint on validation seeds: ``python agents/pick_checkpoint.py RUN_DIR``.
 
 Every complete checkpoint of the run is evaluated (:mod:`fovgym.rl.evaluate`) on the same
-validation seeds (default 20000-20099: apart from training seeds 0.. and the test seeds
-10000-10099 the README reports), and the pick is the checkpoint with the highest rate of
-successes with every feature point in view at every step; ties go to the larger fraction
-of steps in view, then to fewer steps. Writes ``<RUN_DIR>/pick/summary.{csv,json,md}``
+validation seeds (default 20000-20099), and the pick follows the validation rule
+(:mod:`fovgym.rl.validation`): the checkpoint with the highest rate of successes with every
+feature point in view at every step; ties go to the larger fraction of steps in view, then
+to fewer steps. Writes ``<RUN_DIR>/pick/summary.{csv,json,md}``
 (one row per checkpoint) and ``<RUN_DIR>/pick/pick.json``, each atomically.
 """
 
@@ -15,20 +15,18 @@ from typing import Any, Mapping, Sequence
 
 import yaml
 
-from fovgym.envs import FOVNAV_ID, FOVNAV_RANDOM_ID
 from fovgym.atomic_files import write_json_atomic
-from fovgym.rl.checkpoints import CONFIG_FILE, complete_checkpoints
+from fovgym.envs import FOVNAV_ID, FOVNAV_RANDOM_ID
+from fovgym.rl.checkpoints import complete_checkpoints
 from fovgym.rl.evaluate import RANDOM_SCENARIO, evaluate
+from fovgym.rl.runs import CONFIG_FILE
+from fovgym.rl.seeds import parse_seeds
+from fovgym.rl.validation import CHECKPOINT_RULE, VALIDATION_SEEDS, checkpoint_key
 
-VALIDATION_SEEDS = tuple(range(20_000, 20_100))
-
-
-def pick_key(row: Mapping[str, Any]) -> tuple[float, float, float]:
-    """Sort key of a checkpoint's row: larger is better (see the module doc)."""
-    return (row["success_in_view_rate"], row["in_view_fraction"], -row["num_timesteps"])
+DEFAULT_SEEDS = tuple(parse_seeds(VALIDATION_SEEDS))
 
 
-def pick(run_dir: str | Path, seeds: Sequence[int] = VALIDATION_SEEDS,
+def pick(run_dir: str | Path, seeds: Sequence[int] = DEFAULT_SEEDS,
          env_config: Mapping[str, Any] | None = None, verbose: bool = True) -> dict[str, Any]:
     """Evaluate every complete checkpoint of ``run_dir`` on ``seeds`` and pick one.
 
@@ -58,10 +56,10 @@ def pick(run_dir: str | Path, seeds: Sequence[int] = VALIDATION_SEEDS,
     result = evaluate(specs, scenarios=[scenario], seeds=seeds, out=out, env_id=env_id,
                       env_config=env_config, figures=False, verbose=verbose)
     rows = [{**row, "num_timesteps": n} for row, n in zip(result.rows, steps)]
-    best = max(rows, key=pick_key)
+    best = max(rows, key=checkpoint_key)
     chosen = {"num_timesteps": best["num_timesteps"], "seeds": [int(seeds[0]), int(seeds[-1])],
               "env_config": dict(env_config or {}),
-              "rule": "max success_in_view_rate, then in_view_fraction, then fewer steps", "rows": rows}
+              "rule": CHECKPOINT_RULE, "rows": rows}
     write_json_atomic(out / "pick.json", chosen)
     return chosen
 

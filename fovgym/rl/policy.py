@@ -1,5 +1,6 @@
-"""Trained PPO policies on disk: locating a run's model, stats and env settings, loading
-them to act, and the policies shipped inside the package (``fovgym/policies/``).
+"""The policies ``fovgym eval`` runs: what a policy must do (:class:`Policy`, :class:`TrainedPolicy`)
+and trained SB3 PPO policies on disk: locating a run's model, stats and env settings,
+loading them to act, and the policies shipped inside the package (``fovgym/policies/``).
 """
 
 from __future__ import annotations
@@ -14,7 +15,8 @@ import gymnasium as gym
 import numpy as np
 import yaml
 
-from fovgym.rl.checkpoints import CONFIG_FILE, MODEL_FILE, STATS_FILE, latest_checkpoint
+from fovgym.rl.checkpoints import MODEL_FILE, STATS_FILE, STATS_SUFFIX, latest_checkpoint
+from fovgym.rl.runs import CONFIG_FILE
 
 SHIPPED = Path(str(resources.files("fovgym") / "policies"))
 """Folder of the shipped policies: <name>.zip, <name>.vecnormalize.pkl, <name>.yaml."""
@@ -27,6 +29,15 @@ class Policy(Protocol):
     def reset(self) -> None: ...
 
     def act(self, obs: Any) -> np.ndarray: ...
+
+
+class TrainedPolicy(Policy, Protocol):
+    """A trained policy (either engine): it also knows the env settings it was trained with
+    (``env``: the recipe's ``env`` section, may be {}) and checks an env against them."""
+
+    env: dict
+
+    def check_env(self, env: gym.Env) -> None: ...
 
 
 @dataclass(frozen=True)
@@ -64,7 +75,7 @@ def find_policy_files(spec: str | Path) -> PolicyFiles:
                            _read_env_settings(config) if config.is_file() else {})
     if path.suffix != ".zip" or not path.is_file():
         raise FileNotFoundError(f"{spec}: expected a PPO run directory or a model .zip")
-    candidates = [path.with_name(f"{path.stem}.vecnormalize.pkl"),
+    candidates = [path.with_name(f"{path.stem}{STATS_SUFFIX}"),
                   path.with_name(path.stem.replace("model", "vecnormalize") + ".pkl"),
                   path.with_name(STATS_FILE)]
     stats = next((c for c in candidates if c.is_file()), None)
@@ -92,6 +103,7 @@ class PPOPolicy:
     """
 
     def __init__(self, files: PolicyFiles, device: str = "cpu"):
+        # SB3 (and torch) only when a PPO policy is loaded: evaluating planners stays light
         from stable_baselines3 import PPO
         self.files = files
         self.model = PPO.load(str(files.model), device=device)
@@ -100,6 +112,11 @@ class PPOPolicy:
             with open(files.stats, "rb") as fh:
                 self.stats = pickle.load(fh)
             self.stats.training = False
+
+    @property
+    def env(self) -> dict:
+        """The env settings it was trained with (may be {})."""
+        return self.files.env
 
     def check_env(self, env: gym.Env) -> None:
         """Raise ValueError when ``env``'s spaces differ from the ones the policy was trained on."""
@@ -127,20 +144,6 @@ class PPOPolicy:
         return np.asarray(action, dtype=np.float32)
 
 
-def is_rllib_run(path: "str | Path") -> bool:
-    """Whether ``path`` is a run directory of ``fovgym train --engine rllib`` (its
-    ``config.yaml`` says ``engine: rllib``); such a run is loaded by
-    :class:`fovgym.rl.rllib_train.RLlibPolicy` (the ``[ray]`` extra)."""
-    config = Path(path) / CONFIG_FILE
-    if not Path(path).is_dir() or not config.is_file():
-        return False
-    try:
-        return (yaml.safe_load(config.read_text()) or {}).get("engine") == "rllib"
-    except yaml.YAMLError:
-        return False
-
-
 def shipped_policies() -> list[str]:
     """Names of the policies in ``fovgym/policies/`` (``<name>.zip``)."""
     return sorted(p.stem for p in SHIPPED.glob("*.zip")) if SHIPPED.is_dir() else []
-

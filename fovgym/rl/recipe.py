@@ -1,4 +1,5 @@
-"""Training recipes: the dataclasses of a PPO training config and their checked reading.
+"""Training recipes: the dataclasses of a PPO training config and their checked reading
+(no SB3 or Ray import here).
 
 A recipe is a YAML file of :class:`TrainConfig` keys. Shipped recipes live in the
 repository's ``configs/`` (installed as ``fovgym.configs``) and are named like scenarios:
@@ -18,9 +19,9 @@ from typing import Any, Mapping, Sequence
 import yaml
 
 from fovgym.errors import ConfigError
-from fovgym.rl.agent_settings import AgentSettings
 from fovgym.resources import DataKind, resolve_yaml
 from fovgym.schema import Section, option, plain, read_dataclass
+from fovgym.shield import ShieldSettings
 
 SOURCE = "PPO config"
 DEFAULT_RECIPE = "ppo"
@@ -47,7 +48,7 @@ class EngineKind(str, Enum):
     """Stable-Baselines3 PPO in this process (:mod:`fovgym.rl.train`)."""
     RLLIB = "rllib"
     """RLlib PPO on Ray, env runners as Ray actors on one machine or a cluster
-    (:mod:`fovgym.rl.rllib_train`, the ``[ray]`` extra)."""
+    (:mod:`fovgym.rl.rllib.trainer`, the ``[ray]`` extra)."""
 
 
 @dataclass(frozen=True)
@@ -145,6 +146,75 @@ class EvalSettings:
     seed: int = option(10_000, "first held-out seed", lo=0)
 
 
+# ---------------------------------------------------------------------------- agent
+class Algorithm(str, Enum):
+    """The training algorithm."""
+
+    PPO = "ppo"
+    """SB3 PPO on the reward."""
+    PPO_LAGRANGIAN = "ppo_lagrangian"
+    """PPO with a cost critic and a Lagrange multiplier on the episode cost (:mod:`fovgym.rl.lagrangian`)."""
+
+
+class ExtractorKind(str, Enum):
+    """The features extractor of the policy and value networks."""
+
+    FLATTEN = "flatten"
+    """SB3's CombinedExtractor: every key flattened and concatenated."""
+    RASTER_CNN = "raster_cnn"
+    """the RNA raster as a (1, H, W) image through a small CNN, the other keys flattened
+    (:class:`fovgym.rl.extractors.RasterCNN`)."""
+
+
+@dataclass(frozen=True)
+class LagrangianSettings:
+    """PPO-Lagrangian: maximise the return subject to mean episode cost <= ``cost_limit``.
+
+    The multiplier follows projected gradient ascent after every rollout,
+    lambda <- clip(lambda + lambda_lr * (J_c - cost_limit), 0, lambda_max), with J_c the mean
+    cost (``info["cost"]`` summed) of the episodes that ended in the rollout.
+    """
+
+    cost_limit: float = option(1.0, "allowed cost per episode (steps with a point out of view)", lo=0.0)
+    lambda_lr: float = option(0.035, "step size of the multiplier's ascent (OmniSafe's default)", lo=0.0)
+    lambda_init: float = option(0.0, "initial multiplier", lo=0.0)
+    lambda_max: float = option(100.0, "upper bound of the multiplier", lo=0.0, lo_open=True)
+    cost_gamma: float = option(0.99, "discount of the cost critic", lo=0.0, hi=1.0)
+    cost_gae_lambda: float = option(0.95, "GAE lambda of the cost advantages", lo=0.0, hi=1.0)
+
+
+@dataclass(frozen=True)
+class ExtractorSettings:
+    """Features extractor (``raster_cnn``: see :class:`fovgym.rl.extractors.RasterCNN`)."""
+
+    kind: ExtractorKind = option(ExtractorKind.FLATTEN, "flatten or raster_cnn")
+    raster_key: str = option("rna", "observation key of the flattened square raster")
+    channels: tuple[int, ...] = option((16, 32, 32), "conv channels (stride 2 each)", lo=1)
+    raster_features: int = option(64, "features out of the CNN", lo=1)
+
+
+@dataclass(frozen=True)
+class AgentSettings:
+    """The ``agent:`` section of a recipe: the algorithm (PPO or PPO-Lagrangian), the
+    features extractor, the training-time shield and which observation keys VecNormalize
+    leaves raw (:mod:`fovgym.rl.sb3_model` builds them). The default is plain PPO with SB3's
+    flattening extractor, no shield, every key normalised: the shipped recipe unchanged."""
+
+    algo: Algorithm = option(Algorithm.PPO, "ppo or ppo_lagrangian")
+    lagrangian: LagrangianSettings = option(factory=LagrangianSettings, doc="PPO-Lagrangian settings")
+    extractor: ExtractorSettings = option(factory=ExtractorSettings, doc="features extractor")
+    shield_training: bool = option(False, "train with the RNA shield inside the env (and eval with it)")
+    shield: ShieldSettings = option(factory=ShieldSettings, doc="RNA shield settings (penalty: reward per "
+                                    "replaced action in training)")
+    raw_obs_keys: str = option("", "comma-separated observation keys VecNormalize leaves raw (e.g. rna)")
+
+    @property
+    def raw_keys(self) -> list[str]:
+        """``raw_obs_keys`` as a list."""
+        return [k.strip() for k in self.raw_obs_keys.split(",") if k.strip()]
+
+
+# ---------------------------------------------------------------------------- the recipe
 @dataclass(frozen=True)
 class TrainConfig:
     """The whole training config (a recipe such as ``configs/ppo.yaml``).
@@ -163,7 +233,7 @@ class TrainConfig:
         engine: which library trains (:class:`EngineKind`); ``rllib`` uses ``rllib`` and
             ``ppo`` and ignores ``n_envs``, ``vec_env``, ``normalize`` and ``eval``.
         agent: PPO-Lagrangian, the CNN extractor, the training-time shield
-            (:class:`fovgym.rl.agent_settings.AgentSettings`).
+            (:class:`AgentSettings`).
     """
 
     name: str = option("ppo", "run name")
@@ -182,7 +252,7 @@ class TrainConfig:
     engine: EngineKind = option(EngineKind.SB3, "sb3 or rllib")
     rllib: RLlibSettings = option(factory=RLlibSettings, doc="RLlib settings (engine: rllib)")
     agent: AgentSettings = option(factory=AgentSettings, doc="algorithm, features extractor, training shield "
-                                  "(fovgym.rl.agent_settings; default: plain PPO)")
+                                  "(default: plain PPO)")
 
     def __post_init__(self) -> None:
         if self.engine is EngineKind.RLLIB:

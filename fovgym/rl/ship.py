@@ -19,10 +19,13 @@ from pathlib import Path
 from typing import Any
 
 import yaml
+from stable_baselines3 import PPO
 
 from fovgym.atomic_files import write_bytes_atomic, write_text_atomic
-from fovgym.rl.checkpoints import CONFIG_FILE, MODEL_FILE, STATS_FILE, checkpoint_at, latest_checkpoint, model_bytes
+from fovgym.rl.checkpoints import (BEST_MODEL, BEST_STATS, MODEL_FILE, STATS_FILE, STATS_SUFFIX, checkpoint_at,
+                                   latest_checkpoint, model_bytes)
 from fovgym.rl.policy import SHIPPED
+from fovgym.rl.runs import CONFIG_FILE, SUMMARY_FILE
 
 
 def _pick(run_dir: Path, which: str) -> tuple[Path, Path]:
@@ -30,7 +33,7 @@ def _pick(run_dir: Path, which: str) -> tuple[Path, Path]:
     if which == "final":
         return run_dir / MODEL_FILE, run_dir / STATS_FILE
     if which == "best":
-        return run_dir / "eval" / "best_model.zip", run_dir / "eval" / "best_vecnormalize.pkl"
+        return run_dir / BEST_MODEL, run_dir / BEST_STATS
     if which == "latest":
         found = latest_checkpoint(run_dir)
         if found is None:
@@ -47,7 +50,6 @@ def _pick(run_dir: Path, which: str) -> tuple[Path, Path]:
 
 def ship(run_dir: Path, name: str, which: str = "best", out: Path = SHIPPED, notes: str = "") -> dict[str, Any]:
     """Copy the chosen model of ``run_dir`` into ``out`` as ``name``; returns the provenance."""
-    from stable_baselines3 import PPO
     model_path, stats_path = _pick(run_dir, which)
     for path in (model_path, stats_path):
         if not path.is_file():
@@ -56,7 +58,7 @@ def ship(run_dir: Path, name: str, which: str = "best", out: Path = SHIPPED, not
     optimizer = model.policy.optimizer
     model.policy.optimizer = type(optimizer)(model.policy.parameters(), **optimizer.defaults)   # empty state
     config = yaml.safe_load((run_dir / CONFIG_FILE).read_text())
-    summary_path = run_dir / "summary.json"
+    summary_path = run_dir / SUMMARY_FILE
     summary = json.loads(summary_path.read_text()) if summary_path.is_file() else {}
     provenance = {
         "env": config["env"],
@@ -70,7 +72,7 @@ def ship(run_dir: Path, name: str, which: str = "best", out: Path = SHIPPED, not
     }
     out.mkdir(parents=True, exist_ok=True)
     write_bytes_atomic(out / f"{name}.zip", model_bytes(model))
-    write_bytes_atomic(out / f"{name}.vecnormalize.pkl", Path(stats_path).read_bytes())
+    write_bytes_atomic(out / f"{name}{STATS_SUFFIX}", Path(stats_path).read_bytes())
     write_text_atomic(out / f"{name}.yaml", yaml.safe_dump(provenance, sort_keys=False))
     return provenance
 

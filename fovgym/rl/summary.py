@@ -12,13 +12,17 @@ import csv
 import io
 import math
 from pathlib import Path
-from typing import Any, Mapping, Sequence
+from typing import TYPE_CHECKING, Any, Mapping, Sequence
 
 import numpy as np
 
 from fovgym.atomic_files import write_json_atomic, write_text_atomic
-from fovgym.rl.episode import Episode
 
+if TYPE_CHECKING:
+    from fovgym.rl.episode import Episode
+
+EVAL_SUMMARY = "summary.json"
+"""The evaluation's rows, meta and episodes, in its output folder."""
 SUMMARY_COLUMNS = ("policy", "episodes", "success_rate", "success_in_view_rate", "collision_rate",
                    "mean_path_length_m", "spl", "in_view_fraction", "min_margin_px", "behind_camera_steps", "mean_cost", "mean_time_to_goal_s", "mean_return")
 
@@ -89,7 +93,7 @@ def write_outputs(out: Path, rows: Sequence[Mapping[str, Any]], episodes: Sequen
     writer = csv.DictWriter(buffer, fieldnames=list(SUMMARY_COLUMNS))
     writer.writeheader()
     writer.writerows(rows)
-    paths = {"csv": out / "summary.csv", "json": out / "summary.json", "md": out / "summary.md"}
+    paths = {"csv": out / "summary.csv", "json": out / EVAL_SUMMARY, "md": out / "summary.md"}
     write_text_atomic(paths["csv"], buffer.getvalue())
     payload = {"meta": dict(meta), "summary": list(rows), "episodes": [e.record() for e in episodes]}
     write_json_atomic(paths["json"], payload)

@@ -10,8 +10,12 @@ from __future__ import annotations
 from typing import Callable, Sequence
 
 import gymnasium as gym
+from stable_baselines3.common.monitor import Monitor
+from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecMonitor, VecNormalize
 
+import fovgym  # noqa: F401  (registers the env ids, also in a spawned env process)
 from fovgym.rl.recipe import EnvSettings, TrainConfig, VecEnvKind
+from fovgym.rl.sb3_vec import NativeVecEnv
 
 
 class SeedCycle(gym.Wrapper):
@@ -37,8 +41,6 @@ def make_env_fn(settings: EnvSettings, rank: int = 0, seeds: Sequence[int] | Non
     """A picklable factory of one env (for the vec envs), with SB3's Monitor unless the vec
     env has its own (``monitor=False``: VecMonitor)."""
     def build() -> gym.Env:
-        import fovgym  # noqa: F401  (registers the envs in a spawned process)
-        from stable_baselines3.common.monitor import Monitor
         env = gym.make(settings.id, **settings.make_kwargs())
         if monitor:
             env = Monitor(env, info_keywords=("is_success",))
@@ -47,7 +49,6 @@ def make_env_fn(settings: EnvSettings, rank: int = 0, seeds: Sequence[int] | Non
 
 
 def _pybullet_vec_env(cfg: TrainConfig, n: int):
-    from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
     fns = [make_env_fn(cfg.env, i) for i in range(n)]
     subproc = n > 1 and cfg.vec_env is VecEnvKind.SUBPROC
     return SubprocVecEnv(fns, start_method="spawn") if subproc else DummyVecEnv(fns)
@@ -55,10 +56,6 @@ def _pybullet_vec_env(cfg: TrainConfig, n: int):
 
 def _native_vec_env(cfg: TrainConfig, n: int):
     """The batched env (same-step autoreset) as an SB3 VecEnv, with episode statistics."""
-    from stable_baselines3.common.vec_env import VecMonitor
-
-    import fovgym  # noqa: F401  (registers the ids)
-    from fovgym.rl.sb3_vec import NativeVecEnv
     venv = gym.make_vec(cfg.env.id, num_envs=n, vectorization_mode="vector_entry_point",
                         autoreset_mode="SameStep", **cfg.env.make_kwargs())
     return VecMonitor(NativeVecEnv(venv), info_keywords=("is_success",))
@@ -86,7 +83,6 @@ def make_eval_env(cfg: TrainConfig):
     """One PyBullet env cycling through the held-out seeds (also for native training: the
     evaluation is sim-to-sim), wrapped at least as deep as the training env, which SB3's
     normalisation sync walks in step (VecNormalize, VecMonitor, the envs)."""
-    from stable_baselines3.common.vec_env import DummyVecEnv, VecMonitor, VecNormalize
     seeds = list(range(cfg.eval.seed, cfg.eval.seed + cfg.eval.episodes))
     venv = VecMonitor(DummyVecEnv([make_env_fn(cfg.env, 0, seeds, monitor=False)]), info_keywords=("is_success",))
     return VecNormalize(venv, training=False, norm_obs=cfg.normalize.norm_obs, norm_reward=False,

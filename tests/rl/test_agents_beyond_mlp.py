@@ -12,7 +12,7 @@ import torch as th
 from gymnasium import spaces
 
 from fovgym.errors import ConfigError
-from fovgym.rl import evaluate, recipe
+from fovgym.rl import evaluate, policy_specs, recipe
 from fovgym.rl.train import train
 
 LAYOUTS = {"layout": {"pool_size": 2}}
@@ -61,7 +61,7 @@ def test_cnn_recipe_trains_keeps_the_raster_raw_and_evaluates(tmp_path):
     assert res.rows[0]["episodes"] == 1
     with pytest.raises(ConfigError, match="raw_obs_keys"):
         bad = recipe.parse_train_config({**BASE, "name": "x", "agent": {"raw_obs_keys": "rnaa"}})
-        from fovgym.rl.agents import norm_obs_keys
+        from fovgym.rl.sb3_model import norm_obs_keys
         from fovgym.rl.training_envs import make_vec_env
         norm_obs_keys(bad, make_vec_env(bad))
 
@@ -69,7 +69,7 @@ def test_cnn_recipe_trains_keeps_the_raster_raw_and_evaluates(tmp_path):
 def test_pantilt_recipe_trains_and_drives_the_head(tmp_path):
     cfg = recipe.parse_train_config({**BASE, "name": "pt", "env": {**BASE["env"], "id": "fovgym/FovNavPanTilt-v0"}})
     train(cfg, tmp_path / "pt")
-    spec = evaluate.parse_policy(str(tmp_path / "pt"))
+    spec = policy_specs.parse_policy(str(tmp_path / "pt"))
     assert spec.env_id == "fovgym/FovNavPanTilt-v0"
     res = evaluate.evaluate([str(tmp_path / "pt")], scenarios=["random"], seeds=[10000], out=tmp_path / "ev",
                             env_id="fovgym/FovNavPanTilt-v0", env_config=LAYOUTS, figures=False, verbose=False)
@@ -77,10 +77,11 @@ def test_pantilt_recipe_trains_and_drives_the_head(tmp_path):
 
 
 def test_training_shield_and_shielded_spec(tmp_path):
-    from fovgym.rl.shielded import ShieldedPolicy, VecRNAShield
+    from fovgym.rl.policy_specs import ShieldedPolicy
+    from fovgym.rl.sb3_shield import VecRNAShield
     cfg = recipe.parse_train_config({**BASE, "name": "sh", "agent": {"shield_training": True,
                                                                       "shield": {"penalty": 0.3}}})
-    from fovgym.rl.agents import wrap_envs
+    from fovgym.rl.sb3_model import wrap_envs
     from fovgym.rl.training_envs import make_eval_env, make_vec_env
     venv, ev = wrap_envs(cfg, make_vec_env(cfg), make_eval_env(cfg))
     assert isinstance(venv, VecRNAShield) and isinstance(ev.venv, VecRNAShield)
@@ -89,7 +90,7 @@ def test_training_shield_and_shielded_spec(tmp_path):
     assert all("shield" in i for i in infos)
     venv.close(), ev.close()
     train(cfg, tmp_path / "sh")
-    spec = evaluate.parse_policy(f"s=shielded:{tmp_path / 'sh'}")
+    spec = policy_specs.parse_policy(f"s=shielded:{tmp_path / 'sh'}")
     assert spec.label == "s"
     res = evaluate.evaluate([spec, "shielded:straight"], scenarios=["random"], seeds=[10000, 10001],
                             out=tmp_path / "ev", env_id="fovgym/FovNavRandom-v0", env_config=LAYOUTS,
@@ -97,7 +98,7 @@ def test_training_shield_and_shielded_spec(tmp_path):
     assert [r["policy"] for r in res.rows] == ["s", "shielded:straight"]
     import gymnasium as gym
     env = gym.make("fovgym/FovNavRandom-v0", config=LAYOUTS)
-    policy = evaluate.parse_policy("shielded:straight").build(env)
+    policy = policy_specs.parse_policy("shielded:straight").build(env)
     assert isinstance(policy, ShieldedPolicy)
     env.close()
 

@@ -1,4 +1,4 @@
-"""Interval estimates (fovgym.rl.intervals) and the study report (fovgym.rl.report) against
+"""Interval estimates (fovgym.rl.study.intervals) and the study report (fovgym.rl.study.report) against
 hand computations. scipy only: no Ray, so these run everywhere."""
 
 from __future__ import annotations
@@ -12,9 +12,10 @@ import yaml
 
 from fovgym.cli import main
 from fovgym.errors import ConfigError
-from fovgym.rl import intervals, report
-from fovgym.rl.study import (TRIAL_FILE, VALIDATION, load_study, median_seed, parse_study_config, read_study_dir,
-                             trial_dir)
+from fovgym.rl.study import intervals, report
+from fovgym.rl.study.config import VALIDATION, load_study, parse_study_config
+from fovgym.rl.study.results import TRIAL_FILE, read_study_dir, trial_dir
+from fovgym.rl.validation import median_seed
 
 REPO = Path(__file__).resolve().parents[2]
 

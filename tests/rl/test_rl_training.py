@@ -12,7 +12,7 @@ import pytest
 
 from fovgym.cli import main
 from fovgym.errors import ConfigError
-from fovgym.rl import checkpoints, evaluate, pick, policy, recipe, ship, training_envs
+from fovgym.rl import checkpoints, evaluate, pick, policy, recipe, ship, training_envs, validation
 from fovgym.rl.train import train
 
 FAST_ENV = {"rna": {"resolution": 0.1}}
@@ -103,7 +103,7 @@ def test_config_errors_name_the_key():
 
 
 def test_pick_prefers_all_in_view_successes_then_steps_in_view_then_fewer_steps():
-    key = pick.pick_key
+    key = validation.checkpoint_key
     rows = [{"success_in_view_rate": 0.9, "in_view_fraction": 0.99, "num_timesteps": 300},
             {"success_in_view_rate": 0.95, "in_view_fraction": 0.97, "num_timesteps": 900},
             {"success_in_view_rate": 0.95, "in_view_fraction": 0.98, "num_timesteps": 1200},

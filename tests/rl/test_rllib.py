@@ -17,8 +17,9 @@ ray = pytest.importorskip("ray")
 from fovgym.cli import main  # noqa: E402
 from fovgym.rl import recipe  # noqa: E402
 from fovgym.rl.evaluate import evaluate  # noqa: E402
-from fovgym.rl.policy import is_rllib_run, shipped_policies  # noqa: E402
-from fovgym.rl.rllib_train import complete_rllib_checkpoints, train_rllib  # noqa: E402
+from fovgym.rl.policy import shipped_policies  # noqa: E402
+from fovgym.rl.rllib.checkpoints import complete_rllib_checkpoints, is_rllib_run  # noqa: E402
+from fovgym.rl.rllib.trainer import train_rllib  # noqa: E402
 
 pytestmark = pytest.mark.ray
 FAST_ENV = {"rna": {"resolution": 0.1}}

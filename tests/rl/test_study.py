@@ -20,8 +20,10 @@ import yaml
 ray = pytest.importorskip("ray")
 
 from fovgym.rl.checkpoints import latest_checkpoint  # noqa: E402
-from fovgym.rl.report import make_report  # noqa: E402
-from fovgym.rl.study import TRIAL_FILE, WORKER_FILE, load_study, run_study, trial_dir  # noqa: E402
+from fovgym.rl.study.config import load_study, variant_recipe  # noqa: E402
+from fovgym.rl.study.report import make_report  # noqa: E402
+from fovgym.rl.study.results import TRIAL_FILE, WORKER_FILE, trial_dir  # noqa: E402
+from fovgym.rl.study.runner import run_study  # noqa: E402
 
 pytestmark = pytest.mark.ray
 REPO = Path(__file__).resolve().parents[2]
@@ -154,7 +156,6 @@ def test_killed_driver_resumes_where_it_stopped(tmp_path):
 
 def test_shipped_study_config_builds_every_variant():
     study = load_study(REPO / "configs" / "study.yaml")
-    from fovgym.rl.study import variant_recipe
     with_rna = variant_recipe(study, "ppo_random", 3)
     ablation = variant_recipe(study, "ppo_random_no_rna", 3)
     assert with_rna.seed == ablation.seed == 3 and with_rna.total_timesteps == 1_500_000

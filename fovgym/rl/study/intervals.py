@@ -17,6 +17,7 @@ not used: it does not import with numpy 2 (its ``arch`` dependency breaks).
 
 from __future__ import annotations
 
+import inspect
 from dataclasses import dataclass
 from typing import Callable, Sequence
 
@@ -47,7 +48,6 @@ _ALONG: dict[str, Callable[[np.ndarray], np.ndarray]] = {
 
 def _rng_kwargs(seed: int) -> dict:
     """scipy >= 1.15 takes ``rng``; older versions ``random_state``."""
-    import inspect
     name = "rng" if "rng" in inspect.signature(stats.bootstrap).parameters else "random_state"
     return {name: np.random.default_rng(seed)}
 

@@ -1,24 +1,29 @@
-"""How a recipe's ``agent:`` section (:mod:`fovgym.rl.agent_settings`) turns into the SB3
-model and the training envs: the algorithm class, its keyword arguments, the features
-extractor, the training-time shield and the observation keys VecNormalize leaves raw.
-The default section gives exactly the shipped PPO recipe's model and envs.
+"""A recipe's SB3 model and what wraps its envs: the algorithm class (PPO or
+PPO-Lagrangian), the policy and its keyword arguments (the features extractor, the cost
+critic), the model itself, the training-time shield around the envs and the observation
+keys VecNormalize leaves raw; all read from the recipe (:class:`fovgym.rl.recipe.TrainConfig`,
+its ``ppo`` and ``agent`` sections). The default ``agent`` section gives exactly the shipped
+PPO recipe's model and envs.
 """
 
 from __future__ import annotations
 
+from pathlib import Path
 from typing import Any
 
-from fovgym.rl.agent_settings import Algorithm, ExtractorKind
-from fovgym.rl.recipe import TrainConfig
+from stable_baselines3 import PPO
+from stable_baselines3.common.running_mean_std import RunningMeanStd
+
+from fovgym.errors import ConfigError
+from fovgym.rl.extractors import RasterCNN
+from fovgym.rl.lagrangian import CostMultiInputPolicy, PPOLagrangian
+from fovgym.rl.recipe import SOURCE, Algorithm, ExtractorKind, TrainConfig
+from fovgym.rl.sb3_shield import VecRNAShield
 
 
 def algorithm_class(cfg: TrainConfig) -> type:
     """SB3 ``PPO`` or :class:`fovgym.rl.lagrangian.PPOLagrangian` (for ``load`` and building)."""
-    if cfg.agent.algo is Algorithm.PPO_LAGRANGIAN:
-        from fovgym.rl.lagrangian import PPOLagrangian
-        return PPOLagrangian
-    from stable_baselines3 import PPO
-    return PPO
+    return PPOLagrangian if cfg.agent.algo is Algorithm.PPO_LAGRANGIAN else PPO
 
 
 def policy_and_kwargs(cfg: TrainConfig) -> tuple[Any, dict[str, Any], dict[str, Any]]:
@@ -26,13 +31,11 @@ def policy_and_kwargs(cfg: TrainConfig) -> tuple[Any, dict[str, Any], dict[str, 
     agent = cfg.agent
     policy_kwargs: dict[str, Any] = {}
     if agent.extractor.kind is ExtractorKind.RASTER_CNN:
-        from fovgym.rl.extractors import RasterCNN
         e = agent.extractor
         policy_kwargs["features_extractor_class"] = RasterCNN
         policy_kwargs["features_extractor_kwargs"] = {"raster_key": e.raster_key, "channels": list(e.channels),
                                                       "raster_features": e.raster_features}
     if agent.algo is Algorithm.PPO_LAGRANGIAN:
-        from fovgym.rl.lagrangian import CostMultiInputPolicy
         lag = agent.lagrangian
         policy_kwargs["cost_net_arch"] = list(cfg.ppo.net_arch)
         algo_kwargs = {"cost_limit": lag.cost_limit, "lambda_lr": lag.lambda_lr, "lambda_init": lag.lambda_init,
@@ -40,6 +43,18 @@ def policy_and_kwargs(cfg: TrainConfig) -> tuple[Any, dict[str, Any], dict[str, 
                        "cost_gae_lambda": lag.cost_gae_lambda}
         return CostMultiInputPolicy, policy_kwargs, algo_kwargs
     return "MultiInputPolicy", policy_kwargs, {}
+
+
+def build_model(cfg: TrainConfig, venv: Any, tensorboard_log: Path) -> Any:
+    """A new model of the recipe on ``venv`` (the ``ppo`` hyperparameters, seed, device)."""
+    p = cfg.ppo
+    policy, extra_policy_kwargs, extra_kwargs = policy_and_kwargs(cfg)
+    return algorithm_class(cfg)(
+        policy, venv, learning_rate=p.learning_rate, n_steps=p.n_steps,
+        batch_size=p.batch_size, n_epochs=p.n_epochs, gamma=p.gamma, gae_lambda=p.gae_lambda,
+        clip_range=p.clip_range, ent_coef=p.ent_coef, vf_coef=p.vf_coef, max_grad_norm=p.max_grad_norm,
+        policy_kwargs={"net_arch": list(p.net_arch), "log_std_init": p.log_std_init, **extra_policy_kwargs},
+        tensorboard_log=str(tensorboard_log), seed=cfg.seed, device=cfg.device, verbose=0, **extra_kwargs)
 
 
 def norm_obs_keys(cfg: TrainConfig, venv: Any) -> list[str] | None:
@@ -50,8 +65,7 @@ def norm_obs_keys(cfg: TrainConfig, venv: Any) -> list[str] | None:
     keys = list(venv.observation_space.spaces)
     missing = raw - set(keys)
     if missing:
-        from fovgym.errors import ConfigError
-        raise ConfigError("PPO config", "agent.raw_obs_keys", f"{sorted(missing)} are not observation keys "
+        raise ConfigError(SOURCE, "agent.raw_obs_keys", f"{sorted(missing)} are not observation keys "
                           f"(have {keys})")
     return [k for k in keys if k not in raw]
 
@@ -60,10 +74,7 @@ def wrap_envs(cfg: TrainConfig, venv: Any, eval_env: Any) -> tuple[Any, Any]:
     """Insert the training-time shield (``agent.shield_training``): above the training envs'
     VecMonitor, and the same into the evaluation env below its VecNormalize (so SB3's
     normalisation sync walks both in step); make the evaluation env normalise the same keys."""
-    from stable_baselines3.common.running_mean_std import RunningMeanStd
-
     if cfg.agent.shield_training:
-        from fovgym.rl.shielded import VecRNAShield
         venv = VecRNAShield(venv, cfg.agent.shield)
         if eval_env is not None:
             eval_env.venv = VecRNAShield(eval_env.venv, cfg.agent.shield)

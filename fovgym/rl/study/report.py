@@ -9,7 +9,7 @@ each set). The probability of improvement P(A > B) for each named pair (e.g. the
 channel against its ablation), per set and over all sets, with its interval. A
 performance-profile figure (fraction of run-set scores above each threshold, with a
 bootstrap band; the planners, one deterministic run each, dashed). Computed with scipy
-(:mod:`fovgym.rl.intervals`), not rliable (it does not import with numpy 2).
+(:mod:`fovgym.rl.study.intervals`), not rliable (it does not import with numpy 2).
 
 Writes ``STUDY_DIR/report/report.json``, ``report.md`` and ``profile.png`` (atomically).
 Needs no Ray: only the trials' ``trial.json`` and the planners' ``baselines/``.
@@ -25,8 +25,9 @@ from typing import Any, Mapping
 import numpy as np
 
 from fovgym.atomic_files import write_json_atomic, write_text_atomic
-from fovgym.rl import intervals
-from fovgym.rl.study import StudyConfig, read_baseline, read_study_dir, read_trial, study_status
+from fovgym.rl.study import intervals
+from fovgym.rl.study.config import StudyConfig
+from fovgym.rl.study.results import read_baseline, read_study_dir, read_trial, study_status
 
 METRICS: dict[str, str] = {
     "success_rate": "success",
@@ -172,7 +173,7 @@ def markdown(data: Mapping[str, Any]) -> str:
 def profile_figure(data: Mapping[str, Any], path: Path, taus: np.ndarray | None = None) -> Path:
     """Performance profiles: per metric, the fraction of (run, set) scores above each
     threshold, with the bootstrap band; planners dashed."""
-    from fovgym.region_maps import plt, policy_colour, save_figure
+    from fovgym.region_maps import plt, policy_colour, save_figure      # matplotlib: only for the figure
 
     taus = np.linspace(0.0, 1.0, 101) if taus is None else taus
     fig, axes = plt.subplots(1, len(METRICS), figsize=(4.0 * len(METRICS), 3.4), sharey=True)

@@ -1,0 +1,131 @@
+"""Policy specs: the text that names a policy for ``fovgym eval`` (and the study, pick and
+the scripts), parsed in this one place into a :class:`PolicySpec`.
+
+- ``rna_planner`` or ``straight``: the planners of :mod:`fovgym.planners`;
+- an RLlib run directory (``fovgym train --engine rllib``; its newest complete
+  checkpoint, :class:`fovgym.rl.rllib.policy.RLlibPolicy`; needs the ``[ray]`` extra);
+- a PPO run directory (its ``final_model.zip`` + ``vecnormalize.pkl``, or its newest
+  complete checkpoint, and its ``config.yaml``) or a model zip (stats and env config found
+  next to it, see :func:`fovgym.rl.policy.find_policy_files`);
+- ``shipped`` (or ``shipped:<name>``): a policy shipped in ``fovgym/policies/``;
+- ``shielded:<spec>``: any of these with the RNA shield between it and the env
+  (:class:`ShieldedPolicy`);
+- any of these prefixed with ``label=`` to name the policy in the tables.
+
+A trained policy (either engine) brings the env id and observation settings it was trained
+with; the planners use the evaluation's env.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Callable, Mapping
+
+import gymnasium as gym
+import numpy as np
+
+from fovgym.errors import ConfigError
+from fovgym.planners import PLANNERS, RNAPlanner
+from fovgym.rl.policy import SHIPPED, Policy, PPOPolicy, TrainedPolicy, find_policy_files, shipped_policies
+from fovgym.rl.rllib.checkpoints import is_rllib_run
+from fovgym.rl.rllib.policy import RLlibPolicy
+from fovgym.shield import RNAShield, ShieldCounts, ShieldSettings
+
+SHIELD_PREFIX = "shielded:"
+"""Policy-spec prefix of the RNA shield: ``shielded:rna_planner``, ``shielded:runs/x``, ..."""
+SHIPPED_PREFIX = "shipped"
+"""``shipped`` (the first shipped policy) or ``shipped:<name>``."""
+
+
+@dataclass
+class PolicySpec:
+    """One policy to evaluate: its label, the env settings it needs, and how to build it."""
+
+    label: str
+    spec: str
+    env_id: str | None = None                    # None: the evaluation's env id
+    observation: dict | None = None              # observation config the policy needs
+    build: Callable[[gym.Env], Policy] | None = None
+
+
+def _planner_spec(label: str, name: str, planner_kwargs: Mapping[str, Any]) -> PolicySpec:
+    kwargs = dict(planner_kwargs) if name == RNAPlanner.name else {}
+    return PolicySpec(label, name, build=lambda env: PLANNERS[name](env.unwrapped, **kwargs))
+
+
+def trained_spec(label: str, spec: str, policy: TrainedPolicy) -> PolicySpec:
+    """The spec of a trained policy (SB3 or RLlib): its training env id and observation
+    settings; ``build`` checks the env's spaces against the policy's."""
+    env = policy.env
+    observation = dict(env.get("config", {}).get("observation", {})) if env else None
+
+    def build(e: gym.Env) -> Policy:
+        policy.check_env(e)
+        return policy
+    return PolicySpec(label, spec, env_id=env.get("id") if env else None, observation=observation, build=build)
+
+
+class ShieldedPolicy(ShieldCounts):
+    """A policy with the RNA shield between it and one env (``fovgym eval shielded:SPEC``):
+    ``act`` returns the shielded action. Counts ``steps`` and ``interventions`` over its life.
+
+    Args:
+        policy: any :class:`Policy` bound to ``env``.
+        env: the fovgym PyBullet env it acts in.
+        settings: :class:`fovgym.shield.ShieldSettings` or a mapping of them.
+    """
+
+    def __init__(self, policy: Policy, env: gym.Env, settings: "ShieldSettings | Mapping | None" = None) -> None:
+        self.policy = policy
+        self.shield = RNAShield(env, settings)
+
+    def reset(self) -> None:
+        self.policy.reset()
+
+    def act(self, obs: Any) -> np.ndarray:
+        return self.shield.shield_action(self.policy.act(obs))[0]
+
+
+def shielded_spec(label: str, spec: str, inner: PolicySpec) -> PolicySpec:
+    """The spec of ``shielded:<inner spec>``: the inner policy's env settings, its policy
+    wrapped in :class:`ShieldedPolicy` (default shield settings)."""
+    def build(env: gym.Env) -> ShieldedPolicy:
+        return ShieldedPolicy(inner.build(env), env)
+    return PolicySpec(label or f"{SHIELD_PREFIX}{inner.label}", spec, env_id=inner.env_id,
+                      observation=inner.observation, build=build)
+
+
+def parse_policy(text: str, planner_kwargs: Mapping[str, Any] | None = None) -> PolicySpec:
+    """A :class:`PolicySpec` from ``[label=]spec`` (see the module doc).
+
+    Raises:
+        ConfigError: an unknown spec.
+        FileNotFoundError: no such shipped policy, or a run without a model.
+    """
+    label, sep, spec = text.partition("=")
+    if not sep:
+        label, spec = "", text
+    if spec.startswith(SHIELD_PREFIX):
+        return shielded_spec(label, spec, parse_policy(spec[len(SHIELD_PREFIX):], planner_kwargs))
+    if spec in PLANNERS:
+        return _planner_spec(label or spec, spec, planner_kwargs or {})
+    if spec == SHIPPED_PREFIX or spec.startswith(f"{SHIPPED_PREFIX}:"):
+        names = shipped_policies()
+        name = spec.partition(":")[2] or (names[0] if names else "")
+        if name not in names:
+            raise FileNotFoundError(f"{spec}: no such shipped policy in {SHIPPED} (have: {names or 'none'})")
+        return trained_spec(label or f"ppo:{name}", spec, PPOPolicy(find_policy_files(SHIPPED / f"{name}.zip")))
+    path = Path(spec)
+    if path.exists() and is_rllib_run(path):
+        return trained_spec(label or f"rllib:{path.name}", spec, RLlibPolicy(path))
+    if path.exists():
+        default = f"ppo:{path.name if path.is_dir() else path.stem}"
+        return trained_spec(label or default, spec, PPOPolicy(find_policy_files(path)))
+    raise ConfigError("policies", spec, f"unknown policy: expected one of {sorted(PLANNERS)}, 'shipped', "
+                        "a PPO run directory or a model .zip (optionally label=spec)")
+
+
+def default_policies() -> list[str]:
+    """The planners and every shipped policy (``fovgym eval`` without policies)."""
+    return [*PLANNERS, *(f"shipped:{n}" for n in shipped_policies())]

@@ -1,0 +1,43 @@
+"""The validation rule: how checkpoints (``fovgym pick``) and training seeds (the study's
+shipped seed) are ranked on validation seeds, apart from the training seeds 0.. and the
+test seeds 10000-10099 the README reports.
+
+The score is the rate of successes with every feature point in view at every step
+(``success_in_view_rate`` of a summary row, :mod:`fovgym.rl.summary`). ``fovgym pick``
+takes the checkpoint with the highest score, ties to the larger fraction of steps in view,
+then to fewer steps; a study ships, per variant, the seed whose score is the median (not
+the best, so the shipped policy is typical of the recipe).
+"""
+
+from __future__ import annotations
+
+from typing import Any, Mapping
+
+VALIDATION_SEEDS = "20000-20099"
+"""The validation seeds (of ``fovgym pick`` and of the shipped study's validation set)."""
+VALIDATION_SCORE = "success_in_view_rate"
+"""The summary-row key ranked first."""
+TIE_BREAK = "in_view_fraction"
+"""The summary-row key that breaks ties between equal scores of checkpoints."""
+CHECKPOINT_RULE = f"max {VALIDATION_SCORE}, then {TIE_BREAK}, then fewer steps"
+SEED_RULE = f"median {{set_name}} {VALIDATION_SCORE} over seeds (lower middle for an even count), not the best"
+"""The shipped-seed rule as stored in ``study.json`` (``set_name``: the validation set)."""
+
+
+def checkpoint_key(row: Mapping[str, Any]) -> tuple[float, float, float]:
+    """Sort key of a checkpoint's summary row (with ``num_timesteps``): larger is better."""
+    return (row[VALIDATION_SCORE], row[TIE_BREAK], -row["num_timesteps"])
+
+
+def median_seed(scores: Mapping[int, float]) -> int:
+    """The seed to ship: the one whose validation score is the median of the variant's seeds.
+    With an even count the lower of the two middle scores; ties between equal scores go to
+    the smaller seed.
+
+    Raises:
+        ValueError: no scores.
+    """
+    if not scores:
+        raise ValueError("median_seed: no scores")
+    ordered = sorted(scores.items(), key=lambda kv: (kv[1], kv[0]))
+    return ordered[(len(ordered) - 1) // 2][0]
