@@ -1,9 +1,12 @@
-"""Interval estimates (fovgym.rl.study.intervals) and the study report (fovgym.rl.study.report) against
-hand computations. scipy only: no Ray, so these run everywhere."""
+"""Interval estimates (fovgym.rl.study.intervals) and the study report
+(fovgym.rl.study.report) against hand computations. scipy only: no Ray, so these run
+everywhere; ``fovgym report`` loads neither PyBullet nor torch nor Ray."""
 
 from __future__ import annotations
 
 import json
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -160,6 +163,31 @@ def test_report_command_and_bad_input(tmp_path, capsys):
     assert "study_dir" in capsys.readouterr().err
     with pytest.raises(ConfigError, match="no study.yaml"):
         read_study_dir(tmp_path)
+
+
+HEAVY = ("pybullet", "torch", "stable_baselines3", "ray")
+"""What ``fovgym report`` must not load: it reads trial.json files, nothing trains or steps."""
+_LOADED = ("import json, sys\nfrom fovgym.cli import main\ntry:\n    status = main(sys.argv[1:])\n"
+           "except SystemExit as exc:\n    status = exc.code\n"
+           f"print(json.dumps([status, [m for m in {HEAVY!r} if m in sys.modules]]))\n")
+
+
+def _loaded_by(*argv: str) -> tuple[int, list[str]]:
+    """(exit status, the heavy modules loaded) of ``fovgym ARGV`` in a fresh interpreter."""
+    out = subprocess.run([sys.executable, "-c", _LOADED, *argv], capture_output=True, text=True, check=True)
+    status, loaded = json.loads(out.stdout.strip().splitlines()[-1])
+    return status, loaded
+
+
+def test_report_loads_neither_pybullet_nor_torch_nor_ray(tmp_path):
+    assert _loaded_by("report", "--help") == (0, [])
+    study_dir, _ = _study_dir(tmp_path / "s")
+    assert _loaded_by("report", str(study_dir)) == (0, [])
+    assert (study_dir / "report" / "profile.png").stat().st_size > 0
+    assert _loaded_by("eval", "--help") == (0, [])
+    # the check of the check: evaluating (the planners) loads PyBullet
+    assert "pybullet" in _loaded_by("eval", "rna_planner", "--seeds", "0", "--no-figures", "--out",
+                                    str(tmp_path / "ev"), "--env-config", "{rna: {resolution: 0.1}}")[1]
 
 
 def test_study_config_is_checked():

@@ -180,3 +180,45 @@ def test_bad_input_names_the_argument():
     with pytest.raises(TypeError, match="batched"):
         shield_batch(env, np.zeros((1, 2)), env.core)
     env.close()
+
+
+def test_every_wrapper_shields_counts_and_penalises_alike():
+    """The SB3 VecEnv wrapper over two PyBullet envs, RNAShield on each of the same two envs
+    and ShieldedPolicy give the same actions, penalised rewards, flags and counts: they
+    share one core (fovgym.shield.Shield)."""
+    from stable_baselines3.common.vec_env import DummyVecEnv
+
+    from fovgym.rl.policy_specs import ShieldedPolicy
+    from fovgym.rl.sb3_shield import VecRNAShield
+
+    settings = ShieldSettings(penalty=0.5)
+
+    def make():
+        return gym.make("fovgym/FovNav-v0", scenario="paper_sim", max_episode_steps=MAX_STEPS)
+    vec = VecRNAShield(DummyVecEnv([make, make]), settings)
+    vec.seed(0)
+    vec.reset()
+    singles = [RNAShield(make(), settings) for _ in range(2)]
+    plain = [make() for _ in range(2)]
+    planners = [StraightLinePlanner(e.unwrapped) for e in singles]
+    policies = [ShieldedPolicy(StraightLinePlanner(e.unwrapped), e) for e in plain]
+    for i in range(2):
+        singles[i].reset(seed=i)
+        plain[i].reset(seed=i)
+        planners[i].reset()
+        policies[i].reset()
+    for _ in range(MAX_STEPS - 1):
+        actions = np.stack([p.act(None) for p in planners])
+        _, rewards, dones, infos = vec.step(actions)
+        for i in range(2):
+            _, reward, term, trunc, info = singles[i].step(actions[i])
+            _, unpenalised, *_ = plain[i].step(policies[i].act(None))
+            assert info["shield"] == infos[i]["shield"]
+            assert reward == pytest.approx(float(rewards[i]), abs=1e-5)
+            assert reward == pytest.approx(unpenalised - settings.penalty * info["shield"])
+        if dones.any():
+            break
+    assert vec.interventions == sum(s.interventions for s in singles) == sum(p.interventions for p in policies) > 0
+    assert vec.steps == sum(s.steps for s in singles) == sum(p.steps for p in policies)
+    for env in (vec, *singles, *plain):
+        env.close()
