@@ -103,7 +103,7 @@ class PPOPolicy:
     """
 
     def __init__(self, files: PolicyFiles, device: str = "cpu"):
-        # SB3 (and torch) only when a PPO policy is loaded: evaluating planners stays light
+        # SB3 (and torch) only when a PPO policy is loaded: evaluating planners loads neither
         from stable_baselines3 import PPO
         self.files = files
         self.model = PPO.load(str(files.model), device=device)
