@@ -46,6 +46,7 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
+from fovgym import progress
 from fovgym.envs import FOVNAV_ID, FOVNAV_PANTILT_ID, FOVNAV_RANDOM_ID
 from fovgym.envs.config import EnvVariant, FovNavConfig, parse_config
 from fovgym.envs.topdown_map import MapPainter
@@ -140,9 +141,10 @@ class FovNavEnv(gym.Env):
         self._painter: MapPainter | None = None
         self._distance = 0.0
         self._out_of_view_steps = 0
-        first = self._layouts.first(cfg)
-        if first is not None:
-            self._use_layout(*first)
+        with progress.task("RNA region and view field of the scenario"):
+            first = self._layouts.first(cfg)
+            if first is not None:
+                self._use_layout(*first)
 
     # ------------------------------------------------------------------ building
     @property
@@ -187,9 +189,10 @@ class FovNavEnv(gym.Env):
         super().reset(seed=seed)
         if options is not None:
             self._apply_options(options)
-        drawn = self._layouts.draw(self.np_random, self.config)
-        if drawn is not None:
-            self._use_layout(*drawn)
+        with progress.task("RNA region and view field of a new random layout"):
+            drawn = self._layouts.draw(self.np_random, self.config)
+            if drawn is not None:
+                self._use_layout(*drawn)
         x, y, yaw = draw_start(self.np_random, self.scenario, self.config.reset, self._workspace)
         pan, tilt = self._head.start_view(self.scenario, x, y)
         state = self._world_or_fail().reset(x, y, yaw, pan, tilt)

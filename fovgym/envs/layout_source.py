@@ -16,6 +16,7 @@ import numpy as np
 from fovgym.angles import wrap_angle
 from fovgym.envs.config import FovNavConfig, RegionMethod, ResetConfig
 from fovgym.layouts import random_scenario
+from fovgym.progress import task
 from fovgym.rna import RNARegion, analytic_rna, conservative_rna, exact_rna
 from fovgym.scenario import CameraSpec, Scenario
 
@@ -160,7 +161,7 @@ def prepare_pool(config: FovNavConfig, workers: int = 1, progress: bool = True) 
     Args:
         config: an env config with a ``layout`` section and a ``pool_size``.
         workers: processes (``spawn``) computing layouts in parallel; 1 computes them here.
-        progress: show a progress bar (tqdm, when installed).
+        progress: show a progress line (:mod:`fovgym.progress`; ``FOVGYM_PROGRESS=0`` also silences it).
 
     Returns:
         The number of layouts in the pool (0 when the config has no pool).
@@ -168,25 +169,16 @@ def prepare_pool(config: FovNavConfig, workers: int = 1, progress: bool = True) 
     if config.layout is None or config.layout.pool_size is None:
         return 0
     jobs = [(config, i) for i in range(config.layout.pool_size)]
-    bar = None
-    if progress:
-        try:
-            from tqdm import tqdm
-            bar = tqdm(total=len(jobs), desc="layout pool", unit="layout")
-        except ImportError:
-            bar = None
-    if workers > 1:
-        import multiprocessing
-        from concurrent.futures import ProcessPoolExecutor
-        with ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn")) as pool:
-            for _ in pool.map(_prepare_one, jobs, chunksize=4):
-                if bar is not None:
-                    bar.update()
-    else:
-        for job in jobs:
-            _prepare_one(job)
-            if bar is not None:
-                bar.update()
-    if bar is not None:
-        bar.close()
+    with task(f"layout pool of {len(jobs)} layouts (RNA regions and view fields into the disk cache)",
+              total=len(jobs), unit="layouts", show=progress) as bar:
+        if workers > 1:
+            import multiprocessing
+            from concurrent.futures import ProcessPoolExecutor
+            with ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn")) as pool:
+                for _ in pool.map(_prepare_one, jobs, chunksize=4):
+                    bar.advance()
+        else:
+            for job in jobs:
+                _prepare_one(job)
+                bar.advance()
     return len(jobs)

@@ -35,6 +35,7 @@ from gymnasium.utils import seeding
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
+from fovgym import progress
 from fovgym.angles import wrap_angle
 from fovgym.camera import margins as camera_margins, project
 from fovgym.envs import FOVNAV_ID, FOVNAV_PANTILT_ID, FOVNAV_RANDOM_ID, MAX_EPISODE_STEPS
@@ -147,8 +148,9 @@ class FovNavVectorEnv(VectorEnv):
         self._started = False
         self._start_heads: dict[int, HeadControl] = {}
         if not random_layout:                           # the one layout, ready before the first reset
-            scenario0, region0 = self._layouts.first(cfg)
-            self._use_layout(0, scenario0, region0)
+            with progress.task(f"RNA region and view field of {self._layouts.scenario.name}"):
+                scenario0, region0 = self._layouts.first(cfg)
+                self._use_layout(0, scenario0, region0)
             self.scenarios = [scenario0] * n
             self._regions = [region0] * n
 
@@ -169,10 +171,14 @@ class FovNavVectorEnv(VectorEnv):
         if mask.shape != (n,):
             raise ValueError(f"options['reset_mask']: expected a bool array of shape ({n},), got {mask.shape}")
         seeds = self._seeds(seed)
-        for i in np.flatnonzero(mask):
-            if seeds[i] is not None or self._rngs[i] is None:
-                self._rngs[i], _ = seeding.np_random(seeds[i])
-            self._reset_one(int(i))
+        todo = np.flatnonzero(mask)
+        with progress.task(f"layouts of {len(todo)} sub-envs (RNA region and view field of each new layout)",
+                           total=len(todo), unit="sub-envs") as bar:
+            for i in todo:
+                if seeds[i] is not None or self._rngs[i] is None:
+                    self._rngs[i], _ = seeding.np_random(seeds[i])
+                self._reset_one(int(i))
+                bar.advance()
         self._started = True
         obs, view = self._observe()
         info = self._info(view, dict.fromkeys(REWARD_TERMS, np.zeros(n)), np.zeros(n, bool),

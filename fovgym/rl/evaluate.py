@@ -38,6 +38,7 @@ top-down map, first seed).
 
 from __future__ import annotations
 
+import contextlib
 import json
 import sys
 import time
@@ -48,6 +49,7 @@ from typing import Any, Callable, Mapping, Sequence
 import gymnasium as gym
 
 import fovgym  # noqa: F401  (registers the envs)
+from fovgym import progress
 from fovgym.envs import FOVNAV_ID, FOVNAV_RANDOM_ID
 from fovgym.errors import ConfigError
 from fovgym.planners import PLANNERS, RNAPlanner
@@ -173,7 +175,12 @@ def evaluate(policies: Sequence[str | PolicySpec], scenarios: Sequence[str] = ("
     envs: dict[str, gym.Env] = {}
     episodes: list[Episode] = []
     outputs: dict[str, Path] = {}
-    try:
+    with contextlib.ExitStack() as stack:
+        stack.callback(lambda: [env.close() for env in envs.values()])
+        bar = stack.enter_context(progress.task(
+            f"evaluating {len(specs)} policies, {len(scenarios) * len(seeds)} episodes each",
+            total=len(scenarios) * len(seeds) * len(specs), unit="episodes", show=verbose))
+
         def env_for(spec: PolicySpec, scenario: str) -> gym.Env:
             config = dict(base)
             if spec.observation is not None:
@@ -194,6 +201,7 @@ def evaluate(policies: Sequence[str | PolicySpec], scenarios: Sequence[str] = ("
                 for i, seed in enumerate(seeds):
                     frames = [] if gif and i == 0 else None
                     ep = run_episode(env, policy, seed, spec.label, scenario, refs[seed], frames)
+                    bar.advance()
                     scenario_eps.append(ep)
                     if frames:
                         name = f"camera_{_file_part(scenario)}_{_file_part(spec.label)}"
@@ -212,9 +220,6 @@ def evaluate(policies: Sequence[str | PolicySpec], scenarios: Sequence[str] = ("
                 outputs[f"margins_{name}"] = margins_figure(scenario_eps, out / f"margins_{name}.png",
                                                             sc.camera.width, sc.camera.height,
                                                             title=f"{name}: pixel margins over time")
-    finally:
-        for env in envs.values():
-            env.close()
     rows = summarise(episodes)
     meta = {"policies": [{"label": s.label, "spec": s.spec} for s in specs], "scenarios": list(scenarios),
             "seeds": list(seeds), "env_id": env_id, "env_config": base,
