@@ -1,17 +1,26 @@
-"""The one import of PyBullet, and :func:`quietly`, which runs a PyBullet call without the
-``pybullet build time: ...`` lines its C module prints (with printf) on import and on
-``connect``: they would end up in every command's output and in piped results."""
+"""The one import of PyBullet, without the ``pybullet build time: ...`` line its C module
+prints (with printf, to stderr) when it loads, and :func:`quietly`, which runs a PyBullet
+call with the process's stdout silenced (``connect`` in GUI mode prints OpenGL details).
+
+The import runs with file descriptors 1 and 2 sent to temporary files; afterwards
+everything captured is written back to where it was going, less the banner line, so a
+real error or warning printed while PyBullet loads still reaches the user.
+"""
 
 from __future__ import annotations
 
 import ctypes
 import os
 import sys
+import tempfile
 from typing import Any, Callable
+
+BANNER = b"pybullet build time:"
+"""Start of the line PyBullet prints when it loads."""
 
 
 def _flush_c_stdout() -> None:
-    """Flush the C library's stdout buffer."""
+    """Flush the C library's stdio buffers."""
     try:
         ctypes.CDLL(None).fflush(None)
     except (OSError, AttributeError):
@@ -37,9 +46,44 @@ def quietly(fn: Callable[..., Any], *args: Any, **kwargs: Any) -> Any:
         os.close(saved)
 
 
-def _import() -> Any:
-    import pybullet
+def without_banner(text: bytes) -> bytes:
+    """``text`` less its PyBullet banner lines."""
+    return b"".join(line for line in text.splitlines(keepends=True) if not line.startswith(BANNER))
+
+
+def _import_without_banner() -> Any:
+    """``import pybullet`` with fds 1 and 2 captured, then replayed less the banner."""
+    try:
+        for stream in (sys.stdout, sys.stderr):
+            if stream is not None:
+                stream.flush()
+        saved = {fd: os.dup(fd) for fd in (1, 2)}
+    except (OSError, ValueError):           # no real stdout/stderr: import as is
+        import pybullet
+        return pybullet
+    captured = {fd: tempfile.TemporaryFile() for fd in saved}
+    try:
+        for fd, file in captured.items():
+            os.dup2(file.fileno(), fd)
+        try:
+            import pybullet
+        finally:
+            for stream in (sys.stdout, sys.stderr):
+                if stream is not None:
+                    stream.flush()
+            _flush_c_stdout()
+            for fd, original in saved.items():
+                os.dup2(original, fd)
+                os.close(original)
+            for fd, file in captured.items():
+                file.seek(0)
+                rest = memoryview(without_banner(file.read()))
+                while rest:
+                    rest = rest[os.write(fd, rest):]
+    finally:
+        for file in captured.values():
+            file.close()
     return pybullet
 
 
-p = quietly(_import)
+p = _import_without_banner()
