@@ -21,6 +21,7 @@ from typing import Callable
 import numpy as np
 
 from fovgym.camera import margins, project
+from fovgym.errors import ConfigError
 from fovgym.scenario import load_scenario
 from fovgym.timing import median_seconds
 from fovgym.visibility import best_view
@@ -316,9 +317,11 @@ BENCHES: dict[str, Callable[[], list[tuple[str, str]]]] = {
 
 
 def run(names: list[str]) -> None:
+    """Run the benchmarks ``names`` (keys of :data:`BENCHES`) and print their results."""
+    unknown = [name for name in names if name not in BENCHES]
+    if unknown:
+        raise ConfigError("bench", ", ".join(unknown), f"unknown benchmark; choose from {', '.join(BENCHES)}")
     for name in names:
-        if name not in BENCHES:
-            raise SystemExit(f"unknown benchmark {name!r}; choose from {', '.join(BENCHES)}")
         print(f"## {name}")
         for label, value in BENCHES[name]():
             print(f"{label:60s} {value}", flush=True)

@@ -1,7 +1,8 @@
 """The ``fovgym`` command: demo, rna, bench, train, eval, pick, ship, study, report.
 
 Heavy modules (PyBullet, torch, SB3) are imported by the commands that use them, so
-``fovgym --help`` starts fast and prints nothing but the help.
+``fovgym --help`` starts fast and prints nothing but the help. Every mistake in the
+arguments or the inputs is one line ``fovgym: ...`` on stderr with exit status 2.
 """
 
 from __future__ import annotations
@@ -9,16 +10,19 @@ from __future__ import annotations
 import argparse
 import sys
 from pathlib import Path
-from typing import Callable
-
 import numpy as np
 
+import fovgym
 from fovgym.rl import commands as rl_commands
+from fovgym.rl.commands import ArgumentParser, Command
 
 DEFAULT_SCENARIO = "paper_sim"
+DESCRIPTION = ("fovgym: field-of-view-constrained navigation. A robot with a pan-tilt camera drives to a goal "
+               "while keeping every marker point in view; RNA is the ground region where no pan/tilt can. "
+               "Run 'fovgym COMMAND --help' for a command's arguments.")
 
 
-def cmd_demo(args: argparse.Namespace) -> None:
+def cmd_demo(args: argparse.Namespace, prog: str = "fovgym") -> None:
     """Default scenario: feature points, the best view from the start, both regions, then the
     straight line, the RNA planner and the shipped PPO policy on the same seeds (table and
     figures in ``--out``)."""
@@ -76,7 +80,7 @@ def _region_outputs(sc, out: Path, resolution: float) -> None:
     print(f"wrote {figure} and {out / f'rna_{sc.name}.json'}")
 
 
-def cmd_rna(args: argparse.Namespace) -> None:
+def cmd_rna(args: argparse.Namespace, prog: str = "fovgym") -> None:
     """Accuracy report: analytic against exact RNA, with the Fig. 8(a)-like map."""
     from fovgym.scenario import load_scenario, shipped_scenarios
 
@@ -85,57 +89,64 @@ def cmd_rna(args: argparse.Namespace) -> None:
         _region_outputs(load_scenario(name), Path(args.out), args.resolution)
 
 
-def cmd_bench(args: argparse.Namespace) -> None:
+def cmd_bench(args: argparse.Namespace, prog: str = "fovgym") -> None:
     from fovgym.bench import run
 
     run(args.names)
 
 
-def _region_arguments(p: argparse.ArgumentParser, name: str) -> None:
-    p.add_argument("--scenario", default=DEFAULT_SCENARIO,
-                   help="shipped name, YAML path" + (", or 'all'" if name == "rna" else ""))
-    p.add_argument("--out", default=f"runs/{name}", help="output folder")
-    p.add_argument("--resolution", type=float, default=0.05, help="exact-region grid, m")
-    if name == "demo":
-        p.add_argument("--seeds", default="10000-10004",
-                       help="episode seeds of the policy comparison (default: 5 of the held-out evaluation "
-                            "seeds; '' skips the comparison)")
+def _region_arguments(name: str):
+    def add(p: argparse.ArgumentParser) -> None:
+        p.add_argument("--scenario", default=DEFAULT_SCENARIO,
+                       help="shipped name or YAML path" + (", or 'all' (every shipped scenario)" if name == "rna" else ""))
+        p.add_argument("--out", default=f"runs/{name}", help="output folder")
+        p.add_argument("--resolution", type=float, default=0.05, help="exact-region grid step, m")
+        if name == "demo":
+            p.add_argument("--seeds", default="10000-10004",
+                           help="episode seeds of the policy comparison, 5 of the held-out evaluation seeds; "
+                                "'' skips the comparison")
+    return add
 
 
-def _bench_arguments(p: argparse.ArgumentParser, name: str) -> None:
-    p.add_argument("names", nargs="*", default=["geometry", "rna", "env", "vector"],
-                   help="any of geometry, rna, env, vector (default: all)")
+def _bench_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument("names", nargs="*", default=["geometry", "rna", "env", "vector"], metavar="NAME",
+                   help="benchmarks to run: any of geometry, rna, env, vector (default: all)")
 
 
-def _rl_command(name: str) -> tuple[Callable[[argparse.Namespace], None], str,
-                                      Callable[[argparse.ArgumentParser, str], None]]:
-    command = rl_commands.COMMANDS[name]
-    return (lambda args: command.run(args, "fovgym"), command.help,
-            lambda parser, _: command.add_arguments(parser))
-
-
-COMMANDS: dict[str, tuple[Callable[[argparse.Namespace], None], str,
-                          Callable[[argparse.ArgumentParser, str], None]]] = {
-    "demo": (cmd_demo, "paper_sim: regions, then straight line vs RNA planner vs shipped PPO", _region_arguments),
-    "rna": (cmd_rna, "analytic vs exact RNA report and figure", _region_arguments),
-    "bench": (cmd_bench, "benchmarks: geometry, rna, env, vector", _bench_arguments),
-    **{name: _rl_command(name) for name in rl_commands.COMMANDS},
+COMMANDS: dict[str, Command] = {
+    "demo": Command("paper_sim: regions, then straight line vs RNA planner vs shipped PPO", _region_arguments("demo"),
+                    cmd_demo,
+                    "Run fovgym on one scenario: print its feature points and the best pan/tilt and pixel margins "
+                    "from the start, compute the analytic and the exact RNA, run the straight line, the RNA "
+                    "planner and the shipped PPO policies on --seeds, print their table and write the region map, "
+                    "the trajectories and the margins over time into --out."),
+    "rna": Command("analytic vs exact RNA report and figure", _region_arguments("rna"), cmd_rna,
+                   "Compare the paper's analytic RNA with the exact one: areas, IoU, the straight line's length "
+                   "inside RNA and timings, printed and written with the region map (rna_<scenario>.json and "
+                   ".png) into --out."),
+    "bench": Command("benchmarks: geometry, rna, env, vector", _bench_arguments, cmd_bench,
+                     "Time the geometry, the regions, the PyBullet env and the batched env (medians of "
+                     "repeated calls) and print the results."),
+    **rl_commands.COMMANDS,
 }
-"""Sub-commands: (handler, help, adds the sub-command's arguments)."""
+"""Sub-commands by name."""
 
 
-def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="fovgym", description=__doc__.splitlines()[0])
-    sub = parser.add_subparsers(dest="command", required=True)
-    for name, (_, help_text, add_arguments) in COMMANDS.items():
-        add_arguments(sub.add_parser(name, help=help_text), name)
-    return parser
+def build_parsers() -> tuple[argparse.ArgumentParser, dict[str, argparse.ArgumentParser]]:
+    """The ``fovgym`` parser and each sub-command's parser by name."""
+    parser = ArgumentParser(prog="fovgym", description=DESCRIPTION)
+    parser.add_argument("--version", action="version", version=f"fovgym {fovgym.__version__}")
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    return parser, {name: command.add_to(sub, name) for name, command in COMMANDS.items()}
 
 
 def main(argv: list[str] | None = None) -> int:
-    args = build_parser().parse_args(argv)
+    parser, verbs = build_parsers()
+    args, unknown = parser.parse_known_args(argv)
+    if unknown:                                   # the sub-command's usage, not fovgym's
+        verbs[args.command].error(f"unrecognized arguments: {' '.join(unknown)}")
     try:
-        COMMANDS[args.command][0](args)
+        COMMANDS[args.command].run(args, "fovgym")
     except rl_commands.EXPECTED_ERRORS as exc:
         print(f"fovgym: {exc}", file=sys.stderr)
         return 2

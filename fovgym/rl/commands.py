@@ -1,10 +1,10 @@
 """Command lines of the RL library: ``fovgym train|eval|pick|ship|study|report`` and the scripts in ``agents/``
 (train_ppo, evaluate, pick_checkpoint, ship_policy) share these parsers and runners.
 
-Each command is a :class:`Command`: its help, how it adds its arguments and how it runs
-parsed arguments. :func:`script_main` runs one as a script: exit status 0, or 2 with a
-one-line ``prog: message`` on stderr for bad input (:class:`fovgym.errors.ConfigError`,
-missing or existing files, bad values).
+Each command is a :class:`Command`: its help, its description, how it adds its arguments
+and how it runs parsed arguments. :func:`script_main` runs one as a script: exit status 0,
+or 2 with a one-line ``prog: message`` on stderr for bad input (:class:`fovgym.errors.ConfigError`,
+missing or existing files, bad values, unknown env ids, bad arguments).
 """
 
 from __future__ import annotations
@@ -16,22 +16,68 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Callable
 
+import gymnasium
 import yaml
 
 from fovgym.errors import ConfigError
 
-EXPECTED_ERRORS = (ConfigError, FileNotFoundError, FileExistsError, ValueError)
+EXPECTED_ERRORS = (ConfigError, FileNotFoundError, FileExistsError, ValueError, gymnasium.error.Error)
 """Errors reported as one line (exit status 2) instead of a traceback."""
+
+
+class HelpFormatter(argparse.ArgumentDefaultsHelpFormatter):
+    """Each option's default after its help, unless the help already speaks of it or there is
+    nothing to show (None, False, "", []); in descriptions and epilogs, paragraphs are
+    wrapped and blocks with indented lines (lists, examples) kept as written."""
+
+    def _get_help_string(self, action: argparse.Action) -> str:
+        text = action.help or ""
+        default = action.default
+        if ("default" in text or default is None or default is False or default is argparse.SUPPRESS
+                or (isinstance(default, (str, list)) and not default)):
+            return text
+        return super()._get_help_string(action)
+
+    def _fill_text(self, text: str, width: int, indent: str) -> str:
+        blocks = []
+        for block in text.split("\n\n"):
+            if any(line.startswith(" ") for line in block.splitlines()):
+                blocks.append(indent + block.replace("\n", "\n" + indent))
+            else:
+                blocks.append(super()._fill_text(block, width, indent))
+        return "\n\n".join(blocks)
+
+
+class ArgumentParser(argparse.ArgumentParser):
+    """argparse with :class:`HelpFormatter` and one-line errors, ``prog: message (usage:
+    prog verb --help)`` with exit status 2, as every other mistake is reported."""
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        kwargs.setdefault("formatter_class", HelpFormatter)
+        super().__init__(*args, **kwargs)
+
+    def error(self, message: str):
+        self.exit(2, f"{self.prog.split()[0]}: {message} (usage: {self.prog} --help)\n")
 
 
 @dataclass(frozen=True)
 class Command:
-    """One command: help text, argument adder and runner of the parsed arguments (which
-    also gets the program name the command was started as, for provenance)."""
+    """One command: the one-line help of the command list, the description its own
+    ``--help`` starts with, argument adder and runner of the parsed arguments (which also
+    gets the program name the command was started as, for provenance)."""
 
     help: str
     add_arguments: Callable[[argparse.ArgumentParser], None]
     run: Callable[[argparse.Namespace, str], Any]
+    description: str = ""
+    epilog: str = ""
+
+    def add_to(self, sub: "argparse._SubParsersAction", name: str) -> argparse.ArgumentParser:
+        """Add this command as sub-command ``name`` of a parser's ``sub``-parsers."""
+        parser = sub.add_parser(name, help=self.help, description=self.description or self.help,
+                                epilog=self.epilog or None)
+        self.add_arguments(parser)
+        return parser
 
 
 def _env_config(text: str | None, flag: str = "--env-config") -> dict | None:
@@ -53,16 +99,17 @@ def command_line(prog: str) -> str:
 # ---------------------------------------------------------------------------- train
 def add_train_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--config", default="ppo",
-                        help="training recipe: a shipped name (ppo) or a YAML path (default ppo)")
+                        help="training recipe: a shipped name (configs/<name>.yaml) or a YAML path")
     parser.add_argument("--run-dir", default=None, help="run directory (default runs/ppo/<name>)")
     parser.add_argument("--resume", metavar="RUN_DIR", default=None,
                         help="continue the run in RUN_DIR from its last complete checkpoint")
     parser.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
                         help="override a config key, e.g. env.config.observation.rna=none (repeatable)")
-    parser.add_argument("--steps", type=int, default=None, help="override total_timesteps")
+    parser.add_argument("--steps", type=int, default=None, help="override total_timesteps (env steps)")
     parser.add_argument("--seed", type=int, default=None, help="override seed")
     parser.add_argument("--n-envs", type=int, default=None, help="override n_envs")
-    parser.add_argument("--no-progress", action="store_true", help="no progress bar")
+    parser.add_argument("--no-progress", action="store_true",
+                        help="no progress bars (the layout pool's and SB3's); FOVGYM_PROGRESS=0 also silences the pool's")
     parser.add_argument("--engine", choices=("sb3", "rllib"), default=None,
                         help="training library (default: the recipe's engine, sb3); rllib needs the [ray] extra")
     parser.add_argument("--address", default=None,
@@ -104,15 +151,17 @@ def run_train(args: argparse.Namespace, prog: str = "fovgym"):
 
 # ---------------------------------------------------------------------------- eval
 def add_eval_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("policies", nargs="*", default=None,
-                        help="policy specs: rna_planner, straight, shipped[:name], a PPO run dir or .zip, "
-                             "each optionally label=spec (default: rna_planner straight and the shipped policies)")
+    parser.add_argument("policies", nargs="*", default=None, metavar="POLICY",
+                        help="policy specs (see below), each optionally LABEL=SPEC (default: rna_planner, straight "
+                             "and the shipped policies)")
     parser.add_argument("--scenario", action="append", default=None,
                         help="scenario name, YAML path or 'random' (repeatable; default paper_sim)")
-    parser.add_argument("--seeds", default="10000-10019", help="seeds, e.g. 0-9 or 1,2,3 (default: held-out 10000-10019)")
+    parser.add_argument("--seeds", default="10000-10019",
+                        help="episode seeds, e.g. 0-9 or 1,2,3 (10000-10099: the held-out evaluation seeds)")
     parser.add_argument("--env", default="fovgym/FovNav-v0", help="env id")
     parser.add_argument("--env-config", default=None, help="env config overrides as YAML/JSON text")
-    parser.add_argument("--safety-margin", type=float, default=None, help="RNA planner safety margin, m")
+    parser.add_argument("--safety-margin", type=float, default=None,
+                        help="RNA planner safety margin, m (default: the planner's)")
     parser.add_argument("--out", default="runs/eval", help="output folder")
     parser.add_argument("--no-figures", action="store_true", help="skip the figures")
     parser.add_argument("--gif", action="store_true",
@@ -123,6 +172,10 @@ def run_eval(args: argparse.Namespace, prog: str = "fovgym"):
     from fovgym.rl.evaluate import default_policies, evaluate, parse_seeds
     from fovgym.rl.summary import markdown_table
 
+    try:
+        gymnasium.spec(args.env)
+    except gymnasium.error.Error as exc:
+        raise ConfigError("--env", args.env, str(exc)) from None
     planner_kwargs = {} if args.safety_margin is None else {"safety_margin": args.safety_margin}
     result = evaluate(args.policies or default_policies(), scenarios=args.scenario or ["paper_sim"],
                       seeds=parse_seeds(args.seeds), out=args.out, env_id=args.env,
@@ -136,7 +189,7 @@ def run_eval(args: argparse.Namespace, prog: str = "fovgym"):
 # ---------------------------------------------------------------------------- pick, ship
 def add_pick_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("run_dir", type=Path, help="training run directory (holds config.yaml, checkpoints/)")
-    parser.add_argument("--seeds", default="20000-20099", help="validation seeds (default 20000-20099)")
+    parser.add_argument("--seeds", default="20000-20099", help="validation seeds")
     parser.add_argument("--env-config", default=None, help="evaluation env overrides as YAML/JSON text")
 
 
@@ -155,9 +208,9 @@ def run_pick(args: argparse.Namespace, prog: str = "fovgym"):
 def add_ship_arguments(parser: argparse.ArgumentParser) -> None:
     from fovgym.rl.policy import SHIPPED
 
-    parser.add_argument("run_dir", type=Path)
+    parser.add_argument("run_dir", type=Path, help="training run directory to take the model from (see --which)")
     parser.add_argument("--name", required=True, help="policy name (file stem in fovgym/policies/)")
-    parser.add_argument("--which", default="best", help="final, best, latest or step:N (default best)")
+    parser.add_argument("--which", default="best", help="the run's model: final, best, latest or step:N")
     parser.add_argument("--out", type=Path, default=SHIPPED, help="folder (default: the package's policies/)")
     parser.add_argument("--notes", default="", help="free text stored with the policy")
 
@@ -173,7 +226,7 @@ def run_ship(args: argparse.Namespace, prog: str = "fovgym"):
 # ---------------------------------------------------------------------------- study, report
 def add_study_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--config", default="study",
-                        help="study config: a shipped name (study) or a YAML path (default study)")
+                        help="study config: a shipped name (configs/<name>.yaml) or a YAML path")
     parser.add_argument("--study-dir", default=None, help="study directory (default runs/study/<name>)")
     parser.add_argument("--resume", metavar="STUDY_DIR", default=None,
                         help="restore the study in STUDY_DIR after a stop (finished trials are not rerun)")
@@ -182,7 +235,7 @@ def add_study_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--address", default=None,
                         help="Ray cluster address (HEAD:6379 or auto; default: a local Ray instance)")
     parser.add_argument("--num-cpus", type=int, default=None, help="CPUs of the local Ray instance (default all)")
-    parser.add_argument("--verbose", type=int, default=1, help="Ray Tune verbosity 0-3 (default 1)")
+    parser.add_argument("--verbose", type=int, default=1, help="Ray Tune verbosity 0-3")
 
 
 def run_study_command(args: argparse.Namespace, prog: str = "fovgym"):
@@ -210,33 +263,62 @@ def run_study_command(args: argparse.Namespace, prog: str = "fovgym"):
 
 def add_report_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("study_dir", type=Path, help="study directory (holds study.yaml, trials/)")
-    parser.add_argument("--no-figure", action="store_true", help="skip the performance-profile figure")
+    parser.add_argument("--no-figures", action="store_true", help="skip the performance-profile figure")
+    parser.add_argument("--no-figure", dest="no_figures", action="store_true", help=argparse.SUPPRESS)
 
 
 def run_report(args: argparse.Namespace, prog: str = "fovgym"):
     from fovgym.rl.report import make_report
 
-    report = make_report(args.study_dir, figure=not args.no_figure)
+    report = make_report(args.study_dir, figure=not args.no_figures)
     print(report.markdown, end="")
     print(f"wrote {', '.join(str(p) for p in report.outputs.values())}")
     return report
 
 
+POLICY_SPECS = """policy specs:
+  rna_planner        plans around the RNA (fovgym.planners.RNAPlanner)
+  straight           turns to the goal and drives straight
+  shipped[:NAME]     a policy in fovgym/policies/ (no NAME: the first by name)
+  RUN_DIR, FILE.zip  a PPO run (its final model) or a model file; an RLlib run
+  shielded:SPEC      SPEC with the RNA shield (fovgym.shield) between it and
+                     the env
+  LABEL=SPEC         SPEC, named LABEL in the tables and figures
+
+example:
+  fovgym eval rna_planner straight shipped:ppo_random \\
+      shielded:shipped:ppo_random --seeds 10000-10019"""
+
 COMMANDS: dict[str, Command] = {
-    "train": Command("train PPO on a recipe (default: the shipped configs/ppo.yaml)", add_train_arguments, run_train),
-    "eval": Command("evaluate policies and planners on the same seeds", add_eval_arguments, run_eval),
-    "pick": Command("pick a run's checkpoint on validation seeds", add_pick_arguments, run_pick),
-    "ship": Command("copy a trained policy into fovgym/policies/", add_ship_arguments, run_ship),
+    "train": Command("train PPO on a recipe (default: the shipped configs/ppo.yaml)", add_train_arguments, run_train,
+                     "Train PPO (SB3, or RLlib with --engine rllib) on a training recipe. The run directory gets "
+                     "config.yaml, checkpoints, the final model and summary.json; a stopped run continues with "
+                     "--resume RUN_DIR."),
+    "eval": Command("evaluate policies and planners on the same seeds", add_eval_arguments, run_eval,
+                    "Run each policy for one episode per scenario and seed, print the summary table and write "
+                    "summary.csv, summary.json, summary.md and the figures into --out.", POLICY_SPECS),
+    "pick": Command("pick a run's checkpoint on validation seeds", add_pick_arguments, run_pick,
+                    "Evaluate every complete checkpoint of a training run on the validation seeds and name the "
+                    "one to ship (the outputs go to RUN_DIR/pick/)."),
+    "ship": Command("copy a trained policy into fovgym/policies/", add_ship_arguments, run_ship,
+                    "Copy a training run's model, normalisation statistics and env settings into "
+                    "fovgym/policies/ (or --out) as NAME.zip, NAME.vecnormalize.pkl and NAME.yaml."),
     "study": Command("variants x training seeds as Ray Tune trials (needs the [ray] extra)",
-                     add_study_arguments, run_study_command),
-    "report": Command("interval estimates and performance profiles of a study", add_report_arguments, run_report),
+                     add_study_arguments, run_study_command,
+                     "Train every variant of a study config for each of its seeds as Ray Tune trials, evaluate "
+                     "their final models on the study's sets and write the report (needs the [ray] extra)."),
+    "report": Command("interval estimates and performance profiles of a study", add_report_arguments, run_report,
+                      "Mean and IQM with bootstrap confidence intervals over a study's finished runs, the "
+                      "probability of improvement of each named pair and the performance profiles: "
+                      "report.md, report.json and profile.png in STUDY_DIR/report/."),
 }
 
 
 def script_main(name: str, prog: str, argv: list[str] | None = None) -> int:
     """Run command ``name`` as the script ``prog`` (the ``agents/*.py`` entry points)."""
     command = COMMANDS[name]
-    parser = argparse.ArgumentParser(prog=prog, description=command.help)
+    parser = ArgumentParser(prog=prog, description=command.description or command.help,
+                            epilog=command.epilog or None)
     command.add_arguments(parser)
     args = parser.parse_args(argv)
     try:

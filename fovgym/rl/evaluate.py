@@ -229,11 +229,21 @@ def evaluate(policies: Sequence[str | PolicySpec], scenarios: Sequence[str] = ("
 
 
 def parse_seeds(text: str) -> list[int]:
-    """``0-9``, ``0,3,5`` or ``10000-10099``."""
+    """``0-9``, ``0,3,5`` or ``10000-10099``.
+
+    Raises:
+        ConfigError: naming ``--seeds`` and the forms allowed.
+    """
     out: list[int] = []
     for part in text.split(","):
-        lo, sep, hi = part.partition("-")
-        out.extend(range(int(lo), int(hi) + 1) if sep else [int(lo)])
+        lo, sep, hi = part.strip().partition("-")
+        try:
+            out.extend(range(int(lo), int(hi) + 1) if sep else [int(lo)])
+        except ValueError:
+            raise ConfigError("--seeds", text, "expected seeds as FIRST-LAST, a comma-separated list or both "
+                              "(e.g. 0-9, 1,2,3 or 10000-10099)") from None
+    if not out:
+        raise ConfigError("--seeds", text, "no seeds in it (FIRST-LAST needs FIRST <= LAST)")
     return out
 
 
