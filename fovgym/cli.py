@@ -75,7 +75,7 @@ def _region_outputs(sc, out: Path, resolution: float) -> None:
     print(report.row())
     print(f"straight start-goal line inside the exact RNA: {report.straight_in_exact_rna_m:.2f} m")
     line = np.array([sc.start[:2], sc.goal])
-    figure = rna_map(sc, exact, analytic, out / f"rna_{sc.name}.png", paths={"straight line": line})
+    figure = rna_map(sc, exact, analytic, out / f"rna_{sc.name}.png", paths={"straight line": [line]})
     write_json_atomic(out / f"rna_{sc.name}.json", report_dict(report))
     print(f"wrote {figure} and {out / f'rna_{sc.name}.json'}")
 

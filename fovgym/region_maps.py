@@ -25,13 +25,24 @@ REGION_STYLE = {
     "rna": dict(color="black", label="RNA"),
 }
 
+FIELD_CMAP = "RdBu"
+"""Colour map of the best-view margin field: red where no view keeps every point (negative
+margin), blue where one does, white at 0; drawn pale so that what lies on it stands out."""
+FIELD_ALPHA = 0.55
+START_STYLE = dict(marker="o", mfc="#3CB371", mec="black", mew=1.4, ms=10, ls="")
+GOAL_STYLE = dict(marker="*", mfc="gold", mec="black", mew=1.0, ms=17, ls="")
+POINT_STYLE = dict(marker="o", mfc="yellow", mec="black", mew=0.6, ms=4.5, ls="")
+"""Start, goal and feature points: filled shapes with black edges, visible on the pale
+field, on the grey RNA and on the navy markers alike."""
 
-KNOWN_COLOURS = {"straight": "tab:gray", "straight line": "tab:gray", "rna_planner": "magenta",
-                 "ppo:ppo_random": "tab:purple", "ppo:ppo_random_no_rna": "tab:brown"}
-"""Colours of the policies every figure shows."""
-PATH_COLOURS = ("tab:cyan", "tab:olive", "tab:orange", "tab:green", "tab:red", "tab:blue", "gold", "teal",
-                "navy", "tab:pink")
+KNOWN_COLOURS = {"straight": "0.35", "straight line": "0.35", "rna_planner": "#009E73",
+                 "ppo_random": "#0072B2", "ppo_random_no_rna": "#D55E00", "shielded:ppo_random": "#56B4E9"}
+"""Colours of the policies every figure shows (the planners and the shipped policies)."""
+PATH_COLOURS = ("#CC79A7", "#E69F00", "black", "tab:olive", "tab:purple", "teal", "navy", "tab:brown",
+                "tab:pink", "tab:cyan")
 """Colours of other policies (none of them a known one's), picked by a hash of the label."""
+SAME_PATH_M = 0.01
+"""Two trajectories closer than this at every step are drawn as identical, m."""
 
 
 def policy_colour(label: str, taken: "set[str] | frozenset[str]" = frozenset()) -> str:
@@ -56,6 +67,33 @@ def _colours(labels) -> dict[str, str]:
     return out
 
 
+def path_styles(labels: Sequence[str]) -> dict[str, dict]:
+    """Line styles of overlapping paths, in drawing order: each one thinner than the one
+    drawn before it and on top of it, so a path hidden under another still shows as its
+    border; shielded policies dashed. ``matplotlib`` keyword arguments per label."""
+    colours = _colours(labels)
+    widths = np.linspace(4.2, 1.4, max(len(labels), 2))
+    return {label: dict(color=colours[label], lw=float(widths[k]), zorder=3 + 0.01 * k, solid_capstyle="round",
+                        ls=(0, (4, 2)) if label.startswith("shielded:") else "-")
+            for k, label in enumerate(labels)}
+
+
+def same_paths(paths: Mapping[str, Sequence[np.ndarray]]) -> dict[str, str]:
+    """{label: the earlier label whose trajectories it repeats}: every trajectory of the two
+    has the same length and lies within SAME_PATH_M of the other's at every step."""
+    def same(a: Sequence[np.ndarray], b: Sequence[np.ndarray]) -> bool:
+        return len(a) == len(b) > 0 and all(
+            x.shape == y.shape and float(np.max(np.hypot(*(x - y).T), initial=0.0)) < SAME_PATH_M for x, y in zip(a, b))
+    labels = list(paths)
+    out: dict[str, str] = {}
+    for k, label in enumerate(labels):
+        for earlier in labels[:k]:
+            if earlier not in out and same(paths[label], paths[earlier]):
+                out[label] = earlier
+                break
+    return out
+
+
 def view_limits(scenario: Scenario, pad: float = 0.2) -> tuple[float, float, float, float]:
     """(xmin, ymin, xmax, ymax), m: the workspace grown to show every marker (markers often
     stand just outside it) with ``pad`` around them."""
@@ -67,14 +105,17 @@ def view_limits(scenario: Scenario, pad: float = 0.2) -> tuple[float, float, flo
     return xmin, ymin, xmax, ymax
 
 
-def _frame(ax, scenario: Scenario) -> None:
-    """Axis limits (workspace and markers), equal aspect, the workspace drawn as a thin box."""
+def _frame(ax, scenario: Scenario, fontsize: float | None = None) -> None:
+    """Axis limits (workspace and markers), equal aspect, the workspace drawn as a thin box,
+    axis labels with units."""
     xmin, ymin, xmax, ymax = view_limits(scenario)
     ax.set_xlim(xmin, xmax)
     ax.set_ylim(ymin, ymax)
     ax.set_aspect("equal")
     wx0, wy0, wx1, wy1 = scenario.workspace
     ax.plot([wx0, wx1, wx1, wx0, wx0], [wy0, wy0, wy1, wy1, wy0], color="0.3", lw=0.8, ls=":")
+    ax.set_xlabel("x (m)", fontsize=fontsize)
+    ax.set_ylabel("y (m)", fontsize=fontsize)
 
 
 def _rings(geom: shapely.Geometry):
@@ -86,83 +127,105 @@ def _rings(geom: shapely.Geometry):
 
 
 def draw_scene(ax, scenario: Scenario) -> None:
-    """Markers (top view, thick blue segments with their feature points), start, goal."""
+    """Markers (top view, thick navy segments with their feature points), obstacles, start
+    and goal (:data:`START_STYLE`, :data:`GOAL_STYLE`), on top of everything else."""
     for k, marker in enumerate(scenario.markers):
         corners = marker.corners()
-        ax.plot(corners[[0, 1, 2, 3, 0], 0], corners[[0, 1, 2, 3, 0], 1], color="navy", lw=3,
+        ax.plot(corners[[0, 1, 2, 3, 0], 0], corners[[0, 1, 2, 3, 0], 1], color="navy", lw=3, zorder=5,
                 solid_capstyle="butt", label="markers" if k == 0 else None)
     pts = scenario.feature_points()
-    ax.plot(pts[:, 0], pts[:, 1], "o", color="red", ms=3, label="feature points")
+    ax.plot(pts[:, 0], pts[:, 1], **POINT_STYLE, zorder=6, label="feature points")
     for obstacle in scenario.obstacles:
         fp = obstacle.footprint()
-        ax.fill(fp[:, 0], fp[:, 1], color="0.4", alpha=0.8)
-    ax.plot(*scenario.start[:2], marker="*", color="green", ms=14, ls="", label="start")
-    ax.plot(*scenario.goal, marker="*", color="crimson", ms=14, ls="", label="goal")
+        ax.fill(fp[:, 0], fp[:, 1], color="0.4", alpha=0.8, zorder=4)
+    ax.plot(*scenario.start[:2], **START_STYLE, zorder=7, label="start")
+    ax.plot(*scenario.goal, **GOAL_STYLE, zorder=7, label="goal")
+
+
+def _draw_paths(ax, paths: Mapping[str, Sequence[np.ndarray]], styles: Mapping[str, dict],
+                names: Mapping[str, str]) -> dict[str, str]:
+    """Each label's trajectories in its style, the legend entry once; returns same_paths."""
+    repeats = same_paths(paths)
+    for label, parts in paths.items():
+        name = names.get(label, label)
+        if label in repeats:
+            name += f" (same path as {names.get(repeats[label], repeats[label])})"
+        for k, xy in enumerate(parts):
+            ax.plot(xy[:, 0], xy[:, 1], **styles[label], label=name if k == 0 else None)
+    return repeats
 
 
 def rna_map(scenario: Scenario, exact: RNARegion, analytic: RNARegion | None, path: Path,
-            paths: dict[str, np.ndarray] | None = None) -> Path:
-    """Write the top-view map: margin field (colour), exact regions (filled), analytic
-    outlines (dashed), markers, start, goal and optional trajectories {label: (K, 2)}."""
-    fig, ax = plt.subplots(figsize=(7.5, 8.0), dpi=110)
+            paths: Mapping[str, Sequence[np.ndarray]] | None = None, title: str | None = None,
+            regions: Sequence[str] = ("rnh", "rnv", "rna"), names: Mapping[str, str] | None = None) -> Path:
+    """Write the top-view map: margin field (colour), exact regions (solid), analytic
+    outlines (dashed), markers, start, goal and optional trajectories {label: [(K, 2) world
+    xy, m, ...]} in :func:`path_styles` (legend text ``names[label]``, default the label)."""
+    paths = dict(paths or {})
+    fig, ax = plt.subplots(figsize=(7.5, 8.4), dpi=110)
     if exact.margin_grid is not None:
         xs, ys, value = exact.margin_grid
         limit = max(float(np.abs(value).max()), 1.0)
-        mesh = ax.pcolormesh(xs, ys, value, cmap="RdYlGn", shading="auto",
+        mesh = ax.pcolormesh(xs, ys, value, cmap=FIELD_CMAP, shading="auto", alpha=FIELD_ALPHA, zorder=0,
                              norm=TwoSlopeNorm(vcenter=0.0, vmin=-limit, vmax=limit))
-        fig.colorbar(mesh, ax=ax, shrink=0.7, label="best-view smallest margin (px)")
-    for name in ("rnh", "rnv", "rna"):
+        fig.colorbar(mesh, ax=ax, shrink=0.7, label="best-view smallest margin (px; < 0: a point out of view)")
+    for name in regions:
         style = REGION_STYLE[name]
         for k, ring in enumerate(_rings(getattr(exact, name))):
-            ax.plot(ring[:, 0], ring[:, 1], color=style["color"], lw=1.8,
+            ax.plot(ring[:, 0], ring[:, 1], color=style["color"], lw=1.8, zorder=2,
                     label=f"exact {style['label']}" if k == 0 else None)
         if analytic is not None:
             for k, ring in enumerate(_rings(getattr(analytic, name))):
-                ax.plot(ring[:, 0], ring[:, 1], color=style["color"], lw=1.3, ls="--",
+                ax.plot(ring[:, 0], ring[:, 1], color=style["color"], lw=1.3, ls="--", zorder=2,
                         label=f"analytic {style['label']}" if k == 0 else None)
-    colours = _colours(paths or {})
-    for label, xy in (paths or {}).items():
-        ax.plot(xy[:, 0], xy[:, 1], lw=2, color=colours[label], label=label)
+    _draw_paths(ax, paths, path_styles(list(paths)), names or {})
     draw_scene(ax, scenario)
     _frame(ax, scenario)
-    ax.set_xlabel("x (m)")
-    ax.set_ylabel("y (m)")
-    ax.set_title(f"{scenario.name}: RNA on the plane z = {scenario.camera.mount_height:g} m")
-    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.08), ncol=4, fontsize=7, frameon=False)
+    kinds = " and ".join(style["label"] for style in (REGION_STYLE[n] for n in regions))
+    ax.set_title(title or f"{scenario.name}: exact (solid) and analytic (dashed) {kinds}\n"
+                          f"on the plane z = {scenario.camera.mount_height:g} m (optical centre height)", fontsize=10)
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.08), ncol=3, fontsize=7, frameon=False)
     fig.tight_layout()
     return save_figure(fig, path)
 
 
-def layouts_figure(panels: Sequence[tuple[Scenario, RNARegion, Mapping[str, np.ndarray]]], path: Path,
-                   title: str = "", columns: int = 3) -> Path:
+def layouts_figure(panels: Sequence[tuple[Scenario, RNARegion, Mapping[str, np.ndarray], str]], path: Path,
+                   title: str = "", columns: int = 3, names: Mapping[str, str] | None = None) -> Path:
     """Small multiples, one panel per layout: its RNA (grey), markers, start, goal and each
-    policy's trajectory {label: (K, 2) world xy, m}, one colour per label across panels."""
+    policy's trajectory {label: (K, 2) world xy, m} in :func:`path_styles` (the same style
+    per label across panels), under the panel's own title (its seed). A panel where two
+    policies drove the same path says so."""
     if not panels:
-        raise ValueError("panels: expected at least one (scenario, region, paths) panel")
-    labels = list(dict.fromkeys(label for _, _, paths in panels for label in paths))
-    colours = _colours(labels)
+        raise ValueError("panels: expected at least one (scenario, region, paths, title) panel")
+    names = names or {}
+    labels = list(dict.fromkeys(label for _, _, paths, _ in panels for label in paths))
+    styles = path_styles(labels)
     rows = -(-len(panels) // columns)
-    fig, axes = plt.subplots(rows, columns, figsize=(3.6 * columns, 3.6 * rows + 0.8), dpi=100, squeeze=False)
+    fig, axes = plt.subplots(rows, columns, figsize=(3.9 * columns, 4.1 * rows + 1.2), dpi=100, squeeze=False,
+                             layout="constrained")
     for ax in axes.flat[len(panels):]:
         ax.set_visible(False)
-    for ax, (scenario, region, paths) in zip(axes.flat, panels):
+    for ax, (scenario, region, paths, subtitle) in zip(axes.flat, panels):
         for ring in _rings(region.rna):
-            ax.fill(ring[:, 0], ring[:, 1], color="0.75", lw=0)
-        draw_scene(ax, scenario)
+            ax.fill(ring[:, 0], ring[:, 1], color="0.78", lw=0, zorder=1)
+        repeats = same_paths({label: [xy] for label, xy in paths.items()})
         for label, xy in paths.items():
-            ax.plot(xy[:, 0], xy[:, 1], lw=1.6, color=colours[label])
-        _frame(ax, scenario)
-        ax.set_title(scenario.name, fontsize=8)
+            ax.plot(xy[:, 0], xy[:, 1], **styles[label])
+        draw_scene(ax, scenario)
+        _frame(ax, scenario, fontsize=8)
+        ax.set_title(subtitle, fontsize=8)
         ax.tick_params(labelsize=7)
-    handles = [plt.Line2D([], [], color=colours[label], lw=2) for label in labels]
-    handles += [plt.Rectangle((0, 0), 1, 1, color="0.75"),
-                plt.Line2D([], [], marker="*", color="green", ms=10, ls=""),
-                plt.Line2D([], [], marker="*", color="crimson", ms=10, ls="")]
-    fig.legend(handles, labels + ["RNA", "start", "goal"], loc="lower center", ncol=len(handles), fontsize=8,
-               frameon=False)
+        if repeats:
+            ax.text(0.02, 0.02, "\n".join(f"same path: {a} = {b}" for a, b in repeats.items()),
+                    transform=ax.transAxes, fontsize=6, va="bottom",
+                    bbox=dict(boxstyle="round,pad=0.2", fc="white", ec="0.6", alpha=0.85), zorder=8)
+    handles = [plt.Line2D([], [], **{k: v for k, v in styles[label].items() if k != "zorder"}) for label in labels]
+    handles += [plt.Rectangle((0, 0), 1, 1, color="0.78"), plt.Line2D([], [], **START_STYLE),
+                plt.Line2D([], [], **GOAL_STYLE), plt.Line2D([], [], **POINT_STYLE)]
+    texts = [names.get(label, label) for label in labels] + ["RNA", "start", "goal", "feature points"]
+    fig.legend(handles, texts, loc="outside lower center", ncol=min(len(handles), 4), fontsize=8, frameon=False)
     if title:
         fig.suptitle(title, fontsize=10)
-    fig.tight_layout(rect=(0, 0.05, 1, 1))
     return save_figure(fig, path)
 
 

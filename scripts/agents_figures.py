@@ -41,19 +41,19 @@ def main() -> None:
     p.add_argument("--out", type=Path, required=True)
     p.add_argument("--lagrangian", default="ppo_lagrangian", help="run name of the PPO-Lagrangian run")
     args = p.parse_args()
-    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(12, 4.2))
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(12, 5.2))
     for run in sorted(d for d in args.runs.iterdir() if (d / "eval" / "evaluations.npz").is_file()):
         ev = read_eval_log(run / "eval" / "evaluations.npz")
         if ev is None or "successes" not in ev:
             continue
         ax1.plot(ev["timesteps"], np.mean(ev["successes"], axis=1), marker="o", ms=3, label=run.name,
-                 color=policy_colour(f"ppo:{run.name}"))
+                 color=policy_colour(run.name))
     ax1.set_xlabel("env steps")
     ax1.set_ylabel("validation success (20 episodes, PyBullet)")
     ax1.set_ylim(-0.02, 1.02)
     ax1.grid(alpha=0.3)
-    ax1.legend(fontsize=8)
-    ax1.set_title("validation success during training (seeds 20000-20019)")
+    ax1.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=3, frameon=False)
+    ax1.set_title("validation success during training (seeds 20000-20019)", fontsize=10)
     lag = args.runs / args.lagrangian
     s, lam = _scalars(lag, "lagrangian/lambda")
     s2, cost = _scalars(lag, "lagrangian/episode_cost")
@@ -69,9 +69,12 @@ def main() -> None:
         tw.set_ylabel("Lagrange multiplier", color="tab:blue")
         h1, l1 = ax2.get_legend_handles_labels()
         h2, l2 = tw.get_legend_handles_labels()
-        ax2.legend(h1 + h2, l1 + l2, fontsize=8, loc="upper right")
-        ax2.set_title(f"PPO-Lagrangian ({lag.name}): multiplier and cost")
+        ax2.legend(h1 + h2, l1 + l2, fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=3,
+                   frameon=False)
+        ax2.set_title(f"PPO-Lagrangian ({lag.name}): multiplier and cost", fontsize=10)
         ax2.grid(alpha=0.3)
+    fig.suptitle("Training of the agents of docs/agents.md: validation success of every run (left) and "
+                 "PPO-Lagrangian's multiplier and episode cost (right)", fontsize=10)
     fig.tight_layout()
     save_figure(fig, args.out)
     print(f"wrote {args.out}")

@@ -1,3 +1,4 @@
+display_name: PPO, RNA channel        # how tables and figures name it (fovgym eval, fovgym demo)
 env:
   id: fovgym/FovNavRandom-v0
   scenario: random

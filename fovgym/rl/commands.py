@@ -213,12 +213,14 @@ def add_ship_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--which", default="best", help="the run's model: final, best, latest or step:N")
     parser.add_argument("--out", type=Path, default=SHIPPED, help="folder (default: the package's policies/)")
     parser.add_argument("--notes", default="", help="free text stored with the policy")
+    parser.add_argument("--display-name", default=None,
+                        help="how tables and figures name the policy, e.g. 'PPO, RNA channel' (default: NAME)")
 
 
 def run_ship(args: argparse.Namespace, prog: str = "fovgym"):
     from fovgym.rl.ship import ship
 
-    info = ship(args.run_dir, args.name, args.which, args.out, args.notes)
+    info = ship(args.run_dir, args.name, args.which, args.out, args.notes, args.display_name)
     print(f"shipped {args.out / args.name}.zip ({info['trained']['num_timesteps']} steps, {args.which})")
     return info
 

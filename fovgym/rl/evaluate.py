@@ -9,9 +9,10 @@ A policy is named by a spec:
 - a PPO run directory (its ``final_model.zip`` + ``vecnormalize.pkl``, or its newest
   complete checkpoint, and its ``config.yaml``) or a model zip (stats and env config found
   next to it, see :func:`fovgym.rl.policy.find_policy_files`);
-- ``shipped`` (or ``shipped:<name>``): a policy shipped in ``fovgym/policies/``;
+- ``shipped`` (or ``shipped:<name>``): a policy shipped in ``fovgym/policies/``, labelled
+  ``<name>`` and shown with the display name of its YAML (``PPO, RNA channel (ppo_random)``);
 - ``shielded:<spec>``: any of these with the RNA shield between it and the env
-  (:mod:`fovgym.rl.shielded`);
+  (:mod:`fovgym.rl.shielded`), labelled ``shielded:<label>``;
 - any of these prefixed with ``label=`` to name the policy in the tables.
 
 Every policy runs one episode per (scenario, seed). A PPO policy gets an env with its
@@ -55,7 +56,8 @@ from fovgym.errors import ConfigError
 from fovgym.planners import PLANNERS, RNAPlanner
 from fovgym.rl.episode import Episode, reference_lengths, run_episode
 from fovgym.rl.result_figures import layouts_trajectory_figure, margins_figure, trajectory_figure
-from fovgym.rl.policy import SHIPPED, Policy, PPOPolicy, PolicyFiles, find_policy_files, is_rllib_run, shipped_policies
+from fovgym.rl.policy import (SHIPPED, Policy, PPOPolicy, PolicyFiles, find_policy_files, is_rllib_run,
+                              shipped_display_name, shipped_policies)
 from fovgym.rl.summary import summarise, write_outputs
 from fovgym.video import write_gif
 
@@ -73,6 +75,7 @@ class PolicySpec:
     env_id: str | None = None                    # None: the evaluation's env id
     observation: dict | None = None              # observation config the policy needs
     build: Callable[[gym.Env], Policy] | None = None
+    display_name: str | None = None              # shown in tables and figures with the label
 
 
 def _planner_spec(label: str, name: str, planner_kwargs: Mapping[str, Any]) -> PolicySpec:
@@ -110,7 +113,10 @@ def parse_policy(text: str, planner_kwargs: Mapping[str, Any] | None = None) -> 
         label, spec = "", text
     if spec.startswith("shielded:"):            # the RNA shield around any spec (fovgym.rl.shielded)
         from fovgym.rl.shielded import SHIELD_PREFIX, shielded_spec
-        return shielded_spec(label, spec, parse_policy(spec[len(SHIELD_PREFIX):], planner_kwargs))
+        inner = parse_policy(spec[len(SHIELD_PREFIX):], planner_kwargs)
+        shielded = shielded_spec(label, spec, inner)
+        shielded.display_name = f"{inner.display_name}, shielded" if inner.display_name else None
+        return shielded
     if spec in PLANNERS:
         return _planner_spec(label or spec, spec, planner_kwargs or {})
     if spec == "shipped" or spec.startswith("shipped:"):
@@ -118,7 +124,9 @@ def parse_policy(text: str, planner_kwargs: Mapping[str, Any] | None = None) -> 
         name = spec.partition(":")[2] or (names[0] if names else "")
         if name not in names:
             raise FileNotFoundError(f"{spec}: no such shipped policy in {SHIPPED} (have: {names or 'none'})")
-        return _ppo_spec(label or f"ppo:{name}", spec, find_policy_files(SHIPPED / f"{name}.zip"))
+        found = _ppo_spec(label or name, spec, find_policy_files(SHIPPED / f"{name}.zip"))
+        found.display_name = shipped_display_name(name)
+        return found
     path = Path(spec)
     if path.exists() and is_rllib_run(path):
         return _rllib_spec(label or f"rllib:{path.name}", spec, path)
@@ -168,6 +176,7 @@ def evaluate(policies: Sequence[str | PolicySpec], scenarios: Sequence[str] = ("
     out = Path(out)
     specs = [p if isinstance(p, PolicySpec) else parse_policy(p, planner_kwargs) for p in policies]
     labels = [s.label for s in specs]
+    names = {s.label: s.display_name for s in specs if s.display_name}
     if len(set(labels)) != len(labels):
         raise ConfigError("policies", "", f"policy labels must be unique, got {labels}; name them "
                             "with label=spec")
@@ -211,17 +220,16 @@ def evaluate(policies: Sequence[str | PolicySpec], scenarios: Sequence[str] = ("
             episodes.extend(scenario_eps)
             if figures and scenario == RANDOM_SCENARIO:
                 outputs["trajectories_random"] = layouts_trajectory_figure(
-                    ref_env, scenario_eps, seeds, out / "trajectories_random.png")
+                    ref_env, scenario_eps, seeds, out / "trajectories_random.png", names)
             elif figures:
                 sc = ref_env.unwrapped.scenario
                 name = sc.name
                 outputs[f"trajectories_{name}"] = trajectory_figure(sc, scenario_eps, out / f"trajectories_{name}.png",
-                                                                    resolution)
+                                                                    resolution, names)
                 outputs[f"margins_{name}"] = margins_figure(scenario_eps, out / f"margins_{name}.png",
-                                                            sc.camera.width, sc.camera.height,
-                                                            title=f"{name}: pixel margins over time")
-    rows = summarise(episodes)
-    meta = {"policies": [{"label": s.label, "spec": s.spec} for s in specs], "scenarios": list(scenarios),
+                                                            sc.camera.width, sc.camera.height, names)
+    rows = summarise(episodes, names)
+    meta = {"policies": [{"label": s.label, "spec": s.spec, "display_name": s.display_name} for s in specs], "scenarios": list(scenarios),
             "seeds": list(seeds), "env_id": env_id, "env_config": base,
             "wall_time_s": round(time.perf_counter() - t0, 2)}
     outputs.update(write_outputs(out, rows, episodes, meta))

@@ -140,6 +140,14 @@ def is_rllib_run(path: "str | Path") -> bool:
         return False
 
 
+def shipped_display_name(name: str) -> str | None:
+    """The ``display_name`` of shipped policy ``name`` (its ``<name>.yaml``), None without one."""
+    path = SHIPPED / f"{name}.yaml"
+    data = yaml.safe_load(path.read_text()) if path.is_file() else None
+    value = data.get("display_name") if isinstance(data, dict) else None
+    return str(value) if value else None
+
+
 def shipped_policies() -> list[str]:
     """Names of the policies in ``fovgym/policies/`` (``<name>.zip``)."""
     return sorted(p.stem for p in SHIPPED.glob("*.zip")) if SHIPPED.is_dir() else []

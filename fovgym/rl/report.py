@@ -27,14 +27,11 @@ import numpy as np
 from fovgym.atomic_files import write_json_atomic, write_text_atomic
 from fovgym.rl import intervals
 from fovgym.rl.study import StudyConfig, read_baseline, read_study_dir, read_trial, study_status
+from fovgym.rl.summary import HEADINGS
 
-METRICS: dict[str, str] = {
-    "success_rate": "success",
-    "success_in_view_rate": "success, all in view",
-    "in_view_fraction": "steps all in view",
-    "spl": "SPL",
-}
-"""Reported metrics (summary-row keys) and their table headings; all in [0, 1]."""
+METRICS: dict[str, str] = {key: HEADINGS[key] for key in ("success_rate", "success_in_view_rate", "in_view_fraction",
+                                                           "spl")}
+"""Reported metrics (summary-row keys) and their table headings (the evaluation's); all in [0, 1]."""
 ALL_SETS = "all sets"
 
 
@@ -182,20 +179,21 @@ def profile_figure(data: Mapping[str, Any], path: Path, taus: np.ndarray | None 
                 continue
             n = entry["runs"]
             m = np.array(entry["sets"][ALL_SETS][metric]["scores"]).reshape(n, -1)
-            colour = policy_colour(f"ppo:{variant}")
+            colour = policy_colour(variant)
             ax.plot(taus, intervals.performance_profile(m, taus), color=colour, label=f"{variant} ({n} runs)")
             low, high = intervals.performance_profile_band(m, taus, data["confidence"], min(data["resamples"], 500))
             ax.fill_between(taus, low, high, color=colour, alpha=0.2, linewidth=0)
         for planner, per_set in data["baselines"].items():
             m = np.array([[per_set[s][metric] for s in per_set]])
             ax.plot(taus, intervals.performance_profile(m, taus), "--", color=policy_colour(planner), label=planner)
-        ax.set_xlabel(f"{label} threshold")
+        ax.set_xlabel(f"{label} threshold (fraction)")
         ax.set_title(label)
         ax.grid(alpha=0.3)
     np.atleast_1d(axes)[0].set_ylabel("fraction of run-set scores > threshold")
-    np.atleast_1d(axes)[-1].legend(fontsize=7, loc="best")
+    handles, labels = np.atleast_1d(axes)[0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", ncol=len(labels), fontsize=7, frameon=False)
     fig.suptitle(f"{data['study']}: performance profiles over {', '.join(data['sets'])}", fontsize=9)
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0.08, 1, 1))
     return save_figure(fig, path)
 
 

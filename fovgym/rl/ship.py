@@ -45,8 +45,10 @@ def _pick(run_dir: Path, which: str) -> tuple[Path, Path]:
     return found.model, found.stats
 
 
-def ship(run_dir: Path, name: str, which: str = "best", out: Path = SHIPPED, notes: str = "") -> dict[str, Any]:
-    """Copy the chosen model of ``run_dir`` into ``out`` as ``name``; returns the provenance."""
+def ship(run_dir: Path, name: str, which: str = "best", out: Path = SHIPPED, notes: str = "",
+         display_name: str | None = None) -> dict[str, Any]:
+    """Copy the chosen model of ``run_dir`` into ``out`` as ``name``; returns the provenance.
+    ``display_name`` (e.g. ``PPO, RNA channel``) names it in tables and figures."""
     from stable_baselines3 import PPO
     model_path, stats_path = _pick(run_dir, which)
     for path in (model_path, stats_path):
@@ -59,6 +61,7 @@ def ship(run_dir: Path, name: str, which: str = "best", out: Path = SHIPPED, not
     summary_path = run_dir / "summary.json"
     summary = json.loads(summary_path.read_text()) if summary_path.is_file() else {}
     provenance = {
+        **({"display_name": display_name} if display_name else {}),
         "env": config["env"],
         "trained": {"run_dir": str(run_dir), "model": which, "num_timesteps": int(model.num_timesteps),
                     "seed": config.get("seed"), "n_envs": config.get("n_envs"),

@@ -19,8 +19,18 @@ import numpy as np
 from fovgym.atomic_files import write_json_atomic, write_text_atomic
 from fovgym.rl.episode import Episode
 
-SUMMARY_COLUMNS = ("policy", "episodes", "success_rate", "success_in_view_rate", "collision_rate",
-                   "mean_path_length_m", "spl", "in_view_fraction", "min_margin_px", "behind_camera_steps", "mean_cost", "mean_time_to_goal_s", "mean_return")
+SUMMARY_COLUMNS = ("policy", "display_name", "episodes", "success_rate", "success_in_view_rate", "collision_rate",
+                   "mean_path_length_m", "spl", "in_view_fraction", "min_margin_px", "behind_camera_steps", "mean_cost",
+                   "mean_time_to_goal_s", "mean_return")
+"""The keys of a summary row (``summary.csv``'s columns, ``summary.json``'s rows)."""
+HEADINGS: dict[str, str] = {
+    "policy": "policy", "episodes": "episodes", "success_rate": "success",
+    "success_in_view_rate": "success, all in view", "collision_rate": "collision", "mean_path_length_m": "path m",
+    "spl": "SPL", "in_view_fraction": "steps all in view", "min_margin_px": "min margin px", "mean_cost": "cost/ep",
+    "mean_time_to_goal_s": "time to goal s", "mean_return": "return",
+}
+"""The heading of each summary-row key in every table: the command line's, ``summary.md``,
+the study report's and the docs' (``summary.json`` carries it as ``columns``)."""
 
 
 def _mean(values: Sequence[float]) -> float:
@@ -28,15 +38,16 @@ def _mean(values: Sequence[float]) -> float:
     return float(np.mean(vals)) if vals else float("nan")
 
 
-def summarise(episodes: Sequence[Episode]) -> list[dict[str, Any]]:
-    """One row per policy (in the order first seen), see :data:`SUMMARY_COLUMNS`."""
+def summarise(episodes: Sequence[Episode], display_names: Mapping[str, str] | None = None) -> list[dict[str, Any]]:
+    """One row per policy (in the order first seen), see :data:`SUMMARY_COLUMNS`;
+    ``display_names`` {policy label: name shown in tables and figures} (default: the label)."""
     rows = []
     for label in dict.fromkeys(e.policy for e in episodes):
         eps = [e for e in episodes if e.policy == label]
         total_steps = sum(e.steps for e in eps)
         in_view = sum(e.in_view_fraction * e.steps for e in eps if e.steps) / total_steps if total_steps else math.nan
         rows.append({
-            "policy": label, "episodes": len(eps),
+            "policy": label, "display_name": (display_names or {}).get(label, label), "episodes": len(eps),
             "success_rate": _mean([float(e.success) for e in eps]),
             "success_in_view_rate": _mean([float(e.success and e.cost == 0) for e in eps]),
             "collision_rate": _mean([float(e.collision) for e in eps]),
@@ -64,16 +75,22 @@ def margin_cell(row: Mapping[str, Any]) -> str:
     return text
 
 
+def policy_cell(label: str, display_name: str | None = None) -> str:
+    """How a policy is named in tables and figures: ``display name (label)``, or the label
+    alone when it has no display name of its own (the planners)."""
+    return label if not display_name or display_name == label else f"{display_name} ({label})"
+
+
 def markdown_table(rows: Sequence[Mapping[str, Any]]) -> str:
-    """The summary as a Markdown table."""
-    head = ("| policy | episodes | success | success, all in view | collision | path m | SPL | all in view | min margin px "
-            "| cost/ep | time to goal s | return |")
-    lines = [head, "|" + "---|" * 12]
+    """The summary as a Markdown table (headings :data:`HEADINGS`)."""
+    head = "| " + " | ".join(HEADINGS.values()) + " |"
+    lines = [head, "|" + "---|" * len(HEADINGS)]
     for r in rows:
         def f(key: str, fmt: str) -> str:
             value = r[key]
             return "n/a" if isinstance(value, float) and not math.isfinite(value) else format(value, fmt)
-        lines.append(f"| {r['policy']} | {r['episodes']} | {f('success_rate', '.0%')} "
+        name = policy_cell(r["policy"], r.get("display_name"))
+        lines.append(f"| {name} | {r['episodes']} | {f('success_rate', '.0%')} "
                      f"| {f('success_in_view_rate', '.0%')} "
                      f"| {f('collision_rate', '.0%')} "
                      f"| {f('mean_path_length_m', '.2f')} | {f('spl', '.2f')} | {f('in_view_fraction', '.1%')} "
@@ -91,7 +108,8 @@ def write_outputs(out: Path, rows: Sequence[Mapping[str, Any]], episodes: Sequen
     writer.writerows(rows)
     paths = {"csv": out / "summary.csv", "json": out / "summary.json", "md": out / "summary.md"}
     write_text_atomic(paths["csv"], buffer.getvalue())
-    payload = {"meta": dict(meta), "summary": list(rows), "episodes": [e.record() for e in episodes]}
+    payload = {"meta": dict(meta), "columns": HEADINGS, "summary": list(rows),
+               "episodes": [e.record() for e in episodes]}
     write_json_atomic(paths["json"], payload)
     write_text_atomic(paths["md"], markdown_table(rows))
     return paths

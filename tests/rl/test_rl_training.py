@@ -201,7 +201,7 @@ def test_shipped_policy_on_random_layouts_with_the_layout_figure(tmp_path):
                                out=tmp_path, env_id="fovgym/FovNavRandom-v0",
                                env_config={"layout": {"pool_size": 4}}, verbose=False)
     ppo, straight = result.rows
-    assert ppo["policy"] == "ppo:ppo_random" and ppo["episodes"] == 8
+    assert ppo["policy"] == "ppo_random" and ppo["display_name"] == "PPO, RNA channel" and ppo["episodes"] == 8
     assert ppo["success_rate"] >= 0.75 and ppo["in_view_fraction"] > straight["in_view_fraction"]
     assert (tmp_path / "trajectories_random.png").stat().st_size > 20_000
 
