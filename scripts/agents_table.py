@@ -1,5 +1,5 @@
 """The agents table of docs/agents.md from ``fovgym eval`` outputs (summary.json of each
-evaluation folder): success, success with all in view, steps in view, smallest margin,
+evaluation folder): success, success with all in view, steps all in view, smallest margin,
 steps out of view (all episodes), cost per episode, SPL, time to goal, per policy.
 
     python scripts/agents_table.py EVAL_DIR [EVAL_DIR ...] --out docs/agents_table.md
@@ -13,7 +13,7 @@ import math
 from pathlib import Path
 
 from fovgym.atomic_files import write_text_atomic
-from fovgym.rl.summary import margin_cell
+from fovgym.rl.summary import HEADINGS, margin_cell, policy_cell
 
 
 def table(rows: list[dict]) -> str:
@@ -21,10 +21,13 @@ def table(rows: list[dict]) -> str:
     def f(r: dict, key: str, fmt: str) -> str:
         v = r.get(key, float("nan"))
         return "n/a" if v is None or (isinstance(v, float) and not math.isfinite(v)) else format(v, fmt)
-    lines = ["| policy | success | success, all in view | steps in view | steps out of view | min margin px "
-             "| cost/ep | SPL | time to goal s |", "|---|---|---|---|---|---|---|---|---|"]
+    h = HEADINGS
+    lines = [f"| policy | {h['success_rate']} | {h['success_in_view_rate']} | {h['in_view_fraction']} | steps out of view "
+             f"| {h['min_margin_px']} | {h['mean_cost']} | {h['spl']} | {h['mean_time_to_goal_s']} |",
+             "|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
-        lines.append(f"| {r['policy']} | {f(r, 'success_rate', '.0%')} | {f(r, 'success_in_view_rate', '.0%')} "
+        lines.append(f"| {policy_cell(r['policy'], r.get('display_name'))} | {f(r, 'success_rate', '.0%')} "
+                     f"| {f(r, 'success_in_view_rate', '.0%')} "
                      f"| {f(r, 'in_view_fraction', '.1%')} | {round(r['mean_cost'] * r['episodes'])} | {margin_cell(r)} | {f(r, 'mean_cost', '.2f')} "
                      f"| {f(r, 'spl', '.2f')} | {f(r, 'mean_time_to_goal_s', '.1f')} |")
     return "\n".join(lines) + "\n"

@@ -9,7 +9,7 @@
 # near marker 2. As in the paper's Fig. 8(b), the straight path from start to goal
 # enters RNH first (about 2.2 m along the line) and RNV later (about 3.0 m), and a
 # path around RNA inside the workspace exists (`fovgym rna --scenario paper_sim`
-# prints the numbers; tests/test_scenarios_shipped.py checks all three facts).
+# prints the numbers; tests/geometry/test_scenarios_shipped.py checks all three facts).
 name: paper_sim
 description: "Paper Sec. IV, second simulation: two markers, straight path crosses RNH then RNV"
 camera:

@@ -79,7 +79,7 @@ def layouts_trajectory_figure(env: gym.Env, episodes: Sequence[Episode], seeds: 
         kinds.append(f"{len(chosen) - n_cross} where it stays clear of RNA (too few crossing seeds)")
     labels = dict.fromkeys(label for _, _, paths, _ in panels for label in paths)
     return layouts_figure(panels, path, names={label: _name(label, names) for label in labels},
-                          title=f"Trajectories on {len(chosen)} random layouts of seeds {seed_text(seeds)}:\n"
+                          title=f"Trajectories on {len(chosen)} of the random layouts of seeds {seed_text(seeds)}:\n"
                                 f"{' and '.join(kinds)}")
 
 

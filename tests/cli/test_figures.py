@@ -139,7 +139,7 @@ def test_random_layout_figure_titles_match_their_panels(tmp_path, drawn):
     crossing = sum("straight line crosses RNA" in t for t in titles)
     clear = sum("straight line stays clear of RNA" in t for t in titles)
     assert crossing + clear == 6
-    assert f"Trajectories on 6 random layouts of seeds 10000-10007" in fig.suptitle
+    assert "Trajectories on 6 of the random layouts of seeds 10000-10007" in fig.suptitle
     if crossing:
         assert f"{crossing} whose straight start-goal line crosses RNA" in fig.suptitle
     if clear:
