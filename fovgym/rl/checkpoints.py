@@ -22,7 +22,6 @@ import numpy as np
 from fovgym.atomic_files import write_bytes_atomic
 from fovgym.rl.runs import (checkpoint_folder, checkpoint_stem, manifest_path, read_manifest, read_manifests,
                             write_manifest)
-from fovgym.rl.runs import CHECKPOINTS, CONFIG_FILE  # noqa: F401  (fovgym.rl.result_figures imports them from here)
 
 MODEL_FILE = "final_model.zip"
 STATS_FILE = "vecnormalize.pkl"

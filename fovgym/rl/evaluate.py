@@ -2,7 +2,9 @@
 runs/ppo/<run>`` (or ``python agents/evaluate.py ...``).
 
 A policy is named by a spec (:mod:`fovgym.rl.policy_specs`: planners, SB3 and RLlib runs,
-shipped policies, ``shielded:<spec>``, each optionally ``label=spec``).
+shipped policies, ``shielded:<spec>``, each optionally ``label=spec``). A shipped policy is
+labelled ``<name>`` and shown with the display name of its YAML (``PPO, RNA channel
+(ppo_random)``); a shielded one ``shielded:<label>``.
 
 Every policy runs one episode per (scenario, seed). A PPO policy gets an env with its
 training env id (``FovNav-v0`` for a fixed scenario when it was trained on
@@ -28,6 +30,7 @@ top-down map, first seed).
 
 from __future__ import annotations
 
+import contextlib
 import json
 import sys
 import time
@@ -38,6 +41,7 @@ from typing import Any, Mapping, Sequence
 import gymnasium as gym
 
 import fovgym  # noqa: F401  (registers the envs)
+from fovgym import progress
 from fovgym.envs import FOVNAV_ID, FOVNAV_RANDOM_ID
 from fovgym.errors import ConfigError
 from fovgym.planners import RNAPlanner
@@ -90,6 +94,7 @@ def evaluate(policies: Sequence[str | PolicySpec], scenarios: Sequence[str] = ("
     out = Path(out)
     specs = [p if isinstance(p, PolicySpec) else parse_policy(p, planner_kwargs) for p in policies]
     labels = [s.label for s in specs]
+    names = {s.label: s.display_name for s in specs if s.display_name}
     if len(set(labels)) != len(labels):
         raise ConfigError("policies", "", f"policy labels must be unique, got {labels}; name them "
                             "with label=spec")
@@ -97,7 +102,12 @@ def evaluate(policies: Sequence[str | PolicySpec], scenarios: Sequence[str] = ("
     envs: dict[str, gym.Env] = {}
     episodes: list[Episode] = []
     outputs: dict[str, Path] = {}
-    try:
+    with contextlib.ExitStack() as stack:
+        stack.callback(lambda: [env.close() for env in envs.values()])
+        bar = stack.enter_context(progress.task(
+            f"evaluating {len(specs)} policies, {len(scenarios) * len(seeds)} episodes each",
+            total=len(scenarios) * len(seeds) * len(specs), unit="episodes", show=verbose))
+
         def env_for(spec: PolicySpec, scenario: str) -> gym.Env:
             config = dict(base)
             if spec.observation is not None:
@@ -118,6 +128,7 @@ def evaluate(policies: Sequence[str | PolicySpec], scenarios: Sequence[str] = ("
                 for i, seed in enumerate(seeds):
                     frames = [] if gif and i == 0 else None
                     ep = run_episode(env, policy, seed, spec.label, scenario, refs[seed], frames)
+                    bar.advance()
                     scenario_eps.append(ep)
                     if frames:
                         name = f"camera_{_file_part(scenario)}_{_file_part(spec.label)}"
@@ -127,20 +138,16 @@ def evaluate(policies: Sequence[str | PolicySpec], scenarios: Sequence[str] = ("
             episodes.extend(scenario_eps)
             if figures and scenario == RANDOM_SCENARIO:
                 outputs["trajectories_random"] = layouts_trajectory_figure(
-                    ref_env, scenario_eps, seeds, out / "trajectories_random.png")
+                    ref_env, scenario_eps, seeds, out / "trajectories_random.png", names)
             elif figures:
                 sc = ref_env.unwrapped.scenario
                 name = sc.name
                 outputs[f"trajectories_{name}"] = trajectory_figure(sc, scenario_eps, out / f"trajectories_{name}.png",
-                                                                    resolution)
+                                                                    resolution, names)
                 outputs[f"margins_{name}"] = margins_figure(scenario_eps, out / f"margins_{name}.png",
-                                                            sc.camera.width, sc.camera.height,
-                                                            title=f"{name}: pixel margins over time")
-    finally:
-        for env in envs.values():
-            env.close()
-    rows = summarise(episodes)
-    meta = {"policies": [{"label": s.label, "spec": s.spec} for s in specs], "scenarios": list(scenarios),
+                                                            sc.camera.width, sc.camera.height, names)
+    rows = summarise(episodes, names)
+    meta = {"policies": [{"label": s.label, "spec": s.spec, "display_name": s.display_name} for s in specs], "scenarios": list(scenarios),
             "seeds": list(seeds), "env_id": env_id, "env_config": base,
             "wall_time_s": round(time.perf_counter() - t0, 2)}
     outputs.update(write_outputs(out, rows, episodes, meta))

@@ -27,7 +27,8 @@ import numpy as np
 
 from fovgym.errors import ConfigError
 from fovgym.planners import PLANNERS, RNAPlanner
-from fovgym.rl.policy import SHIPPED, Policy, PPOPolicy, TrainedPolicy, find_policy_files, shipped_policies
+from fovgym.rl.policy import (SHIPPED, Policy, PPOPolicy, TrainedPolicy, find_policy_files, shipped_display_name,
+                              shipped_policies)
 from fovgym.rl.rllib.checkpoints import is_rllib_run
 from fovgym.rl.rllib.policy import RLlibPolicy
 from fovgym.shield import RNAShield, ShieldCounts, ShieldSettings
@@ -47,6 +48,7 @@ class PolicySpec:
     env_id: str | None = None                    # None: the evaluation's env id
     observation: dict | None = None              # observation config the policy needs
     build: Callable[[gym.Env], Policy] | None = None
+    display_name: str | None = None              # shown in tables and figures with the label
 
 
 def _planner_spec(label: str, name: str, planner_kwargs: Mapping[str, Any]) -> PolicySpec:
@@ -93,7 +95,8 @@ def shielded_spec(label: str, spec: str, inner: PolicySpec) -> PolicySpec:
     def build(env: gym.Env) -> ShieldedPolicy:
         return ShieldedPolicy(inner.build(env), env)
     return PolicySpec(label or f"{SHIELD_PREFIX}{inner.label}", spec, env_id=inner.env_id,
-                      observation=inner.observation, build=build)
+                      observation=inner.observation, build=build,
+                      display_name=f"{inner.display_name}, shielded" if inner.display_name else None)
 
 
 def parse_policy(text: str, planner_kwargs: Mapping[str, Any] | None = None) -> PolicySpec:
@@ -115,7 +118,9 @@ def parse_policy(text: str, planner_kwargs: Mapping[str, Any] | None = None) -> 
         name = spec.partition(":")[2] or (names[0] if names else "")
         if name not in names:
             raise FileNotFoundError(f"{spec}: no such shipped policy in {SHIPPED} (have: {names or 'none'})")
-        return trained_spec(label or f"ppo:{name}", spec, PPOPolicy(find_policy_files(SHIPPED / f"{name}.zip")))
+        found = trained_spec(label or name, spec, PPOPolicy(find_policy_files(SHIPPED / f"{name}.zip")))
+        found.display_name = shipped_display_name(name)
+        return found
     path = Path(spec)
     if path.exists() and is_rllib_run(path):
         return trained_spec(label or f"rllib:{path.name}", spec, RLlibPolicy(path))

@@ -3,15 +3,23 @@ configs). Imports nothing heavy, so reading a study's config loads neither PyBul
 
 from __future__ import annotations
 
+from fovgym.errors import ConfigError
+
 
 def parse_seeds(text: str) -> list[int]:
     """The seeds of ``text``: comma-separated integers and inclusive ranges ``lo-hi``.
 
     Raises:
-        ValueError: a part that is not an integer or a range of two.
+        ConfigError: naming ``--seeds`` and the forms allowed (a ValueError).
     """
     out: list[int] = []
-    for part in text.split(","):
-        lo, sep, hi = part.partition("-")
-        out.extend(range(int(lo), int(hi) + 1) if sep else [int(lo)])
+    for part in str(text).split(","):
+        lo, sep, hi = part.strip().partition("-")
+        try:
+            out.extend(range(int(lo), int(hi) + 1) if sep else [int(lo)])
+        except ValueError:
+            raise ConfigError("--seeds", str(text), "expected seeds as FIRST-LAST, a comma-separated list or both "
+                              "(e.g. 0-9, 1,2,3 or 10000-10099)") from None
+    if not out:
+        raise ConfigError("--seeds", str(text), "no seeds in it (FIRST-LAST needs FIRST <= LAST)")
     return out
