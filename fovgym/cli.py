@@ -66,19 +66,31 @@ def _demo_policies(args: argparse.Namespace) -> None:
 
 
 def _region_outputs(sc, out: Path, resolution: float) -> None:
-    from fovgym.region_maps import rna_map
+    from fovgym.region_maps import camera_model_map, rna_map
     from fovgym.atomic_files import write_json_atomic
+    from fovgym.paths import NoPathError
+    from fovgym.planners import RNAPlanner
     from fovgym.rna.accuracy import RegionReport, compare_regions, report_dict
 
-    report, exact, analytic = compare_regions(sc, resolution)
+    report, exact, analytic, camera = compare_regions(sc, resolution)
     print()
     print(RegionReport.ROW_HEADER)
     print(report.row())
-    print(f"straight start-goal line inside the exact RNA: {report.straight_in_exact_rna_m:.2f} m")
+    print(f"straight start-goal line inside the exact RNA: {report.straight_in_exact_rna_m:.2f} m "
+          f"(FOV-only model, v0 ids), {report.straight_in_camera_rna_m:.2f} m (camera model, v1 ids)")
+    print(f"RNA area: {report.exact_rna:.2f} m² FOV-only (the paper's model), {report.camera_rna:.2f} m² under the "
+          f"camera model (+{report.camera_rna - report.exact_rna:.2f} m² where some point is undetectable)")
     line = np.array([sc.start[:2], sc.goal])
     figure = rna_map(sc, exact, analytic, out / f"rna_{sc.name}.png", paths={"straight line": [line]})
+    paths = {"straight line": [line]}
+    try:
+        paths["rna_planner"] = [RNAPlanner.plan_for(sc, camera).points]
+    except NoPathError as err:
+        print(f"no RNA-planner path under the camera model: {err}")
+    camera_figure = camera_model_map(sc, exact, camera, out / f"rna_camera_{sc.name}.png", paths=paths,
+                                     names={"rna_planner": "RNA planner (camera-model region)"})
     write_json_atomic(out / f"rna_{sc.name}.json", report_dict(report))
-    print(f"wrote {figure} and {out / f'rna_{sc.name}.json'}")
+    print(f"wrote {figure}, {camera_figure} and {out / f'rna_{sc.name}.json'}")
 
 
 def cmd_rna(args: argparse.Namespace, prog: str = "fovgym") -> None:

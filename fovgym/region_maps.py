@@ -135,9 +135,9 @@ def draw_scene(ax, scenario: Scenario) -> None:
                 solid_capstyle="butt", label="markers" if k == 0 else None)
     pts = scenario.feature_points()
     ax.plot(pts[:, 0], pts[:, 1], **POINT_STYLE, zorder=6, label="feature points")
-    for obstacle in scenario.obstacles:
+    for k, obstacle in enumerate(scenario.obstacles):
         fp = obstacle.footprint()
-        ax.fill(fp[:, 0], fp[:, 1], color="0.4", alpha=0.8, zorder=4)
+        ax.fill(fp[:, 0], fp[:, 1], color="#4A6FA5", alpha=0.9, zorder=4, label="obstacles" if k == 0 else None)
     ax.plot(*scenario.start[:2], **START_STYLE, zorder=7, label="start")
     ax.plot(*scenario.goal, **GOAL_STYLE, zorder=7, label="goal")
 
@@ -185,6 +185,57 @@ def rna_map(scenario: Scenario, exact: RNARegion, analytic: RNARegion | None, pa
     ax.set_title(title or f"{scenario.name}: exact (solid) and analytic (dashed) {kinds}\n"
                           f"on the plane z = {scenario.camera.mount_height:g} m (optical centre height)", fontsize=10)
     ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.08), ncol=3, fontsize=7, frameon=False)
+    fig.tight_layout()
+    return save_figure(fig, path)
+
+
+HIDDEN_STYLE = dict(facecolor="0.78", edgecolor="0.45", hatch="////", lw=0.6, alpha=0.8)
+"""The camera model's hidden region: where some feature point is undetectable."""
+FOV_RNA_STYLE = dict(facecolor="#E8A0A0", edgecolor="#B22222", lw=1.4, alpha=0.9)
+"""The paper's (FOV-only) RNA drawn over it."""
+
+
+def _fill(ax, geom: shapely.Geometry, style: Mapping, label: str, zorder: float) -> None:
+    """Fill every polygon of ``geom`` (holes left open) with one legend entry."""
+    from matplotlib.patches import PathPatch
+    from matplotlib.path import Path as MplPath
+
+    first = True
+    for poly in shapely.get_parts(geom):
+        if not isinstance(poly, shapely.Polygon) or poly.is_empty:
+            continue
+        rings = [np.asarray(poly.exterior.coords)] + [np.asarray(h.coords) for h in poly.interiors]
+        verts = np.concatenate(rings)
+        codes = np.concatenate([[MplPath.MOVETO] + [MplPath.LINETO] * (len(r) - 2) + [MplPath.CLOSEPOLY]
+                                for r in rings])
+        ax.add_patch(PathPatch(MplPath(verts, codes), zorder=zorder, label=label if first else None, **style))
+        first = False
+
+
+def camera_model_map(scenario: Scenario, fov: RNARegion, camera: RNARegion, path: Path,
+                     paths: Mapping[str, Sequence[np.ndarray]] | None = None,
+                     names: Mapping[str, str] | None = None) -> Path:
+    """Top view of the camera model's RNA (FovNav-v1): the FOV-only RNA (the paper's model)
+    and the positions from which some feature point is undetectable (behind its plate,
+    beyond the view angle, too small, or in the shadow of a box or plate), with the markers,
+    obstacles, start, goal and optional paths {label: [(K, 2) world xy, m, ...]}."""
+    paths = dict(paths or {})
+    fig, ax = plt.subplots(figsize=(7.5, 8.4), dpi=110)
+    angle = np.degrees(scenario.detection.max_view_angle)
+    _fill(ax, camera.hidden, HIDDEN_STYLE, f"some point undetectable (behind a plate, > {angle:.0f} deg "
+                                           "off its normal, or in a shadow)", zorder=1)
+    _fill(ax, fov.rna, FOV_RNA_STYLE, "RNA of the paper's model (no pan/tilt keeps every point in the image)",
+          zorder=1.5)
+    for ring in _rings(camera.rna):
+        ax.plot(ring[:, 0], ring[:, 1], color="black", lw=1.2, zorder=2)
+    ax.plot([], [], color="black", lw=1.2, label="camera-model RNA (their union)")
+    _draw_paths(ax, paths, path_styles(list(paths)), names or {})
+    draw_scene(ax, scenario)
+    _frame(ax, scenario)
+    ax.set_title(f"{scenario.name}: RNA under the camera model (FovNav-v1) on the plane z = "
+                 f"{scenario.camera.mount_height:g} m\nFOV-only RNA {fov.rna.area:.2f} m², camera-model RNA "
+                 f"{camera.rna.area:.2f} m² (workspace {shapely.box(*scenario.workspace).area:.0f} m²)", fontsize=10)
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.08), ncol=2, fontsize=7, frameon=False)
     fig.tight_layout()
     return save_figure(fig, path)
 

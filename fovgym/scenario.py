@@ -20,7 +20,7 @@ import numpy as np
 import yaml
 
 from fovgym.camera import CameraSpec
-from fovgym.detection import Box, DetectionSpec
+from fovgym.detection import Box, DetectionSpec, VisibilityModel, detectable, parse_model
 from fovgym.errors import ScenarioError
 from fovgym.resources import DataKind, resolve_yaml, shipped_names
 from fovgym.schema import Section, check_vector
@@ -270,18 +270,27 @@ def load_scenario(src: "str | Path | Mapping[str, Any] | Scenario", *, warn_infe
     return scenario
 
 
-def warn_if_infeasible(scenario: "Scenario") -> None:
-    """Warn (:class:`ScenarioWarning`) for a start or goal inside the exact RNA."""
+def warn_if_infeasible(scenario: "Scenario", model: "VisibilityModel | str" = VisibilityModel.FOV) -> None:
+    """Warn (:class:`ScenarioWarning`) for a start or goal inside the exact RNA (no pan/tilt
+    keeps every feature point in the image: two best-view evaluations) and, under the camera
+    model, for one from which some feature point is undetectable (:mod:`fovgym.detection`)."""
     h_c = scenario.camera.mount_height
     centres = np.array([[scenario.start[0], scenario.start[1], h_c], [scenario.goal[0], scenario.goal[1], h_c]])
     margin = best_view(scenario.camera, scenario.feature_points(), centres).margin
-    for key, value in zip(("start", "goal"), margin):
+    seen = detectable(scenario, centres) if parse_model(model) is VisibilityModel.CAMERA else None
+    for k, (key, value) in enumerate(zip(("start", "goal"), margin)):
+        refusal = " (the RNA planner refuses a goal inside RNA)" if key == "goal" else ""
         if value < 0:
             warnings.warn(ScenarioWarning(
                 scenario.source, key, f"lies inside RNA: the best pan/tilt there leaves a feature point "
                 f"{-value:.1f} px outside the image, so no head pose keeps every point in view; move the "
-                f"{key}" + (" (the RNA planner refuses a goal inside RNA)" if key == "goal" else "")),
-                stacklevel=3)
+                f"{key}" + refusal), stacklevel=3)
+        elif seen is not None and not seen[k].all():
+            hidden = np.flatnonzero(~seen[k]).tolist()
+            warnings.warn(ScenarioWarning(
+                scenario.source, key, f"lies inside RNA under the camera model: feature points {hidden} cannot be "
+                f"detected from there (behind their plate, beyond detection.max_view_angle, too small, or "
+                f"hidden by an obstacle or another plate); move the {key}" + refusal), stacklevel=3)
 
 
 def _load(src: "str | Path | Mapping[str, Any]") -> "Scenario":

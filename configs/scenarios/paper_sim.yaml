@@ -32,3 +32,9 @@ start: [2.2, -1.8, 1.57]   # x, y, yaw
 goal: [0.2, 3.65]
 goal_tolerance: 0.15
 workspace: [-1.0, -3.0, 5.0, 5.0]
+# The camera model (FovNav-v1 ids; the v0 ids ignore this section): this layout's goal sees
+# a marker 86.7 deg off its normal, beyond the default detector limit of 75 deg, so no
+# episode could end with every point detected. The scenario declares a detector that works
+# up to 89 deg instead; occlusion and plates seen from behind still count.
+detection:
+  max_view_angle: 1.5533   # rad, 89 deg

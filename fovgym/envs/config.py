@@ -53,8 +53,9 @@ Only with random layouts (``fovgym/FovNavRandom-v*``, or ``scenario="random"``):
                                  # the env's default sets pool_size: 32, resolution: 0.1;
                                  # the env's exact region uses rna.resolution (0.1 m here),
                                  # not layout.resolution. FovNavRandom-v1 also sets
-                                 # n_obstacles: [0, 3], boundary_offset: [-1.0, 0.3] (plates
-                                 # may stand inside the workspace), plate_clearance: 0.45
+                                 # n_obstacles: [0, 3], obstacle_size: [0.2, 0.8],
+                                 # boundary_offset: [-0.5, 0.3] (plates may stand inside the
+                                 # workspace), plate_clearance: 0.45
 
 A section given to an env that does not use it (``action`` for FovNav-v0, ``layout`` for
 a fixed scenario) raises :class:`fovgym.ScenarioError` naming the key and the env id.
@@ -82,10 +83,14 @@ whose regions and best-view fields are computed once (about 1-3 s each) and cach
 Each layout kept in memory costs ~3.5 MB (mostly the region's 2.5 cm distance grid), so
 32 keep a random env within the 250 MB per env budget; raise ``pool_size`` for more
 variety at that memory cost, or set it to null for fresh (uncached) layouts."""
-RANDOM_LAYOUT_V1_DEFAULTS = {**RANDOM_LAYOUT_DEFAULTS, "n_obstacles": (0, 3), "boundary_offset": (-1.0, 0.3),
-                             "plate_clearance": 0.45}
-"""FovNavRandom-v1's layouts: 0-3 box obstacles, and markers up to 1 m inside the workspace
-(their plates are obstacles; start and goal keep 0.45 m from plates and boxes)."""
+RANDOM_LAYOUT_V1_DEFAULTS = {**RANDOM_LAYOUT_DEFAULTS, "n_obstacles": (0, 3), "obstacle_size": (0.2, 0.8),
+                             "boundary_offset": (-0.5, 0.3), "plate_clearance": 0.45}
+"""FovNavRandom-v1's layouts: 0-3 box obstacles (sides 0.2-0.8 m), and markers up to 0.5 m
+inside the workspace (their plates are obstacles; start and goal keep 0.45 m from plates
+and boxes). Under the camera model everything behind a plate and in a box's shadow is
+region: with markers up to 1 m inside and boxes up to 1.2 m (the v0 plate recipe's depth)
+the region covered a median 45% of the workspace, up to 95%, and 2 of 32 pool layouts left
+no start-goal pair at all; these settings give a median 35% and at most 68%."""
 
 
 class RnaObservation(str, Enum):

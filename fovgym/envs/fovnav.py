@@ -55,14 +55,14 @@ from fovgym.envs.config import EnvVariant, FovNavConfig, parse_config
 from fovgym.envs.topdown_map import MapPainter
 from fovgym.envs.spaces import REWARD_TERMS, STATE_FIELDS, observation_space, reward_terms  # noqa: F401
 from fovgym.envs.head import AgentHead, HeadControl, TrackerHead
-from fovgym.envs.layout_source import RANDOM, FixedLayout, LayoutSource, RandomLayouts, draw_start
+from fovgym.envs.layout_source import RANDOM, FixedLayout, LayoutSource, RandomLayouts, draw_start, load_fixed_scenario
 from fovgym.envs.raster import EgoRaster
 from fovgym.envs.view import ViewProbe
 from fovgym.errors import ScenarioError
 from fovgym.rna import RNARegion, raster_offsets
 from fovgym.rna.hidden import detectability_grid
 from fovgym.rna.region import FAR
-from fovgym.scenario import CameraSpec, Scenario, load_scenario
+from fovgym.scenario import CameraSpec, Scenario
 from fovgym.schema import Section
 from fovgym.sim.world import RobotState, World
 from fovgym.angles import wrap_angle
@@ -125,7 +125,8 @@ class FovNavEnv(gym.Env):
         modes = [m for m in type(self).metadata["render_modes"] if m != "human" or display_available()]
         self.metadata = {**type(self).metadata, "render_modes": modes, "render_fps": self.config.world.control_hz}
         cfg = self.config
-        self._layouts: LayoutSource = RandomLayouts(cfg) if random_layout else FixedLayout(load_scenario(scenario))
+        self._layouts: LayoutSource = RandomLayouts(cfg) if random_layout else FixedLayout(
+            load_fixed_scenario(scenario, cfg.visibility.model))
         self._head: HeadControl = type(self).head_control()
         self.scenario: Scenario | None = None
         self._region: RNARegion | None = None

@@ -9,7 +9,7 @@ per reset, the layout (scenario and RNA region) of the episode. ``fovgym/FovNav-
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Callable
+from typing import Callable, Mapping
 
 import numpy as np
 
@@ -20,12 +20,23 @@ from fovgym.layouts import random_scenario
 from fovgym.progress import task
 from fovgym.rna import RNARegion, analytic_rna, conservative_rna, exact_rna
 from fovgym.rna.hidden import detectability_grid
-from fovgym.scenario import CameraSpec, Scenario
+from fovgym.scenario import CameraSpec, Scenario, load_scenario, warn_if_infeasible
 
 RANDOM = "random"
 """The ``scenario`` argument that asks for random layouts."""
 START_TRIES = 20
 """Start draws tried before the scenario's own start is used."""
+
+
+def load_fixed_scenario(scenario: "str | Mapping | Scenario", model: VisibilityModel) -> Scenario:
+    """An env's one scenario, loaded with :func:`fovgym.load_scenario`; under the camera
+    model its start and goal are also checked for undetectable points (a warning, see
+    :func:`fovgym.scenario.warn_if_infeasible`)."""
+    if model is VisibilityModel.FOV:
+        return load_scenario(scenario)
+    loaded = load_scenario(scenario, warn_infeasible=False)
+    warn_if_infeasible(loaded, model)
+    return loaded
 
 
 def draw_start(rng: np.random.Generator, scenario: Scenario, noise: ResetConfig,

@@ -46,14 +46,14 @@ from fovgym.envs.config import EnvVariant, FovNavConfig, parse_config
 from fovgym.envs.contact import RobotFootprint, touching
 from fovgym.envs.head import AgentHead, HeadControl, TrackerHead, layout_field
 from fovgym.envs.layout_bank import LayoutBank
-from fovgym.envs.layout_source import RANDOM, FixedLayout, LayoutSource, RandomLayouts, draw_start
+from fovgym.envs.layout_source import RANDOM, FixedLayout, LayoutSource, RandomLayouts, draw_start, load_fixed_scenario
 from fovgym.envs.spaces import REWARD_TERMS, observation_space, reward_terms
 from fovgym.errors import ScenarioError
 from fovgym.motion import MotionParams, step_base, step_head
 from fovgym.rna import raster_offsets
 from fovgym.rna.hidden import detectability_grid
 from fovgym.rna.region import FAR
-from fovgym.scenario import Scenario, load_scenario
+from fovgym.scenario import Scenario
 
 _ALL_TRUE: dict[int, np.ndarray] = {}
 
@@ -111,7 +111,8 @@ class FovNavVectorEnv(VectorEnv):
         self.metadata = {**type(self).metadata, "autoreset_mode": self.autoreset_mode,
                          "render_fps": self.config.world.control_hz}
         cfg = self.config
-        self._layouts: LayoutSource = RandomLayouts(cfg) if random_layout else FixedLayout(load_scenario(scenario))
+        self._layouts: LayoutSource = RandomLayouts(cfg) if random_layout else FixedLayout(
+            load_fixed_scenario(scenario, cfg.visibility.model))
         self._head_kind = type(self).head_control
         self._world_cfg = cfg.world_config()
         self._motion = MotionParams.from_world_config(self._world_cfg)

@@ -40,6 +40,7 @@ from fovgym.sim.world import RobotState
 from fovgym.tracking import PanTiltTracker
 from fovgym.errors import ConfigError
 from fovgym.schema import Section, read_dataclass
+from fovgym.detection import VisibilityModel, detectable, parse_model
 from fovgym.visibility import best_view
 
 HEAD_ACTION_DIM = 4
@@ -58,7 +59,9 @@ class RNAPlannerSettings:
             ground footprint is planned around as an obstacle; higher ones are passed under.
         lookahead: pure-pursuit lookahead distance along the path, m.
         avoid_behind_markers: plan in front of the (near-vertical) markers: the half-plane
-            behind each marker plane is added to RNA for planning (see :func:`behind_marker`).
+            behind each marker plane is added to RNA for planning (see :func:`behind_marker`);
+            only for a FOV-model region (v0 ids): the camera model's region holds the back of
+            every plate already.
         goal_fraction: the follower stops within this fraction of the scenario's goal
             tolerance (the env counts success at the full tolerance), in (0, 1].
         path: technical settings of the visibility-graph planner.
@@ -241,17 +244,22 @@ class RNAPlanner(EnvPlanner):
         region, scenario = self.region, self.env.scenario
         key = (id(region), id(scenario))
         if self._space is None or key != self._space_key:
-            s = self.settings
-            blocked = with_marker_obstacles(scenario, s.robot_height)
-            planned = with_behind_markers(region, scenario) if s.avoid_behind_markers else region
-            self._space = FreeSpace.build(blocked, planned, s.safety_margin, s.robot_radius, s.path)
+            self._space = planner_free_space(scenario, region, self.settings)
             self._space_key = key
             self._space_refs = (region, scenario)       # keep them alive so ids stay unique
         return self._space
 
+    @staticmethod
+    def plan_for(scenario: Scenario, region: RNARegion, settings: "RNAPlannerSettings | None" = None) -> PathPlan:
+        """The plan this planner makes from ``scenario``'s start to its goal around ``region``
+        (no env needed: for figures and layout checks). Raises :class:`NoPathError`."""
+        check_goal_in_view(scenario, region.model)
+        return planner_free_space(scenario, region, settings or RNAPlannerSettings()).plan(
+            scenario.start[:2], scenario.goal)
+
     def _plan(self, state: RobotState) -> None:
         scenario = self.env.scenario
-        check_goal_in_view(scenario)
+        check_goal_in_view(scenario, self.region.model)
         self.plan = self.free_space().plan((state.x, state.y), scenario.goal)
         limits = self._limits
         self.follower = PurePursuit(self.plan.points, limits.max_linear_speed, limits.max_yaw_rate,
@@ -263,18 +271,35 @@ class RNAPlanner(EnvPlanner):
         return self.follower.command(state.x, state.y, state.yaw)
 
 
-def check_goal_in_view(scenario: Scenario) -> None:
+def planner_free_space(scenario: Scenario, region: RNARegion, settings: RNAPlannerSettings) -> FreeSpace:
+    """The free space the RNA planner plans in: ``region`` inflated (plus, for a FOV-model
+    region, the half-planes behind the markers), the obstacles and the low marker plates."""
+    blocked = with_marker_obstacles(scenario, settings.robot_height)
+    # the camera model's region already holds the back of every plate (and more)
+    behind = settings.avoid_behind_markers and region.model == VisibilityModel.FOV.value
+    planned = with_behind_markers(region, scenario) if behind else region
+    return FreeSpace.build(blocked, planned, settings.safety_margin, settings.robot_radius, settings.path)
+
+
+def check_goal_in_view(scenario: Scenario, model: "VisibilityModel | str" = VisibilityModel.FOV) -> None:
     """Raise NoPathError when the goal lies inside the true RNA (no pan/tilt keeps every
     feature point in view there; decided by one exact best-view evaluation, whatever region
-    the planner plans with). A goal inside the planner's safety inflation, or inside the
-    paper's analytic region only, is fine: paper_sim's goal is 0.139 m from the exact RNA and
-    0.2 m inside the analytic one, and every step there stays in view."""
+    the planner plans with) or, under the camera model, where a feature point is
+    undetectable. A goal inside the planner's safety inflation, or inside the paper's
+    analytic region only, is fine: paper_sim's goal is 0.139 m from the exact RNA and 0.2 m
+    inside the analytic one, and every step there stays in view."""
     gx, gy = scenario.goal
-    bv = best_view(scenario.camera, scenario.feature_points(), np.array([[gx, gy, scenario.camera.mount_height]]))
+    centre = np.array([[gx, gy, scenario.camera.mount_height]])
+    bv = best_view(scenario.camera, scenario.feature_points(), centre)
     if not bv.feasible[0]:
         raise NoPathError(f"the goal ({gx:.3f}, {gy:.3f}) lies inside RNA: the best pan/tilt there leaves a "
                           f"feature point {-bv.margin[0]:.1f} px outside the image, so the episode cannot end "
                           "with every point in view; move the goal out of RNA")
+    if parse_model(model) is VisibilityModel.CAMERA:
+        seen = detectable(scenario, centre)[0]
+        if not seen.all():
+            raise NoPathError(f"the goal ({gx:.3f}, {gy:.3f}) lies inside RNA under the camera model: feature "
+                              f"points {np.flatnonzero(~seen).tolist()} cannot be detected from there; move the goal")
 
 
 def behind_marker(marker: Marker, reach: float) -> Obstacle | None:

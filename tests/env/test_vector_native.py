@@ -13,16 +13,16 @@ from gymnasium.vector import AutoresetMode
 
 import fovgym
 from fovgym.camera import margins, project
-from fovgym.envs import ENV_IDS, FOVNAV_ID, FOVNAV_PANTILT_ID, FOVNAV_RANDOM_ID
+from fovgym.envs import ENV_IDS, FOVNAV_ID, FOVNAV_PANTILT_ID, FOVNAV_RANDOM_ID, FOVNAV_RANDOM_V1_ID
 from fovgym.envs.vector import FovNavVectorEnv
 from fovgym.errors import ConfigError
 
 FAST = {"rna": {"resolution": 0.1}}
-RANDOM = {"layout": {"pool_size": 4}}
+RANDOM = {"layout": {"pool_size": 8}}
 
 
 def config_for(env_id: str) -> dict:
-    return RANDOM if env_id == FOVNAV_RANDOM_ID else FAST
+    return RANDOM if env_id in (FOVNAV_RANDOM_ID, FOVNAV_RANDOM_V1_ID) else FAST
 
 
 def make_native(env_id: str, n: int, **kwargs) -> FovNavVectorEnv:
@@ -90,7 +90,7 @@ def test_batched_trajectories_follow_the_pybullet_env_for_200_steps(env_id, scen
     """Same seed, same actions: within 5 cm and 0.05 rad of the PyBullet env (a step after
     either ends its episode is not compared)."""
     n, steps = 2, 200
-    kwargs = {} if env_id == FOVNAV_RANDOM_ID else {"scenario": scenario}
+    kwargs = {} if env_id in (FOVNAV_RANDOM_ID, FOVNAV_RANDOM_V1_ID) else {"scenario": scenario}
     venv = make_native(env_id, n, **kwargs)
     venv.reset(seed=7)
     rng = np.random.default_rng(1)

@@ -207,7 +207,7 @@ def test_study_script_runs(tmp_path):
                          capture_output=True, text=True, timeout=600)
     assert run.returncode == 0, run.stderr
     data = json.loads((tmp_path / "rna_study.json").read_text())
-    assert len(data["layouts"]) == 7
+    assert len(data["layouts"]) == len(fovgym.shipped_scenarios()) + 2          # + 1 random, 1 perpendicular
     assert all(r["conservative"]["coverage"] >= 0.999 for r in data["layouts"])
     assert "| perpendicular |" in (tmp_path / "rna_study.md").read_text()
     bad = subprocess.run([sys.executable, script, "--random", "-1", "--out", str(tmp_path)],

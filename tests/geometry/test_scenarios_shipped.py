@@ -53,3 +53,26 @@ def test_tilted_scenarios_cover_both_inclination_cases(name, acute):
     alpha = sc.markers[0].inclination
     assert (alpha < np.pi / 2) is acute
     assert analytic_rna(sc).rna.area > 0 and exact_rna(sc, resolution=0.1).rna.area > 0
+
+
+@pytest.mark.parametrize("name", fovgym.shipped_scenarios())
+def test_shipped_scenario_start_and_goal_are_outside_the_camera_model_region(name):
+    # the v1 ids use the same files: their start and goal must see every point too
+    sc = fovgym.load_scenario(name)
+    region = exact_rna(sc, resolution=0.1, model="camera")
+    assert (region.signed_distance(np.array([sc.start[:2], sc.goal])) > 0).all()
+
+
+def test_occluded_corridor_hides_the_markers_from_the_straight_line_but_not_from_a_path():
+    from fovgym.planners import RNAPlanner
+
+    sc = fovgym.load_scenario("occluded_corridor")
+    fov = exact_rna(sc, resolution=0.05)
+    camera = exact_rna(sc, resolution=0.05, model="camera")
+    line = shapely.LineString([sc.start[:2], sc.goal])
+    assert line.intersection(fov.rna).length == 0.0                 # the paper's model sees nothing wrong
+    assert line.intersection(camera.rna).length > 2.5                # the middle box's shadow covers it
+    assert (camera.signed_distance(np.array([sc.start[:2], sc.goal])) > 0.5).all()   # lit corridors
+    plan = RNAPlanner.plan_for(sc, camera)
+    path = shapely.LineString(plan.points)
+    assert path.intersection(camera.rna).length == 0.0 and plan.length < 1.6 * line.length

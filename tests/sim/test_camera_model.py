@@ -3,6 +3,9 @@ centre and the segmentation mask of the rendered image (issue: "see what the cam
 
 from __future__ import annotations
 
+import math
+import zlib
+
 import numpy as np
 import pytest
 import shapely
@@ -16,6 +19,9 @@ from fovgym.visibility import best_view
 
 from support import random_occluded_scenario
 
+GRAZING_DEG = 80.0
+"""Points seen more than this far off their plate's normal (but within the detector's limit,
+89 deg on paper_sim) are left out of the mask comparison: the plate is a sliver there."""
 EDGE = 0.02
 """m: (centre, point) pairs whose centre lies this close to the edge of the point's hidden
 region are left out (the model is exact; the world's surfaces are not, to a few mm)."""
@@ -76,7 +82,7 @@ def test_first_hits_sees_a_box_and_skips_the_robot():
 
 @pytest.mark.parametrize("name, scenario", LAYOUTS, ids=[n for n, _ in LAYOUTS])
 def test_detectable_agrees_with_pybullet_ray_tests(name, scenario):
-    rng = np.random.default_rng(abs(hash(name)) % 2**32)
+    rng = np.random.default_rng(zlib.crc32(name.encode()))
     model = DetectionModel.from_scenario(scenario)
     polygons = hidden_polygons(model, scenario.camera.mount_height, scenario.workspace)
     checked = agreed = hidden_seen = 0
@@ -100,7 +106,7 @@ def test_detectable_agrees_with_pybullet_ray_tests(name, scenario):
 def test_visible_agrees_with_the_segmentation_mask(name, scenario):
     """At each point's pixel the mask shows the point's marker exactly when the model calls
     the point visible (detectable and in the image), away from shadow and image edges."""
-    rng = np.random.default_rng(abs(hash(name + "seg")) % 2**32)
+    rng = np.random.default_rng(zlib.crc32(f"{name}-seg".encode()))
     model = DetectionModel.from_scenario(scenario)
     polygons = hidden_polygons(model, scenario.camera.mount_height, scenario.workspace)
     checked = agreed = 0
@@ -124,7 +130,11 @@ def test_visible_agrees_with_the_segmentation_mask(name, scenario):
             # the mask shows a plate also beyond the detector's view angle: apply those limits
             truth = on_marker & model.facing(centre[None])[0] & model.large_enough(centre[None])[0]
             visible = model.detectable(centre[None])[0] & inside
-            use = _far_from_edges(polygons, centre) & (inside | outside)
+            # at a grazing view the plate is a few pixels wide and its edge runs through the point
+            d = centre - model.points
+            grazing = np.einsum("nk,nk->n", d, model.normals) < math.cos(math.radians(GRAZING_DEG)) * \
+                np.linalg.norm(d, axis=1)
+            use = _far_from_edges(polygons, centre) & (inside | outside) & ~(grazing & model.facing(centre[None])[0])
             checked += int(use.sum())
             agreed += int((truth == visible)[use].sum())
     assert checked > 50 and agreed >= 0.999 * checked, (checked, agreed)

@@ -226,7 +226,8 @@ def test_bad_input_raises_value_errors_naming_the_argument():
 
 # ------------------------------------------------------------------------------ PyBullet vs model
 def _scenarios():
-    out = [fovgym.load_scenario(s) for s in fovgym.shipped_scenarios()]
+    # free driving: layouts with box obstacles (occluded_corridor) would end in collisions
+    out = [sc for sc in map(fovgym.load_scenario, fovgym.shipped_scenarios()) if not sc.obstacles]
     for seed in (11, 12):
         sc, _ = random_scenario(np.random.default_rng(seed), region_fn=analytic_rna)
         out.append(sc)
