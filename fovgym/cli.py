@@ -55,7 +55,7 @@ def _demo_policies(args: argparse.Namespace) -> None:
     from fovgym.rl.seeds import parse_seeds
     from fovgym.rl.summary import markdown_table
 
-    policies = ["straight", "rna_planner"] + [f"shipped:{n}" for n in shipped_policies()]
+    policies = ["straight", "rna_planner"] + [f"shipped:{n}" for n in shipped_policies(version=0)]
     if len(policies) == 2:
         print("no shipped PPO policy in fovgym/policies/: comparing the planners only")
     print(f"\npolicies on {args.scenario}, seeds {args.seeds} (env rna.resolution {args.resolution} m):")

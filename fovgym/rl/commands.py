@@ -185,7 +185,7 @@ def run_eval(args: argparse.Namespace, prog: str = "fovgym"):
     except gymnasium.error.Error as exc:
         raise ConfigError("--env", args.env, str(exc)) from None
     planner_kwargs = {} if args.safety_margin is None else {"safety_margin": args.safety_margin}
-    result = evaluate(args.policies or default_policies(), scenarios=args.scenario or ["paper_sim"],
+    result = evaluate(args.policies or default_policies(args.env), scenarios=args.scenario or ["paper_sim"],
                       seeds=parse_seeds(args.seeds), out=args.out, env_id=args.env,
                       env_config=_env_config(args.env_config), planner_kwargs=planner_kwargs,
                       figures=not args.no_figures, gif=args.gif)

@@ -42,10 +42,11 @@ import gymnasium as gym
 
 import fovgym  # noqa: F401  (registers the envs)
 from fovgym import progress
-from fovgym.envs import FOVNAV_ID, FOVNAV_RANDOM_ID
+from fovgym.envs import FOVNAV_ID, FOVNAV_RANDOM_ID, FOVNAV_RANDOM_V1_ID, FOVNAV_V1_ID, env_version
 from fovgym.errors import ConfigError
 from fovgym.planners import RNAPlanner
 from fovgym.rl.episode import Episode, reference_lengths, run_episode
+from fovgym.rl.policy import shipped_policies
 from fovgym.rl.policy_specs import PolicySpec, parse_policy
 from fovgym.rl.result_figures import layouts_trajectory_figure, margins_figure, trajectory_figure
 from fovgym.rl.summary import summarise, write_outputs
@@ -69,13 +70,32 @@ def _file_part(text: str) -> str:
     return "".join(c if c.isalnum() or c in "-_" else "_" for c in Path(text).name)
 
 
+FIXED_LAYOUT_IDS = {FOVNAV_RANDOM_ID: FOVNAV_ID, FOVNAV_RANDOM_V1_ID: FOVNAV_V1_ID}
+"""The id that runs one fixed scenario with the same model as each random-layout id."""
+
+
 def env_id_for(env_id: str, scenario: str) -> str:
-    """The env id to run ``scenario`` with: ``fovgym/FovNavRandom-v0`` is FovNav-v0 on
-    random layouts, so a policy trained there runs a fixed scenario in FovNav-v0 (the other
-    ids run random layouts themselves with ``scenario="random"``)."""
-    if env_id == FOVNAV_RANDOM_ID and scenario != RANDOM_SCENARIO:
-        return FOVNAV_ID
+    """The env id to run ``scenario`` with: ``fovgym/FovNavRandom-v*`` is FovNav-v* on
+    random layouts, so a policy trained there runs a fixed scenario in FovNav-v* of the same
+    version (the other ids run random layouts themselves with ``scenario="random"``)."""
+    if env_id in FIXED_LAYOUT_IDS and scenario != RANDOM_SCENARIO:
+        return FIXED_LAYOUT_IDS[env_id]
     return env_id
+
+
+def check_versions(specs: Sequence[PolicySpec], env_id: str) -> None:
+    """Refuse a trained policy whose training env has another version than ``env_id``: the
+    versions differ in what counts as in view (v0 the paper's model, v1 the camera model),
+    so such a policy would be measured on an env it was not made for, or silently run on its
+    own version beside planners on another (ConfigError naming the policy and the way out)."""
+    want = env_version(env_id)
+    for spec in specs:
+        if spec.env_id is not None and env_version(spec.env_id) != want:
+            same = [f"shipped:{n}" for n in shipped_policies(want)]
+            raise ConfigError("policies", spec.label,
+                              f"trained on {spec.env_id} (v{env_version(spec.env_id)}), but this evaluation runs "
+                              f"{env_id} (v{want}); evaluate it with --env on a v{env_version(spec.env_id)} id"
+                              + (f", or use a v{want} policy: {', '.join(same)}" if same else ""))
 
 
 def _env_key(env_id: str, scenario: str, config: Mapping[str, Any]) -> str:
@@ -93,6 +113,7 @@ def evaluate(policies: Sequence[str | PolicySpec], scenarios: Sequence[str] = ("
     t0 = time.perf_counter()
     out = Path(out)
     specs = [p if isinstance(p, PolicySpec) else parse_policy(p, planner_kwargs) for p in policies]
+    check_versions(specs, env_id)
     labels = [s.label for s in specs]
     names = {s.label: s.display_name for s in specs if s.display_name}
     if len(set(labels)) != len(labels):

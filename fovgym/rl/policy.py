@@ -15,6 +15,7 @@ import gymnasium as gym
 import numpy as np
 import yaml
 
+from fovgym.envs import env_version
 from fovgym.rl.checkpoints import MODEL_FILE, STATS_FILE, STATS_SUFFIX, latest_checkpoint
 from fovgym.rl.runs import CONFIG_FILE
 
@@ -152,6 +153,19 @@ def shipped_display_name(name: str) -> str | None:
     return str(value) if value else None
 
 
-def shipped_policies() -> list[str]:
-    """Names of the policies in ``fovgym/policies/`` (``<name>.zip``)."""
-    return sorted(p.stem for p in SHIPPED.glob("*.zip")) if SHIPPED.is_dir() else []
+def shipped_policies(version: int | None = None) -> list[str]:
+    """Names of the policies in ``fovgym/policies/`` (``<name>.zip``); with ``version``, only
+    those trained on an env id of that version (``env.id`` of ``<name>.yaml``: a v0 policy
+    for the v0 ids, a v1 policy for the v1 ids)."""
+    names = sorted(p.stem for p in SHIPPED.glob("*.zip")) if SHIPPED.is_dir() else []
+    if version is None:
+        return names
+    return [n for n in names if (env := shipped_env_id(n)) is not None and env_version(env) == version]
+
+
+def shipped_env_id(name: str) -> str | None:
+    """The env id shipped policy ``name`` was trained on (its ``<name>.yaml``), None if unknown."""
+    path = SHIPPED / f"{name}.yaml"
+    data = yaml.safe_load(path.read_text()) if path.is_file() else None
+    env = data.get("env") if isinstance(data, dict) else None
+    return str(env["id"]) if isinstance(env, dict) and env.get("id") else None

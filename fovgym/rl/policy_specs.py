@@ -27,6 +27,7 @@ import numpy as np
 
 from fovgym.errors import ConfigError
 from fovgym.planners import PLANNERS, RNAPlanner
+from fovgym.envs import env_version
 from fovgym.rl.policy import (SHIPPED, Policy, PPOPolicy, TrainedPolicy, find_policy_files, shipped_display_name,
                               shipped_policies)
 from fovgym.rl.rllib.checkpoints import is_rllib_run
@@ -131,6 +132,7 @@ def parse_policy(text: str, planner_kwargs: Mapping[str, Any] | None = None) -> 
                         "a PPO run directory or a model .zip (optionally label=spec)")
 
 
-def default_policies() -> list[str]:
-    """The planners and every shipped policy (``fovgym eval`` without policies)."""
-    return [*PLANNERS, *(f"shipped:{n}" for n in shipped_policies())]
+def default_policies(env_id: str = "fovgym/FovNav-v0") -> list[str]:
+    """The planners and every shipped policy made for ``env_id``'s version (``fovgym eval``
+    without policies)."""
+    return [*PLANNERS, *(f"shipped:{n}" for n in shipped_policies(env_version(env_id)))]
