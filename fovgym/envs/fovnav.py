@@ -1,37 +1,13 @@
-"""FovNavEnv: drive a pan-tilt camera robot to a goal while keeping the markers in view.
+"""The PyBullet FovNav envs: a pan-tilt camera robot drives to a goal while keeping the markers in view.
 
-Three registered ids share this module:
-
-- ``fovgym/FovNav-v0`` (:class:`FovNavEnv`): actions ``(v, omega)`` in [-1, 1]^2
-  (float32), scaled to the world's speed limits (``max_linear_speed`` m/s,
-  ``max_yaw_rate`` rad/s). A tracker drives the pan-tilt head towards the best view of
-  the feature points (the paper's premise), within the joint speed limits.
-- ``fovgym/FovNavPanTilt-v0`` (:class:`FovNavPanTiltEnv`): actions ``(v, omega, pan
-  rate, tilt rate)`` in [-1, 1]^4; the agent drives the head, action[2] and action[3]
-  scaled to ``action.max_pan_rate`` / ``action.max_tilt_rate`` rad/s (pan joint rate
-  relative to the base, tilt joint rate).
-- ``fovgym/FovNavRandom-v0`` (:class:`FovNavRandomEnv`): FovNav-v0 on a random layout
-  each reset (:mod:`fovgym.layouts`); ``scenario="random"`` does the same for the other
-  ids. The generator settings are the config's ``layout`` section.
-
-Observation (a Dict of Boxes with finite bounds, values clipped into them; the bounds
-come from the workspace and camera, so they are fixed across random layouts):
-
-- ``state`` (13,) float32: goal in the robot frame (forward, left) m; distance to the
-  goal m; heading error rad (goal bearing minus yaw, in [-pi, pi]); v m/s; omega rad/s;
-  pan joint angle relative to the base rad in [-pi, pi]; tilt rad; the four pixel
-  margins (left, right, top, bottom) divided by the image width/height and clipped to
-  [-1, 1]; the fraction of feature points inside the image.
-- ``rna`` (cells * cells,) float32: egocentric, heading-aligned RNA occupancy (1 inside),
-  flattened row-major with row 0 the farthest ahead and column 0 the farthest left
-  (see :mod:`fovgym.envs.raster` for its accuracy). It is flat because Stable-Baselines3
-  warns on 2-D Boxes and wants 3-D ones to be uint8 images; reshape to (cells, cells).
-- ``rna_sdf`` (3,) float32: signed distance to the RNA boundary (m, negative inside,
-  clipped to +-FAR) and the unit direction to its nearest point in the robot frame.
-- ``image`` (H, W, 3) uint8, only with ``observation.image: true``: the camera image
-  (ER_TINY_RENDERER, the scenario's apertures at W x H px, row 0 at the top).
-
-The ``observation.rna`` config selects raster / sdf / both / none.
+Six registered ids share this module (:mod:`fovgym.envs` registers them): ``fovgym/FovNav-v*``
+(:class:`FovNavEnv`), ``fovgym/FovNavPanTilt-v*`` (:class:`FovNavPanTiltEnv`, the agent drives
+the head) and ``fovgym/FovNavRandom-v*`` (:class:`FovNavRandomEnv`, a random layout each
+reset), each as v0 (the paper's visibility model) and v1 (the camera model). Each id's
+reference lives in the class docstrings below, in Gymnasium's sections (Description, Action
+Space, Observation Space, Rewards, Starting State, Episode End, Arguments, Version History):
+a subclass states only the sections it changes. The docs site's environment pages are made
+from them and from the id's default config (``docs/_ext/fovgym_pages.py``).
 """
 
 from __future__ import annotations
@@ -83,14 +59,148 @@ def display_available() -> bool:
 
 
 class FovNavEnv(gym.Env):
-    """Field-of-view-constrained navigation (see the module doc).
+    """``fovgym/FovNav-v0``: drive to the goal while the camera keeps every feature point in view.
+
+    Description:
+        A differential-drive robot carries a pan-tilt camera at ``camera.mount_height`` above
+        its reference point. It must reach a goal on the ground while every feature point of
+        one or more planar markers stays in the camera image, as in *The Field-of-View
+        Constraint of Markers for Mobile Robot with Pan-Tilt Camera* (Ma et al.). The
+        region RNA of the ground is where no pan/tilt keeps every point in view
+        (:mod:`fovgym.rna`); the observation carries it, and crossing it loses points.
+
+        In FovNav the head follows the best-view tracker (:mod:`fovgym.tracking`: the pan/tilt
+        that maximises the smallest pixel margin, the paper's premise) within the joint
+        speed limits, so the agent only drives the base. The layout is one scenario
+        (``scenario=``, default ``paper_sim``); ``scenario="random"`` draws a random layout
+        each reset instead (:mod:`fovgym.layouts`).
+
+    Visibility:
+        *In view* is the id's visibility model (config ``visibility.model``). In the v0 ids
+        (``fov``, the paper's model) a feature point is in view when it projects inside the
+        image, even through a wall or from behind its plate. In the v1 ids (``camera``,
+        :mod:`fovgym.detection`) it must also be detectable: in front of its plate within
+        the scenario's ``detection.max_view_angle``, not hidden by an obstacle box or another
+        marker plate and, when ``detection.min_marker_px`` is set, at least that large in the
+        image. The margins, ``visible_fraction``, ``info["visible"]``, the cost, the reward,
+        the termination and the RNA channel (RNA united with the region where some point
+        is undetectable, :mod:`fovgym.rna.hidden`) all follow the model.
+
+    Action Space:
+        ``Box(-1.0, 1.0, (2,), float32)``: ``(v, omega)``, scaled to the base's speed limits,
+        v x 1.0 m/s (forwards and backwards) and omega x 1.5 rad/s. Values outside [-1, 1]
+        are clipped; NaN or inf raise ValueError. The head is not the agent's: the tracker
+        drives it.
+
+    Observation Space:
+        A ``Dict`` of Boxes with finite bounds; values are clipped into them. The bounds
+        depend only on the workspace and the camera, so they are the same for every random
+        layout of one generator. Robot frame: forward, left.
+
+        ===========  ==================  ==============================================================
+        key          shape, dtype        content
+        ===========  ==================  ==============================================================
+        ``state``    (13,) float32       goal forward, left (m); distance to the goal (m); heading error
+                                         (goal bearing minus yaw, rad, [-pi, pi]); v (m/s); omega
+                                         (rad/s); pan joint angle relative to the base (rad, [-pi, pi]);
+                                         tilt (rad, within the tilt limits); margins left, right, top,
+                                         bottom divided by the image width or height, clipped to
+                                         [-1, 1]; fraction of the feature points in view, [0, 1]
+                                         (names: :data:`fovgym.envs.spaces.STATE_FIELDS`)
+        ``rna``      (32*32,) float32    egocentric, heading-aligned RNA occupancy (1 inside), 0.1 m
+                                         cells, flattened row-major, row 0 the farthest ahead and
+                                         column 0 the farthest left (reshape to 32 x 32; flat because
+                                         Stable-Baselines3 wants 3-D Boxes to be uint8 images)
+        ``rna_sdf``  (3,) float32        signed distance to the RNA boundary (m, negative inside,
+                                         clipped to +-10) and the unit direction to its nearest point
+        ``image``    (64, 64, 3) uint8   the camera image (ER_TINY_RENDERER, the scenario's
+                                         apertures, row 0 at the top); only with
+                                         ``observation.image: true``
+        ===========  ==================  ==============================================================
+
+        ``observation.rna`` chooses the RNA channels (``raster``, ``sdf``, ``both`` or
+        ``none``, the ablation without RNA); ``observation.raster_cells`` and
+        ``.raster_cell_size`` size the raster, ``.image_width`` and ``.image_height`` the
+        image. The raster is sampled from precomputed offsets (position rounded to the 2.5 cm
+        region grid, heading to 1 degree): cells move by at most ~3 cm against exact sampling
+        (:mod:`fovgym.envs.raster`).
+
+    Rewards:
+        The sum of the terms in ``info["rewards"]``; the weights are ``config["reward"]``
+        (each >= 0, the signs fixed):
+
+        ===============  =======  ===============================================================
+        term             weight   per step
+        ===============  =======  ===============================================================
+        ``progress``     10.0     adds weight x metres gained towards the goal
+        ``out_of_view``  1.0      subtracts weight x the fraction of the feature points not in view
+        ``low_margin``   0.2      subtracts weight x (50 px - smallest margin) / 50 px, clipped to
+                                  [0, 1] (50 px is ``margin_threshold_px``)
+        ``in_rna``       0.5      subtracts weight while the robot is inside RNA
+        ``time``         0.01     subtracts weight
+        ``success``      10.0     adds weight once, on reaching the goal
+        ``collision``    10.0     subtracts weight once, on a collision or on leaving the workspace
+        ===============  =======  ===============================================================
+
+        ``info["cost"]`` is 1.0 on a step with any feature point not in view (or a negative
+        margin), else 0.0: the constraint signal for constrained RL.
+
+    Info:
+        On reset and on every step: ``pose`` (x m, y m, yaw rad), ``pan_tilt`` (world pan,
+        tilt, rad), ``margins`` (left, right, top, bottom, px; under the camera model over
+        the detectable points only), ``visible`` ((N,) bool, each
+        feature point in view; on random layouts N is the generator's largest point count
+        and the points a layout lacks read False), ``visible_fraction`` (of the layout's own
+        points), ``in_rna``, ``cost``, ``is_success``, ``rewards`` (the terms above), why an
+        episode ended (``collision``, ``out_of_workspace``, ``lost_view``), ``goal`` (x, y m)
+        and ``camera_centre`` (the optical centre the margins were computed from, world m).
+
+    Starting State:
+        The scenario's start (x, y, yaw) plus uniform noise, ``reset.start_xy_noise`` (0.1 m)
+        on x and y and ``reset.start_yaw_noise`` (0.2 rad) on the yaw, redrawn while it falls
+        outside the workspace or inside an obstacle. The robot is at rest and the head at the
+        tracker's view from there. All randomness (start noise, random layouts) comes from
+        ``reset(seed=...)``.
+
+    Episode End:
+        Terminated on success (the goal within the scenario's ``goal_tolerance``, 0.15 m by
+        default), a collision with a marker plate or an obstacle box, leaving the workspace,
+        and, when ``termination.max_consecutive_out_of_view`` is k > 0, after k steps in a row
+        with a point not in view (``info["lost_view"]``). Truncated by the time limit of
+        every id: 600 steps, 60 s at the default 10 Hz control rate.
+
+    Rendering:
+        ``render_mode="rgb_array"``: the camera view (240 px wide) beside a top-down map of
+        the same height (RNA red with its outline, markers as dark blue segments with their
+        feature points, the trail grey, the goal green, the robot blue with its heading, the
+        optical axis orange). ``render_mode="human"``: the PyBullet GUI, where a display
+        exists (headless, making the env raises an error that says so).
 
     Args:
         scenario: a shipped scenario name, a YAML path, a dict of the schema, a Scenario,
             or ``"random"`` for a random layout each reset.
         render_mode: None, ``"rgb_array"`` (camera view beside a top-down map) or
             ``"human"`` (the PyBullet GUI; needs a display).
-        config: overrides of this id's default config (:mod:`fovgym.envs.config`).
+        config: overrides of this id's default config (:mod:`fovgym.envs.config`), merged
+            into it and checked key by key (an unknown key raises
+            :class:`fovgym.ScenarioError` naming it). ``reset(options={"config": {...}})``
+            merges more from the next episode on, except what sets the spaces (the
+            observation settings, the layout's workspace and camera, the ``action`` section).
+
+    Version History:
+        - v1: the camera model (``visibility.model: camera``). A feature point is in view
+          only when it is also detectable (:mod:`fovgym.detection`): in front of its plate
+          within ``detection.max_view_angle`` (a scenario key, 75 degrees by default), not
+          hidden by an obstacle box or another marker plate, and optionally at least
+          ``detection.min_marker_px`` large. ``info["visible"]`` reports each point; the RNA
+          channel, the cost, the reward and the termination follow the model.
+          FovNavRandom-v1 draws 0-3 box obstacles and lets marker plates stand up to 1 m
+          inside the workspace.
+        - v0: the paper's visibility model (``visibility.model: fov``): a feature point is in
+          view when it projects inside the image, even through a wall or from behind its
+          plate. Gymnasium warns when a v0 id is made (``The environment fovgym/FovNav-v0 is
+          out of date. You should consider upgrading to version `v1`.``); the v0 ids stay
+          for the results made with them.
     """
 
     metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 10}
@@ -400,15 +510,53 @@ class FovNavEnv(gym.Env):
 
 
 class FovNavPanTiltEnv(FovNavEnv):
-    """``fovgym/FovNavPanTilt-v0``: actions (v, omega, pan rate, tilt rate) in [-1, 1]^4; the
-    agent drives the head (rates scaled by the config's ``action`` section)."""
+    """``fovgym/FovNavPanTilt-v0``: FovNav where the agent drives the pan-tilt head too.
+
+    Description:
+        FovNav (the same robot, scenarios, observation and reward) without the best-view
+        tracker: the agent commands the pan and tilt joint rates itself, so keeping the
+        points in view is its job. The head starts at the best view of the start position.
+
+    Action Space:
+        ``Box(-1.0, 1.0, (4,), float32)``: ``(v, omega, pan rate, tilt rate)``. v x 1.0 m/s
+        and omega x 1.5 rad/s as in FovNav; the pan rate (the pan joint, relative to the
+        base) x ``action.max_pan_rate`` and the tilt rate x ``action.max_tilt_rate`` (2.0
+        rad/s each by default; they are also the joints' speed limits). Values outside
+        [-1, 1] are clipped; NaN or inf raise ValueError.
+    """
 
     variant = EnvVariant(FOVNAV_PANTILT_ID, head_actions=True)
     head_control = AgentHead
 
 
 class FovNavRandomEnv(FovNavEnv):
-    """``fovgym/FovNavRandom-v0``: FovNav-v0 on a random layout each reset (config ``layout``)."""
+    """``fovgym/FovNavRandom-v0``: FovNav on a random marker layout each reset.
+
+    Description:
+        FovNav (the tracker drives the head) where each reset draws a layout from the
+        generator :func:`fovgym.layouts.random_scenario`, set by the config's ``layout``
+        section (:class:`fovgym.layouts.LayoutSettings`): 1-3 markers on the workspace's
+        sides, their heights, sizes and inclinations, the camera, and a start and goal.
+        By default the env draws from a pool of 32 layouts (``layout.pool_size``) whose
+        regions and best-view fields are computed once (about 0.4 s each here) and kept in
+        memory (~3.5 MB each) and on disk; ``pool_size: null`` draws a fresh layout every
+        reset. The observation space is the same for every layout (its bounds come from the
+        generator's workspace and camera).
+
+    Starting State:
+        A layout, then its start and goal: at least ``layout.min_start_goal_distance``
+        (2.5 m) apart, ``layout.clearance`` (0.3 m) outside RNA and ``layout.edge_margin``
+        (0.3 m) inside the workspace edges, the straight line between them crossing RNA in
+        a share ``layout.cross_share`` (0.5) of the layouts; then the start noise of
+        FovNav. All of it comes from ``reset(seed=...)``.
+
+    Args:
+        scenario: only ``"random"`` (the default); a scenario raises
+            :class:`fovgym.ScenarioError` (use ``fovgym/FovNav-v*`` for one scenario).
+        render_mode: as FovNav.
+        config: overrides of this id's default config; ``layout`` holds the generator's
+            settings.
+    """
 
     variant = EnvVariant(FOVNAV_RANDOM_ID, random_layout=True)
 
@@ -418,19 +566,37 @@ class FovNavRandomEnv(FovNavEnv):
 
 
 class FovNavV1Env(FovNavEnv):
-    """``fovgym/FovNav-v1``: FovNav under the camera model (:mod:`fovgym.envs`, "Versions")."""
+    """``fovgym/FovNav-v1``: FovNav under the camera model.
+
+    Changes from v0:
+        ``visibility.model`` is ``camera``: a feature point is in view only when it is also
+        detectable (Description, Version History). Nothing else changes.
+    """
 
     variant = EnvVariant(FOVNAV_V1_ID, version=1)
 
 
 class FovNavPanTiltV1Env(FovNavPanTiltEnv):
-    """``fovgym/FovNavPanTilt-v1``: FovNavPanTilt under the camera model."""
+    """``fovgym/FovNavPanTilt-v1``: FovNavPanTilt under the camera model.
+
+    Changes from v0:
+        ``visibility.model`` is ``camera``: a feature point is in view only when it is also
+        detectable, so the head must keep the plates' fronts in sight as well.
+    """
 
     variant = EnvVariant(FOVNAV_PANTILT_V1_ID, head_actions=True, version=1)
 
 
 class FovNavRandomV1Env(FovNavRandomEnv):
     """``fovgym/FovNavRandom-v1``: the camera model on random layouts with boxes and plates
-    inside the workspace."""
+    inside the workspace.
+
+    Changes from v0:
+        ``visibility.model`` is ``camera``, and the generator draws obstacles:
+        ``layout.n_obstacles`` 0-3 box obstacles, ``layout.boundary_offset`` [-1.0, 0.3] (a
+        marker's centre may stand up to 1 m inside the workspace, and its plate is an
+        obstacle) and ``layout.plate_clearance`` 0.45 m (start and goal keep that far from
+        plates and boxes). Boxes and plates hide the points behind them.
+    """
 
     variant = EnvVariant(FOVNAV_RANDOM_V1_ID, random_layout=True, version=1)

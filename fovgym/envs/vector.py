@@ -2,7 +2,7 @@
 
 ``gym.make_vec(id, num_envs=N, vectorization_mode="vector_entry_point", scenario=...,
 config=...)`` builds :class:`FovNavVectorEnv` for ``fovgym/FovNav-v0`` (and its subclasses
-for the other two ids). It has the single env's spaces, observation keys, reward terms,
+for the other ids). It has the single env's spaces, observation keys, reward terms,
 cost, termination, truncation (the registered time limit), info keys (as arrays) and
 config; only the robot's motion comes from the batched model :mod:`fovgym.motion`
 (identified against the PyBullet robot, see ``docs/motion_model.md``) and contacts from
