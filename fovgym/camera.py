@@ -1,6 +1,6 @@
 """Pinhole pan-tilt camera: projection of world points and pixel margins (pure numpy).
 
-Frames (README.md, "Conventions"): world z up; pan psi = world yaw of the optical axis; tilt tau =
+Frames (docs/scenarios.md, "Frames and units"): world z up; pan psi = world yaw of the optical axis; tilt tau =
 elevation of the optical axis (positive up), no roll. Camera frame: Z forward, X right,
 Y down. u = cx + fx X/Z, v = cy + fy Y/Z in px, u from the left edge, v from the top.
 """

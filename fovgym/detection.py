@@ -1,13 +1,13 @@
 """Which feature points the camera can detect from an optical centre (pure numpy).
 
-The camera model of FovNav-v1 (README "Environments"): a feature point counts as seen when
+The camera model of the v1 env ids (docs/environments/index.md, "Versions"): a feature point counts as seen when
 it is *detectable* from the optical centre and its projection lies inside the image. The
 detectability of point j from centre c depends on the position c only, never on pan or
 tilt. All of these must hold:
 
 - **one-sided plates, view angle**: c lies in front of the point's marker plane and the
   angle between the marker normal n and the direction from the point to c is at most
-  ``DetectionSpec.max_view_angle`` (n . (c - p) >= cos(max_view_angle) |c - p|, and > 0);
+  ``DetectionSpec.max_view_angle`` (``n . (c - p) >= cos(max_view_angle) |c - p|``, and > 0);
 - **occlusion**: the open segment from the point to c enters no occluder: the obstacle
   boxes (footprint rectangle with yaw, z from 0 to ``height``) and the marker plates (the
   square with its quiet zone, ``Marker.plate_box()``, as the PyBullet world builds them).
@@ -174,7 +174,7 @@ class DetectionModel:
 
 def _segment_enters_box(points: np.ndarray, centres: np.ndarray, half: np.ndarray) -> np.ndarray:
     """(m, n) bool: the segment from ``points[j]`` to ``centres[i]`` (box frame) passes
-    through the open box |x_k| < half_k (slab test; a touch of the boundary does not count)."""
+    through the open box ``|x_k| < half_k`` (slab test; a touch of the boundary does not count)."""
     d = centres[:, None, :] - points[None, :, :]                        # (m, n, 3)
     b = np.broadcast_to(points[None, :, :], d.shape)
     with np.errstate(divide="ignore", invalid="ignore"):

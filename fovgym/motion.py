@@ -49,10 +49,10 @@ class MotionParams:
     Attributes:
         physics_dt: physics step, s.
         control_dt: control step, s (a whole number of physics steps).
-        max_linear_speed: |v| command limit, m/s.
-        max_yaw_rate: |omega| command limit, rad/s.
-        max_pan_speed: |pan joint rate| limit, rad/s.
-        max_tilt_speed: |tilt joint rate| limit, rad/s.
+        max_linear_speed: ``|v|`` command limit, m/s.
+        max_yaw_rate: ``|omega|`` command limit, rad/s.
+        max_pan_speed: ``|pan joint rate|`` limit, rad/s.
+        max_tilt_speed: ``|tilt joint rate|`` limit, rad/s.
         track: distance between the driven wheels' contact points, m.
         wheel_radius: m.
         wheel_force: largest ground force of one wheel, wheel_torque / wheel_radius, N.
@@ -193,7 +193,7 @@ def wheel_targets(params: MotionParams, v, omega) -> tuple[Array, Array]:
 # ---------------------------------------------------------------------------------- base
 def _wheel_impulses(params: MotionParams, du_l: Array, du_r: Array) -> tuple[Array, Array]:
     """Per-wheel ground impulses, N s, that change the rim speeds by (du_l, du_r) m/s as far
-    as the bound |impulse| <= wheel_force * physics_dt allows.
+    as the bound ``|impulse| <= wheel_force * physics_dt`` allows.
 
     Rim speeds respond to impulses as du = A lam with A = [[a + c, a - c], [a - c, a + c]],
     a = 1/mass, c = (track/2)^2 / yaw_inertia. The bounded solution (each wheel either at its

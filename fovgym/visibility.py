@@ -10,8 +10,8 @@ eta = atan2(z, f) (elevation in that plane) and R = hypot(f, z), the tilt tau gi
     u - cx = -fx * l / (R cos(eta - tau)),      v - cy = -fy * tan(eta - tau),
 
 so the point's smallest margin is
-``m(tau) = min(cx - fx q sec(eta - tau), cy - fy |tan(eta - tau)|)`` with q = |l| / R.
-Both terms are concave in tau wherever cos(eta - tau) > 0 (sec and |tan| are convex
+``m(tau) = min(cx - fx q sec(eta - tau), cy - fy |tan(eta - tau)|)`` with ``q = |l| / R``.
+Both terms are concave in tau wherever cos(eta - tau) > 0 (sec and ``|tan|`` are convex
 there), hence ``min_i m_i(tau)`` is concave, and its maximum over the tilt limits is
 solved exactly rather than by blind bisection: a bracket with the margin rising at one
 end and falling at the other holds it (from a warm start between the tilts of
@@ -32,7 +32,7 @@ within 0.5 px on 220 random cases).
 
 Speed (10 points, the shared 2-core project machine, side by side with the code before
 the certified tilt solve): ~17,000 centres/s in large batches against ~8,900, and
-~3.3 ms for one centre against ~26 ms (README, benchmark section).
+~3.3 ms for one centre against ~26 ms (docs/results.md, "Geometry benchmarks").
 """
 
 from __future__ import annotations
@@ -105,8 +105,8 @@ class _PointsFromCentres:
 class _TiltProblem:
     """For one pan per centre: the concave tilt problem max_tau min_k T_k(tau).
 
-    The terms are one horizontal term per point, T_i = cx - fx |l_i| / (f_i cos tau +
-    z_i sin tau), and the two vertical ones, T_up = cy - fy tan(eta_hi - tau) (rising in
+    The terms are one horizontal term per point, ``T_i = cx - fx |l_i| / (f_i cos tau +
+    z_i sin tau)``, and the two vertical ones, T_up = cy - fy tan(eta_hi - tau) (rising in
     tau) and T_down = cy - fy tan(tau - eta_lo) (falling)."""
 
     def __init__(self, cam: CameraSpec, pts: _PointsFromCentres, pan: np.ndarray):
@@ -144,7 +144,7 @@ class _TiltProblem:
         with tau (the sign of a supergradient) and the active term: the point index for a
         horizontal term, N for T_up, N + 1 for T_down.
 
-        Uses q sec(eta - tau) = |l| / (f cos tau + z sin tau): no trigonometry on (M, N)."""
+        Uses ``q sec(eta - tau) = |l| / (f cos tau + z sin tau)``: no trigonometry on (M, N)."""
         cam = self.cam
         cos_tau, sin_tau = np.cos(tau), np.sin(tau)
         depth = self._forward32 * cos_tau.astype(np.float32)[:, None]

@@ -49,7 +49,7 @@ def observation_space(config: FovNavConfig, workspace: tuple[float, float, float
 
 def reward_terms(w: RewardConfig, progress_m: Any, visible_fraction: Any, min_margin_px: Any, in_rna: Any,
                  success: Any, crashed: Any) -> dict[str, Any]:
-    """The reward terms (see README "Reward") for one step: floats or (N,) arrays alike.
+    """The reward terms (the env docstring's Rewards section, :class:`fovgym.envs.fovnav.FovNavEnv`) for one step: floats or (N,) arrays alike.
 
     Args:
         w: the weights.

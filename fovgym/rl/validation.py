@@ -1,6 +1,6 @@
 """The validation rule: how checkpoints (``fovgym pick``) and training seeds (the study's
 shipped seed) are ranked on validation seeds, apart from the training seeds 0.. and the
-test seeds 10000-10099 the README reports.
+test seeds 10000-10099 that docs/results.md reports.
 
 The score is the rate of successes with every feature point in view at every step
 (``success_in_view_rate`` of a summary row, :mod:`fovgym.rl.summary`). ``fovgym pick``

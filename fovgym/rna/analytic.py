@@ -42,7 +42,7 @@ Decisions where the paper is ambiguous or needs a viewpoint (each repeated at it
   obtuse one (eq. 20-21 with P, Q on the sides AD, BC extended).
 * Cap: the prism is unbounded along bh2, so for alpha near 0 or pi (or a marker far
   above Plane H) its section blows up. The unextended Sh_ABCD lies inside the ball of
-  radius (d + r) + |AD|/2 around the box centre (every point of a rotated disc segment
+  radius (d + r) + ``|AD|/2`` around the box centre (every point of a rotated disc segment
   is within d + r of its chord's midpoint), so RNH is cut by that ball's section: still
   a superset of the paper's Sh_ABCD, but bounded (this is our addition; it never cuts
   the region of a vertical marker whose box Plane H crosses). sin(alpha) is floored at
@@ -161,8 +161,8 @@ def extreme_points(points: np.ndarray, frame: BoxFrame) -> ExtremePoints:
 class ConstraintBox:
     """A box BH or BV: the rectangle A B C D (world, m) in the plane bh0 . x = depth.
 
-    ``centre`` (3,) is the rectangle's centre; ``width`` = |AB| along bh1 and
-    ``height`` = |AD| along bh2, m. A top-left, B top-right, C bottom-right, D bottom-left."""
+    ``centre`` (3,) is the rectangle's centre; ``width`` = ``|AB|`` along bh1 and
+    ``height`` = ``|AD|`` along bh2, m. A top-left, B top-right, C bottom-right, D bottom-left."""
 
     a: np.ndarray
     b: np.ndarray
@@ -308,8 +308,8 @@ def rnh_vertices(box: ConstraintBox, frame: BoxFrame, circle: CircleParameters, 
     Sh is the prism of :func:`chord_shape` (rectangle 2r x d plus half disc r) along bh2.
     A point of Plane H at local tau lies t = sin(alpha)(tau - tau0) in front of the box
     plane, tau0 = -cos(alpha)(h_c - z0)/sin(alpha) being the trace P Q (t = 0); depths
-    scale by 1/sin(alpha): a = r/sin, b = r, c = d/sin. H1 = P - (2r - l)/2 AB/|AB|,
-    H2 = Q + (2r - l)/2 AB/|AB| (2r wide about the box centre), H3 = H2 + c t1,
+    scale by 1/sin(alpha): a = r/sin, b = r, c = d/sin. ``H1 = P - (2r - l)/2 AB/|AB|``,
+    ``H2 = Q + (2r - l)/2 AB/|AB|`` (2r wide about the box centre), H3 = H2 + c t1,
     H4 = H1 + c t1. The same for acute and obtuse alpha: the sign of cos(alpha) puts the
     trace in front of or behind the foot of the box centre."""
     sin_a = max(math.sin(frame.alpha), MIN_SIN_ALPHA)
@@ -332,8 +332,8 @@ def rnh_cap(box: ConstraintBox, circle: CircleParameters, h_c: float) -> np.ndar
     """(K, 2) local ring of the section of the ball that holds Sh_ABCD, or None.
 
     Every rotated disc segment of a chord lies within ``circle.reach`` (d + r) of the
-    chord's midpoint, and the midpoints lie within |AD|/2 of the box centre; the ball of
-    radius R = reach + |AD|/2 about the box centre thus holds Sh_ABCD. Its section with
+    chord's midpoint, and the midpoints lie within ``|AD|/2`` of the box centre; the ball of
+    radius ``R = reach + |AD|/2`` about the box centre thus holds Sh_ABCD. Its section with
     Plane H is a disc about the foot of the centre (the local origin); the polygon is
     circumscribed so it holds the disc."""
     radius = circle.reach + 0.5 * box.height

@@ -2,7 +2,7 @@
 
 The paper (Ma et al.) builds RNA as RNH u RNV from one box about the markers and says
 its extended shapes are "slightly larger" than the true region. Measured here
-(scripts/rna_study.py, README) they are not a superset: the paper's region misses parts
+(scripts/rna_study.py, docs/geometry.md) they are not a superset: the paper's region misses parts
 of the true RNA where the horizontal and vertical constraints bind together (outside
 both RNH and RNV), where markers face different ways (one box about the mean normal),
 and around inclined markers (the RNH prism, the RNV box). This module certifies
@@ -18,7 +18,7 @@ Construction (:func:`conservative_rna`):
    (the convex-hull vertices suffice, as in best_view): margin m_i(c) px of point i and
    its angle gamma_i to the optical axis.
 2. The cell is *certified* (every optical centre in it sees every point with that same
-   pan/tilt) when, for every point i (rho_i = |p_i - c|),
+   pan/tilt) when, for every point i (``rho_i = |p_i - c|``),
 
        m_i(c) > L_i * turn_i,   turn_i = asin(delta / rho_i),
        L_i = max(fx, fy) / cos^2(min(gamma_i + turn_i, gamma_max)),
@@ -214,7 +214,7 @@ def conservative_rna(scenario: Scenario, min_cell: float = MIN_CELL, top_cell: f
     """The uncertified quadtree cells (module notes): a superset of the true RNA on the
     workspace. With ``with_paper`` the paper's RNA is added (union), as step 4 of the
     module notes; by default it is not, because it overshoots the exact region by up to
-    half its area on the shipped scenarios (README) and adds nothing to the coverage.
+    half its area on the shipped scenarios (docs/geometry.md) and adds nothing to the coverage.
     ``model="camera"`` unites the exact hidden region (:mod:`fovgym.rna.hidden`), which
     keeps the guarantee under the camera model. Same interface as the other regions;
     ``method`` is "conservative"."""

@@ -7,7 +7,7 @@ z = camera.mount_height; the planning apertures are used when the scenario has t
 
 The margin field is computed coarse-to-fine: exactly on a grid ``COARSE`` times
 coarser, then on the fine grid inside every coarse cell near a sign change, a small
-margin, or a steep one (corners differing by more than their smallest |margin|),
+margin, or a steep one (corners differing by more than their smallest ``|margin|``),
 dilated by one coarse cell; elsewhere the fine field is interpolated. This choice of
 cells is a heuristic, not a proof: a region that fits between the nodes of a cell whose
 corners all show large, similar margins would be missed (none is in the shipped

@@ -2,7 +2,7 @@
 
 Optical centres move on the plane z = h_c (``camera.mount_height``); their ground positions
 are the robot's. Feature point p with marker normal n is undetectable from c
-(:mod:`fovgym.detection`) where c lies outside the *view cone* {n . (c - p) >= cos(a) |c - p|}
+(:mod:`fovgym.detection`) where c lies outside the *view cone* ``{n . (c - p) >= cos(a) |c - p|}``
 (behind the plate or beyond the view angle a), outside the *size sphere* (apparent size
 below ``min_marker_px``), or in the *shadow* of an occluder. Each piece is computed, not
 sampled on a grid:
@@ -18,8 +18,8 @@ sampled on a grid:
   convex, so from a point inside it each ray leaves it once, where a quadratic in the ray
   parameter has its first root; the boundary is traced by such rays, refined where
   neighbouring exits lie more than ``TRACE_STEP`` apart, and clipped to the window.
-- **size sphere**: fx s (n . d) / |d|^2 >= m with d = c - c_marker is the ball
-  |d - (k/2) n| <= k/2, k = fx s / m; its section is a disk (a 256-gon inside it).
+- **size sphere**: ``fx s (n . d) / |d|^2 >= m`` with ``d = c - c_marker`` is the ball
+  ``|d - (k/2) n| <= k/2``, ``k = fx s / m``; its section is a disk (a 256-gon inside it).
 
 The only approximations are the chords of the conic and the disk (under 0.2 mm off the curve) and, for a
 view cone that meets the window only in a sliver thinner than the window / ``_SEEDS``, that
@@ -60,7 +60,7 @@ def _window_polygon(window: tuple[float, float, float, float]) -> shapely.Polygo
 def view_cone_section(point: np.ndarray, normal: np.ndarray, cos_angle: float, height: float,
                       window: tuple[float, float, float, float]) -> BaseGeometry:
     """Centres (x, y) on z = ``height`` inside the window from which ``point`` is seen
-    within the view angle: n . (c - p) >= cos_angle |c - p| and n . (c - p) > 0."""
+    within the view angle: ``n . (c - p) >= cos_angle |c - p|`` and ``n . (c - p) > 0``."""
     win = _window_polygon(window)
     dz = height - point[2]
     if cos_angle <= 1e-12:                                  # the front half-plane

@@ -30,7 +30,7 @@ def camera_at_resolution(camera: CameraSpec, width: int, height: int | None = No
 TINY_RENDERER_SHIFT = (-0.5, 0.5)
 """(du, dv) px added to the principal point for ER_TINY_RENDERER. It samples pixel
 (col, row) at raster point (col, h - 1 - row) rather than at the pixel centre
-(col + 0.5, row + 0.5) of the README's pixel convention (pixel col spans u in [col, col + 1));
+(col + 0.5, row + 0.5) of the pixel convention (docs/scenarios.md) (pixel col spans u in [col, col + 1));
 measured: without the shift, dots land (+0.5, -0.5) px off the pinhole projection."""
 
 

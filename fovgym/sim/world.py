@@ -1,7 +1,7 @@
 """The PyBullet world: ground, differential-drive robot with a pan-tilt camera, markers
 and box obstacles, all in one PyBullet client owned by :class:`World`.
 
-Frames (README.md, "Conventions"): world z up, ground z = 0, yaw from +x towards +y. Pan psi is the
+Frames (docs/scenarios.md, "Frames and units"): world z up, ground z = 0, yaw from +x towards +y. Pan psi is the
 world yaw of the optical axis (pan joint angle = psi - base yaw), tilt tau its elevation
 (positive up). Every PyBullet call passes ``physicsClientId``.
 """
