@@ -1,4 +1,4 @@
-# The README's learned-vs-planned study (fovgym study --config study): the shipped recipe
+# The learned-vs-planned study of docs/results.md (fovgym study --config study): the shipped recipe
 # (configs/ppo.yaml) and its ablation without the RNA channel, each trained with seeds 0-4
 # as Ray Tune trials (one CPU each), every final model evaluated on the validation set (the
 # shipped-seed pick: median, not best), the test seeds, unseen layouts and paper_sim; the

@@ -367,6 +367,12 @@ def _map(fn, jobs: list, workers: int) -> list:
         return list(pool.map(fn, jobs, chunksize=2))
 
 
+STUDY_INTRO = ("Written by `python scripts/rna_study.py` (this page is its output, with `docs/rna_study.json` and "
+               "the `docs/rna_fail_*.png` figures; the same command, settings in the JSON's `settings`). What the "
+               "columns mean and what the tables say: [Geometry](geometry.md#the-fidelity-study).")
+"""The paragraph under the title of docs/rna_study.md (a page of the docs site)."""
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--random", type=int, default=120, help="layouts of the default generator")
@@ -425,7 +431,12 @@ def main(argv: list[str] | None = None) -> int:
         "layouts": rows, "episodes": episodes, "figures": figures, "tables": tables,
         "conservative_not_in_view_where_exact_is": [list(k) for k in regressions],
         "conservative_not_in_view_after_first_step_where_exact_is": [list(k) for k in regressions_after_first]})
-    text = "\n\n".join([tables["regions"], tables["shipped"], tables["classes"], tables["planner"]]) + "\n"
+    text = "\n\n".join([
+        "# The fidelity study: tables", STUDY_INTRO,
+        "## The regions by layout family", tables["regions"],
+        "## The shipped scenarios, in front of the markers", tables["shipped"],
+        "## Failure classes", tables["classes"],
+        "## The RNA planner with each region", tables["planner"]]) + "\n"
     write_text_atomic(args.out / "rna_study.md", text)
     print(text)
     print("conservative plans losing a point where the exact plan does not:", regressions or "none")

@@ -1,4 +1,4 @@
-"""The README's quick start runs as written."""
+"""The README's quick start runs as written, and its set-up lines are the ones CI runs."""
 
 from __future__ import annotations
 
@@ -21,9 +21,20 @@ def test_readme_quick_start_runs():
     assert min(namespace["left"], namespace["right"], namespace["top"], namespace["bottom"]) >= 0
 
 
+SET_UP = ('python3 -m venv .venv && . .venv/bin/activate && pip install -e ".[train]" && fovgym demo',
+          'python3 -m venv .venv && . .venv/bin/activate && pip install -e ".[dev]" && python -m pytest -q')
+"""The README's two set-up lines: install and run the main job; install and run the tests."""
+
+
 def test_readme_commands_match_ci():
     text = README.read_text()
-    ci = (README.parent / ".ci" / "run").read_text()
-    assert "fovgym demo" in text
-    test_command = "python -m pytest -q"
-    assert test_command in text and test_command in ci
+    ci = (README.parent / ".ci" / "run").read_text().splitlines()
+    for line in SET_UP:
+        assert f"```bash\n{line}\n```" in text, line
+    assert 'pip install -e ".[dev]"' in ci and "python -m pytest -q" in ci    # the second line, as CI runs it
+
+
+def test_readme_quick_start_shows_the_v1_ids():
+    env_blocks = [b for b in python_blocks() if "gym.make(" in b]
+    assert env_blocks and '"fovgym/FovNav-v1"' in env_blocks[0]
+    assert 'info["visible"]' in env_blocks[0]

@@ -13,7 +13,9 @@ from fovgym.rl.study.report import METRICS
 from fovgym.rl.summary import HEADINGS, markdown_table, policy_cell
 from support import REPO
 
-DOCS = [REPO / "README.md", REPO / "fovgym" / "policies" / "README.md"]
+DOCS = [REPO / "README.md", REPO / "fovgym" / "policies" / "README.md", REPO / "docs" / "results.md"]
+"""The documents whose tables of policies must use the CLI's column names (the README's headline
+table; the results pages of the docs site)."""
 CONTEXT_COLUMNS = {"set", "policy", "episodes", "training", "agent", "runs", "seed"}
 """Columns of the docs' tables that name what a row is rather than a measurement."""
 
@@ -53,7 +55,7 @@ def test_the_docs_tables_use_the_headings(doc):
 def test_each_shipped_policy_has_one_display_name_used_in_the_docs():
     names = shipped_policies()
     assert names
-    readme = (REPO / "README.md").read_text()
+    readme = (REPO / "README.md").read_text() + (REPO / "docs" / "results.md").read_text()
     for name in names:
         display = shipped_display_name(name)
         assert display, f"{name}.yaml: no display_name"

@@ -105,7 +105,7 @@ def test_check_env_on_cold_layouts_shows_its_progress(no_delay, capfd):
 
 
 def test_the_readme_make_vec_example_shows_progress_on_a_cold_cache(tmp_path):
-    # the README's example with fewer sub-envs and layouts: 8 cold layouts take well over DELAY_S
+    # the batched-env example of docs/environments/index.md with fewer sub-envs and layouts: 8 cold layouts take well over DELAY_S
     code = textwrap.dedent("""
         import gymnasium as gym
         import fovgym

@@ -51,7 +51,7 @@ def test_covers_the_exact_region_on_the_shipped_scenarios(shipped):
     f = _check_cover(sc, exact, cons)
     assert cons.method == "conservative"
     print(f"{sc.name}: coverage {100 * f.coverage:.3f}%, area ratio {f.ratio:.2f}")
-    assert f.ratio <= 1.8, f"{sc.name}: area ratio {f.ratio:.2f} (the README reports the measured ones)"
+    assert f.ratio <= 1.8, f"{sc.name}: area ratio {f.ratio:.2f} (docs/rna_study.md reports the measured ones)"
 
 
 def test_covers_the_exact_region_on_seeded_random_layouts(seeded):

@@ -171,7 +171,7 @@ def test_rna_planner_keeps_every_margin_positive_from_the_first_step(scenario):
 
 
 def test_rna_planner_keeps_every_margin_positive_on_the_random_test_seeds():
-    """The 100 random-layout test seeds of the README's tables (10000-10099), every step."""
+    """The 100 random-layout test seeds of docs/results.md's tables (10000-10099), every step."""
     env = gym.make("fovgym/FovNavRandom-v0")
     try:
         smallest = _smallest_margins(env, RNAPlanner(env.unwrapped), range(10_000, 10_100))
