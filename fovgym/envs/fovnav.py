@@ -538,8 +538,8 @@ class FovNavRandomEnv(FovNavEnv):
         section (:class:`fovgym.layouts.LayoutSettings`): 1-3 markers on the workspace's
         sides, their heights, sizes and inclinations, the camera, and a start and goal.
         By default the env draws from a pool of 32 layouts (``layout.pool_size``) whose
-        regions and best-view fields are computed once (about 0.4 s each here) and kept in
-        memory (~3.5 MB each) and on disk; ``pool_size: null`` draws a fresh layout every
+        regions and best-view fields are computed once (about 0.4 s each on the project
+        machine, ``docs/performance_notes.md``) and kept in memory (~3.5 MB each) and on disk; ``pool_size: null`` draws a fresh layout every
         reset. The observation space is the same for every layout (its bounds come from the
         generator's workspace and camera).
 
