@@ -46,6 +46,8 @@ Only in ``fovgym/FovNavPanTilt-v0`` (the agent drives the head)::
     action:
       max_pan_rate: 2.0          # [rad/s] pan joint rate of action[2] = +-1
       max_tilt_rate: 2.0         # [rad/s] tilt joint rate of action[3] = +-1
+      head: agent                # "agent": action[2:] are the head's rates; "residual": they
+                                 # are added to the best-view tracker's (zero = the tracker)
 
 Only with random layouts (``fovgym/FovNavRandom-v*``, or ``scenario="random"``)::
 
@@ -182,12 +184,23 @@ class WorldSettings:
     control_hz: int = option(10, "Hz, env step rate", lo=1, hi=1000)
 
 
+class HeadMode(str, Enum):
+    """How the head actions of FovNavPanTilt-v* act (:mod:`fovgym.envs.head`)."""
+
+    AGENT = "agent"
+    """action[2:] are the head's joint rates."""
+    RESIDUAL = "residual"
+    """action[2:] are added to the best-view tracker's rates (zero: the tracker)."""
+
+
 @dataclass(frozen=True)
 class ActionConfig:
-    """Scaling of the head actions of FovNavPanTilt-v0 (also the head's joint speed limits)."""
+    """Scaling of the head actions of FovNavPanTilt-v* (also the head's joint speed limits)."""
 
     max_pan_rate: float = option(2.0, "rad/s, pan joint rate of action[2] = +-1", lo=0.0, lo_open=True, hi=20.0)
     max_tilt_rate: float = option(2.0, "rad/s, tilt joint rate of action[3] = +-1", lo=0.0, lo_open=True, hi=20.0)
+    head: HeadMode = option(HeadMode.AGENT, "agent: the head actions are its rates; residual: they are added "
+                            "to the tracker's")
 
 
 @dataclass(frozen=True)

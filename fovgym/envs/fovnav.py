@@ -30,7 +30,7 @@ from fovgym.envs import (FOVNAV_ID, FOVNAV_PANTILT_ID, FOVNAV_PANTILT_V1_ID, FOV
 from fovgym.envs.config import EnvVariant, FovNavConfig, parse_config
 from fovgym.envs.topdown_map import MapPainter
 from fovgym.envs.spaces import REWARD_TERMS, STATE_FIELDS, observation_space, reward_terms  # noqa: F401
-from fovgym.envs.head import AgentHead, HeadControl, TrackerHead
+from fovgym.envs.head import AgentHead, HeadControl, TrackerHead, head_control_for
 from fovgym.envs.layout_source import RANDOM, FixedLayout, LayoutSource, RandomLayouts, draw_start, load_fixed_scenario
 from fovgym.envs.raster import EgoRaster
 from fovgym.envs.view import ViewProbe
@@ -237,7 +237,8 @@ class FovNavEnv(gym.Env):
         cfg = self.config
         self._layouts: LayoutSource = RandomLayouts(cfg) if random_layout else FixedLayout(
             load_fixed_scenario(scenario, cfg.visibility.model))
-        self._head: HeadControl = type(self).head_control()
+        self._head: HeadControl = head_control_for(type(self).head_control,
+                                                   cfg.action.head.value if cfg.action is not None else None)()
         self.scenario: Scenario | None = None
         self._region: RNARegion | None = None
         self._layout_key: str | None = None

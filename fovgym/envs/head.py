@@ -121,3 +121,32 @@ class AgentHead(HeadControl):
     def rates(self, before: "RobotState", action: Sequence[float], v: float, omega: float,
               dt: float) -> tuple[float, float]:
         return action[2] * self._limits[0], action[3] * self._limits[1]
+
+
+class ResidualHead(TrackerHead):
+    """The agent corrects the tracker: action[2], action[3] in [-1, 1] times the joint speed
+    limits are added to the tracker's (pan joint rate, tilt rate), and the sum is clipped to
+    the limits. A zero head action is the tracker's behaviour, so a policy starts from it and
+    learns only where the tracker falls short (config ``action.head: residual``)."""
+
+    action_dim = 4
+
+    def bind(self, scenario: Scenario, world: WorldConfig, random_layout: bool, pooled: bool) -> None:
+        super().bind(scenario, world, random_layout, pooled)
+        self._limits = (world.max_pan_speed, world.max_tilt_speed)
+
+    def rates(self, before: "RobotState", action: Sequence[float], v: float, omega: float,
+              dt: float) -> tuple[float, float]:
+        pan, tilt = super().rates(before, action, v, omega, dt)
+        lp, lt = self._limits
+        return (min(max(pan + action[2] * lp, -lp), lp), min(max(tilt + action[3] * lt, -lt), lt))
+
+
+HEAD_CONTROLS: dict[str, type[HeadControl]] = {"agent": AgentHead, "residual": ResidualHead}
+"""The ``action.head`` choices of the envs whose agent commands the head (FovNavPanTilt-v*)."""
+
+
+def head_control_for(default: type[HeadControl], mode: "str | None") -> type[HeadControl]:
+    """The head part of an env: ``default`` (its id's), or the ``action.head`` choice ``mode``
+    of an env whose agent commands the head."""
+    return default if mode is None else HEAD_CONTROLS[mode]

@@ -44,7 +44,7 @@ from fovgym.envs import (FOVNAV_ID, FOVNAV_PANTILT_ID, FOVNAV_PANTILT_V1_ID, FOV
                          FOVNAV_V1_ID, MAX_EPISODE_STEPS)
 from fovgym.envs.config import EnvVariant, FovNavConfig, parse_config
 from fovgym.envs.contact import RobotFootprint, touching
-from fovgym.envs.head import AgentHead, HeadControl, TrackerHead, layout_field
+from fovgym.envs.head import AgentHead, HeadControl, TrackerHead, head_control_for, layout_field
 from fovgym.envs.layout_bank import LayoutBank
 from fovgym.envs.layout_source import RANDOM, FixedLayout, LayoutSource, RandomLayouts, draw_start, load_fixed_scenario
 from fovgym.envs.spaces import REWARD_TERMS, observation_space, reward_terms
@@ -113,7 +113,8 @@ class FovNavVectorEnv(VectorEnv):
         cfg = self.config
         self._layouts: LayoutSource = RandomLayouts(cfg) if random_layout else FixedLayout(
             load_fixed_scenario(scenario, cfg.visibility.model))
-        self._head_kind = type(self).head_control
+        self._head_kind = head_control_for(type(self).head_control,
+                                           cfg.action.head.value if cfg.action is not None else None)
         self._world_cfg = cfg.world_config()
         self._motion = MotionParams.from_world_config(self._world_cfg)
         self._dt = self._world_cfg.control_dt
@@ -316,9 +317,10 @@ class FovNavVectorEnv(VectorEnv):
         (pan joint rate, tilt joint rate), rad/s: the agent's scaled actions, or the batched
         tracker, as :meth:`fovgym.tracking.PanTiltTracker.step_rates` with the motion model:
         aimed at the best view from the optical centre at the step's end, the base's turn over
-        the step cancelled exactly."""
+        the step cancelled exactly; for a residual head the agent's scaled actions added to the
+        tracker's rates and clipped (:class:`fovgym.envs.head.ResidualHead`)."""
         state = (self._x, self._y, self._yaw, self._v, self._omega)
-        if self._head_kind.action_dim == 4:
+        if self._head_kind is AgentHead:
             step_base(self._motion, *state, v_cmd, omega_cmd, out=state)
             return a[:, 2] * self._limits[2], a[:, 3] * self._limits[3]
         yaw0 = self._yaw.copy()
@@ -329,8 +331,12 @@ class FovNavVectorEnv(VectorEnv):
         lo, hi = self.camera.tilt_limits
         pan_rate = (wrap_angle(wrap_angle(target_pan) - pan0) - turn) / self._dt
         tilt_rate = (np.clip(target_tilt, lo, hi) - self._tilt) / self._dt
-        return (np.clip(pan_rate, -self._limits[2], self._limits[2]),
-                np.clip(tilt_rate, -self._limits[3], self._limits[3]))
+        pan_rate = np.clip(pan_rate, -self._limits[2], self._limits[2])
+        tilt_rate = np.clip(tilt_rate, -self._limits[3], self._limits[3])
+        if self._head_kind.action_dim == 4:                 # residual: the agent corrects the tracker
+            pan_rate = np.clip(pan_rate + a[:, 2] * self._limits[2], -self._limits[2], self._limits[2])
+            tilt_rate = np.clip(tilt_rate + a[:, 3] * self._limits[3], -self._limits[3], self._limits[3])
+        return pan_rate, tilt_rate
 
     def _observe(self) -> tuple[dict[str, np.ndarray], dict[str, np.ndarray]]:
         """The batched observation and the per-step quantities behind it (as FovNavEnv._observe)."""

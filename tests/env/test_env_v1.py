@@ -186,3 +186,39 @@ def test_v1_random_layouts_have_boxes_clear_starts_and_a_path():
         assert boxes > 0
     finally:
         env.close()
+
+
+@pytest.mark.parametrize("env_id", [FOVNAV_PANTILT_V1_ID, "fovgym/FovNavPanTilt-v0"])
+def test_a_residual_head_is_the_tracker_plus_the_agent_and_the_batched_env_agrees(env_id):
+    """action.head: residual: a zero head action is the tracker (every point of paper_sim stays
+    in view driving ahead, where a frozen 'agent' head loses them), and the batched env follows
+    the PyBullet env with residual head actions too."""
+    def run(mode: str, head: float) -> tuple[list[float], list[np.ndarray]]:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            env = gym.make(env_id, scenario="paper_sim", config={"action": {"head": mode}})
+        fractions, poses = [], []
+        try:
+            env.reset(seed=0)
+            for t in range(60):
+                _, _, terminated, truncated, info = env.step(np.array([0.6, 0.0, head, -head], np.float32))
+                fractions.append(info["visible_fraction"])
+                poses.append(np.concatenate([info["pose"], info["pan_tilt"]]))
+                if terminated or truncated:
+                    break
+        finally:
+            env.close()
+        return fractions, poses
+
+    assert min(run("residual", 0.0)[0]) == 1.0 and min(run("agent", 0.0)[0]) < 0.9
+    _, single = run("residual", 0.3)
+    venv = gym.make_vec(env_id, num_envs=1, vectorization_mode="vector_entry_point", scenario="paper_sim",
+                        config={"action": {"head": "residual"}})
+    venv.reset(seed=0)
+    for t, expected in enumerate(single):
+        _, _, terminated, truncated, info = venv.step(np.array([[0.6, 0.0, 0.3, -0.3]], np.float32))
+        got = np.concatenate([info["pose"][0], info["pan_tilt"][0]])
+        assert math.hypot(*(got[:2] - expected[:2])) < 0.05 and abs(math.remainder(got[3] - expected[3], 2 * math.pi)) < 0.05
+    venv.close()
+    with pytest.raises(fovgym.ScenarioError, match=r"action\.head"):
+        gym.make(env_id, scenario="paper_sim", config={"action": {"head": "tracker"}})
