@@ -1,0 +1,42 @@
+"""Every shipped training recipe and study config (configs/*.yaml) reads through the checked
+readers, and names an env id that exists: a typo in a shipped file fails here, not an hour
+into a study."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import gymnasium as gym
+import pytest
+import yaml
+
+import fovgym  # noqa: F401  (registers the ids)
+from fovgym.rl.recipe import load_recipe
+from fovgym.rl.study.config import load_study, variant_recipe
+
+CONFIGS = Path(fovgym.__file__).resolve().parent.parent / "configs"
+FILES = sorted(CONFIGS.glob("*.yaml"))
+
+
+def _is_study(path: Path) -> bool:
+    return "variants" in (yaml.safe_load(path.read_text()) or {})
+
+
+@pytest.mark.parametrize("path", FILES, ids=[p.stem for p in FILES])
+def test_shipped_config_reads(path: Path) -> None:
+    if _is_study(path):
+        study = load_study(path)
+        recipes = [variant_recipe(study, v) for v in study.variants]
+    else:
+        recipes = [load_recipe(path)]
+    for cfg in recipes:
+        assert cfg.env.id in gym.registry, f"{path.name}: unknown env id {cfg.env.id}"
+
+
+def test_v1_recipes_train_on_v1_ids() -> None:
+    for name in ("ppo_v1", "ppo_pantilt_v1"):
+        assert load_recipe(name).env.id.endswith("-v1")
+    study = load_study("study_v1")
+    assert set(study.variants) == {"ppo_random_v1", "ppo_random_v1_no_rna"}
+    assert len(study.seeds) >= 5
+    assert variant_recipe(study, "ppo_random_v1_no_rna").env.config["observation"]["rna"] == "none"
