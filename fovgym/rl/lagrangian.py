@@ -10,9 +10,13 @@ relaxation, as PPO-Lagrangian in the safe-RL benchmarks (Ray et al. 2019; OmniSa
   discounted cost returns; cost advantages A_c by GAE, like the reward's;
 * the policy's PPO surrogate uses A = (A_r - lambda A_c) / (1 + lambda) (then SB3
   normalises it per minibatch), the value net keeps the reward returns;
-* after each rollout lambda <- clip(lambda + lambda_lr (J_c - cost_limit), 0, lambda_max),
-  J_c the mean cost of the episodes that ended in the rollout (projected gradient ascent;
-  OmniSafe uses Adam on the multiplier, with the same learning rate).
+* after each rollout the multiplier follows J_c, the mean cost of the episodes that ended in
+  the rollout: projected gradient ascent, lambda <- clip(lambda + lambda_lr (J_c -
+  cost_limit), 0, lambda_max) (OmniSafe uses Adam on it, with the same learning rate), or
+  PID-Lagrangian (:mod:`fovgym.rl.multipliers`);
+* ``normalize_cost``: the costs the cost critic and its advantages see are divided by a
+  running estimate of the standard deviation of the discounted cost return (as VecNormalize
+  scales the reward), so lambda weighs advantages of comparable size; J_c stays in raw cost.
 
 Logged to TensorBoard under ``lagrangian/``: ``lambda``, ``episode_cost``, ``cost_limit``,
 ``cost_value_loss``, ``cost_value_mean``. The cost head is part of the policy module, so a
@@ -29,9 +33,12 @@ import torch as th
 from stable_baselines3 import PPO
 from stable_baselines3.common.policies import MultiInputActorCriticPolicy
 from stable_baselines3.common.preprocessing import preprocess_obs
+from stable_baselines3.common.running_mean_std import RunningMeanStd
 from stable_baselines3.common.utils import obs_as_tensor
 from torch import nn
 from torch.nn import functional as F
+
+from fovgym.rl.multipliers import GradientAscent, Multiplier
 
 
 class CostMultiInputPolicy(MultiInputActorCriticPolicy):
@@ -91,28 +98,32 @@ class _CostTap:
 class PPOLagrangian(PPO):
     """PPO with a cost critic and a Lagrange multiplier (see the module doc).
 
-    Args (beyond PPO's): cost_limit (cost per episode), lambda_lr, lambda_init, lambda_max,
-    cost_gamma, cost_gae_lambda. The policy must be :class:`CostMultiInputPolicy`
-    (``"CostMultiInputPolicy"`` or the class).
+    Args (beyond PPO's): cost_limit (cost per episode), lambda_lr, lambda_init, lambda_max
+    (of the default gradient-ascent multiplier), multiplier (a
+    :mod:`fovgym.rl.multipliers` object, replacing the gradient-ascent one; its
+    ``cost_limit`` must be ``cost_limit``), normalize_cost, cost_gamma, cost_gae_lambda.
+    The policy must be :class:`CostMultiInputPolicy` (``"CostMultiInputPolicy"`` or the
+    class).
     """
 
     policy_aliases = {**PPO.policy_aliases, "CostMultiInputPolicy": CostMultiInputPolicy}
 
     def __init__(self, policy: Any, env: Any, *, cost_limit: float = 1.0, lambda_lr: float = 0.035,
                  lambda_init: float = 0.0, lambda_max: float = 100.0, cost_gamma: float = 0.99,
-                 cost_gae_lambda: float = 0.95, **kwargs: Any) -> None:
-        for name, value in (("cost_limit", cost_limit), ("lambda_lr", lambda_lr), ("lambda_init", lambda_init)):
-            if not (np.isfinite(value) and value >= 0):
-                raise ValueError(f"{name}: expected a finite number >= 0, got {value!r}")
-        if not (np.isfinite(lambda_max) and lambda_max > 0):
-            raise ValueError(f"lambda_max: expected a finite number > 0, got {lambda_max!r}")
+                 cost_gae_lambda: float = 0.95, multiplier: Multiplier | None = None,
+                 normalize_cost: bool = False, **kwargs: Any) -> None:
+        if multiplier is None:
+            multiplier = GradientAscent(cost_limit, lr=lambda_lr, value=lambda_init, lambda_max=lambda_max)
+        elif multiplier.cost_limit != cost_limit:
+            raise ValueError(f"multiplier: its cost_limit {multiplier.cost_limit!r} differs from "
+                             f"cost_limit {cost_limit!r}")
         for name, value in (("cost_gamma", cost_gamma), ("cost_gae_lambda", cost_gae_lambda)):
             if not 0 <= value <= 1:
                 raise ValueError(f"{name}: expected a number in [0, 1], got {value!r}")
-        self.cost_limit = float(cost_limit)
-        self.lambda_lr = float(lambda_lr)
-        self.lagrange_multiplier = float(lambda_init)
-        self.lambda_max = float(lambda_max)
+        self.cost_limit = float(multiplier.cost_limit)
+        self.multiplier = multiplier
+        self.normalize_cost = bool(normalize_cost)
+        self.cost_return_rms = RunningMeanStd(shape=())
         self.cost_gamma = float(cost_gamma)
         self.cost_gae_lambda = float(cost_gae_lambda)
         self.last_episode_cost = float("nan")
@@ -121,7 +132,13 @@ class PPOLagrangian(PPO):
     # ------------------------------------------------------------------ saving
     def _excluded_save_params(self) -> list[str]:
         return super()._excluded_save_params() + ["_costs", "_cost_values", "_cost_starts", "_running_cost",
-                                                  "_finished_costs", "_cost_adv", "_cost_returns", "_cost_pos"]
+                                                  "_finished_costs", "_cost_adv", "_cost_returns", "_cost_pos",
+                                                  "_discounted_cost"]
+
+    @property
+    def lagrange_multiplier(self) -> float:
+        """lambda now (the multiplier's value)."""
+        return self.multiplier.value
 
     def _setup_model(self) -> None:
         super()._setup_model()
@@ -130,6 +147,7 @@ class PPOLagrangian(PPO):
         t, n = self.n_steps, self.n_envs
         self._costs, self._cost_values, self._cost_starts = np.zeros((t, n)), np.zeros((t, n)), np.zeros((t, n))
         self._running_cost = np.zeros(n)
+        self._discounted_cost = np.zeros(n)
         self._finished_costs: list[float] = []
         self._cost_adv, self._cost_returns = np.zeros((t, n)), np.zeros((t, n))
         self._cost_pos = 0
@@ -149,6 +167,7 @@ class PPOLagrangian(PPO):
         infos, dones = loc["infos"], loc["dones"]
         cost = np.array([float(info.get("cost", 0.0)) for info in infos])
         self._running_cost += cost
+        cost = self._scaled_costs(cost, dones)
         for i, done in enumerate(dones):
             if not done:
                 continue
@@ -161,6 +180,16 @@ class PPOLagrangian(PPO):
         self._cost_values[p] = self._cost_value(loc["obs_tensor"])
         self._cost_starts[p] = self._last_episode_starts
         self._cost_pos = p + 1
+
+    def _scaled_costs(self, cost: np.ndarray, dones: np.ndarray) -> np.ndarray:
+        """``cost`` divided by the running standard deviation of the discounted cost return
+        (``normalize_cost``; the estimate updated with this step), else ``cost`` as it is."""
+        if not self.normalize_cost:
+            return cost
+        self._discounted_cost = self._discounted_cost * self.cost_gamma + cost
+        self.cost_return_rms.update(self._discounted_cost)
+        self._discounted_cost[np.asarray(dones, dtype=bool)] = 0.0
+        return cost / np.sqrt(self.cost_return_rms.var + 1e-8)
 
     def _finish_costs(self, loc: dict[str, Any]) -> None:
         """GAE of the cost over the rollout (as SB3 does for the reward)."""
@@ -181,13 +210,11 @@ class PPOLagrangian(PPO):
 
     # ------------------------------------------------------------------ updates
     def update_multiplier(self, episode_costs: Sequence[float]) -> float:
-        """Projected gradient ascent on lambda from the mean of ``episode_costs``; returns lambda
+        """The multiplier's update from the mean of ``episode_costs``; returns lambda
         (unchanged when no episode ended)."""
         if len(episode_costs):
             self.last_episode_cost = float(np.mean(episode_costs))
-            self.lagrange_multiplier = float(np.clip(
-                self.lagrange_multiplier + self.lambda_lr * (self.last_episode_cost - self.cost_limit),
-                0.0, self.lambda_max))
+            self.multiplier.update(self.last_episode_cost)
         return self.lagrange_multiplier
 
     def train(self) -> None:
@@ -201,6 +228,8 @@ class PPOLagrangian(PPO):
         self.logger.record("lagrangian/cost_limit", self.cost_limit)
         self.logger.record("lagrangian/cost_value_loss", loss)
         self.logger.record("lagrangian/cost_value_mean", float(np.mean(self._cost_values)))
+        if self.normalize_cost:
+            self.logger.record("lagrangian/cost_scale", float(np.sqrt(self.cost_return_rms.var + 1e-8)))
 
     def _train_cost_critic(self) -> float:
         """``n_epochs`` passes of minibatch regression of V_c on the cost returns; mean loss."""

@@ -20,6 +20,7 @@ import yaml
 
 from fovgym.errors import ConfigError
 from fovgym.resources import DataKind, resolve_yaml
+from fovgym.rl.multipliers import MultiplierKind
 from fovgym.schema import Section, option, plain, read_dataclass
 from fovgym.shield import ShieldSettings
 
@@ -167,18 +168,35 @@ class ExtractorKind(str, Enum):
 
 
 @dataclass(frozen=True)
+class PIDSettings:
+    """The gains of ``multiplier: pid`` (:class:`fovgym.rl.multipliers.PIDMultiplier`; the
+    defaults are OmniSafe's CPPOPID ones)."""
+
+    kp: float = option(0.1, "proportional gain (per cost unit)", lo=0.0)
+    ki: float = option(0.01, "integral gain", lo=0.0)
+    kd: float = option(0.01, "derivative gain", lo=0.0)
+    d_delay: int = option(10, "updates between the two smoothed costs of the D term", lo=1)
+    d_ema: float = option(0.95, "weight of the old value in the D term's moving average of the cost",
+                          lo=0.0, hi=1.0, hi_open=True)
+
+
+@dataclass(frozen=True)
 class LagrangianSettings:
     """PPO-Lagrangian: maximise the return subject to mean episode cost <= ``cost_limit``.
 
-    The multiplier follows projected gradient ascent after every rollout,
-    lambda <- clip(lambda + lambda_lr * (J_c - cost_limit), 0, lambda_max), with J_c the mean
-    cost (``info["cost"]`` summed) of the episodes that ended in the rollout.
+    After every rollout the multiplier follows J_c, the mean cost (``info["cost"]`` summed) of
+    the episodes that ended in the rollout, by ``multiplier`` (:mod:`fovgym.rl.multipliers`):
+    ``gradient``, lambda <- clip(lambda + lambda_lr * (J_c - cost_limit), 0, lambda_max), or
+    ``pid`` with the gains of ``pid``.
     """
 
     cost_limit: float = option(1.0, "allowed cost per episode (steps with a point out of view)", lo=0.0)
-    lambda_lr: float = option(0.035, "step size of the multiplier's ascent (OmniSafe's default)", lo=0.0)
+    multiplier: MultiplierKind = option(MultiplierKind.GRADIENT, "gradient or pid")
+    lambda_lr: float = option(0.035, "step size of the gradient multiplier (OmniSafe's default)", lo=0.0)
     lambda_init: float = option(0.0, "initial multiplier", lo=0.0)
     lambda_max: float = option(100.0, "upper bound of the multiplier", lo=0.0, lo_open=True)
+    pid: PIDSettings = option(factory=PIDSettings, doc="gains of the pid multiplier")
+    normalize_cost: bool = option(False, "scale the critic's costs by a running std of the discounted cost return")
     cost_gamma: float = option(0.99, "discount of the cost critic", lo=0.0, hi=1.0)
     cost_gae_lambda: float = option(0.95, "GAE lambda of the cost advantages", lo=0.0, hi=1.0)
 

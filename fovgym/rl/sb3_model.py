@@ -17,13 +17,25 @@ from stable_baselines3.common.running_mean_std import RunningMeanStd
 from fovgym.errors import ConfigError
 from fovgym.rl.extractors import RasterCNN
 from fovgym.rl.lagrangian import CostMultiInputPolicy, PPOLagrangian
-from fovgym.rl.recipe import SOURCE, Algorithm, ExtractorKind, TrainConfig
+from fovgym.rl.multipliers import MULTIPLIERS, Multiplier, MultiplierKind
+from fovgym.rl.recipe import SOURCE, Algorithm, ExtractorKind, LagrangianSettings, TrainConfig
 from fovgym.rl.sb3_shield import VecRNAShield
 
 
 def algorithm_class(cfg: TrainConfig) -> type:
     """SB3 ``PPO`` or :class:`fovgym.rl.lagrangian.PPOLagrangian` (for ``load`` and building)."""
     return PPOLagrangian if cfg.agent.algo is Algorithm.PPO_LAGRANGIAN else PPO
+
+
+def build_multiplier(lag: LagrangianSettings) -> Multiplier:
+    """The recipe's Lagrange multiplier (``agent.lagrangian.multiplier``, a
+    :data:`fovgym.rl.multipliers.MULTIPLIERS` class) with its settings."""
+    cls = MULTIPLIERS[lag.multiplier]
+    if lag.multiplier is MultiplierKind.PID:
+        p = lag.pid
+        return cls(lag.cost_limit, kp=p.kp, ki=p.ki, kd=p.kd, d_delay=p.d_delay, d_ema=p.d_ema,
+                   lambda_max=lag.lambda_max, value=lag.lambda_init)
+    return cls(lag.cost_limit, lr=lag.lambda_lr, value=lag.lambda_init, lambda_max=lag.lambda_max)
 
 
 def policy_and_kwargs(cfg: TrainConfig) -> tuple[Any, dict[str, Any], dict[str, Any]]:
@@ -38,8 +50,8 @@ def policy_and_kwargs(cfg: TrainConfig) -> tuple[Any, dict[str, Any], dict[str, 
     if agent.algo is Algorithm.PPO_LAGRANGIAN:
         lag = agent.lagrangian
         policy_kwargs["cost_net_arch"] = list(cfg.ppo.net_arch)
-        algo_kwargs = {"cost_limit": lag.cost_limit, "lambda_lr": lag.lambda_lr, "lambda_init": lag.lambda_init,
-                       "lambda_max": lag.lambda_max, "cost_gamma": lag.cost_gamma,
+        algo_kwargs = {"cost_limit": lag.cost_limit, "multiplier": build_multiplier(lag),
+                       "normalize_cost": lag.normalize_cost, "cost_gamma": lag.cost_gamma,
                        "cost_gae_lambda": lag.cost_gae_lambda}
         return CostMultiInputPolicy, policy_kwargs, algo_kwargs
     return "MultiInputPolicy", policy_kwargs, {}
