@@ -85,9 +85,9 @@ def test_performance_profile_by_hand():
 
 
 # ---------------------------------------------------------------------------- report
-def _metrics(success: float, in_view: float, frac: float, spl: float) -> dict:
+def _metrics(success: float, in_view: float, frac: float, spl: float, cost: float = 0.0) -> dict:
     return {"success_rate": success, "success_in_view_rate": in_view, "in_view_fraction": frac, "spl": spl,
-            "episodes": 10}
+            "mean_cost": cost, "episodes": 10}
 
 
 def _study_dir(tmp_path: Path) -> tuple[Path, dict]:
@@ -104,7 +104,7 @@ def _study_dir(tmp_path: Path) -> tuple[Path, dict]:
     validation = {"a": [0.9, 0.3, 0.6, 0.5], "b": [0.4, 0.8, 0.2]}
     for variant, values in success.items():
         for seed, s in enumerate(values):
-            metrics = {"test": _metrics(s, s - 0.1, 0.95, s * 0.9), "paper_sim": _metrics(1.0, 1.0, 1.0, 0.8),
+            metrics = {"test": _metrics(s, s - 0.1, 0.95, s * 0.9, cost=10 * (1 - s)), "paper_sim": _metrics(1.0, 1.0, 1.0, 0.8),
                        VALIDATION: _metrics(1.0, validation[variant][seed], 1.0, 1.0)}
             path = trial_dir(tmp_path, variant, seed) / TRIAL_FILE
             path.parent.mkdir(parents=True)
@@ -146,6 +146,12 @@ def test_report_numbers_match_a_hand_computation(tmp_path):
     for name in ("report.json", "report.md", "profile.png"):
         assert (study_dir / "report" / name).stat().st_size > 0
     assert "| a | 4 | 80.0% [" in rep.markdown and "P(a > b)" in rep.markdown
+    # the episode cost (test: 10 (1 - success) per run, paper_sim 0) in its own table
+    cost_a = variants["a"]["sets"]["test"]["mean_cost"]["mean"]
+    assert cost_a["value"] == pytest.approx(np.mean([10 * (1 - x) for x in hand["success"]["a"]]))   # 2.0
+    assert cost_a["low"] <= 2.0 <= cost_a["high"]
+    cost_rows = [line for line in rep.markdown.split("cost/ep")[1].splitlines() if line.startswith("| a | 4 |")]
+    assert len(cost_rows) == 1 and "| 2.00 [" in cost_rows[0]
     assert json.loads((study_dir / "report" / "report.json").read_text())["study"] == "hand"
 
 

@@ -5,7 +5,8 @@ mean and the interquartile mean (IQM) of the success rate, the rate of successes
 point in view at every step, the fraction of steps with every point in view and SPL, each
 with a 95% stratified bootstrap confidence interval over runs; the same aggregated over all
 reported sets (a run's score on each set is one task: the bootstrap resamples runs within
-each set). The probability of improvement P(A > B) for each named pair (e.g. the RNA
+each set); the mean episode cost (``mean_cost``, the constraint of PPO-Lagrangian) the same
+way, in a table of its own. The probability of improvement P(A > B) for each named pair (e.g. the RNA
 channel against its ablation), per set and over all sets, with its interval. A
 performance-profile figure (fraction of run-set scores above each threshold, with a
 bootstrap band; the planners, one deterministic run each, dashed). Computed with scipy
@@ -33,6 +34,9 @@ from fovgym.rl.summary import HEADINGS
 METRICS: dict[str, str] = {key: HEADINGS[key] for key in ("success_rate", "success_in_view_rate", "in_view_fraction",
                                                            "spl")}
 """Reported metrics (summary-row keys) and their table headings (the evaluation's); all in [0, 1]."""
+COST_METRIC = "mean_cost"
+"""The mean episode cost (steps with a point out of view per episode; the constraint of
+PPO-Lagrangian): reported with its interval in a table of its own, not in the profiles."""
 ALL_SETS = "all sets"
 
 
@@ -47,8 +51,8 @@ def run_scores(study: StudyConfig, study_dir: Path, variant: str) -> tuple[list[
         seeds.append(seed)
         rows.append(result["metrics"])
     sets = list(study.evaluation.sets)
-    scores = {m: np.array([[_score(r[s][m]) for s in sets] for r in rows], dtype=float).reshape(len(rows), len(sets))
-              for m in METRICS}
+    scores = {m: np.array([[_score(r[s].get(m)) for s in sets] for r in rows], dtype=float).reshape(len(rows), len(sets))
+              for m in (*METRICS, COST_METRIC)}
     return seeds, scores
 
 
@@ -85,13 +89,13 @@ def compute(study: StudyConfig, study_dir: Path) -> dict[str, Any]:
                 cols = slice(None) if name == ALL_SETS else slice(j, j + 1)
                 entry["sets"][name] = {m: {**_estimates(scores[m][:, cols], conf, reps),
                                            "scores": scores[m][:, cols].ravel().tolist()}
-                                       for m in METRICS}
+                                       for m in (*METRICS, COST_METRIC)}
         variants[variant] = entry
     baselines: dict[str, dict[str, dict[str, float]]] = {}
     for name in sets:
         rows = read_baseline(study_dir, name) or {}
         for planner, row in rows.items():
-            baselines.setdefault(planner, {})[name] = {m: _score(row.get(m)) for m in METRICS}
+            baselines.setdefault(planner, {})[name] = {m: _score(row.get(m)) for m in (*METRICS, COST_METRIC)}
     comparisons = []
     for a, b in study.report.comparisons:
         ma, mb = matrices.get(a), matrices.get(b)
@@ -112,13 +116,13 @@ def compute(study: StudyConfig, study_dir: Path) -> dict[str, Any]:
 
 
 def _cell(est: Mapping[str, float], metric: str) -> str:
-    if metric == "spl":
+    if metric in ("spl", COST_METRIC):
         return f"{est['value']:.2f} [{est['low']:.2f}, {est['high']:.2f}]"
     return f"{est['value']:.1%} [{est['low']:.1%}, {est['high']:.1%}]"
 
 
 def _plain_cell(value: float, metric: str) -> str:
-    return f"{value:.2f}" if metric == "spl" else f"{value:.1%}"
+    return f"{value:.2f}" if metric in ("spl", COST_METRIC) else f"{value:.1%}"
 
 
 def markdown(data: Mapping[str, Any]) -> str:
@@ -147,6 +151,7 @@ def markdown(data: Mapping[str, Any]) -> str:
             cells = [_plain_cell(values[m], m) for m in METRICS for _ in ("mean", "iqm")]
             lines.append(f"| {planner} | 1 | " + " | ".join(cells) + " |")
         lines.append("")
+    lines += _cost_table(data)
     for comp in data["comparisons"]:
         a, b = comp["pair"]
         lines += [f"## P({a} > {b})", ""]
@@ -165,6 +170,25 @@ def markdown(data: Mapping[str, Any]) -> str:
                          f"all: {', '.join(f'{k}: {v:.1%}' for k, v in pick['scores'].items())})")
         lines.append("")
     return "\n".join(lines)
+
+
+def _cost_table(data: Mapping[str, Any]) -> list[str]:
+    """Markdown lines: the mean episode cost per set (mean and IQM over runs with CIs)."""
+    sets = [*data["sets"], ALL_SETS]
+    lines = [f"## {HEADINGS[COST_METRIC]} (steps with a point out of view per episode)", "",
+             "| policy | runs | " + " | ".join(f"{name} mean | {name} IQM" for name in sets) + " |",
+             "|" + "---|" * (2 + 2 * len(sets))]
+    for variant, entry in data["variants"].items():
+        if not all(COST_METRIC in entry["sets"].get(name, {}) for name in sets):
+            continue
+        cells = [_cell(entry["sets"][name][COST_METRIC][agg], COST_METRIC) for name in sets for agg in ("mean", "iqm")]
+        lines.append(f"| {variant} | {entry['runs']} | " + " | ".join(cells) + " |")
+    for planner, per_set in data["baselines"].items():
+        values = [float(np.mean([per_set[s][COST_METRIC] for s in per_set])) if name == ALL_SETS
+                  else per_set.get(name, {}).get(COST_METRIC, math.nan) for name in sets]
+        lines.append(f"| {planner} | 1 | " + " | ".join(_plain_cell(v, COST_METRIC) if math.isfinite(v) else "n/a"
+                                                     for v in values for _ in ("mean", "iqm")) + " |")
+    return lines + [""]
 
 
 def profile_figure(data: Mapping[str, Any], path: Path, taus: np.ndarray | None = None) -> Path:

@@ -70,9 +70,11 @@ def _evaluate_set(policies: Sequence[str], ev: EvalSet, out: Path, env_id: str) 
     return result.rows
 
 
-def run_trial_dir(study: StudyConfig, variant: str, seed: int, study_dir: Path) -> dict:
+def run_trial_dir(study: StudyConfig, variant: str, seed: int, study_dir: Path, node: str | None = None) -> dict:
     """Train and evaluate one (variant, seed) in its trial directory; resumable at every
-    step (see the module doc). Returns the trial's result (also ``trial.json``)."""
+    step (see the module doc). ``node``: the Ray node id it runs on (recorded in
+    ``worker.json``, with the host and process id). Returns the trial's result (also
+    ``trial.json``)."""
     done = read_trial(study_dir, variant, seed)
     if done is not None:
         return done
@@ -86,7 +88,8 @@ def run_trial_dir(study: StudyConfig, variant: str, seed: int, study_dir: Path) 
     resume = latest_checkpoint(run) is not None
     if not resume and (run / CONFIG_FILE).exists():
         shutil.rmtree(run)          # killed before its first checkpoint: nothing to keep
-    worker = {"host": socket.gethostname(), "pid": os.getpid(), "started": time.time(), "resume": resume}
+    worker = {"host": socket.gethostname(), "node": node, "pid": os.getpid(), "started": time.time(),
+              "resume": resume}
     write_json_atomic(run / WORKER_FILE, worker)     # where the trial runs now (provenance, tests)
     trained = train(cfg, run, resume=resume, command=f"fovgym study: {variant} seed {seed}")
     sets = {VALIDATION: study.evaluation.validation, **study.evaluation.sets}
@@ -106,11 +109,13 @@ def tune_trial(config: dict, study: dict, study_dir: str, cwd: str | None = None
     flat (``<set>/<metric>``). Runs in the driver's working directory ``cwd`` when that
     exists on the node (Tune starts trials in their own folders), so relative scenario
     paths mean what they meant to the driver."""
-    from ray import tune           # Ray (the [ray] extra): only inside a Tune trial
+    import ray                     # Ray (the [ray] extra): only inside a Tune trial
+    from ray import tune
     if cwd is not None and Path(cwd).is_dir():
         os.chdir(cwd)
     cfg = parse_study_config(study)
-    result = run_trial_dir(cfg, config["variant"], int(config["seed"]), Path(study_dir))
+    node = ray.get_runtime_context().get_node_id()
+    result = run_trial_dir(cfg, config["variant"], int(config["seed"]), Path(study_dir), node=node)
     flat = {f"{s}/{k}": v for s, row in result["metrics"].items() for k, v in row.items()
             if isinstance(v, (int, float)) and not isinstance(v, bool)}
     tune.report({**flat, "num_timesteps": result["num_timesteps"], "trial_wall_time_s": result["wall_time_s"]})
