@@ -1,13 +1,18 @@
-"""A study on a 2-node Ray cluster on this machine (``ray.cluster_utils.Cluster``: a head of
+"""Studies on a 2-node Ray cluster on this machine (``ray.cluster_utils.Cluster``: a head of
 0 CPUs, as Ray advises for clusters, and a worker node of 1 CPU, so trials run one at a
 time, on the worker; one core in all): the worker node is removed (its raylet and workers killed) while one of
 its trials trains; the trial must resume from its checkpoint on another node, finished
 trials must be kept, and no file may be torn or lost. Prints the measured recovery times
-(docs/scaling.md). Markers ``ray`` and ``slow`` (1-2 minutes)."""
+(docs/scaling.md). Markers ``ray`` and ``slow`` (1-2 minutes). And ``fovgym study --address`` from another
+process joins such a cluster, runs its trial on the worker node and leaves the cluster up
+(marker ``ray``)."""
 
 from __future__ import annotations
 
 import json
+import os
+import subprocess
+import sys
 import threading
 import time
 from pathlib import Path
@@ -24,20 +29,21 @@ from fovgym.rl.study.config import load_study  # noqa: E402
 from fovgym.rl.study.results import TRIAL_FILE, WORKER_FILE, trial_dir  # noqa: E402
 from fovgym.rl.study.runner import run_study  # noqa: E402
 
-pytestmark = [pytest.mark.ray, pytest.mark.slow]
+pytestmark = pytest.mark.ray
+REPO = Path(__file__).resolve().parents[2]
 FAST_ENV = {"rna": {"resolution": 0.1}}
 VARIANTS = {"rna": []}
 SEEDS = (0, 1)
 STEPS = 4096
 
 
-def _study_yaml(tmp_path: Path) -> Path:
-    recipe = {"name": "tiny", "total_timesteps": STEPS, "n_envs": 1, "vec_env": "dummy", "checkpoint_freq": 256,
+def _study_yaml(tmp_path: Path, steps: int = STEPS, seeds: tuple[int, ...] = SEEDS) -> Path:
+    recipe = {"name": "tiny", "total_timesteps": steps, "n_envs": 1, "vec_env": "dummy", "checkpoint_freq": 256,
               "progress_bar": False,
               "env": {"id": "fovgym/FovNav-v0", "scenario": "paper_sim", "max_episode_steps": 40, "config": FAST_ENV},
               "ppo": {"n_steps": 128, "batch_size": 64, "n_epochs": 2, "net_arch": [16]}, "eval": {"freq": 0}}
     (tmp_path / "recipe.yaml").write_text(yaml.safe_dump(recipe))
-    study = {"name": "tiny", "recipe": str(tmp_path / "recipe.yaml"), "variants": VARIANTS, "seeds": list(SEEDS),
+    study = {"name": "tiny", "recipe": str(tmp_path / "recipe.yaml"), "variants": VARIANTS, "seeds": list(seeds),
              "max_failures": 2, "evaluation": {
                  "validation": {"scenario": "paper_sim", "seeds": "20000-20001", "env_config": FAST_ENV},
                  "sets": {"paper_sim": {"scenario": "paper_sim", "seeds": "10000-10001", "env_config": FAST_ENV}},
@@ -92,6 +98,7 @@ def _remove_node_mid_trial(cluster: Cluster, node, study_dir: Path, seen: dict, 
         time.sleep(0.02)
 
 
+@pytest.mark.slow
 def test_a_study_survives_losing_a_node_mid_trial(tmp_path):
     study = load_study(_study_yaml(tmp_path))
     study_dir = tmp_path / "study"
@@ -140,3 +147,23 @@ def test_a_study_survives_losing_a_node_mid_trial(tmp_path):
     for path in study_dir.rglob("*.json"):
         json.loads(path.read_text())                    # every JSON complete
     assert (study_dir / "baselines" / "paper_sim" / "summary.json").is_file()
+
+
+def test_fovgym_study_joins_a_cluster_by_address_and_leaves_it_running(tmp_path):
+    config = _study_yaml(tmp_path, steps=512, seeds=(0,))
+    study_dir = tmp_path / "study"
+    cluster = Cluster(initialize_head=True, connect=True, head_node_args={"num_cpus": 0})
+    try:
+        worker_node = cluster.add_node(num_cpus=1)
+        cluster.wait_for_nodes()
+        env = {**os.environ, "PYTHONPATH": str(REPO)}
+        done = subprocess.run([sys.executable, "-m", "fovgym.cli", "study", "--config", str(config), "--study-dir",
+                               str(study_dir), "--address", cluster.address, "--verbose", "0"],
+                              env=env, cwd=REPO, capture_output=True, text=True, timeout=300)
+        assert done.returncode == 0, done.stderr[-3000:]
+        assert "1/1 trials finished" in done.stdout, done.stdout[-2000:]
+        worker = json.loads((trial_dir(study_dir, "rna", 0) / WORKER_FILE).read_text())
+        assert worker["node"] == worker_node.node_id                 # the head has no CPU for it
+        assert len([n for n in ray.nodes() if n["Alive"]]) == 2      # the CLI did not stop the cluster
+    finally:
+        cluster.shutdown()
