@@ -5,7 +5,7 @@
 # with the RNA shield (shielded:shipped:ppo_random) and the RNA planner.
 # Cost and the measured numbers: docs/agents.md ("PID-Lagrangian").
 name: pid_lagrangian
-recipe: configs/ppo_pid_lagrangian.yaml
+recipe: ppo_pid_lagrangian  # shipped name (configs/ppo_pid_lagrangian.yaml)
 overrides: []
 variants:
   ppo_pid_lagrangian: []

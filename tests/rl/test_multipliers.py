@@ -105,3 +105,12 @@ def test_cost_normalisation_divides_by_the_std_of_the_discounted_cost_return():
         ret[dones] = 0.0
     raw = _model(normalize_cost=False)
     np.testing.assert_array_equal(raw._scaled_costs(np.array([1.0, 0.0]), np.array([False, False])), [1.0, 0.0])
+
+
+def test_the_study_config_trains_the_pid_recipe_over_five_seeds():
+    from fovgym.rl.study.config import load_study
+    study = load_study(CONFIGS / "study_pid_lagrangian.yaml")
+    assert (CONFIGS / f"{study.recipe}.yaml").is_file()         # a shipped recipe of this repository
+    assert study.seeds == (0, 1, 2, 3, 4) and list(study.variants) == ["ppo_pid_lagrangian"]
+    assert study.evaluation.sets["test"].seeds == "10000-10099"
+    assert {"shipped:ppo_random", "shielded:shipped:ppo_random"} <= set(study.evaluation.baselines)
