@@ -65,11 +65,13 @@ def _read_worker(run: Path) -> dict | None:
         return None
 
 
-def _remove_node_mid_trial(cluster: Cluster, node, study_dir: Path, seen: dict, stop: threading.Event) -> None:
+def _remove_node_mid_trial(cluster: Cluster, node, study_dir: Path, seen: dict, running: threading.Thread) -> None:
     """Once a trial has finished, remove ``node`` (no graceful exit) while a trial on it has a
     checkpoint and no result; then add a fresh node of 1 CPU (a replacement) and time when
-    the trial's retry starts (a new ``worker.json``) and when it finishes (``trial.json``)."""
-    while not stop.is_set() and "removed_at" not in seen:
+    the trial's retry starts (a new ``worker.json``) and when it finishes (``trial.json``).
+    Runs in the main thread (Ray's ``Cluster.add_node`` sets signal handlers) while the study
+    runs in ``running``."""
+    while running.is_alive() and "removed_at" not in seen:
         trials = _trials(study_dir)
         finished = {k: t for k, t in trials.items() if (t / TRIAL_FILE).exists()}
         for key, run in trials.items():
@@ -82,12 +84,13 @@ def _remove_node_mid_trial(cluster: Cluster, node, study_dir: Path, seen: dict, 
                 cluster.remove_node(node, allow_graceful=False)
                 seen["removed_s"] = time.monotonic() - seen["removed_at"]
                 seen["replacement"] = cluster.add_node(num_cpus=1).node_id
+                seen["replacement_s"] = time.monotonic() - seen["removed_at"]
                 break
         time.sleep(0.02)
     if "removed_at" not in seen:
         return
     run = trial_dir(study_dir, *seen["key"])
-    while not stop.is_set():
+    while running.is_alive():
         worker = _read_worker(run)
         if "retry_s" not in seen and worker is not None and worker["pid"] != seen["pid"]:
             seen["retry_s"] = time.monotonic() - seen["removed_at"]
@@ -108,21 +111,28 @@ def test_a_study_survives_losing_a_node_mid_trial(tmp_path):
         cluster.wait_for_nodes()
         assert len([n for n in ray.nodes() if n["Alive"]]) == 2
         seen: dict = {}
-        stop = threading.Event()
-        watcher = threading.Thread(target=_remove_node_mid_trial, args=(cluster, worker_node, study_dir, seen, stop),
-                                   daemon=True)
-        watcher.start()
+        outcome: dict = {}
+
+        def study_thread() -> None:
+            try:
+                outcome["result"] = run_study(study, study_dir, verbose=0)
+            except BaseException as exc:       # re-raised in the test below
+                outcome["error"] = exc
+        running = threading.Thread(target=study_thread, daemon=True)
         t0 = time.monotonic()
-        try:
-            result = run_study(study, study_dir, verbose=0)
-        finally:
-            stop.set()
-            watcher.join(timeout=10)
+        running.start()
+        _remove_node_mid_trial(cluster, worker_node, study_dir, seen, running)
+        running.join(timeout=600)
         wall = time.monotonic() - t0
+        assert not running.is_alive(), "the study did not end within 10 min"
+        if "error" in outcome:
+            raise outcome["error"]
+        result = outcome["result"]
     finally:
         cluster.shutdown()
     assert "removed_at" in seen, "no trial was seen on the worker node with a checkpoint after a finished one"
-    print(f"\nmulti-node recovery: node removed in {seen['removed_s']:.1f} s; the trial's retry started "
+    print(f"\nmulti-node recovery: node removed in {seen['removed_s']:.1f} s, replacement up after "
+          f"{seen['replacement_s']:.1f} s; the trial's retry started "
           f"{seen.get('retry_s', float('nan')):.1f} s and finished {seen.get('finished_s', float('nan')):.1f} s "
           f"after the removal (killed at its {seen['checkpoint']}-step checkpoint); study {wall:.1f} s")
     assert result.status["finished"] == len(VARIANTS) * len(SEEDS) and not result.errors, result.status
