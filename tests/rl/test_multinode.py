@@ -129,6 +129,7 @@ def test_a_study_survives_losing_a_node_mid_trial(tmp_path):
             raise outcome["error"]
         result = outcome["result"]
     finally:
+        ray.shutdown()                 # the driver first: Cluster.shutdown refuses a connected head
         cluster.shutdown()
     assert "removed_at" in seen, "no trial was seen on the worker node with a checkpoint after a finished one"
     print(f"\nmulti-node recovery: node removed in {seen['removed_s']:.1f} s, replacement up after "
@@ -176,4 +177,5 @@ def test_fovgym_study_joins_a_cluster_by_address_and_leaves_it_running(tmp_path)
         assert worker["node"] == worker_node.node_id                 # the head has no CPU for it
         assert len([n for n in ray.nodes() if n["Alive"]]) == 2      # the CLI did not stop the cluster
     finally:
+        ray.shutdown()                 # the driver first: Cluster.shutdown refuses a connected head
         cluster.shutdown()
