@@ -155,8 +155,9 @@ def test_a_study_survives_losing_a_node_mid_trial(tmp_path):
         manifests = list(read_manifests(trial))
         assert len(manifests) == STEPS // 256 and len(complete_checkpoints(trial)) == len(manifests), key
         assert (trial / "final_model.zip").is_file() and (trial / "eval" / "paper_sim" / "summary.json").is_file()
-    for path in study_dir.rglob("*.json"):
-        json.loads(path.read_text())                    # every JSON complete
+    for path in study_dir.rglob("*.json"):              # every JSON fovgym wrote is complete (Tune's
+        if "tune" not in path.relative_to(study_dir).parts:   # own search state is a pickle named .json)
+            json.loads(path.read_text())
     assert (study_dir / "baselines" / "paper_sim" / "summary.json").is_file()
 
 
