@@ -51,6 +51,4 @@ eval:
 agent:
   shield_training: true
   shield:
-    margin: 0.15
-    gamma: 0.5
     penalty: 0.2

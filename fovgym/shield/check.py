@@ -1,0 +1,92 @@
+"""The shield's claim checked on the native batched env (the motion model the shield
+predicts with): N sub-envs driven by an action stream (:mod:`fovgym.shield.streams`), with
+or without the shield, every step out of view counted, split by whether its episode
+started in the safe set (at rest, the view of the backup plan safe; see :mod:`fovgym.shield`).
+Used by ``tests/shield/`` and ``scripts/shield_measure.py``."""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+from typing import Any, Mapping
+
+import gymnasium as gym
+import numpy as np
+
+from fovgym.shield.settings import ShieldSettings
+from fovgym.shield.streams import STREAMS
+from fovgym.shield.wrappers import RNAShieldVector, Shield
+
+
+@dataclass
+class CheckCounts:
+    """Counts of one run: ``steps`` (all sub-envs), ``out_of_view`` (steps with cost 1),
+    ``out_of_view_safe_start`` (of those, in episodes that started in the safe set; the
+    claim is 0), ``episodes`` started, ``unsafe_starts`` (episodes that did not start in the
+    safe set), ``interventions`` (actions replaced)."""
+
+    steps: int = 0
+    out_of_view: int = 0
+    out_of_view_safe_start: int = 0
+    episodes: int = 0
+    unsafe_starts: int = 0
+    interventions: int = 0
+
+    def as_dict(self) -> dict[str, int]:
+        return asdict(self)
+
+
+def start_safe(shield: Shield, venv: Any) -> np.ndarray:
+    """(N,) bool: each sub-env's state has a safe backup plan (braking now keeps the view)."""
+    core = shield.core_for(venv)
+    model, states, _ = shield.reader_for(venv).read()
+    from fovgym.shield.rollout import rollout
+    worst, settled = rollout(model, states, np.zeros((states.x.shape[0], 2)), core.settings.backup_steps)
+    return core.safe(worst, settled)
+
+
+def run_batched(env_id: str, stream: str, *, num_envs: int = 32, steps: int = 200, seed: int = 0,
+                scenario: str | None = None, config: Mapping[str, Any] | None = None, shielded: bool = True,
+                settings: "ShieldSettings | Mapping | None" = None, max_episode_steps: int | None = None
+                ) -> CheckCounts:
+    """Drive ``num_envs`` sub-envs of the batched ``env_id`` for ``steps`` steps with the
+    named stream (``uniform``, ``forward``, ``at_boundary``); the counts (:class:`CheckCounts`)."""
+    if stream not in STREAMS:
+        raise ValueError(f"stream: expected one of {sorted(STREAMS)}, got {stream!r}")
+    act = STREAMS[stream]
+    kwargs: dict[str, Any] = {"config": dict(config or {}), "autoreset_mode": "SameStep"}
+    if scenario is not None:
+        kwargs["scenario"] = scenario
+    if max_episode_steps is not None:
+        kwargs["max_episode_steps"] = max_episode_steps
+    venv = gym.make_vec(env_id, num_envs=num_envs, vectorization_mode="vector_entry_point", **kwargs)
+    env = RNAShieldVector(venv, settings) if shielded else venv
+    probe = env.shield if shielded else Shield(settings)
+    inner = venv.unwrapped
+    rng = np.random.default_rng(seed)
+    counts = CheckCounts()
+    try:
+        env.reset(seed=seed)
+        safe = start_safe(probe, inner)
+        counts.episodes, counts.unsafe_starts = num_envs, int(np.sum(~safe))
+        dims = inner.single_action_space.shape[0]
+        for _ in range(steps):
+            poses = np.stack([inner._x, inner._y, inner._yaw], axis=1)
+            _, _, dx, dy = inner._bank.region_at(inner._slot, inner._x, inner._y)
+            actions = act(rng, poses, np.stack([dx, dy], axis=1), dims).astype(np.float32)
+            _, _, term, trunc, info = env.step(actions)
+            cost = np.asarray(info["cost"], dtype=np.float64).copy()
+            done = term | trunc
+            if done.any():
+                cost[done] = info["final_info"]["cost"][done]
+            counts.steps += num_envs
+            counts.out_of_view += int(cost.sum())
+            counts.out_of_view_safe_start += int(cost[safe].sum())
+            if done.any():
+                now = start_safe(probe, inner)
+                safe = np.where(done, now, safe)
+                counts.episodes += int(done.sum())
+                counts.unsafe_starts += int(np.sum(done & ~now))
+        counts.interventions = env.interventions if shielded else 0
+    finally:
+        env.close()
+    return counts

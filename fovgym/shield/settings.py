@@ -1,0 +1,40 @@
+"""Settings of the view shield and how its decisions are labelled."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, Mapping
+
+from fovgym.errors import ConfigError
+from fovgym.schema import Section, option, read_dataclass
+
+LEVEL_PASSED, LEVEL_REPLACED, LEVEL_BEST_EFFORT = 0, 1, 2
+"""How an action was chosen: the policy's passed; replaced by the closest candidate whose
+plan is safe; no candidate's plan was safe (the state had left the safe set, e.g. an unsafe
+start), so the one with the largest worst margin was taken."""
+
+
+@dataclass(frozen=True)
+class ShieldSettings:
+    """Tuning of the view shield (see :mod:`fovgym.shield`)."""
+
+    pixel_margin: float = option(6.0, "every point at least this far inside the image on every predicted "
+                                 "step, px (covers the motion model's error against PyBullet)", lo=0.0)
+    position_margin: float = option(0.03, "camera model: every point detectable also from positions this far "
+                                    "off the predicted one, m (0: at the predicted position only)", lo=0.0)
+    backup_steps: int = option(6, "control steps of the backup (brake, tracker head) checked after each "
+                               "action; at least the braking time + 1", lo=1)
+    v_levels: int = option(5, "candidate forward speeds in [-1, 1]", lo=2)
+    omega_levels: int = option(7, "candidate yaw rates in [-1, 1]", lo=2)
+    omega_weight: float = option(0.5, "weight of the yaw-rate change in 'closest' (v has 1): below 1 the shield "
+                                 "turns rather than brakes", lo=0.0)
+    penalty: float = option(0.0, "reward subtracted on a step the shield replaced the action (training)", lo=0.0)
+
+    @classmethod
+    def read(cls, values: "Mapping[str, Any] | ShieldSettings | None", source: str = "shield") -> "ShieldSettings":
+        """Settings from a mapping (every key checked, :func:`fovgym.schema.read_dataclass`)."""
+        if isinstance(values, ShieldSettings):
+            return values
+        if values is not None and not isinstance(values, Mapping):
+            raise ConfigError(source, "", f"expected a mapping of shield settings, got {type(values).__name__}")
+        return read_dataclass(Section(dict(values or {}), source, error=ConfigError), cls())
