@@ -35,15 +35,6 @@ class CheckCounts:
         return asdict(self)
 
 
-def start_safe(shield: Shield, venv: Any) -> np.ndarray:
-    """(N,) bool: each sub-env's state has a safe backup plan (braking now keeps the view)."""
-    core = shield.core_for(venv)
-    model, states, _ = shield.reader_for(venv).read()
-    from fovgym.shield.rollout import rollout
-    worst, settled = rollout(model, states, np.zeros((states.x.shape[0], 2)), core.settings.backup_steps)
-    return core.safe(worst, settled)
-
-
 def run_batched(env_id: str, stream: str, *, num_envs: int = 32, steps: int = 200, seed: int = 0,
                 scenario: str | None = None, config: Mapping[str, Any] | None = None, shielded: bool = True,
                 settings: "ShieldSettings | Mapping | None" = None, max_episode_steps: int | None = None
@@ -66,7 +57,7 @@ def run_batched(env_id: str, stream: str, *, num_envs: int = 32, steps: int = 20
     counts = CheckCounts()
     try:
         env.reset(seed=seed)
-        safe = start_safe(probe, inner)
+        safe = probe.backup_safe(inner)
         counts.episodes, counts.unsafe_starts = num_envs, int(np.sum(~safe))
         dims = inner.single_action_space.shape[0]
         for _ in range(steps):
@@ -82,7 +73,7 @@ def run_batched(env_id: str, stream: str, *, num_envs: int = 32, steps: int = 20
             counts.out_of_view += int(cost.sum())
             counts.out_of_view_safe_start += int(cost[safe].sum())
             if done.any():
-                now = start_safe(probe, inner)
+                now = probe.backup_safe(inner)
                 safe = np.where(done, now, safe)
                 counts.episodes += int(done.sum())
                 counts.unsafe_starts += int(np.sum(done & ~now))

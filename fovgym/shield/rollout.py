@@ -109,9 +109,10 @@ def view_margin(model: ViewModel, states: RobotStates) -> np.ndarray:
     valid = bank.point_valid[states.slot]
     smallest = margins(cam, uv, over=valid).smallest()
     if model.camera_model:
-        seen = bank.detectable(states.slot, states.x, states.y)
-        for dx, dy in model.offsets():
-            seen &= bank.detectable(states.slot, states.x + dx, states.y + dy)
+        off = model.offsets()                       # one look-up for the position and its offsets
+        xs = (states.x[None, :] + np.concatenate([[0.0], off[:, 0]])[:, None]).reshape(-1)
+        ys = (states.y[None, :] + np.concatenate([[0.0], off[:, 1]])[:, None]).reshape(-1)
+        seen = bank.detectable(np.tile(states.slot, len(off) + 1), xs, ys).reshape(len(off) + 1, k, -1).all(axis=0)
         smallest = np.where(np.all(seen | ~valid, axis=1), smallest, -np.inf)
     return smallest
 

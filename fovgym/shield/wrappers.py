@@ -13,6 +13,7 @@ import numpy as np
 
 from fovgym.shield.core import ShieldCore, ShieldResult
 from fovgym.shield.envs import EnvReader, is_batched, motion_of
+from fovgym.shield.rollout import rollout
 from fovgym.shield.settings import ShieldSettings
 
 
@@ -64,6 +65,14 @@ class Shield:
             raise ValueError(f"actions: expected shape ({n}, {head.action_dim}), got {a.shape}")
         res = core.filter(model, states, a, head)
         return res.actions.astype(np.float32), res
+
+    def backup_safe(self, env: Any) -> np.ndarray:
+        """(N,) bool: braking now (the backup) keeps every point of ``env``'s robots in view:
+        the states in the safe set (at a reset, the starts the claim covers)."""
+        core = self.core_for(env)
+        model, states, _ = self.reader_for(env).read()
+        worst, settled = rollout(model, states, np.zeros((states.x.shape[0], 2)), core.settings.backup_steps)
+        return core.safe(worst, settled)
 
     def before_step(self, env: Any, actions: np.ndarray) -> tuple[np.ndarray, ShieldResult]:
         """:meth:`decide`, counting the actions and the replaced ones."""
