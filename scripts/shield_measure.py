@@ -55,16 +55,15 @@ def _write(out: Path, part: str, rows: list[dict], started: float, extra: dict |
 def part_motion(args: argparse.Namespace) -> None:
     started, rows = time.time(), []
     for label, env_id, scenario, config in RANDOM_CASES + SCENARIO_CASES:
-        for stream in STREAMS:
-            for shielded in (True, False):
-                t = time.time()
-                counts = run_batched(env_id, stream, num_envs=args.num_envs, steps=args.steps, seed=0,
-                                     scenario=scenario, config=config, shielded=shielded,
-                                     max_episode_steps=args.max_steps)
-                rows.append({"case": label, "env": env_id, "scenario": scenario or "random", "stream": stream,
-                             "shielded": shielded, **counts.as_dict(), "seconds": round(time.time() - t, 1)})
-                print(rows[-1], flush=True)
-                _write(args.out, "motion", rows, started, {"num_envs": args.num_envs, "steps": args.steps})
+        t = time.time()
+        runs = run_batched(env_id, tuple(STREAMS), num_envs=args.num_envs, steps=args.steps, seed=0,
+                           scenario=scenario, config=config, shielded=(True, False), max_episode_steps=args.max_steps)
+        for (stream, shielded), counts in runs.items():
+            rows.append({"case": label, "env": env_id, "scenario": scenario or "random", "stream": stream,
+                         "shielded": shielded, **counts.as_dict()})
+            print(rows[-1], flush=True)
+        rows[-1]["seconds_all_streams"] = round(time.time() - t, 1)
+        _write(args.out, "motion", rows, started, {"num_envs": args.num_envs, "steps": args.steps})
 
 
 # ------------------------------------------------------------------ PyBullet, action streams

@@ -1,9 +1,10 @@
-"""The RNA shield (:mod:`fovgym.shield`) inside SB3 training: :class:`VecRNAShield`, an SB3
+"""The view shield (:mod:`fovgym.shield`) inside SB3 training: :class:`VecRNAShield`, an SB3
 ``VecEnvWrapper`` that shields the actions of the training envs (the native batched env
 through :class:`fovgym.rl.sb3_vec.NativeVecEnv`, or a DummyVecEnv of PyBullet envs),
 subtracts ``penalty`` from the reward of a step whose action it replaced, and adds
-``infos[i]["shield"]`` (:class:`fovgym.shield.Shield` does all three). Put it above
-VecMonitor (episode statistics are the env's own rewards) and below VecNormalize.
+``infos[i]["shield"]`` (:class:`fovgym.shield.Shield` does all three). The batched env's
+sub-envs are shielded in one array decision, a DummyVecEnv's PyBullet envs one row each.
+Put it above VecMonitor (episode statistics are the env's own rewards) and below VecNormalize.
 """
 
 from __future__ import annotations

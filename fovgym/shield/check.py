@@ -7,7 +7,7 @@ Used by ``tests/shield/`` and ``scripts/shield_measure.py``."""
 from __future__ import annotations
 
 from dataclasses import asdict, dataclass
-from typing import Any, Mapping
+from typing import Any, Mapping, Sequence
 
 import gymnasium as gym
 import numpy as np
@@ -22,7 +22,7 @@ class CheckCounts:
     """Counts of one run: ``steps`` (all sub-envs), ``out_of_view`` (steps with cost 1),
     ``out_of_view_safe_start`` (of those, in episodes that started in the safe set; the
     claim is 0), ``episodes`` started, ``unsafe_starts`` (episodes that did not start in the
-    safe set), ``interventions`` (actions replaced)."""
+    safe set), ``interventions`` (actions replaced), ``left_safe_set`` (below)."""
 
     steps: int = 0
     out_of_view: int = 0
@@ -30,54 +30,74 @@ class CheckCounts:
     episodes: int = 0
     unsafe_starts: int = 0
     interventions: int = 0
+    left_safe_set: int = 0
+    """Steps after which a sub-env of a safe-start episode had no safe backup plan (the
+    induction's claim in the motion model: 0)."""
 
     def as_dict(self) -> dict[str, int]:
         return asdict(self)
 
 
-def run_batched(env_id: str, stream: str, *, num_envs: int = 32, steps: int = 200, seed: int = 0,
-                scenario: str | None = None, config: Mapping[str, Any] | None = None, shielded: bool = True,
-                settings: "ShieldSettings | Mapping | None" = None, max_episode_steps: int | None = None
-                ) -> CheckCounts:
+def run_batched(env_id: str, streams: "str | Sequence[str]", *, num_envs: int = 32, steps: int = 200, seed: int = 0,
+                scenario: str | None = None, config: Mapping[str, Any] | None = None,
+                shielded: "bool | Sequence[bool]" = True, settings: "ShieldSettings | Mapping | None" = None,
+                max_episode_steps: int | None = None) -> "CheckCounts | dict[tuple[str, bool], CheckCounts]":
     """Drive ``num_envs`` sub-envs of the batched ``env_id`` for ``steps`` steps with the
-    named stream (``uniform``, ``forward``, ``at_boundary``); the counts (:class:`CheckCounts`)."""
-    if stream not in STREAMS:
-        raise ValueError(f"stream: expected one of {sorted(STREAMS)}, got {stream!r}")
-    act = STREAMS[stream]
+    named stream (``uniform``, ``forward``, ``at_boundary``), shielded or not, from a reset
+    with ``seed``: the counts (:class:`CheckCounts`). With several streams or shield modes
+    (one env built for all), a dict by (stream, shielded)."""
+    names = [streams] if isinstance(streams, str) else list(streams)
+    modes = [shielded] if isinstance(shielded, bool) else list(shielded)
+    for name in names:
+        if name not in STREAMS:
+            raise ValueError(f"streams: expected names among {sorted(STREAMS)}, got {name!r}")
     kwargs: dict[str, Any] = {"config": dict(config or {}), "autoreset_mode": "SameStep"}
     if scenario is not None:
         kwargs["scenario"] = scenario
     if max_episode_steps is not None:
         kwargs["max_episode_steps"] = max_episode_steps
     venv = gym.make_vec(env_id, num_envs=num_envs, vectorization_mode="vector_entry_point", **kwargs)
-    env = RNAShieldVector(venv, settings) if shielded else venv
-    probe = env.shield if shielded else Shield(settings)
-    inner = venv.unwrapped
+    wrapped = RNAShieldVector(venv, settings)
+    out: dict[tuple[str, bool], CheckCounts] = {}
+    try:
+        for name in names:
+            for mode in modes:
+                before = wrapped.interventions
+                counts = _drive(wrapped if mode else venv, wrapped.shield, STREAMS[name], steps, seed)
+                counts.interventions = wrapped.interventions - before if mode else 0
+                out[(name, mode)] = counts
+    finally:
+        wrapped.close()
+    if isinstance(streams, str) and isinstance(shielded, bool):
+        return out[(streams, shielded)]
+    return out
+
+
+def _drive(env: Any, probe: Shield, act: Any, steps: int, seed: int) -> CheckCounts:
+    inner = env.unwrapped
+    num_envs = inner.num_envs
     rng = np.random.default_rng(seed)
     counts = CheckCounts()
-    try:
-        env.reset(seed=seed)
-        safe = probe.backup_safe(inner)
-        counts.episodes, counts.unsafe_starts = num_envs, int(np.sum(~safe))
-        dims = inner.single_action_space.shape[0]
-        for _ in range(steps):
-            poses = np.stack([inner._x, inner._y, inner._yaw], axis=1)
-            _, _, dx, dy = inner._bank.region_at(inner._slot, inner._x, inner._y)
-            actions = act(rng, poses, np.stack([dx, dy], axis=1), dims).astype(np.float32)
-            _, _, term, trunc, info = env.step(actions)
-            cost = np.asarray(info["cost"], dtype=np.float64).copy()
-            done = term | trunc
-            if done.any():
-                cost[done] = info["final_info"]["cost"][done]
-            counts.steps += num_envs
-            counts.out_of_view += int(cost.sum())
-            counts.out_of_view_safe_start += int(cost[safe].sum())
-            if done.any():
-                now = probe.backup_safe(inner)
-                safe = np.where(done, now, safe)
-                counts.episodes += int(done.sum())
-                counts.unsafe_starts += int(np.sum(done & ~now))
-        counts.interventions = env.interventions if shielded else 0
-    finally:
-        env.close()
+    env.reset(seed=seed)
+    safe = probe.backup_safe(inner)
+    counts.episodes, counts.unsafe_starts = num_envs, int(np.sum(~safe))
+    dims = inner.single_action_space.shape[0]
+    for _ in range(steps):
+        poses = np.stack([inner._x, inner._y, inner._yaw], axis=1)
+        _, _, dx, dy = inner._bank.region_at(inner._slot, inner._x, inner._y)
+        actions = act(rng, poses, np.stack([dx, dy], axis=1), dims).astype(np.float32)
+        _, _, term, trunc, info = env.step(actions)
+        cost = np.asarray(info["cost"], dtype=np.float64).copy()
+        done = term | trunc
+        if done.any():
+            cost[done] = info["final_info"]["cost"][done]
+        counts.steps += num_envs
+        counts.out_of_view += int(cost.sum())
+        counts.out_of_view_safe_start += int(cost[safe].sum())
+        now = probe.backup_safe(inner)
+        counts.left_safe_set += int(np.sum(safe & ~done & ~now))
+        if done.any():
+            safe = np.where(done, now, safe)
+            counts.episodes += int(done.sum())
+            counts.unsafe_starts += int(np.sum(done & ~now))
     return counts
