@@ -29,6 +29,7 @@ import fovgym  # noqa: F401
 from fovgym.atomic_files import write_json_atomic
 from fovgym.rl.episode import run_episode
 from fovgym.rl.evaluate import env_id_for
+from fovgym.rl.policy import shipped_policies
 from fovgym.rl.policy_specs import ShieldedPolicy, parse_policy
 from fovgym.rl.seeds import parse_seeds
 from fovgym.shield import RNAShield, Shield
@@ -44,6 +45,8 @@ RANDOM_CASES = [  # (label, env id, scenario, config)
 ]
 SCENARIO_CASES = [(f"{v} {s}", f"fovgym/FovNav-{v}", s, {}) for v in ("v0", "v1") for s in SCENARIOS]
 POLICIES = ("shipped:ppo_random", "shipped:ppo_random_no_rna")
+V1_POLICIES = ("shipped:ppo_random_v1", "shipped:ppo_random_v1_no_rna")
+"""Measured on the v1 cases when shipped (``fovgym eval`` refuses v0 policies on v1 ids)."""
 
 
 def _write(out: Path, part: str, rows: list[dict], started: float, extra: dict | None = None) -> None:
@@ -133,16 +136,20 @@ def part_pybullet(args: argparse.Namespace) -> None:
 # ------------------------------------------------------------------ PyBullet, shipped policies
 def _policy_cases(args: argparse.Namespace) -> list[tuple[str, str, str, dict, list[int]]]:
     random_seeds = list(parse_seeds(args.policy_seeds))
+    readme = {"layout": {**PLATES["layout"], "pool_size": 256}}          # the README's headline layouts
     cases = [("v0 random layouts (test seeds)", "fovgym/FovNavRandom-v0", "random", {}, random_seeds),
-             ("v0 plate layouts", "fovgym/FovNavRandom-v0", "random", PLATES, random_seeds)]
+             ("v0 plate layouts (README headline)", "fovgym/FovNavRandom-v0", "random", readme, random_seeds)]
     cases += [(f"v0 {s}", "fovgym/FovNavRandom-v0", s, {}, list(range(args.scenario_episodes))) for s in SCENARIOS]
+    if all(name.partition(":")[2] in shipped_policies() for name in V1_POLICIES):
+        cases += [("v1 random layouts (test seeds)", "fovgym/FovNavRandom-v1", "random", {}, random_seeds)]
+        cases += [(f"v1 {s}", "fovgym/FovNavRandom-v1", s, {}, list(range(args.scenario_episodes))) for s in SCENARIOS]
     return cases
 
 
 def part_policies(args: argparse.Namespace) -> None:
     started, rows = time.time(), []
     for label, env_id, scenario, config, seeds in _policy_cases(args):
-        for name in POLICIES:
+        for name in (V1_POLICIES if env_id.endswith("-v1") else POLICIES):
             times: dict[str, dict[int, float]] = {}
             for text in (name, f"shielded:{name}"):
                 t = time.time()

@@ -10,7 +10,8 @@ on the layout's best-view field, head joint limits), and the view is measured as
 measures it: every feature point projected from the predicted pose and, under the camera
 model (v1 ids), detectable on the layout's detectability grid (one-sided plates, view
 angle, shadows of boxes and plates). A plan is *safe* when on every one of its steps
-every point is at least ``pixel_margin`` px inside the image, every point is detectable
+every point is at least ``angle_margin`` inside the image (in px: the angle times the
+focal length and the stretch at the image edge), every point is detectable
 from the predicted position and from 8 positions ``position_margin`` m around it (camera
 model), and its last step is *settled*: base at rest, head on the tracker's target without
 a clipped rate. The policy's action passes when its plan is safe; otherwise it is replaced
@@ -18,7 +19,7 @@ by the closest candidate with a safe plan (distance in the normalised action spa
 yaw-rate change weighted by ``omega_weight``) among the policy's action with v scaled by
 0.75, 0.5, 0.25, 0 and a ``v_levels`` x ``omega_levels`` grid that includes the backup
 (0, 0) itself. When none is safe (the state was not in the safe set, e.g. a start whose
-view at rest has less than ``pixel_margin``), the candidate whose plan has the largest
+view at rest has less margin than that), the candidate whose plan has the largest
 smallest margin is taken (``LEVEL_BEST_EFFORT``).
 
 Why it holds for any policy (in the motion model). Let the state at t have a safe plan P_t
@@ -28,7 +29,7 @@ state; the candidate (0, 0) from there is P_t's own continuation: its first
 state (at rest the tracker's target does not move, so the state is a fixed point of the
 backup). So that plan is safe too, the candidate set always holds a safe action, and by
 induction every step the shield lets happen keeps every point in view with at least
-``pixel_margin`` px, whatever the policy asks, from any start whose view at rest is safe
+``angle_margin``, whatever the policy asks, from any start whose view at rest is safe
 (the robot starts at rest with the head on the best view). The rollouts are the batched
 env's step itself, so on the batched env this is exact (tested over random and
 adversarial actions, ``tests/shield/``). Head-driving policies (FovNavPanTilt-v*) are
@@ -37,12 +38,18 @@ back to the tracker (``action.head: agent``: the tracker's rates as the head act
 ``residual``: 0).
 
 Model mismatch. In PyBullet the next state differs from the predicted one by the motion
-model's error (mm and mrad per step, ``docs/motion_model.md``): the induction then starts
-from a state near P_t's first state, not on it. ``pixel_margin`` (6 px, ~7 mrad at the
-camera's 820 px focal length) and ``position_margin`` (3 cm for the detectability grid's
-2.5 cm cells) cover that error; the PyBullet steps out of view are measured, not proven
-(``docs/agents.md``, the shield section). What the shield knows nothing of: obstacles,
-the workspace edge and progress to the goal (it can stall a policy).
+model's error, so the induction restarts each step from a state near P_t's first state,
+not on it. Measured one step ahead under shielded random actions (4,114 steps, v0
+paper_sim, v1 occluded_corridor and v1 random layouts): the predicted smallest margin
+differs from PyBullet's by 0.004 px in the median and 0.18 px at the 99th percentile, but
+by up to 7 px when the base reverses a slow spin at standstill (the base then turns up to
+6-16 mrad further than the model says; position errors stay below 0.1 mm). The margins
+cover that: ``angle_margin`` (15 mrad: 17 px on paper_sim's 1024 px camera, 11 px on
+640 px ones) for the image, ``position_margin`` (3 cm, over the detectability grid's
+2.5 cm cells) for the camera model. So in PyBullet the claim is measured, not proven
+(``docs/agents.md``, the shield section). What the shield knows nothing of: obstacles (a
+collision is the one step where PyBullet's robot is pushed far off the prediction; the
+episode ends there), the workspace edge and progress to the goal (it can stall a policy).
 
 ``info["shield"]`` is 1.0 on a step whose action the shield replaced, else 0.0. Every
 wrapper goes through :class:`Shield`; they differ only in their env's API:

@@ -64,9 +64,10 @@ class ShieldCore:
         self.grid_actions = np.concatenate([np.zeros((1, 2)), grid[np.any(grid != 0.0, axis=1)]])
         """(C, 2) fixed candidates; row 0 is the backup itself, (0, 0)."""
 
-    def safe(self, worst: np.ndarray, settled: np.ndarray) -> np.ndarray:
-        """(K,) bool: a plan is safe when it settles with every step's margin >= pixel_margin."""
-        return settled & (worst >= self.settings.pixel_margin)
+    def safe(self, model: ViewModel, worst: np.ndarray, settled: np.ndarray) -> np.ndarray:
+        """(K,) bool: a plan is safe when it settles with every step's margin at least the
+        model's ``threshold_px`` (the angle margin in px)."""
+        return settled & (worst >= model.threshold_px)
 
     def filter(self, model: ViewModel, states: RobotStates, actions: np.ndarray, head: HeadRule) -> ShieldResult:
         """Shield N robots: ``actions`` (N, action size) normalised in [-1, 1] (clipped here;
@@ -80,7 +81,7 @@ class ShieldCore:
         a = np.clip(a, -1.0, 1.0)
         s = self.settings
         worst, settled = rollout(model, states, a[:, :2], s.backup_steps, head.policy_rates(model, states, a))
-        ok = self.safe(worst, settled)
+        ok = self.safe(model, worst, settled)
         out = a.copy()
         replaced = ~ok
         level = np.where(ok, LEVEL_PASSED, LEVEL_REPLACED).astype(np.int8)
@@ -94,7 +95,7 @@ class ShieldCore:
         rows = np.repeat(bad, c)
         wc, sc = rollout(model, states.take(rows), cands.reshape(-1, 2), s.backup_steps)
         wc, sc = wc.reshape(k, c), sc.reshape(k, c)
-        okc = self.safe(wc, sc)
+        okc = self.safe(model, wc, sc)
         diff = cands - a[bad][:, None, :2]
         dist = np.hypot(diff[..., 0], s.omega_weight * diff[..., 1])
         any_ok, any_settled = okc.any(axis=1), sc.any(axis=1)

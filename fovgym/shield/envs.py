@@ -55,9 +55,10 @@ class EnvReader:
     detectability grid the env's tracker and camera model use), rebuilt when the layout
     changes; a batched env's own bank is read directly."""
 
-    def __init__(self, env: Any, position_margin: float) -> None:
+    def __init__(self, env: Any, position_margin: float, angle_margin: float) -> None:
         self.env = env
         self.position_margin = position_margin
+        self.angle_margin = angle_margin
         self._key: tuple | None = None
         self._bank: LayoutBank | None = None
         self._motion: MotionParams | None = None
@@ -68,7 +69,8 @@ class EnvReader:
     def read(self) -> tuple[ViewModel, RobotStates, HeadRule]:
         inner = self.env.unwrapped
         if isinstance(inner, FovNavVectorEnv):
-            model = ViewModel(inner._motion, inner.camera, inner._bank, inner._camera_model, self.position_margin)
+            model = ViewModel(inner._motion, inner.camera, inner._bank, inner._camera_model, self.position_margin,
+                              self.angle_margin)
             states = RobotStates(inner._x, inner._y, inner._yaw, inner._v, inner._omega, inner._pan_joint,
                                  inner._tilt, inner._slot)
             return model, states, head_rule(inner._head_kind)
@@ -90,5 +92,6 @@ class EnvReader:
         states = RobotStates(*(np.array([value], dtype=np.float64) for value in
                                (st.x, st.y, st.yaw, st.v, st.omega, st.pan_joint, st.tilt_joint)),
                              slot=np.zeros(1, dtype=np.int64))
-        return (ViewModel(self._motion, u.scenario.camera, self._bank, camera_model, self.position_margin),
+        return (ViewModel(self._motion, u.scenario.camera, self._bank, camera_model, self.position_margin,
+                           self.angle_margin),
                 states, head_rule(type(u._head)))

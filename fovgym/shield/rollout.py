@@ -64,13 +64,20 @@ class ViewModel:
     """What a rollout needs besides the states: the motion model, the camera (apertures,
     image size, tilt limits), the per-layout tables (best-view field, feature points,
     detectability; a :class:`fovgym.envs.layout_bank.LayoutBank`), whether the camera model
-    applies (v1), and the position margin of the detectability test, m."""
+    applies (v1), the position margin of the detectability test, m, and the angle margin
+    of the image test, rad."""
 
     motion: MotionParams
     camera: object
     bank: "LayoutBank"
     camera_model: bool
     position_margin: float
+    angle_margin: float = 0.0
+
+    @property
+    def threshold_px(self) -> float:
+        """Smallest view margin a safe plan keeps on every step, px (:func:`margin_px`)."""
+        return margin_px(self.camera, self.angle_margin)
 
     def offsets(self) -> np.ndarray:
         """(D, 2) ground offsets, m, at which detectability is also checked (none at 0 m)."""
@@ -78,6 +85,15 @@ class ViewModel:
             return np.zeros((0, 2))
         a = np.linspace(0.0, 2 * np.pi, _OFFSET_DIRECTIONS, endpoint=False)
         return self.position_margin * np.stack([np.cos(a), np.sin(a)], axis=1)
+
+
+def margin_px(camera: object, angle: float) -> float:
+    """The pixel margin that an angle margin (rad) of the view direction needs anywhere in
+    the image: a turn by ``angle`` moves a point at the image edge by about
+    ``f (1 + tan^2(half aperture)) angle`` px; the larger of the horizontal and vertical."""
+    horizontal = camera.fx * (1.0 + (camera.width / (2.0 * camera.fx)) ** 2)
+    vertical = camera.fy * (1.0 + (camera.height / (2.0 * camera.fy)) ** 2)
+    return float(angle * max(horizontal, vertical))
 
 
 def tracker_rates(model: ViewModel, states: RobotStates, yaw0: np.ndarray, pan0: np.ndarray

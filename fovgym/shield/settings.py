@@ -18,8 +18,10 @@ start), so the one with the largest worst margin was taken."""
 class ShieldSettings:
     """Tuning of the view shield (see :mod:`fovgym.shield`)."""
 
-    pixel_margin: float = option(6.0, "every point at least this far inside the image on every predicted "
-                                 "step, px (covers the motion model's error against PyBullet)", lo=0.0)
+    angle_margin: float = option(0.015, "every point this far inside the image on every predicted step, as an "
+                                 "angle, rad (px: times the focal length and the edge stretch, "
+                                 ":func:`fovgym.shield.rollout.margin_px`); covers the motion model's error "
+                                 "against PyBullet", lo=0.0)
     position_margin: float = option(0.03, "camera model: every point detectable also from positions this far "
                                     "off the predicted one, m (0: at the predicted position only)", lo=0.0)
     backup_steps: int = option(6, "control steps of the backup (brake, tracker head) checked after each "

@@ -51,7 +51,8 @@ class Shield:
         """The state reader of ``env`` (one per env, kept)."""
         reader = self._readers.get(id(env))
         if reader is None or reader.env is not env:
-            reader = self._readers[id(env)] = EnvReader(env, self.settings.position_margin)
+            reader = self._readers[id(env)] = EnvReader(env, self.settings.position_margin,
+                                                                   self.settings.angle_margin)
         return reader
 
     def decide(self, env: Any, actions: np.ndarray) -> tuple[np.ndarray, ShieldResult]:
@@ -72,7 +73,7 @@ class Shield:
         core = self.core_for(env)
         model, states, _ = self.reader_for(env).read()
         worst, settled = rollout(model, states, np.zeros((states.x.shape[0], 2)), core.settings.backup_steps)
-        return core.safe(worst, settled)
+        return core.safe(model, worst, settled)
 
     def before_step(self, env: Any, actions: np.ndarray) -> tuple[np.ndarray, ShieldResult]:
         """:meth:`decide`, counting the actions and the replaced ones."""

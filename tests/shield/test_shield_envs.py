@@ -112,16 +112,16 @@ def test_a_safe_action_passes_unchanged():
     env.reset(seed=0)
     a = np.array([0.3, -0.2], np.float32)
     safe, res = env.shield_action(a)
-    assert res.margin[0] >= env.settings.pixel_margin
+    assert res.margin[0] >= 10.0
     assert res.level[0] == LEVEL_PASSED and np.array_equal(safe, a)
     env.close()
 
 
 def test_bad_input_names_the_argument():
-    with pytest.raises(ConfigError, match="pixel_marign"):
-        ShieldSettings.read({"pixel_marign": 0.1})
-    with pytest.raises(ConfigError, match="pixel_margin"):
-        ShieldSettings.read({"pixel_margin": -1.0})
+    with pytest.raises(ConfigError, match="angle_marign"):
+        ShieldSettings.read({"angle_marign": 0.1})
+    with pytest.raises(ConfigError, match="angle_margin"):
+        ShieldSettings.read({"angle_margin": -1.0})
     env = RNAShield(gym.make("fovgym/FovNav-v0", scenario="paper_sim"))
     env.reset(seed=0)
     with pytest.raises(ValueError, match="action"):
