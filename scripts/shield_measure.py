@@ -7,6 +7,7 @@ and every shipped policy through the ``shielded:`` spec of ``fovgym eval``.
     python scripts/shield_measure.py motion   --out docs/shield_motion.json
     python scripts/shield_measure.py pybullet --out docs/shield_pybullet.json
     python scripts/shield_measure.py policies --out docs/shield_policies.json
+    python scripts/shield_measure.py table    --out docs/shield_motion.json   # markdown tables of all three
 
 Each part writes one JSON atomically after every row (a run cut short keeps its rows).
 An episode counts towards the claim ("0 steps out of view") when it starts in the safe set
@@ -194,9 +195,50 @@ def part_policies(args: argparse.Namespace) -> None:
                 _write(args.out, "policies", rows, started)
 
 
+# ------------------------------------------------------------------ tables for the docs
+def part_table(args: argparse.Namespace) -> None:
+    """Markdown tables from the three JSONs (``--out`` names the motion one; the others
+    sit beside it as shield_pybullet.json and shield_policies.json)."""
+    import json
+    folder = args.out.parent
+    for part in ("motion", "pybullet"):
+        path = folder / f"shield_{part}.json"
+        if not path.exists():
+            continue
+        data = json.loads(path.read_text())
+        print(f"\n{part}: {path} ({data['wall_time_s']} s)\n")
+        print("| case | stream | episodes (unsafe starts) | steps | out of view, shielded | interventions | "
+              "out of view, plain |")
+        print("|---|---|---|---|---|---|---|")
+        plain = {(r["case"], r["stream"]): r for r in data["rows"] if not r["shielded"]}
+        for r in data["rows"]:
+            if not r["shielded"]:
+                continue
+            q = plain.get((r["case"], r["stream"]), {})
+            print(f"| {r['case']} | {r['stream']} | {r['episodes']} ({r['unsafe_starts']}) | {r['steps']} | "
+                  f"{r['out_of_view_safe_start']} | {r['interventions'] / max(r['steps'], 1):.1%} | "
+                  f"{q.get('out_of_view', 'n/a')} of {q.get('steps', 'n/a')} |")
+        rows = [r for r in data["rows"] if r["shielded"]]
+        print(f"\ntotal shielded: {sum(r['steps'] for r in rows)} steps, "
+              f"{sum(r['out_of_view_safe_start'] for r in rows)} out of view (safe starts), "
+              f"{sum(r['out_of_view'] for r in rows)} all, {sum(r['interventions'] for r in rows)} interventions, "
+              f"{sum(r['episodes'] for r in rows)} episodes, {sum(r['unsafe_starts'] for r in rows)} unsafe starts")
+    path = folder / "shield_policies.json"
+    if path.exists():
+        data = json.loads(path.read_text())
+        print(f"\npolicies: {path} ({data['wall_time_s']} s)\n")
+        print("| case | policy | episodes | success | steps | out of view | interventions | time to goal s | "
+              "slowdown (median ratio, episodes) |")
+        print("|---|---|---|---|---|---|---|---|---|")
+        for r in data["rows"]:
+            slow = (f"{r['slowdown_median']:.2f} ({r['slowdown_episodes']})" if r.get("shielded") else "")
+            print(f"| {r['case']} | {r['policy']} | {r['episodes']} | {r['success']} | {r['steps']} | "
+                  f"{r['out_of_view']} | {r['intervention_rate']:.1%} | {r['mean_time_to_goal_s']:.2f} | {slow} |")
+
+
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("part", choices=("motion", "pybullet", "policies"))
+    p.add_argument("part", choices=("motion", "pybullet", "policies", "table"))
     p.add_argument("--out", type=Path, required=True)
     p.add_argument("--num-envs", type=int, default=32, help="motion: sub-envs per run")
     p.add_argument("--steps", type=int, default=300, help="motion: steps per run")
@@ -205,7 +247,7 @@ def main() -> None:
     p.add_argument("--scenario-episodes", type=int, default=3, help="episodes per shipped scenario")
     p.add_argument("--policy-seeds", default="10000-10029", help="policies: seeds of the random-layout cases")
     args = p.parse_args()
-    {"motion": part_motion, "pybullet": part_pybullet, "policies": part_policies}[args.part](args)
+    {"motion": part_motion, "pybullet": part_pybullet, "policies": part_policies, "table": part_table}[args.part](args)
 
 
 if __name__ == "__main__":
