@@ -210,12 +210,18 @@ def part_table(args: argparse.Namespace) -> None:
         print("| case | stream | episodes (unsafe starts) | steps | out of view, shielded | interventions | "
               "out of view, plain |")
         print("|---|---|---|---|---|---|---|")
-        plain = {(r["case"], r["stream"]): r for r in data["rows"] if not r["shielded"]}
-        for r in data["rows"]:
-            if not r["shielded"]:
+        groups: dict[tuple[str, str, bool], dict[str, int]] = {}
+        for r in data["rows"]:                       # the shipped scenarios of one version summed
+            case = r["case"] if r["scenario"] == "random" else f"{r['case'].split()[0]} shipped scenarios ({len(SCENARIOS)})"
+            g = groups.setdefault((case, r["stream"], r["shielded"]), dict.fromkeys(
+                ("episodes", "unsafe_starts", "steps", "out_of_view", "out_of_view_safe_start", "interventions"), 0))
+            for key in g:
+                g[key] += r[key]
+        for (case, stream, shielded), r in groups.items():
+            if not shielded:
                 continue
-            q = plain.get((r["case"], r["stream"]), {})
-            print(f"| {r['case']} | {r['stream']} | {r['episodes']} ({r['unsafe_starts']}) | {r['steps']} | "
+            q = groups.get((case, stream, False), {})
+            print(f"| {case} | {stream} | {r['episodes']} ({r['unsafe_starts']}) | {r['steps']} | "
                   f"{r['out_of_view_safe_start']} | {r['interventions'] / max(r['steps'], 1):.1%} | "
                   f"{q.get('out_of_view', 'n/a')} of {q.get('steps', 'n/a')} |")
         rows = [r for r in data["rows"] if r["shielded"]]
@@ -227,13 +233,22 @@ def part_table(args: argparse.Namespace) -> None:
     if path.exists():
         data = json.loads(path.read_text())
         print(f"\npolicies: {path} ({data['wall_time_s']} s)\n")
-        print("| case | policy | episodes | success | steps | out of view | interventions | time to goal s | "
-              "slowdown (median ratio, episodes) |")
-        print("|---|---|---|---|---|---|---|---|---|")
+        print("| case | policy | episodes | success, plain / shielded | steps out of view, plain / shielded | "
+              "interventions | time to goal s, plain / shielded | slowdown (median ratio) |")
+        print("|---|---|---|---|---|---|---|---|")
+        rows = {(r["case"], r["policy"]): r for r in data["rows"]}
         for r in data["rows"]:
-            slow = (f"{r['slowdown_median']:.2f} ({r['slowdown_episodes']})" if r.get("shielded") else "")
-            print(f"| {r['case']} | {r['policy']} | {r['episodes']} | {r['success']} | {r['steps']} | "
-                  f"{r['out_of_view']} | {r['intervention_rate']:.1%} | {r['mean_time_to_goal_s']:.2f} | {slow} |")
+            if r["shielded"]:
+                continue
+            q = rows[(r["case"], f"shielded:{r['policy']}")]
+            print(f"| {r['case']} | {r['policy']} | {r['episodes']} | {r['success']} / {q['success']} | "
+                  f"{r['out_of_view']} of {r['steps']} / {q['out_of_view']} of {q['steps']} | "
+                  f"{q['intervention_rate']:.1%} | {r['mean_time_to_goal_s']:.2f} / {q['mean_time_to_goal_s']:.2f} | "
+                  f"{q['slowdown_median']:.2f} ({q['slowdown_episodes']} episodes) |")
+        print(f"\ntotal shielded: {sum(r['steps'] for r in data['rows'] if r['shielded'])} steps, "
+              f"{sum(r['out_of_view'] for r in data['rows'] if r['shielded'])} out of view; plain: "
+              f"{sum(r['steps'] for r in data['rows'] if not r['shielded'])} steps, "
+              f"{sum(r['out_of_view'] for r in data['rows'] if not r['shielded'])} out of view")
 
 
 def main() -> None:
