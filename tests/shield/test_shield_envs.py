@@ -21,6 +21,7 @@ from fovgym.shield import LEVEL_PASSED, RNAShield, ShieldCore, ShieldSettings, m
 
 SHIPPED = ("paper_sim", "paper_experiment", "tilted_acute", "tilted_obtuse", "three_markers", "occluded_corridor")
 RANDOM_CFG = {"layout": {"pool_size": 4}}
+RANDOM_V1_CFG = {"layout": {"pool_size": 8}}     # 4 v1 layouts leave the generator no start-goal pair
 MAX_STEPS = 150
 
 
@@ -81,9 +82,11 @@ def test_unshielded_straight_line_loses_points_where_the_shielded_one_does_not()
     assert lost > 20
 
 
-@pytest.mark.parametrize("env_id", ["fovgym/FovNavRandom-v0", "fovgym/FovNavRandom-v1"])
-def test_shielded_policies_keep_the_view_on_random_layouts(env_id):
-    env = RNAShield(gym.make(env_id, config=RANDOM_CFG, max_episode_steps=MAX_STEPS))
+@pytest.mark.parametrize("env_id,config", [("fovgym/FovNavRandom-v0", RANDOM_CFG),
+                                           pytest.param("fovgym/FovNavRandom-v1", RANDOM_V1_CFG,
+                                                        marks=pytest.mark.slow)])
+def test_shielded_policies_keep_the_view_on_random_layouts(env_id, config):
+    env = RNAShield(gym.make(env_id, config=config, max_episode_steps=MAX_STEPS))
     planner = StraightLinePlanner(env.unwrapped)
     checked, interventions = 0, 0.0
     for seed in range(6):
@@ -97,7 +100,7 @@ def test_shielded_policies_keep_the_view_on_random_layouts(env_id):
             assert ep["out_of_view"] == 0, f"seed {seed}: {ep}"
     assert checked >= 9 and interventions > 0            # the shield did act
     env.close()
-    raw = gym.make(env_id, config=RANDOM_CFG, max_episode_steps=MAX_STEPS)
+    raw = gym.make(env_id, config=config, max_episode_steps=MAX_STEPS)
     plain = StraightLinePlanner(raw.unwrapped)
     unshielded_lost = 0
     for seed in range(6):
