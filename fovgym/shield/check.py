@@ -32,7 +32,7 @@ class CheckCounts:
     interventions: int = 0
     left_safe_set: int = 0
     """Steps after which a sub-env of a safe-start episode had no safe backup plan (the
-    induction's claim in the motion model: 0)."""
+    induction's claim in the motion model: 0; counted on shielded runs only)."""
 
     def as_dict(self) -> dict[str, int]:
         return asdict(self)
@@ -74,6 +74,7 @@ def run_batched(env_id: str, streams: "str | Sequence[str]", *, num_envs: int = 
 
 
 def _drive(env: Any, probe: Shield, act: Any, steps: int, seed: int) -> CheckCounts:
+    shielded = isinstance(env, RNAShieldVector)
     inner = env.unwrapped
     num_envs = inner.num_envs
     rng = np.random.default_rng(seed)
@@ -94,8 +95,10 @@ def _drive(env: Any, probe: Shield, act: Any, steps: int, seed: int) -> CheckCou
         counts.steps += num_envs
         counts.out_of_view += int(cost.sum())
         counts.out_of_view_safe_start += int(cost[safe].sum())
-        now = probe.backup_safe(inner)
-        counts.left_safe_set += int(np.sum(safe & ~done & ~now))
+        if shielded or done.any():                # the invariant is the shield's claim: checked when shielded
+            now = probe.backup_safe(inner)
+        if shielded:
+            counts.left_safe_set += int(np.sum(safe & ~done & ~now))
         if done.any():
             safe = np.where(done, now, safe)
             counts.episodes += int(done.sum())

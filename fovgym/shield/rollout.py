@@ -33,7 +33,7 @@ if TYPE_CHECKING:
     from fovgym.envs.layout_bank import LayoutBank
 
 REST_SPEED = 1e-6
-"""|v| m/s and |omega| rad/s below this count as at rest."""
+"""``|v|`` m/s and ``|omega|`` rad/s below this count as at rest."""
 SETTLE_ANGLE = 1e-6
 """rad: the head is on the target when the last step's unclipped rate reached it within this."""
 _OFFSET_DIRECTIONS = 8
@@ -177,7 +177,7 @@ def rollout(model: ViewModel, start: RobotStates, actions: np.ndarray, backup_st
 
 
 def steps_to_stop(motion: MotionParams) -> int:
-    """Control steps braking (commands 0, 0) takes to bring the base to rest (|v|, |omega|
+    """Control steps braking (commands 0, 0) takes to bring the base to rest (``|v|``, ``|omega|``
     below ``REST_SPEED``) from the worst corner of the speed box."""
     vs = np.array([1.0, 1.0, 1.0, -1.0, -1.0, -1.0, 0.0, 0.0]) * motion.max_linear_speed
     ws = np.array([1.0, 0.0, -1.0, 1.0, 0.0, -1.0, 1.0, -1.0]) * motion.max_yaw_rate

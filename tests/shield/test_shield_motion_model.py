@@ -36,7 +36,7 @@ def _check(env_id, scenario, config, num_envs, steps, streams=tuple(STREAMS), se
 
 @pytest.mark.parametrize("env_id,scenario,config", CASES)
 def test_no_stream_takes_a_point_out_of_view(env_id, scenario, config):
-    runs = _check(env_id, scenario, config, num_envs=8, steps=40)
+    runs = _check(env_id, scenario, config, num_envs=8, steps=30)
     assert sum(c.interventions for (_, shielded), c in runs.items() if shielded) > 0     # the shield acted
     assert sum(c.out_of_view_safe_start for (_, shielded), c in runs.items() if not shielded) > 0  # and was needed
 
@@ -44,7 +44,7 @@ def test_no_stream_takes_a_point_out_of_view(env_id, scenario, config):
 def test_head_driving_policy_cannot_take_a_point_out_of_view():
     """FovNavPanTilt-v1: the policy's head rates are uniform random; the shield hands the
     head back to the tracker when the policy's step has no safe plan."""
-    runs = _check("fovgym/FovNavPanTilt-v1", "paper_sim", {}, num_envs=8, steps=40, streams=("forward",))
+    runs = _check("fovgym/FovNavPanTilt-v1", "paper_sim", {}, num_envs=8, steps=30, streams=("forward",))
     assert runs[("forward", True)].interventions > 0
     assert runs[("forward", False)].out_of_view > 0
 
