@@ -1,4 +1,4 @@
-"""How often the RNA shield replaces each shielded policy's action (the share of steps with
+"""How often the view shield replaces each shielded policy's action (the share of steps with
 info["shield"] = 1), on the same seeds as ``fovgym eval``.
 
     python scripts/shield_interventions.py shielded:straight name=shielded:RUN ... \
