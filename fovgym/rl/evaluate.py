@@ -8,9 +8,10 @@ labelled ``<name>`` and shown with the display name of its YAML (``PPO, RNA chan
 
 Every policy runs one episode per (scenario, seed). A PPO policy gets an env with its
 training env id (``FovNav-v0`` for a fixed scenario when it was trained on
-``FovNavRandom-v0``) and the observation settings it was trained with (the rest of the env
-config, rewards included, is the evaluation's, so returns are comparable); the planners use
-the evaluation's env.
+``FovNavRandom-v0``) and the observation and action settings it was trained with
+(:data:`fovgym.rl.policy_specs.INTERFACE_SECTIONS`; the rest of the env config, rewards
+included, is the evaluation's, so returns are comparable); the planners use the
+evaluation's env.
 
 Per policy (over all episodes, :mod:`fovgym.rl.summary`): success rate; collision rate (a
 collision or leaving the workspace); mean path length (m, the driven trajectory); SPL =
@@ -131,8 +132,7 @@ def evaluate(policies: Sequence[str | PolicySpec], scenarios: Sequence[str] = ("
 
         def env_for(spec: PolicySpec, scenario: str) -> gym.Env:
             config = dict(base)
-            if spec.observation is not None:
-                config["observation"] = spec.observation
+            config.update(spec.interface)
             eid = env_id_for(spec.env_id or env_id, scenario)
             key = _env_key(eid, scenario, config)
             if key not in envs:

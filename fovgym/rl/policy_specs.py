@@ -18,7 +18,7 @@ with; the planners use the evaluation's env.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable, Mapping
 
@@ -34,6 +34,10 @@ from fovgym.rl.rllib.checkpoints import is_rllib_run
 from fovgym.rl.rllib.policy import RLlibPolicy
 from fovgym.shield import RNAShield, ShieldCounts, ShieldSettings
 
+INTERFACE_SECTIONS = ("observation", "action")
+"""Env config sections a trained policy brings to its evaluation env: what it observes and
+what its actions mean (``action.head: residual`` vs ``agent`` on FovNavPanTilt-v*). The
+rest of the config, rewards included, is the evaluation's."""
 SHIELD_PREFIX = "shielded:"
 """Policy-spec prefix of the RNA shield: ``shielded:rna_planner``, ``shielded:runs/x``, ..."""
 SHIPPED_PREFIX = "shipped"
@@ -47,7 +51,8 @@ class PolicySpec:
     label: str
     spec: str
     env_id: str | None = None                    # None: the evaluation's env id
-    observation: dict | None = None              # observation config the policy needs
+    interface: dict = field(default_factory=dict)  # env config sections the policy was trained
+                                                   # with and needs (INTERFACE_SECTIONS)
     build: Callable[[gym.Env], Policy] | None = None
     display_name: str | None = None              # shown in tables and figures with the label
 
@@ -58,15 +63,17 @@ def _planner_spec(label: str, name: str, planner_kwargs: Mapping[str, Any]) -> P
 
 
 def trained_spec(label: str, spec: str, policy: TrainedPolicy) -> PolicySpec:
-    """The spec of a trained policy (SB3 or RLlib): its training env id and observation
-    settings; ``build`` checks the env's spaces against the policy's."""
+    """The spec of a trained policy (SB3 or RLlib): its training env id and the config
+    sections of :data:`INTERFACE_SECTIONS` it was trained with; ``build`` checks the env's
+    spaces against the policy's."""
     env = policy.env
-    observation = dict(env.get("config", {}).get("observation", {})) if env else None
+    trained = env.get("config", {}) if env else {}
+    interface = {key: dict(trained[key]) for key in INTERFACE_SECTIONS if trained.get(key) is not None}
 
     def build(e: gym.Env) -> Policy:
         policy.check_env(e)
         return policy
-    return PolicySpec(label, spec, env_id=env.get("id") if env else None, observation=observation, build=build)
+    return PolicySpec(label, spec, env_id=env.get("id") if env else None, interface=interface, build=build)
 
 
 class ShieldedPolicy(ShieldCounts):
@@ -96,7 +103,7 @@ def shielded_spec(label: str, spec: str, inner: PolicySpec) -> PolicySpec:
     def build(env: gym.Env) -> ShieldedPolicy:
         return ShieldedPolicy(inner.build(env), env)
     return PolicySpec(label or f"{SHIELD_PREFIX}{inner.label}", spec, env_id=inner.env_id,
-                      observation=inner.observation, build=build,
+                      interface=inner.interface, build=build,
                       display_name=f"{inner.display_name}, shielded" if inner.display_name else None)
 
 

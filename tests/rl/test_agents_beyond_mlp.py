@@ -76,6 +76,28 @@ def test_pantilt_recipe_trains_and_drives_the_head(tmp_path):
     assert res.episodes[0].steps > 0
 
 
+def test_a_residual_head_policy_is_evaluated_with_its_residual_head(tmp_path):
+    """The evaluation env takes the policy's action section, not only its observation: a
+    residual-head policy run with ``head: agent`` would have its corrections taken as the
+    head's whole rates (the bug that measured such a policy at 27% success)."""
+    config = {**LAYOUTS, "action": {"head": "residual"}}
+    cfg = recipe.parse_train_config({**BASE, "name": "res", "env": {**BASE["env"], "id": "fovgym/FovNavPanTilt-v0",
+                                                                     "config": config}})
+    train(cfg, tmp_path / "res")
+    spec = policy_specs.parse_policy(str(tmp_path / "res"))
+    assert spec.interface["action"]["head"] == "residual"
+    seen = []
+    build = spec.build
+
+    def recording(env):
+        seen.append(env.unwrapped.config.action.head.value)
+        return build(env)
+    spec.build = recording
+    evaluate.evaluate([spec], scenarios=["random"], seeds=[10000], out=tmp_path / "ev",
+                      env_id="fovgym/FovNavPanTilt-v0", env_config=LAYOUTS, figures=False, verbose=False)
+    assert seen == ["residual"]
+
+
 def test_training_shield_and_shielded_spec(tmp_path):
     from fovgym.rl.policy_specs import ShieldedPolicy
     from fovgym.rl.sb3_shield import VecRNAShield
