@@ -1,0 +1,117 @@
+"""The batched env's fixed-seed trajectories stay bit-identical across speed work.
+
+A digest (sha256 of the raw bytes) of every observation, reward, termination, truncation and
+info array over a fixed-seed run of random actions, per env id, against the digests recorded
+in ``vector_golden.json`` (beside this file) before the batched step was optimised. Any change
+of the numbers, down to the last bit, fails here with the names of the arrays that changed;
+a change that is meant to alter results needs a new env version (v0 numbers must not move).
+
+Re-record (only for an intended change that comes with a new env version, or on a platform
+whose libm rounds sin/cos differently): ``FOVGYM_RECORD_GOLDEN=1 python -m pytest
+tests/env/test_vector_golden.py``.
+
+Also: sub-env i of a batch of N steps exactly as the same sub-env alone (batch size changes
+no bit), a check that holds on any platform.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import fovgym  # noqa: F401
+
+GOLDEN = Path(__file__).with_name("vector_golden.json")
+STEPS = 120
+N_ENVS = 6
+CASES = {
+    "FovNav-v0 paper_sim next-step": ("fovgym/FovNav-v0", {"rna": {"resolution": 0.1}}, "NextStep"),
+    "FovNavPanTilt-v0 same-step": ("fovgym/FovNavPanTilt-v0", {"rna": {"resolution": 0.1}}, "SameStep"),
+    "FovNavRandom-v0 sdf same-step": ("fovgym/FovNavRandom-v0",
+                                      {"layout": {"pool_size": 4}, "observation": {"rna": "sdf"}}, "SameStep"),
+    "FovNavRandom-v0 raster next-step": ("fovgym/FovNavRandom-v0", {"layout": {"pool_size": 4}}, "NextStep"),
+    "FovNavRandom-v1 sdf same-step": ("fovgym/FovNavRandom-v1",
+                                      {"layout": {"pool_size": 4}, "observation": {"rna": "sdf"}}, "SameStep"),
+    "FovNavPanTilt-v1 residual same-step": ("fovgym/FovNavPanTilt-v1",
+                                            {"rna": {"resolution": 0.1}, "action": {"head": "residual"}},
+                                            "SameStep"),
+}
+
+
+def _flatten(prefix: str, value, out: dict[str, list[np.ndarray]]) -> None:
+    if isinstance(value, dict):
+        for k in sorted(value):
+            _flatten(f"{prefix}.{k}", value[k], out)
+    else:
+        out.setdefault(prefix, []).append(np.ascontiguousarray(value))
+
+
+def run_case(env_id: str, config: dict, autoreset: str, n: int = N_ENVS, seed: int = 3,
+             actions: np.ndarray | None = None) -> dict[str, list[np.ndarray]]:
+    """Every array of a fixed-seed run of random actions (or ``actions`` (steps, n, dims)),
+    by name, one entry per call."""
+    venv = gym.make_vec(env_id, num_envs=n, vectorization_mode="vector_entry_point", config=config,
+                        autoreset_mode=autoreset)
+    arrays: dict[str, list[np.ndarray]] = {}
+    try:
+        obs, info = venv.reset(seed=seed)
+        _flatten("reset.obs", obs, arrays)
+        _flatten("reset.info", info, arrays)
+        if actions is None:
+            actions = np.random.default_rng(seed).uniform(-1.0, 1.0, (STEPS, n, venv.single_action_space.shape[0]))
+        for a in actions:
+            obs, reward, terminated, truncated, info = venv.step(a)
+            _flatten("obs", obs, arrays)
+            _flatten("reward", reward, arrays)
+            _flatten("terminated", terminated, arrays)
+            _flatten("truncated", truncated, arrays)
+            _flatten("info", info, arrays)
+    finally:
+        venv.close()
+    return arrays
+
+
+def digests(arrays: dict[str, list[np.ndarray]]) -> dict[str, str]:
+    out = {}
+    for name, parts in arrays.items():
+        h = hashlib.sha256()
+        for a in parts:
+            h.update(str((a.dtype.str, a.shape)).encode())
+            h.update(a.tobytes())
+        out[name] = h.hexdigest()[:20]
+    return out
+
+
+@pytest.mark.parametrize("case", list(CASES))
+def test_fixed_seed_trajectory_is_bit_identical_to_the_recorded_one(case):
+    got = digests(run_case(*CASES[case]))
+    recorded = json.loads(GOLDEN.read_text()) if GOLDEN.exists() else {}
+    if os.environ.get("FOVGYM_RECORD_GOLDEN"):
+        recorded[case] = got
+        GOLDEN.write_text(json.dumps(recorded, indent=1, sort_keys=True) + "\n")
+        pytest.skip("recorded")
+    assert case in recorded, f"no digests for {case!r} in {GOLDEN.name}: record them (see the module doc)"
+    expected = recorded[case]
+    assert set(got) == set(expected), f"array names changed: {sorted(set(got) ^ set(expected))}"
+    changed = sorted(k for k in got if got[k] != expected[k])
+    assert not changed, f"{case}: these arrays changed: {changed}"
+
+
+@pytest.mark.parametrize("case", ["FovNavRandom-v0 sdf same-step", "FovNavPanTilt-v1 residual same-step"])
+def test_a_sub_env_steps_the_same_in_a_batch_as_alone(case):
+    env_id, config, autoreset = CASES[case]
+    steps, n, seed = 60, 4, 11
+    dims = 4 if "PanTilt" in env_id else 2
+    actions = np.random.default_rng(seed).uniform(-1.0, 1.0, (steps, n, dims))
+    batch = run_case(env_id, config, autoreset, n=n, seed=seed, actions=actions)
+    for i in (0, 3):
+        alone = run_case(env_id, config, autoreset, n=1, seed=seed + i, actions=actions[:, i:i + 1])
+        for name in ("obs.state", "reward", "terminated", "truncated", "info.pose", "info.margins", "info.cost"):
+            for step, (b, a) in enumerate(zip(batch[name], alone[name])):
+                assert np.array_equal(b[i], a[0]), f"{name} of sub-env {i} at step {step}"
