@@ -211,24 +211,29 @@ def _wheel_impulses(params: MotionParams, du_l: Array, du_r: Array) -> tuple[Arr
     inside = (np.abs(lam0_l) <= bound) & (np.abs(lam0_r) <= bound)
     if inside.all():
         return lam0_l, lam0_r
-    best_l, best_r = lam0_l.copy(), lam0_r.copy()
-    best_cost = np.where(inside, -1.0, np.inf)
-    for fixed_left in (True, False):
-        f0, g0 = (lam0_l, lam0_r) if fixed_left else (lam0_r, lam0_l)
-        for side in (-bound, bound):
-            df = side - f0                    # the fixed wheel sits on its bound
-            g = np.clip(g0 - (o / d) * df, -bound, bound)
-            dg = g - g0
-            cost = d * df * df + 2 * o * df * dg + d * dg * dg
-            better = cost < best_cost
-            best_cost = np.where(better, cost, best_cost)
-            if fixed_left:
-                best_l = np.where(better, side, best_l)
-                best_r = np.where(better, g, best_r)
-            else:
-                best_r = np.where(better, side, best_r)
-                best_l = np.where(better, g, best_l)
-    return best_l, best_r
+    # the four edges at once, rows: left at -bound, left at +bound, right at -bound, right at +bound
+    f0 = np.stack((lam0_l, lam0_l, lam0_r, lam0_r))
+    g0 = np.stack((lam0_r, lam0_r, lam0_l, lam0_l))
+    df = _EDGE_SIDES * bound - f0             # the fixed wheel sits on its bound
+    g = _clip(g0 - (o / d) * df, -bound, bound)
+    dg = g - g0
+    cost = d * df * df + 2 * o * df * dg + d * dg * dg
+    # the first of (inside: -1, the four edges) with the least cost, as a sequential strict "<" picks
+    costs = np.concatenate((np.where(inside, -1.0, np.inf)[None], cost))
+    pick = np.argmin(costs, axis=0)[None]
+    sides = np.broadcast_to(_EDGE_SIDES * bound, f0.shape)
+    left = np.concatenate((lam0_l[None], sides[:2], g[2:]))
+    right = np.concatenate((lam0_r[None], g[:2], sides[2:]))
+    return (np.take_along_axis(left, pick, axis=0)[0], np.take_along_axis(right, pick, axis=0)[0])
+
+
+_EDGE_SIDES = np.array([-1.0, 1.0, -1.0, 1.0])[:, None]
+"""Signs of the bound each edge row of :func:`_wheel_impulses` fixes its wheel at."""
+
+
+def _clip(a: Array, lo, hi) -> Array:
+    """``np.clip`` (the same values) without its Python wrapper: max then min."""
+    return np.minimum(np.maximum(a, lo), hi)
 
 
 def _advance_arc(x: Array, y: Array, yaw: Array, v: Array, omega: Array, dt: float) -> None:
@@ -296,12 +301,32 @@ def step_base(params: MotionParams, x, y, yaw, v, omega, v_cmd, omega_cmd, dt: f
     oyaw[...] = yaw_in
     ov[...] = v_in
     oom[...] = om_in
+    _substeps(params, out, vc, oc, steps)
+    return ox, oy, oyaw, ov, oom
+
+
+def advance_bases(params: MotionParams, state: tuple[Array, Array, Array, Array, Array], v_cmd: Array,
+                  omega_cmd: Array) -> None:
+    """:func:`step_base` over one control step, in place and unchecked: for callers that hold
+    ``state`` = five float64 (N,) arrays (x, y, yaw, v, omega) and finite (N,) float64
+    commands (the batched env checks its actions once). The same numbers as
+    :func:`step_base` to the last bit."""
+    _substeps(params, state, _clip(v_cmd, -params.max_linear_speed, params.max_linear_speed),
+              _clip(omega_cmd, -params.max_yaw_rate, params.max_yaw_rate), params.substeps)
+
+
+def _substeps(params: MotionParams, state: tuple[Array, Array, Array, Array, Array], vc: Array, oc: Array,
+              steps: int) -> None:
+    """``steps`` physics steps of the bases ``state`` (in place) under the clipped commands."""
+    ox, oy, oyaw, ov, oom = state
     tl, tr = wheel_targets(params, vc, oc)
     half = params.track / 2
     h = params.physics_dt
     moment = params.base_mass * params.com_offset
     kv, kw = moment / params.mass * h, moment / params.yaw_inertia * h
     arc = params.integration == "arc"
+    offset = params.com_offset
+    trig = None if arc else (np.cos(oyaw), np.sin(oyaw))
     for _ in range(steps):
         if kv:   # velocity-product terms of the offset centre of mass, before the motors act
             dv = kv * oom * oom
@@ -313,10 +338,16 @@ def step_base(params: MotionParams, x, y, yaw, v, omega, v_cmd, omega_cmd, dt: f
         oom += (lam_r - lam_l) * half / params.yaw_inertia
         if arc:
             _advance_arc(ox, oy, oyaw, ov, oom, h)
-        else:
-            _advance_chord(ox, oy, oyaw, ov, oom, h, params.com_offset)
+        else:   # _advance_chord, with each substep's end heading's cos/sin kept for the next
+            c0, s0 = trig
+            turn = oom * h
+            oyaw += turn
+            c1, s1 = np.cos(oyaw), np.sin(oyaw)
+            vh = ov * h
+            ox += vh * c0 + offset * (c0 - c1 - turn * s0)
+            oy += vh * s0 + offset * (s0 - s1 + turn * c0)
+            trig = (c1, s1)
     wrap_angle(oyaw, out=oyaw)
-    return ox, oy, oyaw, ov, oom
 
 
 # ---------------------------------------------------------------------------------- head

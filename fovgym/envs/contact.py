@@ -92,22 +92,24 @@ def touching(x: np.ndarray, y: np.ndarray, yaw: np.ndarray, robot: RobotFootprin
     """
     if rects.shape[1] == 0:
         return np.zeros(x.shape, dtype=bool)
-    c, s = np.cos(yaw), np.sin(yaw)
-    hit = np.zeros(rects.shape[:2], dtype=bool)
-    ox, oy, ohx, ohy, oyaw = (rects[..., k] for k in range(5))
+    # all robot parts (P) and all four separating axes (A) at once: arrays (N, K, P, A)
+    c, s = np.cos(yaw)[:, None, None], np.sin(yaw)[:, None, None]           # (N, 1, 1)
+    ox, oy, ohx, ohy, oyaw = (rects[..., k, None] for k in range(5))         # (N, K, 1)
     oc, os_ = np.cos(oyaw), np.sin(oyaw)
-    for k, (centre, half) in enumerate(zip(robot.centres, robot.halves)):
-        rx = (x + c * centre[0] - s * centre[1])[:, None]
-        ry = (y + s * centre[0] + c * centre[1])[:, None]
-        tx, ty = ox - rx, oy - ry
-        # axes: the robot's (c, s), (-s, c) and the obstacle's (oc, os), (-os, oc)
-        rc, rs = c[:, None], s[:, None]
-        separated = np.zeros(hit.shape, dtype=bool)
-        for ax, ay in ((rc, rs), (-rs, rc), (oc, os_), (-os_, oc)):
-            projection = np.abs(tx * ax + ty * ay)
-            robot_reach = half[0] * np.abs(rc * ax + rs * ay) + half[1] * np.abs(-rs * ax + rc * ay)
-            obstacle_reach = ohx * np.abs(oc * ax + os_ * ay) + ohy * np.abs(-os_ * ax + oc * ay)
-            separated |= projection > robot_reach + obstacle_reach
-        meets = valid & ((parts == 0) if k in CHASSIS_PARTS else True)
-        hit |= meets & ~separated
-    return hit.any(axis=1)
+    rc, rs = np.broadcast_to(c, oc.shape), np.broadcast_to(s, oc.shape)
+    # axes: the robot's (c, s), (-s, c) and the obstacle's (oc, os), (-os, oc)
+    ax = np.concatenate((rc, -rs, oc, -os_), axis=-1)                       # (N, K, A)
+    ay = np.concatenate((rs, rc, os_, oc), axis=-1)
+    robot_along = np.abs(c * ax + s * ay)[:, :, None, :]                    # (N, K, 1, A)
+    robot_across = np.abs(-s * ax + c * ay)[:, :, None, :]
+    obstacle_reach = (ohx * np.abs(oc * ax + os_ * ay) + ohy * np.abs(-os_ * ax + oc * ay))[:, :, None, :]
+    cx, cy = robot.centres[:, 0], robot.centres[:, 1]                       # (P,)
+    rx = (x[:, None] + c[:, 0] * cx - s[:, 0] * cy)[:, None, :, None]       # (N, 1, P, 1)
+    ry = (y[:, None] + s[:, 0] * cx + c[:, 0] * cy)[:, None, :, None]
+    tx, ty = ox[..., None] - rx, oy[..., None] - ry                         # (N, K, P, 1)
+    projection = np.abs(tx * ax[:, :, None, :] + ty * ay[:, :, None, :])
+    robot_reach = (robot.halves[:, 0, None] * robot_along + robot.halves[:, 1, None] * robot_across)
+    separated = (projection > robot_reach + obstacle_reach).any(axis=-1)    # (N, K, P)
+    low = np.array([k in CHASSIS_PARTS for k in range(len(robot.centres))])
+    meets = valid[..., None] & ((parts == 0)[..., None] | ~low)               # (N, K, P)
+    return (meets & ~separated).any(axis=(1, 2))

@@ -49,7 +49,7 @@ from fovgym.envs.layout_bank import LayoutBank
 from fovgym.envs.layout_source import RANDOM, FixedLayout, LayoutSource, RandomLayouts, draw_start, load_fixed_scenario
 from fovgym.envs.spaces import REWARD_TERMS, observation_space, reward_terms
 from fovgym.errors import ScenarioError
-from fovgym.motion import MotionParams, step_base, step_head
+from fovgym.motion import MotionParams, advance_bases, step_head
 from fovgym.rna import raster_offsets
 from fovgym.rna.hidden import detectability_grid
 from fovgym.rna.region import FAR
@@ -321,11 +321,11 @@ class FovNavVectorEnv(VectorEnv):
         tracker's rates and clipped (:class:`fovgym.envs.head.ResidualHead`)."""
         state = (self._x, self._y, self._yaw, self._v, self._omega)
         if self._head_kind is AgentHead:
-            step_base(self._motion, *state, v_cmd, omega_cmd, out=state)
+            advance_bases(self._motion, state, v_cmd, omega_cmd)
             return a[:, 2] * self._limits[2], a[:, 3] * self._limits[3]
         yaw0 = self._yaw.copy()
         pan0 = wrap_angle(yaw0 + self._pan_joint)
-        step_base(self._motion, *state, v_cmd, omega_cmd, out=state)
+        advance_bases(self._motion, state, v_cmd, omega_cmd)
         target_pan, target_tilt = self._bank.best_view(self._slot, self._x, self._y)   # at the step's end
         turn = wrap_angle(self._yaw - yaw0)
         lo, hi = self.camera.tilt_limits

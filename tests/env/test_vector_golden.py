@@ -37,7 +37,7 @@ CASES = {
                                       {"layout": {"pool_size": 4}, "observation": {"rna": "sdf"}}, "SameStep"),
     "FovNavRandom-v0 raster next-step": ("fovgym/FovNavRandom-v0", {"layout": {"pool_size": 4}}, "NextStep"),
     "FovNavRandom-v1 sdf same-step": ("fovgym/FovNavRandom-v1",
-                                      {"layout": {"pool_size": 4}, "observation": {"rna": "sdf"}}, "SameStep"),
+                                      {"layout": {"pool_size": 8}, "observation": {"rna": "sdf"}}, "SameStep"),
     "FovNavPanTilt-v1 residual same-step": ("fovgym/FovNavPanTilt-v1",
                                             {"rna": {"resolution": 0.1}, "action": {"head": "residual"}},
                                             "SameStep"),
