@@ -212,19 +212,20 @@ def _wheel_impulses(params: MotionParams, du_l: Array, du_r: Array) -> tuple[Arr
     if inside.all():
         return lam0_l, lam0_r
     # the four edges at once, rows: left at -bound, left at +bound, right at -bound, right at +bound
-    f0 = np.stack((lam0_l, lam0_l, lam0_r, lam0_r))
-    g0 = np.stack((lam0_r, lam0_r, lam0_l, lam0_l))
-    df = _EDGE_SIDES * bound - f0             # the fixed wheel sits on its bound
+    f0 = np.array((lam0_l, lam0_l, lam0_r, lam0_r))
+    g0 = np.array((lam0_r, lam0_r, lam0_l, lam0_l))
+    sides = _EDGE_SIDES * bound                # (4, 1)
+    df = sides - f0                           # the fixed wheel sits on its bound
     g = _clip(g0 - (o / d) * df, -bound, bound)
     dg = g - g0
     cost = d * df * df + 2 * o * df * dg + d * dg * dg
     # the first of (inside: -1, the four edges) with the least cost, as a sequential strict "<" picks
-    costs = np.concatenate((np.where(inside, -1.0, np.inf)[None], cost))
-    pick = np.argmin(costs, axis=0)[None]
-    sides = np.broadcast_to(_EDGE_SIDES * bound, f0.shape)
-    left = np.concatenate((lam0_l[None], sides[:2], g[2:]))
-    right = np.concatenate((lam0_r[None], g[:2], sides[2:]))
-    return (np.take_along_axis(left, pick, axis=0)[0], np.take_along_axis(right, pick, axis=0)[0])
+    pick = np.concatenate((np.where(inside, -1.0, np.inf)[None], cost)).argmin(axis=0)
+    n = pick.shape[0]
+    cols = np.arange(n)
+    left = np.concatenate((lam0_l[None], np.broadcast_to(sides[:2], (2, n)), g[2:]))
+    right = np.concatenate((lam0_r[None], g[:2], np.broadcast_to(sides[2:], (2, n))))
+    return left[pick, cols], right[pick, cols]
 
 
 _EDGE_SIDES = np.array([-1.0, 1.0, -1.0, 1.0])[:, None]
