@@ -318,18 +318,64 @@ def advance_bases(params: MotionParams, state: tuple[Array, Array, Array, Array,
 
 def _substeps(params: MotionParams, state: tuple[Array, Array, Array, Array, Array], vc: Array, oc: Array,
               steps: int) -> None:
-    """``steps`` physics steps of the bases ``state`` (in place) under the clipped commands."""
+    """``steps`` physics steps of the bases ``state`` (in place) under the clipped commands.
+
+    The speeds are stepped as (2, N) arrays (wheels, or v and omega); with the default
+    integration the chord moves of all substeps are summed after the speed loop, with the
+    same operations in the same order per element as :func:`_advance_chord` step by step
+    (cumulative sums add sequentially), so the result is the same to the last bit."""
+    if params.integration == "arc":
+        _substeps_arc(params, state, vc, oc, steps)
+        return
+    ox, oy, oyaw, ov, oom = state
+    n = ov.shape[0]
+    half = params.track / 2
+    h = params.physics_dt
+    moment = params.base_mass * params.com_offset
+    kv, kw = moment / params.mass * h, moment / params.yaw_inertia * h
+    targets = np.array(wheel_targets(params, vc, oc))         # (2, N) rim-speed targets (left, right)
+    turns = np.empty((steps + 1, n))                          # yaw before the steps, then each turn
+    turns[0] = oyaw
+    vh = np.empty((steps, n))
+    for k in range(steps):
+        if kv:   # velocity-product terms of the offset centre of mass, before the motors act
+            dv = kv * oom * oom
+            oom -= kw * ov * oom
+            ov += dv
+        turn = oom * half
+        rims = np.array((ov - turn, ov + turn))               # wheel_targets(params, ov, oom)
+        lam_l, lam_r = _wheel_impulses(params, *(targets - rims))
+        ov += (lam_l + lam_r) / params.mass
+        oom += (lam_r - lam_l) * half / params.yaw_inertia
+        np.multiply(oom, h, out=turns[k + 1])
+        np.multiply(ov, h, out=vh[k])
+    # _advance_chord for every substep: headings by sequential sums, then the moves
+    headings = np.cumsum(turns, axis=0)                       # (steps + 1, N)
+    c, s = np.cos(headings), np.sin(headings)
+    turn = turns[1:]
+    c0, s0 = c[:-1], s[:-1]
+    offset = params.com_offset
+    dx = vh * c0 + offset * (c0 - c[1:] - turn * s0)
+    dy = vh * s0 + offset * (s0 - s[1:] + turn * c0)
+    dx[0] += ox
+    dy[0] += oy
+    ox[...] = np.cumsum(dx, axis=0)[-1]
+    oy[...] = np.cumsum(dy, axis=0)[-1]
+    oyaw[...] = headings[-1]
+    wrap_angle(oyaw, out=oyaw)
+
+
+def _substeps_arc(params: MotionParams, state: tuple[Array, Array, Array, Array, Array], vc: Array, oc: Array,
+                  steps: int) -> None:
+    """:func:`_substeps` with ``integration="arc"``, one substep at a time."""
     ox, oy, oyaw, ov, oom = state
     tl, tr = wheel_targets(params, vc, oc)
     half = params.track / 2
     h = params.physics_dt
     moment = params.base_mass * params.com_offset
     kv, kw = moment / params.mass * h, moment / params.yaw_inertia * h
-    arc = params.integration == "arc"
-    offset = params.com_offset
-    trig = None if arc else (np.cos(oyaw), np.sin(oyaw))
     for _ in range(steps):
-        if kv:   # velocity-product terms of the offset centre of mass, before the motors act
+        if kv:
             dv = kv * oom * oom
             oom -= kw * ov * oom
             ov += dv
@@ -337,17 +383,7 @@ def _substeps(params: MotionParams, state: tuple[Array, Array, Array, Array, Arr
         lam_l, lam_r = _wheel_impulses(params, tl - ul, tr - ur)
         ov += (lam_l + lam_r) / params.mass
         oom += (lam_r - lam_l) * half / params.yaw_inertia
-        if arc:
-            _advance_arc(ox, oy, oyaw, ov, oom, h)
-        else:   # _advance_chord, with each substep's end heading's cos/sin kept for the next
-            c0, s0 = trig
-            turn = oom * h
-            oyaw += turn
-            c1, s1 = np.cos(oyaw), np.sin(oyaw)
-            vh = ov * h
-            ox += vh * c0 + offset * (c0 - c1 - turn * s0)
-            oy += vh * s0 + offset * (s0 - s1 + turn * c0)
-            trig = (c1, s1)
+        _advance_arc(ox, oy, oyaw, ov, oom, h)
     wrap_angle(oyaw, out=oyaw)
 
 
