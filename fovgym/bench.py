@@ -138,6 +138,13 @@ def _make_fovnav(config: dict | None = None) -> object:
     return gym.make("fovgym/FovNav-v0", scenario="paper_sim", config=config or {})
 
 
+def _make_fovnav_id(env_id: str) -> object:
+    import gymnasium as gym
+
+    import fovgym  # noqa: F401  (registers the ids)
+    return gym.make(env_id, scenario="paper_sim")
+
+
 def _make_image_fovnav() -> object:
     return _make_fovnav({"observation": {"image": True, "image_width": 64, "image_height": 64}})
 
@@ -238,27 +245,92 @@ def bench_env() -> list[tuple[str, str]]:
 
 
 VECTOR_SIZES = (1, 16, 64, 256)
-"""Sub-env counts of ``fovgym bench vector``."""
+"""Sub-env counts of the FovNav-v0 rows of ``fovgym bench vector``."""
+TRAIN_ENV_ID = "fovgym/FovNavRandom-v0"
+TRAIN_CONFIG = {"observation": {"rna": "sdf"}, "layout": {"pool_size": 32}}
+"""The env of the training rows: random layouts from a 32-layout pool, the RNA as a signed distance."""
+ADAPTER_SIZES = (32, 128, 256)
+"""Sub-env counts of the raw env / NativeVecEnv rows."""
+PPO_SIZES = (32, 128)
+"""Sub-env counts of the SB3 PPO rows (the shipped recipe's 32 and the retuned recipe's 128)."""
+PPO_ROLLOUT = 4096
+"""Env steps per PPO rollout (n_steps = PPO_ROLLOUT / n_envs)."""
+PPO_SETTINGS = {"old (batch 1024, 10 epochs)": {"batch_size": 1024, "n_epochs": 10},
+                "new (batch 2048, 8 epochs, fused Adam)": {"batch_size": 2048, "n_epochs": 8, "fused": True}}
+"""SB3 PPO settings timed side by side: the shipped recipe's update and the retuned one's."""
+PER_CALL_SIZES = (1, 32)
+"""Sub-env counts at which the batched step's per-call cost is reported."""
+BENCH_STEPS = 200
+"""Vector steps per timed repeat of the batched rows."""
 
 
-def _native_steps_per_second(env_id: str, n_envs: int, steps: int = 200, repeats: int = 3,
-                             config: dict | None = None) -> float:
+def _native_steps_per_second(env_id: str, n_envs: int, steps: int = BENCH_STEPS, repeats: int = 3,
+                             config: dict | None = None, adapter: bool = False,
+                             autoreset: str = "NextStep") -> float:
     """Median total steps/s of the native batched env with ``n_envs`` sub-envs (random
-    actions drawn up front; finished sub-envs autoreset on the next step)."""
+    actions drawn up front; finished sub-envs autoreset on the next step), or, with
+    ``adapter``, of the same env through :class:`fovgym.rl.sb3_vec.NativeVecEnv` (same-step
+    autoreset, SB3's conventions). ``autoreset``: the raw env's mode."""
     import gymnasium as gym
 
     import fovgym  # noqa: F401  (registers the ids)
-    venv = gym.make_vec(env_id, num_envs=n_envs, vectorization_mode="vector_entry_point", config=config or {})
-    venv.reset(seed=0)
+    venv = gym.make_vec(env_id, num_envs=n_envs, vectorization_mode="vector_entry_point", config=config or {},
+                        autoreset_mode="SameStep" if adapter else autoreset)
     actions = np.random.default_rng(0).uniform(-1.0, 1.0, (steps, n_envs, venv.single_action_space.shape[0]))
+    if adapter:
+        from fovgym.rl.sb3_vec import NativeVecEnv
+        vec = NativeVecEnv(venv)
+        vec.seed(0)
+        vec.reset()
+        actions = actions.astype(np.float32)
+        step = vec.step
+    else:
+        venv.reset(seed=0)
+        step = venv.step
     rates = []
     for _ in range(repeats + 1):                           # the first repeat warms up
         start = time.perf_counter()
         for a in actions:
-            venv.step(a)
+            step(a)
         rates.append(steps * n_envs / (time.perf_counter() - start))
     venv.close()
     return statistics.median(rates[1:])
+
+
+def _ppo_steps_per_second(n_envs: int, batch_size: int, n_epochs: int, fused: bool = False,
+                          rollouts: int = 2) -> float:
+    """Env steps/s of plain SB3 PPO (no VecNormalize, no callbacks; [64, 64] MLP, 1 torch
+    thread) on the training env through NativeVecEnv, over ``rollouts`` rollouts of
+    PPO_ROLLOUT env steps, each with its update, after one warm-up rollout."""
+    import gymnasium as gym
+    import torch
+    from stable_baselines3 import PPO
+
+    import fovgym  # noqa: F401
+    from fovgym.rl.sb3_vec import NativeVecEnv
+
+    threads = torch.get_num_threads()
+    torch.set_num_threads(1)
+    try:
+        venv = NativeVecEnv(gym.make_vec(TRAIN_ENV_ID, num_envs=n_envs, vectorization_mode="vector_entry_point",
+                                         autoreset_mode="SameStep", config=TRAIN_CONFIG))
+        n_steps = PPO_ROLLOUT // n_envs
+        policy_kwargs = {"net_arch": [64, 64], **({"optimizer_kwargs": {"fused": True}} if fused else {})}
+        model = PPO("MultiInputPolicy", venv, n_steps=n_steps, batch_size=batch_size, n_epochs=n_epochs, seed=0,
+                    device="cpu", policy_kwargs=policy_kwargs, verbose=0)
+        model.learn(n_steps * n_envs)                       # warm-up rollout and update
+        start = time.perf_counter()
+        model.learn(rollouts * n_steps * n_envs, reset_num_timesteps=False)
+        rate = rollouts * n_steps * n_envs / (time.perf_counter() - start)
+        venv.close()
+        return rate
+    finally:
+        torch.set_num_threads(threads)
+
+
+def _per_call_ms(env_id: str, n_envs: int, config: dict | None = None, steps: int = 300, repeats: int = 3) -> float:
+    """Median wall time of one batched step with ``n_envs`` sub-envs, ms."""
+    return n_envs / _native_steps_per_second(env_id, n_envs, steps, repeats, config, autoreset="SameStep") * 1e3
 
 
 def _native_kb_per_sub_env(small: int = 16, large: int = 256) -> float:
@@ -289,12 +361,30 @@ def _native_kb_per_sub_env(small: int = 16, large: int = 256) -> float:
     return (held(large) - held(small)) / (large - small) / 1024.0
 
 
+def _prepare_training_pool() -> None:
+    """Build (or read from the cache) the training env's layout pool before any timing."""
+    from fovgym.envs.config import config_for
+    from fovgym.envs.layout_source import prepare_pool
+    for env_id in (TRAIN_ENV_ID, TRAIN_ENV_ID.replace("-v0", "-v1")):
+        prepare_pool(config_for(env_id, "random", TRAIN_CONFIG), progress=False)
+
+
 def bench_vector() -> list[tuple[str, str]]:
-    """The native batched env at N = 1, 16, 64, 256 sub-envs (random actions) beside the
-    single PyBullet env in the same run; random layouts at 256; memory per sub-env.
-    Targets (issue #11): >= 100,000 steps/s at 256 sub-envs and >= 20x the PyBullet env."""
-    single = _env_steps_per_second(_make_fovnav)
-    rows = [(f"FovNav-v0, PyBullet env, 1 process (median of {ENV_REPEATS})", f"{single:,.0f} steps/s")]
+    """The native batched env beside the single PyBullet env, in one run: FovNav-v0 at N = 1,
+    16, 64, 256 sub-envs; the batched step's per-call cost; on the training env
+    (FovNavRandom-v0, 32-layout pool, rna: sdf) the raw env, the SB3 adapter (NativeVecEnv)
+    and plain SB3 PPO with their ratios to the raw env; the camera model (v1) beside v0,
+    PyBullet and batched; memory per sub-env. Targets (issues #11, #19, #21): >= 100,000
+    steps/s at 256 sub-envs and >= 20x the PyBullet env; the per-call cost at 32 sub-envs
+    halved (issue #21: 5.2 ms then); the adapter >= 90% of the raw env at 32 and 256; SB3 PPO
+    >= 40% of the raw env at the recipe's n_envs; batched v1 >= 80% of v0's steps/s."""
+    _prepare_training_pool()
+    v1_id = {"fovgym/FovNav-v0": "fovgym/FovNav-v1", TRAIN_ENV_ID: TRAIN_ENV_ID.replace("-v0", "-v1")}
+    single = _env_steps_per_second(_make_fovnav, steps=ENV_STEPS // 4, repeats=3)
+    single_v1 = _env_steps_per_second(lambda: _make_fovnav_id("fovgym/FovNav-v1"), steps=ENV_STEPS // 4, repeats=3)
+    rows = [("FovNav-v0, PyBullet env, 1 process (median of 3)", f"{single:,.0f} steps/s"),
+            ("FovNav-v1, PyBullet env, 1 process (median of 3)", f"{single_v1:,.0f} steps/s"),
+            ("PyBullet env v1 / v0", f"{single_v1 / single:.2f}")]
     rates = {}
     for n in VECTOR_SIZES:
         rates[n] = _native_steps_per_second("fovgym/FovNav-v0", n)
@@ -302,8 +392,26 @@ def bench_vector() -> list[tuple[str, str]]:
     big = VECTOR_SIZES[-1]
     rows.append((f"native at {big} / PyBullet env (target >= 20x)", f"{rates[big] / single:.1f}x"))
     rows.append((f"native at {big} against the 100,000 steps/s target", f"{rates[big] / 1e5:.0%}"))
-    random_rate = _native_steps_per_second("fovgym/FovNavRandom-v0", big, config={"layout": {"pool_size": 32}})
-    rows.append((f"FovNavRandom-v0 native, {big} sub-envs, 32-layout pool", f"{random_rate:,.0f} steps/s"))
+    v1_fixed = _native_steps_per_second(v1_id["fovgym/FovNav-v0"], big)
+    rows.append((f"FovNav-v1 native batched env, {big} sub-envs", f"{v1_fixed:,.0f} steps/s"))
+    rows.append((f"batched FovNav-v1 / v0 at {big} (target >= 0.80)", f"{v1_fixed / rates[big]:.2f}"))
+    for n in PER_CALL_SIZES:
+        rows.append((f"batched step per call, {TRAIN_ENV_ID}, {n} sub-envs", f"{_per_call_ms(TRAIN_ENV_ID, n, TRAIN_CONFIG):.2f} ms"))
+    raw, adapted = {}, {}
+    for n in ADAPTER_SIZES:
+        raw[n] = _native_steps_per_second(TRAIN_ENV_ID, n, config=TRAIN_CONFIG, autoreset="SameStep")
+        adapted[n] = _native_steps_per_second(TRAIN_ENV_ID, n, config=TRAIN_CONFIG, adapter=True)
+        rows.append((f"{TRAIN_ENV_ID} raw batched env (same-step autoreset), {n} sub-envs", f"{raw[n]:,.0f} steps/s"))
+        rows.append((f"  {n} sub-envs through NativeVecEnv (ratio to raw; target >= 0.90)", f"{adapted[n]:,.0f} steps/s "
+                     f"({adapted[n] / raw[n]:.2f})"))
+    for n in PPO_SIZES:
+        for label, kw in PPO_SETTINGS.items():
+            ppo = _ppo_steps_per_second(n, **kw)
+            rows.append((f"  plain SB3 PPO, {n} envs x {PPO_ROLLOUT // n} steps, {label} (ratio to raw; "
+                         "target >= 0.40)", f"{ppo:,.0f} steps/s ({ppo / raw[n]:.2f})"))
+    random_v1 = _native_steps_per_second(v1_id[TRAIN_ENV_ID], big, config=TRAIN_CONFIG, autoreset="SameStep")
+    rows.append((f"{v1_id[TRAIN_ENV_ID]} raw batched env, {big} sub-envs", f"{random_v1:,.0f} steps/s"))
+    rows.append((f"batched FovNavRandom-v1 / v0 at {big} (target >= 0.80)", f"{random_v1 / raw[big]:.2f}"))
     rows.append(("memory per native sub-env (allocations held, 16 -> 256)", f"{_native_kb_per_sub_env():.1f} KB"))
     return rows
 

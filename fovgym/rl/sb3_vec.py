@@ -6,8 +6,9 @@ SB3 (2.9) takes no ``gymnasium.vector.VectorEnv`` (SB3 issues #1608, #1568), so
 new episode's first and ``infos[i]["terminal_observation"]`` holds the last one;
 ``infos[i]["TimeLimit.truncated"]`` marks a time-limit end; ``infos`` is a list of per-env
 dicts (with ``is_success`` and ``cost``). Seeds given to :meth:`seed` reach the next reset
-like SB3's own vec envs (sub-env i gets ``seed + i``). Building the per-env info dicts is the
-one loop over sub-envs here; SB3 asks for that list.
+like SB3's own vec envs (sub-env i gets ``seed + i``). SB3 asks for a list of per-env info
+dicts: they hold only the keys above, built from Python lists in one comprehension (the
+terminal observation only for the finished sub-envs).
 """
 
 from __future__ import annotations
@@ -56,17 +57,18 @@ class NativeVecEnv(VecEnv):
     def step_wait(self):
         obs, reward, terminated, truncated, info = self.venv.step(self._actions)
         dones = terminated | truncated
-        final = info.get("final_info")
-        final_obs = info.get("final_obs")
-        source = final if final is not None else info
-        infos: list[dict[str, Any]] = []
-        for i in range(self.num_envs):
-            src = source if dones[i] else info
-            entry = {"is_success": bool(src["is_success"][i]), "cost": float(src["cost"][i])}
-            if dones[i]:
-                entry["terminal_observation"] = {k: v[i] for k, v in final_obs.items()}
-                entry["TimeLimit.truncated"] = bool(truncated[i] and not terminated[i])
-            infos.append(entry)
+        success, cost = info["is_success"], info["cost"]
+        if not dones.any():
+            infos = [{"is_success": s, "cost": c} for s, c in zip(success.tolist(), cost.tolist())]
+            return obs, reward.astype(np.float32), dones, infos
+        final, final_obs = info["final_info"], info["final_obs"]
+        success = np.where(dones, final["is_success"], success).tolist()
+        cost = np.where(dones, final["cost"], cost).tolist()
+        infos = [{"is_success": s, "cost": c} for s, c in zip(success, cost)]
+        time_limit = (truncated & ~terminated).tolist()
+        for i in np.flatnonzero(dones).tolist():
+            infos[i]["terminal_observation"] = {k: v[i] for k, v in final_obs.items()}
+            infos[i]["TimeLimit.truncated"] = time_limit[i]
         return obs, reward.astype(np.float32), dones, infos
 
     def close(self) -> None:
