@@ -211,24 +211,30 @@ def _wheel_impulses(params: MotionParams, du_l: Array, du_r: Array) -> tuple[Arr
     inside = (np.abs(lam0_l) <= bound) & (np.abs(lam0_r) <= bound)
     if inside.all():
         return lam0_l, lam0_r
-    best_l, best_r = lam0_l.copy(), lam0_r.copy()
-    best_cost = np.where(inside, -1.0, np.inf)
-    for fixed_left in (True, False):
-        f0, g0 = (lam0_l, lam0_r) if fixed_left else (lam0_r, lam0_l)
-        for side in (-bound, bound):
-            df = side - f0                    # the fixed wheel sits on its bound
-            g = np.clip(g0 - (o / d) * df, -bound, bound)
-            dg = g - g0
-            cost = d * df * df + 2 * o * df * dg + d * dg * dg
-            better = cost < best_cost
-            best_cost = np.where(better, cost, best_cost)
-            if fixed_left:
-                best_l = np.where(better, side, best_l)
-                best_r = np.where(better, g, best_r)
-            else:
-                best_r = np.where(better, side, best_r)
-                best_l = np.where(better, g, best_l)
-    return best_l, best_r
+    # the four edges at once, rows: left at -bound, left at +bound, right at -bound, right at +bound
+    f0 = np.array((lam0_l, lam0_l, lam0_r, lam0_r))
+    g0 = np.array((lam0_r, lam0_r, lam0_l, lam0_l))
+    sides = _EDGE_SIDES * bound                # (4, 1)
+    df = sides - f0                           # the fixed wheel sits on its bound
+    g = _clip(g0 - (o / d) * df, -bound, bound)
+    dg = g - g0
+    cost = d * df * df + 2 * o * df * dg + d * dg * dg
+    # the first of (inside: -1, the four edges) with the least cost, as a sequential strict "<" picks
+    pick = np.concatenate((np.where(inside, -1.0, np.inf)[None], cost)).argmin(axis=0)
+    n = pick.shape[0]
+    cols = np.arange(n)
+    left = np.concatenate((lam0_l[None], np.broadcast_to(sides[:2], (2, n)), g[2:]))
+    right = np.concatenate((lam0_r[None], g[:2], np.broadcast_to(sides[2:], (2, n))))
+    return left[pick, cols], right[pick, cols]
+
+
+_EDGE_SIDES = np.array([-1.0, 1.0, -1.0, 1.0])[:, None]
+"""Signs of the bound each edge row of :func:`_wheel_impulses` fixes its wheel at."""
+
+
+def _clip(a: Array, lo, hi) -> Array:
+    """``np.clip`` (the same values) without its Python wrapper: max then min."""
+    return np.minimum(np.maximum(a, lo), hi)
 
 
 def _advance_arc(x: Array, y: Array, yaw: Array, v: Array, omega: Array, dt: float) -> None:
@@ -296,14 +302,80 @@ def step_base(params: MotionParams, x, y, yaw, v, omega, v_cmd, omega_cmd, dt: f
     oyaw[...] = yaw_in
     ov[...] = v_in
     oom[...] = om_in
+    _substeps(params, out, vc, oc, steps)
+    return ox, oy, oyaw, ov, oom
+
+
+def advance_bases(params: MotionParams, state: tuple[Array, Array, Array, Array, Array], v_cmd: Array,
+                  omega_cmd: Array) -> None:
+    """:func:`step_base` over one control step, in place and unchecked: for callers that hold
+    ``state`` = five float64 (N,) arrays (x, y, yaw, v, omega) and finite (N,) float64
+    commands (the batched env checks its actions once). The same numbers as
+    :func:`step_base` to the last bit."""
+    _substeps(params, state, _clip(v_cmd, -params.max_linear_speed, params.max_linear_speed),
+              _clip(omega_cmd, -params.max_yaw_rate, params.max_yaw_rate), params.substeps)
+
+
+def _substeps(params: MotionParams, state: tuple[Array, Array, Array, Array, Array], vc: Array, oc: Array,
+              steps: int) -> None:
+    """``steps`` physics steps of the bases ``state`` (in place) under the clipped commands.
+
+    The speeds are stepped as (2, N) arrays (wheels, or v and omega); with the default
+    integration the chord moves of all substeps are summed after the speed loop, with the
+    same operations in the same order per element as :func:`_advance_chord` step by step
+    (cumulative sums add sequentially), so the result is the same to the last bit."""
+    if params.integration == "arc":
+        _substeps_arc(params, state, vc, oc, steps)
+        return
+    ox, oy, oyaw, ov, oom = state
+    n = ov.shape[0]
+    half = params.track / 2
+    h = params.physics_dt
+    moment = params.base_mass * params.com_offset
+    kv, kw = moment / params.mass * h, moment / params.yaw_inertia * h
+    targets = np.array(wheel_targets(params, vc, oc))         # (2, N) rim-speed targets (left, right)
+    turns = np.empty((steps + 1, n))                          # yaw before the steps, then each turn
+    turns[0] = oyaw
+    vh = np.empty((steps, n))
+    for k in range(steps):
+        if kv:   # velocity-product terms of the offset centre of mass, before the motors act
+            dv = kv * oom * oom
+            oom -= kw * ov * oom
+            ov += dv
+        turn = oom * half
+        rims = np.array((ov - turn, ov + turn))               # wheel_targets(params, ov, oom)
+        lam_l, lam_r = _wheel_impulses(params, *(targets - rims))
+        ov += (lam_l + lam_r) / params.mass
+        oom += (lam_r - lam_l) * half / params.yaw_inertia
+        np.multiply(oom, h, out=turns[k + 1])
+        np.multiply(ov, h, out=vh[k])
+    # _advance_chord for every substep: headings by sequential sums, then the moves
+    headings = np.cumsum(turns, axis=0)                       # (steps + 1, N)
+    c, s = np.cos(headings), np.sin(headings)
+    turn = turns[1:]
+    c0, s0 = c[:-1], s[:-1]
+    offset = params.com_offset
+    dx = vh * c0 + offset * (c0 - c[1:] - turn * s0)
+    dy = vh * s0 + offset * (s0 - s[1:] + turn * c0)
+    dx[0] += ox
+    dy[0] += oy
+    ox[...] = np.cumsum(dx, axis=0)[-1]
+    oy[...] = np.cumsum(dy, axis=0)[-1]
+    oyaw[...] = headings[-1]
+    wrap_angle(oyaw, out=oyaw)
+
+
+def _substeps_arc(params: MotionParams, state: tuple[Array, Array, Array, Array, Array], vc: Array, oc: Array,
+                  steps: int) -> None:
+    """:func:`_substeps` with ``integration="arc"``, one substep at a time."""
+    ox, oy, oyaw, ov, oom = state
     tl, tr = wheel_targets(params, vc, oc)
     half = params.track / 2
     h = params.physics_dt
     moment = params.base_mass * params.com_offset
     kv, kw = moment / params.mass * h, moment / params.yaw_inertia * h
-    arc = params.integration == "arc"
     for _ in range(steps):
-        if kv:   # velocity-product terms of the offset centre of mass, before the motors act
+        if kv:
             dv = kv * oom * oom
             oom -= kw * ov * oom
             ov += dv
@@ -311,12 +383,8 @@ def step_base(params: MotionParams, x, y, yaw, v, omega, v_cmd, omega_cmd, dt: f
         lam_l, lam_r = _wheel_impulses(params, tl - ul, tr - ur)
         ov += (lam_l + lam_r) / params.mass
         oom += (lam_r - lam_l) * half / params.yaw_inertia
-        if arc:
-            _advance_arc(ox, oy, oyaw, ov, oom, h)
-        else:
-            _advance_chord(ox, oy, oyaw, ov, oom, h, params.com_offset)
+        _advance_arc(ox, oy, oyaw, ov, oom, h)
     wrap_angle(oyaw, out=oyaw)
-    return ox, oy, oyaw, ov, oom
 
 
 # ---------------------------------------------------------------------------------- head
