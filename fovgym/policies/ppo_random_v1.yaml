@@ -1,0 +1,44 @@
+display_name: PPO v1, RNA channel
+env:
+  id: fovgym/FovNavRandom-v1
+  scenario: random
+  config:
+    observation:
+      rna: sdf
+    reward:
+      out_of_view: 3.0
+      low_margin: 0.5
+      in_rna: 2.0
+    layout:
+      pool_size: 256
+  max_episode_steps: null
+trained:
+  run_dir: runs/study/fovnav_study_v1/trials/ppo_random_v1/seed_0
+  model: final
+  num_timesteps: 1003520
+  seed: 0
+  n_envs: 128
+  commands:
+  - 'fovgym study: ppo_random_v1 seed 0'
+  wall_time_total_s: 858.74
+  steps_per_s: 1168.6
+  notes: 'seed 0 of seeds 0, 3, 4 of the study configs/study_v1.yaml (fovgym study
+    --config study_v1; stopped after 5 of its 10 trials for time, 2026-12-24): the
+    median validation score (successes with every point in view on seeds 20000-20099,
+    pool_seed 2: 77%, 79%, 68% for seeds 0, 3, 4), not the best; final model of the
+    1M-step run on the native batched env, with other jobs sharing the 2-core machine'
+ppo:
+  learning_rate: 0.0005
+  n_steps: 32
+  batch_size: 1024
+  n_epochs: 8
+  gamma: 0.99
+  gae_lambda: 0.95
+  clip_range: 0.2
+  ent_coef: 0.0
+  vf_coef: 0.5
+  max_grad_norm: 0.5
+  net_arch:
+  - 64
+  - 64
+  log_std_init: -0.5
