@@ -8,12 +8,13 @@
 # env.id: fovgym/FovNav-v0 and env.scenario: paper_sim (and drop env.config.layout).
 name: ppo_random
 seed: 0
-total_timesteps: 1500000    # env steps over all envs: 5.6-6.6 min of training (4,100-4,800
-                            # steps/s) on the native env with one other run beside it on the
-                            # 2-core project machine; the PyBullet way (--set vec_env=dummy
-                            # --set n_envs=4 --set ppo.n_steps=512 --set ppo.batch_size=256)
-                            # took 23-40 min
-n_envs: 32
+total_timesteps: 800000     # env steps over all envs: 114 s of training (7,000 steps/s) on the
+                            # native env on the 2-core project machine (seed 0: validation
+                            # 99% success, 99.9% of steps in view at the end); the previous
+                            # recipe (32 envs x 128 steps, 10 epochs, lr 3e-4, 1.5M steps,
+                            # commit 3a624bc) took 5.6-6.6 min at 4,100-4,800 steps/s;
+                            # fovgym bench train compares the two by time to quality
+n_envs: 128                 # many sub-envs: the batched env's per-call cost is shared
 vec_env: native             # the batched numpy env (fovgym/envs/vector.py); evaluation runs in
                             # the PyBullet env (sim-to-sim)
 checkpoint_freq: 100000     # env steps
@@ -40,10 +41,10 @@ env:
                             # plate (README)
       plate_clearance: 0.45 # start and goal this far from every plate footprint, m
 ppo:
-  learning_rate: 0.0003
-  n_steps: 128              # per env (4,096 per update)
+  learning_rate: 0.0005     # larger than SB3's 3e-4: fewer, larger updates per second of wall time
+  n_steps: 32               # per env (4,096 per update, as before)
   batch_size: 1024
-  n_epochs: 10
+  n_epochs: 8
   gamma: 0.99
   gae_lambda: 0.95
   clip_range: 0.2
@@ -58,7 +59,7 @@ normalize:
   clip_obs: 10.0
   clip_reward: 10.0
 eval:
-  freq: 50000               # env steps
+  freq: 250000              # env steps (each evaluation: 20 PyBullet episodes, ~6 s)
   episodes: 20
   seed: 20000               # validation seeds 20000..20019 pick the best model; the README's
                             # test table uses 10000..10099
