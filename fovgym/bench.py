@@ -20,6 +20,7 @@ from typing import Callable
 
 import numpy as np
 
+from fovgym.bench_train import bench_train
 from fovgym.camera import margins, project
 from fovgym.errors import ConfigError
 from fovgym.scenario import load_scenario
@@ -313,6 +314,7 @@ BENCHES: dict[str, Callable[[], list[tuple[str, str]]]] = {
     "rna": bench_rna,
     "env": bench_env,
     "vector": bench_vector,
+    "train": bench_train,                         # time to quality: fovgym/bench_train.py
 }
 
 

@@ -28,6 +28,7 @@ LAYERS: list[tuple[str, ...]] = [
     ("fovgym.envs",),
     ("fovgym.planners", "fovgym.shield"),
     ("fovgym.rl",),
+    ("fovgym.bench_train",),
     ("fovgym.bench", "fovgym.cli", "fovgym.__main__"),
 ]
 """Bottom first. A module belongs to the entry that is its longest prefix."""
