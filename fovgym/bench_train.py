@@ -433,6 +433,7 @@ def time_to_quality_figure(results: dict[str, Any], path: Path) -> Path:
 
     bar = results["settings"]["bar"]
     colours = {"recipe_r2": "tab:grey", "ppo": "tab:blue"}
+    names = {"recipe_r2": "old recipe (recipe_r2)", "ppo": "new recipe (ppo)"}
     styles = ["-", "--", ":", "-."]
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
     keys = (("success", "validation success rate", bar["success"]), ("in_view", "fraction of steps all in view",
@@ -442,9 +443,8 @@ def time_to_quality_figure(results: dict[str, Any], path: Path) -> Path:
             checks = run["checks"]
             colour = colours.get(run["recipe"], None)
             t = [c["training_s"] for c in checks]
-            tag = f"{run['recipe']} seed {run['seed']}"
-            if run.get("reached"):
-                tag += f": {run['time_to_quality_s']:.0f} s"
+            tag = f"{names.get(run['recipe'], run['recipe'])}, seed {run['seed']}"
+            tag += f": {run['time_to_quality_s']:.0f} s" if run.get("reached") else ": not reached"
             line, = ax.plot(t, [c[f"native_{key}"] for c in checks], styles[run["seed"] % len(styles)],
                             color=colour, lw=1.4, label=tag)
             full = [c for c in checks if f"pybullet_{key}" in c]
@@ -453,10 +453,11 @@ def time_to_quality_figure(results: dict[str, Any], path: Path) -> Path:
             if run.get("reached"):
                 ax.axvline(run["time_to_quality_s"], color=line.get_color(), lw=0.6, alpha=0.5)
         ax.axhline(level, color="k", ls="--", lw=0.8)
-        ax.text(ax.get_xlim()[1], level, f" bar {level:.0%}", va="bottom", ha="right", fontsize=8)
+        ax.text(ax.get_xlim()[0], level, f"  bar {level:.0%}", va="bottom", ha="left", fontsize=8)
         ax.set_xlabel("training wall time, s (validation checks excluded)")
         ax.set_ylabel(label)
-        ax.set_ylim(0.8 if key == "in_view" else 0.0, 1.005)
+        lowest = min((c[f"native_{key}"] for r in results["runs"] for c in r["checks"]), default=0.0)
+        ax.set_ylim(max(0.0, min(0.8, lowest - 0.02)) if key == "in_view" else 0.0, 1.005)
         ax.grid(alpha=0.3)
     axes[0].legend(fontsize=7, loc="lower right")
     fig.suptitle(f"Time to quality on FovNavRandom-v0: validation (seeds 20000-{20000 + results['settings']['episodes'] - 1}, "

@@ -20,6 +20,7 @@ import yaml
 ray = pytest.importorskip("ray")
 
 from fovgym.rl.checkpoints import latest_checkpoint  # noqa: E402
+from fovgym.rl.recipe import load_recipe  # noqa: E402
 from fovgym.rl.study.config import load_study, variant_recipe  # noqa: E402
 from fovgym.rl.study.report import make_report  # noqa: E402
 from fovgym.rl.study.results import TRIAL_FILE, WORKER_FILE, trial_dir  # noqa: E402
@@ -158,5 +159,5 @@ def test_shipped_study_config_builds_every_variant():
     study = load_study(REPO / "configs" / "study.yaml")
     with_rna = variant_recipe(study, "ppo_random", 3)
     ablation = variant_recipe(study, "ppo_random_no_rna", 3)
-    assert with_rna.seed == ablation.seed == 3 and with_rna.total_timesteps == 1_500_000
+    assert with_rna.seed == ablation.seed == 3 and with_rna.total_timesteps == load_recipe("ppo").total_timesteps
     assert with_rna.env.config["observation"]["rna"] == "sdf" and ablation.env.config["observation"]["rna"] == "none"
