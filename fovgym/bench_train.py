@@ -435,7 +435,7 @@ def time_to_quality_figure(results: dict[str, Any], path: Path) -> Path:
     colours = {"recipe_r2": "tab:grey", "ppo": "tab:blue"}
     names = {"recipe_r2": "old recipe (recipe_r2)", "ppo": "new recipe (ppo)"}
     styles = ["-", "--", ":", "-."]
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.4), layout="constrained")
     keys = (("success", "validation success rate", bar["success"]), ("in_view", "fraction of steps all in view",
                                                                       bar["in_view"]))
     for ax, (key, label, level) in zip(axes, keys):
@@ -463,7 +463,6 @@ def time_to_quality_figure(results: dict[str, Any], path: Path) -> Path:
     fig.suptitle(f"Time to quality on FovNavRandom-v0: validation (seeds 20000-{20000 + results['settings']['episodes'] - 1}, "
                  "unseen layouts) against training time\nlines: native-env screen; circles: PyBullet checks "
                  "(the first PyBullet pass of both bars ends a run)", fontsize=10)
-    fig.tight_layout()
     atomic_write(path, lambda fh: fig.savefig(fh, format="png", dpi=110))
     plt.close(fig)
     return path

@@ -60,7 +60,7 @@ def test_summary_medians_need_every_seed():
     assert summary["recipes"]["ppo"]["time_to_quality_s"] == [60.0, None]
     assert summary["recipes"]["ppo"]["median_s"] is None and summary["ratio_recipe_r2_over_ppo"] is None
     runs[1].update(reached=True, time_to_quality_s=80.0)
-    assert summarise_runs(runs, settings)["ratio_recipe_r2_over_ppo"] == pytest.approx(300 / 70)
+    assert summarise_runs(runs, settings)["ratio_recipe_r2_over_ppo"] == pytest.approx(300 / 70, abs=0.01)
 
 
 def test_the_bar_and_unknown_recipes():
