@@ -108,7 +108,7 @@ class TrainBenchSettings:
         out: output folder.
     """
 
-    seeds: dict[str, tuple[int, ...]] = field(default_factory=lambda: {"ppo": (0, 1, 2), "recipe_r2": (0,)})
+    seeds: dict[str, tuple[int, ...]] = field(default_factory=lambda: {"ppo": (0, 1, 2), "recipe_r2": (0, 1, 2)})
     max_steps: int = 2_000_000
     check_seconds: float = 10.0
     episodes: int = 100
@@ -485,7 +485,7 @@ def main(argv: list[str] | None = None) -> int:
                                      "recipes to validation success >= 95%% with >= 99%% of steps in view, each "
                                      "run in a fresh process, old recipe (recipe_r2) and new (ppo) side by side.")
     parser.add_argument("--seeds", nargs="+", metavar="RECIPE=SEEDS",
-                        help=f"recipes ({', '.join(RECIPES)}) and their seeds (default: ppo=0-2 recipe_r2=0)")
+                        help=f"recipes ({', '.join(RECIPES)}) and their seeds (default: ppo=0-2 recipe_r2=0-2)")
     parser.add_argument("--max-steps", type=int, default=TrainBenchSettings.max_steps, help="step cap per run")
     parser.add_argument("--check-seconds", type=float, default=TrainBenchSettings.check_seconds,
                         help="training seconds between validation checks")

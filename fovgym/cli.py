@@ -124,7 +124,7 @@ def _region_arguments(name: str):
 def _bench_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("names", nargs="*", default=["geometry", "rna", "env", "vector"], metavar="NAME",
                    help="benchmarks to run: any of geometry, rna, env, vector, train (default: all but train, "
-                        "which trains for ~30 min: python -m fovgym.bench_train --help has its options)")
+                        "which trains for ~25 min: python -m fovgym.bench_train --help has its options)")
 
 
 COMMANDS: dict[str, Command] = {
