@@ -9,16 +9,18 @@
 # env.id: fovgym/FovNav-v0 and env.scenario: paper_sim (and drop env.config.layout).
 name: ppo_random
 seed: 0
-total_timesteps: 800000     # env steps over all envs: 114 s of training (7,000 steps/s) on the
-                            # native env on the 2-core project machine (seed 0: validation
-                            # 99% success, 99.9% of steps in view at the end); the previous
-                            # recipe (32 envs x 128 steps, 10 epochs, lr 3e-4, 1.5M steps,
-                            # commit 3a624bc) took 5.6-6.6 min at 4,100-4,800 steps/s;
-                            # fovgym bench train compares the two by time to quality
-n_envs: 128                 # many sub-envs: the batched env's per-call cost is shared
+total_timesteps: 1200000    # env steps over all envs: 176 s of training at 6,800 steps/s beside
+                            # other jobs on the 2-core project machine (seed 0; 13,000 steps/s
+                            # when less loaded); final model on validation (seeds 20000-20099,
+                            # pool_seed 2, PyBullet): 100% success, 100% of steps in view.
+                            # Time to quality (fovgym bench train, docs/training.md): 62/94/121 s
+                            # for seeds 0-2 (811k-934k steps); the recipe of commit 3a624bc
+                            # (recipe_r2: 32 envs x 128 steps, 10 epochs, lr 3e-4, 1.5M steps)
+                            # took 141/282/180 s and 5.6-6.6 min for its 1.5M steps
+n_envs: 256                 # many sub-envs: the batched env's per-call cost is shared
 vec_env: native             # the batched numpy env (fovgym/envs/vector.py); evaluation runs in
                             # the PyBullet env (sim-to-sim)
-checkpoint_freq: 100000     # env steps
+checkpoint_freq: 200000     # env steps
 device: cpu
 torch_threads: 1            # small MLPs: more threads only contend with the env
 progress_bar: true
@@ -42,10 +44,10 @@ env:
                             # plate (README)
       plate_clearance: 0.45 # start and goal this far from every plate footprint, m
 ppo:
-  learning_rate: 0.0005     # larger than SB3's 3e-4: fewer, larger updates per second of wall time
-  n_steps: 32               # per env (4,096 per update, as before)
-  batch_size: 1024
-  n_epochs: 8
+  learning_rate: 0.001      # larger than SB3's 3e-4: fewer, larger updates per second of wall time
+  n_steps: 32               # per env (8,192 per update)
+  batch_size: 4096          # two minibatches per epoch
+  n_epochs: 5               # with lr 1e-3; 8 epochs of 1,024 at lr 5e-4 stepped half as fast
   gamma: 0.99
   gae_lambda: 0.95
   clip_range: 0.2
