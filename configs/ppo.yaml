@@ -1,22 +1,26 @@
 # PPO on random layouts (fovgym/FovNavRandom-v0) on the native batched env: fovgym train
 # --config ppo (or python agents/train_ppo.py --config ppo); with
 # --set env.config.observation.rna=none, its ablation. The shipped policies
-# (fovgym/policies/*.yaml) are the median-validation seeds of the study of this recipe
-# (configs/study.yaml, README "Planners and learned policies").
+# (fovgym/policies/*.yaml) are the median-validation seeds of the study (configs/study.yaml)
+# of this recipe's previous version (commit 3a624bc: 32 envs x 128 steps, 10 epochs, lr 3e-4,
+# 1.5M steps), which fovgym/bench_train.py keeps as recipe_r2 (--set overrides there).
 # Every key is checked (an unknown key is an error naming its path and the key it probably
 # meant); command-line overrides: --set key.path=value. For a fixed scenario set
 # env.id: fovgym/FovNav-v0 and env.scenario: paper_sim (and drop env.config.layout).
 name: ppo_random
 seed: 0
-total_timesteps: 1500000    # env steps over all envs: 5.6-6.6 min of training (4,100-4,800
-                            # steps/s) on the native env with one other run beside it on the
-                            # 2-core project machine; the PyBullet way (--set vec_env=dummy
-                            # --set n_envs=4 --set ppo.n_steps=512 --set ppo.batch_size=256)
-                            # took 23-40 min
-n_envs: 32
+total_timesteps: 1200000    # env steps over all envs: 176 s of training at 6,800 steps/s beside
+                            # other jobs on the 2-core project machine (seed 0; 13,000 steps/s
+                            # when less loaded); final model on validation (seeds 20000-20099,
+                            # pool_seed 2, PyBullet): 100% success, 100% of steps in view.
+                            # Time to quality (fovgym bench train, docs/training.md): 62/94/121 s
+                            # for seeds 0-2 (811k-934k steps); the recipe of commit 3a624bc
+                            # (recipe_r2: 32 envs x 128 steps, 10 epochs, lr 3e-4, 1.5M steps)
+                            # took 141/282/180 s and 5.6-6.6 min for its 1.5M steps
+n_envs: 256                 # many sub-envs: the batched env's per-call cost is shared
 vec_env: native             # the batched numpy env (fovgym/envs/vector.py); evaluation runs in
                             # the PyBullet env (sim-to-sim)
-checkpoint_freq: 100000     # env steps
+checkpoint_freq: 200000     # env steps
 device: cpu
 torch_threads: 1            # small MLPs: more threads only contend with the env
 progress_bar: true
@@ -40,10 +44,10 @@ env:
                             # plate (README)
       plate_clearance: 0.45 # start and goal this far from every plate footprint, m
 ppo:
-  learning_rate: 0.0003
-  n_steps: 128              # per env (4,096 per update)
-  batch_size: 1024
-  n_epochs: 10
+  learning_rate: 0.001      # larger than SB3's 3e-4: fewer, larger updates per second of wall time
+  n_steps: 32               # per env (8,192 per update)
+  batch_size: 4096          # two minibatches per epoch
+  n_epochs: 5               # with lr 1e-3; 8 epochs of 1,024 at lr 5e-4 stepped half as fast
   gamma: 0.99
   gae_lambda: 0.95
   clip_range: 0.2
@@ -58,7 +62,7 @@ normalize:
   clip_obs: 10.0
   clip_reward: 10.0
 eval:
-  freq: 50000               # env steps
+  freq: 250000              # env steps (each evaluation: 20 PyBullet episodes, ~6 s)
   episodes: 20
   seed: 20000               # validation seeds 20000..20019 pick the best model; the README's
                             # test table uses 10000..10099
