@@ -4,9 +4,12 @@ from __future__ import annotations
 
 import re
 
+import pytest
+
 from fovgym import bench
 
 
+@pytest.mark.slow    # 25 s: the bench's plumbing, not the env's behaviour (CI stays under 10 min)
 def test_bench_vector_has_every_row_at_tiny_sizes(monkeypatch):
     monkeypatch.setattr(bench, "VECTOR_SIZES", (1, 2))
     monkeypatch.setattr(bench, "ADAPTER_SIZES", (2, 4))

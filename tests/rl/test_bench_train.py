@@ -43,6 +43,7 @@ def test_bench_train_runs_end_to_end_and_resumes(tmp_path, capsys):
     assert run_file.stat().st_mtime_ns == before
 
 
+@pytest.mark.slow    # 12-15 s; the end-to-end test above covers the same path (CI stays under 10 min)
 def test_a_run_that_never_meets_the_bar_is_not_reached(tmp_path):
     out = tmp_path / "bench"
     assert main(TINY + ["--seeds", "ppo=0", "--bar", "1.01", "1.01", "--out", str(out)]) == 0
