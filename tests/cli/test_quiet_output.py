@@ -9,6 +9,8 @@ import sys
 import textwrap
 from pathlib import Path
 
+import pytest
+
 BANNER = "pybullet build time"
 
 
@@ -34,6 +36,7 @@ def test_a_plain_script_prints_no_banner(tmp_path):
     assert run.stderr.count(BANNER) == 0 and run.stdout.count(BANNER) == 0, run.stderr
 
 
+@pytest.mark.slow  # CI keeps under 10 min; `python -m pytest -m slow` runs it
 def test_fovgym_demo_prints_no_banner(tmp_path):
     fovgym = Path(sys.executable).with_name("fovgym")
     run = _run([str(fovgym), "demo", "--seeds", "10000-10000", "--out", str(tmp_path / "demo")], tmp_path)

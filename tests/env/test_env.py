@@ -114,7 +114,8 @@ def _random_steps(env: gym.Env, steps: int, seed: int) -> int:
     return episodes
 
 
-@pytest.mark.parametrize("env_id", list(ID_CONFIGS))
+@pytest.mark.parametrize("env_id", [pytest.param(i, marks=() if i == "fovgym/FovNav-v0" else pytest.mark.slow)
+                                    for i in ID_CONFIGS])  # one id in CI (under 10 min); -m slow: all
 def test_10000_random_steps_stay_finite_and_inside_the_space(env_id):
     e = make_id(env_id)
     try:

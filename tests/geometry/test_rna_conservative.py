@@ -195,6 +195,7 @@ def test_planner_with_conservative_region_where_the_exact_one_keeps_points_in_vi
                                                 f"with the conservative region, {results['exact'][2]:.1f} px exact")
 
 
+@pytest.mark.slow  # CI keeps under 10 min; `python -m pytest -m slow` runs it
 def test_study_script_runs(tmp_path):
     """The study's one command, shrunk: tables, JSON and no missed exact area."""
     import json

@@ -170,6 +170,7 @@ def test_rna_planner_keeps_every_margin_positive_from_the_first_step(scenario):
     assert min(smallest.values()) >= 0.0, smallest
 
 
+@pytest.mark.slow  # CI keeps under 10 min; `python -m pytest -m slow` runs it
 def test_rna_planner_keeps_every_margin_positive_on_the_random_test_seeds():
     """The 100 random-layout test seeds of docs/results.md's tables (10000-10099), every step."""
     env = gym.make("fovgym/FovNavRandom-v0")

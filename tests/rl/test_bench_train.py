@@ -12,6 +12,7 @@ TINY = ["--max-steps", "600", "--check-seconds", "0", "--episodes", "2",
         "--set", "env.config.layout.pool_size=2", "--validation-layout", "{pool_seed: 2, pool_size: 2}"]
 
 
+@pytest.mark.slow  # CI keeps under 10 min; `python -m pytest -m slow` runs it
 def test_bench_train_runs_end_to_end_and_resumes(tmp_path, capsys):
     out = tmp_path / "bench"
     figure = tmp_path / "fig.png"

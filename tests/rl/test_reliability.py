@@ -75,6 +75,7 @@ def _long_run_script():
     return module
 
 
+@pytest.mark.slow  # CI keeps under 10 min; `python -m pytest -m slow` runs it
 def test_20000_steps_flat_memory_and_no_client_leak(capsys):
     result = _long_run_script().run(FOVNAV_ID, 20_000, 2_000, seed=1, config={})
     assert result["lines"][-1]["steps"] == 20_000 and result["lines"][-1]["episodes"] > 20

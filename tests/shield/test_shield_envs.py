@@ -55,8 +55,13 @@ def _episode(env, act, seed: int) -> dict:
     return {"start_safe": start_safe, "out_of_view": int(np.sum(costs)), "shield": shield, "steps": len(costs)}
 
 
-@pytest.mark.parametrize("env_id", ["fovgym/FovNav-v0", "fovgym/FovNav-v1"])
-@pytest.mark.parametrize("scenario", SHIPPED)
+# CI runs two cases (a v0 and an occluded v1 scenario); the other ten are slow (CI keeps under
+# 10 min; `python -m pytest -m slow` runs them)
+@pytest.mark.parametrize("scenario,env_id", [
+    pytest.param(scenario, env_id, marks=() if (scenario, env_id) in {("paper_sim", "fovgym/FovNav-v0"),
+                                                                     ("occluded_corridor", "fovgym/FovNav-v1")}
+                 else pytest.mark.slow)
+    for scenario in SHIPPED for env_id in ("fovgym/FovNav-v0", "fovgym/FovNav-v1")])
 def test_shielded_straight_line_keeps_every_point_in_view_on_shipped_scenarios(scenario, env_id):
     env = RNAShield(gym.make(env_id, scenario=scenario, max_episode_steps=MAX_STEPS))
     planner = StraightLinePlanner(env.unwrapped)
@@ -82,6 +87,7 @@ def test_unshielded_straight_line_loses_points_where_the_shielded_one_does_not()
     assert lost > 20
 
 
+@pytest.mark.slow  # CI keeps under 10 min; `python -m pytest -m slow` runs it
 @pytest.mark.parametrize("env_id,config", [("fovgym/FovNavRandom-v0", RANDOM_CFG),
                                            pytest.param("fovgym/FovNavRandom-v1", RANDOM_V1_CFG,
                                                         marks=pytest.mark.slow)])
