@@ -127,6 +127,7 @@ def test_demo_figures_name_their_seeds_and_keep_every_curve_visible(tmp_path, dr
     assert {"left", "right", "top", "bottom"} <= set(margins.legend_texts)
 
 
+@pytest.mark.slow  # CI keeps under 10 min; `python -m pytest -m slow` runs it
 def test_random_layout_figure_titles_match_their_panels(tmp_path, drawn):
     policies = ["straight", "rna_planner", "shipped:ppo_random", "shielded:shipped:ppo_random"]
     assert main(["eval", *policies, "--env", "fovgym/FovNavRandom-v0", "--scenario", "random",
@@ -192,6 +193,7 @@ def test_training_time_figure(tmp_path, drawn):
     fig.assert_legends_outside()
 
 
+@pytest.mark.slow  # CI keeps under 10 min; `python -m pytest -m slow` runs it
 def test_study_profile_figure(tmp_path, drawn):
     # the hand-made study of the report's own tests
     spec = importlib.util.spec_from_file_location("report_tests", REPO / "tests" / "rl" / "test_intervals.py")

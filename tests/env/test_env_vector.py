@@ -69,6 +69,7 @@ def test_async_vector_env_spawn():
         vec.close()
 
 
+@pytest.mark.slow  # CI keeps under 10 min; `python -m pytest -m slow` runs it
 def test_sb3_subproc_vec_env_spawn():
     from functools import partial
 

@@ -104,6 +104,7 @@ def test_check_env_on_cold_layouts_shows_its_progress(no_delay, capfd):
     assert "fovgym: RNA region and view field of a new random layout" in capfd.readouterr().err
 
 
+@pytest.mark.slow  # CI keeps under 10 min; `python -m pytest -m slow` runs it
 def test_the_readme_make_vec_example_shows_progress_on_a_cold_cache(tmp_path):
     # the batched-env example of docs/environments/index.md with fewer sub-envs and layouts: 8 cold layouts take well over DELAY_S
     code = textwrap.dedent("""

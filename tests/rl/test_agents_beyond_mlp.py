@@ -98,6 +98,7 @@ def test_a_residual_head_policy_is_evaluated_with_its_residual_head(tmp_path):
     assert seen == ["residual"]
 
 
+@pytest.mark.slow  # CI keeps under 10 min; `python -m pytest -m slow` runs it
 def test_training_shield_and_shielded_spec(tmp_path):
     from fovgym.rl.policy_specs import ShieldedPolicy
     from fovgym.rl.sb3_shield import VecRNAShield

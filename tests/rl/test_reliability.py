@@ -308,6 +308,7 @@ def _vec_hash(vec) -> str:
     return digest.hexdigest()
 
 
+@pytest.mark.slow  # CI keeps under 10 min; `python -m pytest -m slow` runs it
 def test_same_seed_bit_identical_across_subproc_start_methods():
     from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
 
