@@ -185,6 +185,7 @@ def _loaded_by(*argv: str) -> tuple[int, list[str]]:
     return status, loaded
 
 
+@pytest.mark.slow  # CI keeps under 10 min; `python -m pytest -m slow` runs it
 def test_report_loads_neither_pybullet_nor_torch_nor_ray(tmp_path):
     assert _loaded_by("report", "--help") == (0, [])
     study_dir, _ = _study_dir(tmp_path / "s")

@@ -196,6 +196,7 @@ def _checkpoint_steps(run: Path) -> list[int]:
     return sorted(int(p.stem.split("_")[1]) for p in (run / "checkpoints").glob("step_*.json"))
 
 
+@pytest.mark.slow  # CI keeps under 10 min; `python -m pytest -m slow` runs it
 def test_sigkill_resume_loses_at_most_one_interval_and_skips_a_torn_checkpoint(tmp_path):
     from stable_baselines3 import PPO
 

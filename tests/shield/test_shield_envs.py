@@ -146,6 +146,7 @@ def test_bad_input_names_the_argument():
     env.close()
 
 
+@pytest.mark.slow  # CI keeps under 10 min; `python -m pytest -m slow` runs it
 def test_every_wrapper_shields_counts_and_penalises_alike():
     """The SB3 VecEnv wrapper over two PyBullet envs, RNAShield on each of the same two envs
     and ShieldedPolicy give the same actions, penalised rewards, flags and counts: they
