@@ -58,16 +58,13 @@ class NativeVecEnv(VecEnv):
         obs, reward, terminated, truncated, info = self.venv.step(self._actions)
         dones = terminated | truncated
         success, cost = info["is_success"], info["cost"]
-        if not dones.any():
-            infos = [{"is_success": s, "cost": c} for s, c in zip(success.tolist(), cost.tolist())]
-            return obs, reward.astype(np.float32), dones, infos
-        final, final_obs = info["final_info"], info["final_obs"]
-        success = np.where(dones, final["is_success"], success).tolist()
-        cost = np.where(dones, final["cost"], cost).tolist()
-        infos = [{"is_success": s, "cost": c} for s, c in zip(success, cost)]
+        if dones.any():                     # finished sub-envs report their final step
+            success = np.where(dones, info["final_info"]["is_success"], success)
+            cost = np.where(dones, info["final_info"]["cost"], cost)
+        infos = [{"is_success": s, "cost": c} for s, c in zip(success.tolist(), cost.tolist())]
         time_limit = (truncated & ~terminated).tolist()
         for i in np.flatnonzero(dones).tolist():
-            infos[i]["terminal_observation"] = {k: v[i] for k, v in final_obs.items()}
+            infos[i]["terminal_observation"] = {k: v[i] for k, v in info["final_obs"].items()}
             infos[i]["TimeLimit.truncated"] = time_limit[i]
         return obs, reward.astype(np.float32), dones, infos
 
