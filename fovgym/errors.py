@@ -18,6 +18,11 @@ class ConfigError(ValueError):
         where = f"{source}: {key}" if key else source
         super().__init__(f"{where}: {problem}")
 
+    def __reduce__(self):
+        """Rebuild from the three arguments: ``copy.copy`` and pickling (Ray copies and
+        pickles a trial's exception) would otherwise call ``__init__`` with the message only."""
+        return type(self), (self.source, self.key, self.problem)
+
 
 class ScenarioError(ConfigError):
     """A scenario or env config is invalid (kept as the name users catch; a ConfigError)."""

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import copy
 import math
+import pickle
 import re
 import warnings
 from dataclasses import replace
@@ -27,6 +28,7 @@ import shapely
 import fovgym
 import fovgym.rna.exact as exact_module
 from fovgym import ScenarioError, load_scenario
+from fovgym.errors import ConfigError
 from fovgym.planners import NoPathError, PathSettings, plan, plan_path
 from fovgym.rna import analytic_rna, exact_rna
 from fovgym.scenario import CameraSpec, ScenarioWarning
@@ -466,6 +468,15 @@ def test_plan_bad_endpoints(sc, region, kwargs, name):
     with pytest.raises(ValueError, match=rf"^{name}: expected finite \(x, y\) or \(x, y, yaw\)") as info:
         plan(sc, region, **kwargs)
     assert_raised_in_fovgym(info)
+
+
+@pytest.mark.parametrize("cls", [ConfigError, ScenarioError])
+def test_errors_survive_copy_and_pickle(cls):
+    """Ray copies and pickles a trial's exception; a lost message would hide the bad key."""
+    err = cls("recipe.yaml", "agent.shield.margin", "unknown key 'margin'")
+    for twin in (copy.copy(err), pickle.loads(pickle.dumps(err))):
+        assert type(twin) is cls and str(twin) == str(err)
+        assert (twin.source, twin.key, twin.problem) == (err.source, err.key, err.problem)
 
 
 # ------------------------------------------------------------------ counts

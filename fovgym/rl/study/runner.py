@@ -139,6 +139,21 @@ def _prepare(study: StudyConfig, study_dir: Path) -> None:
         write_text_atomic(recipe_path(study_dir, variant), yaml.safe_dump(cfg.to_dict(), sort_keys=False))
 
 
+def _check_stored_recipes(study: StudyConfig, study_dir: Path) -> None:
+    """Read each variant's recipe frozen at the study's start with this fovgym, before Ray
+    starts: a key a later fovgym renamed fails here, named, and not inside every trial."""
+    for variant in study.variants:
+        path = recipe_path(study_dir, variant)
+        if not path.is_file():
+            continue
+        try:
+            load_recipe(path)
+        except ConfigError as err:
+            raise ConfigError(err.source, err.key, f"{err.problem} (this recipe was frozen when the study started; "
+                              "this fovgym reads it differently: edit the key in the file, or start a new "
+                              "study)") from err
+
+
 @dataclass
 class StudyResult:
     """What :func:`run_study` did: the study directory, status and wall time, s."""
@@ -164,11 +179,9 @@ def run_study(study: StudyConfig | None, study_dir: "str | Path | None" = None, 
 
     Raises:
         FileExistsError: a fresh study into a directory that already holds one.
-        ConfigError: with ``resume``, a missing study directory or study.yaml.
+        ConfigError: with ``resume``, a missing study directory or study.yaml, or a stored recipe
+            this fovgym cannot read.
     """
-    require_ray(RAY_COMMAND)
-    from ray import tune           # Ray (the [ray] extra): only to run a study
-
     if resume:
         if study_dir is None:
             raise ConfigError("study", "--resume", "give the study directory to resume")
@@ -178,6 +191,11 @@ def run_study(study: StudyConfig | None, study_dir: "str | Path | None" = None, 
         raise ConfigError("study", "--config", "no study config")
     study_dir = Path(study_dir if study_dir is not None else DEFAULT_STUDIES / study.name).resolve()
     experiment = study_dir / TUNE_NAME
+    if resume:
+        _check_stored_recipes(study, study_dir)
+    require_ray(RAY_COMMAND)
+    from ray import tune           # Ray (the [ray] extra): only to run a study
+
     if not resume and (study_dir / STUDY_FILE).exists():
         raise FileExistsError(f"{study_dir} already holds a study; pass --resume {study_dir} or another --study-dir")
     study_dir.mkdir(parents=True, exist_ok=True)
