@@ -35,7 +35,12 @@ class WorldConfig:
             more time per step (142 -> 151 us per 60 Hz control step here). Over a 1 s drive
             the pan/tilt joints held at rate 0 drift by < 2e-5 rad.
         solver_residual: the solver stops early once its residual is below this. Keep
-            it small: 1e-4 lets the held pan/tilt joints drift by ~6 mrad per second.
+            it small: 1e-4 lets the held pan/tilt joints drift by ~6 mrad per second (and
+            1e-5 lets the base drift 32 cm from the model in 200 steps).
+        cone_friction: PyBullet's friction cone (its default, True) or the pyramid
+            approximation (False). Neither is reliably closer to :mod:`fovgym.motion` or
+            much cheaper at 60 Hz (scripts/physics_settings.py, docs/motion_model.md
+            "Physics settings"); the envs keep the cone.
     """
 
     physics_hz: int = 240
@@ -51,9 +56,14 @@ class WorldConfig:
     gravity: float = 9.81
     solver_iterations: int = 20
     solver_residual: float = 1e-7
+    cone_friction: bool = True
 
     def __post_init__(self) -> None:
+        if not isinstance(self.cone_friction, bool):
+            raise ValueError(f"WorldConfig.cone_friction: expected True or False, got {self.cone_friction!r}")
         for f in fields(self):
+            if f.name == "cone_friction":
+                continue
             value = getattr(self, f.name)
             if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
                 raise ValueError(f"WorldConfig.{f.name}: expected a finite number, got {value!r}")

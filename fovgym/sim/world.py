@@ -114,7 +114,8 @@ class World:
         # one stepSimulation call per control step, subdivided into the physics steps
         p.setPhysicsEngineParameter(fixedTimeStep=cfg.control_dt, numSubSteps=cfg.substeps,
                                     numSolverIterations=cfg.solver_iterations,
-                                    solverResidualThreshold=cfg.solver_residual, physicsClientId=cid)
+                                    solverResidualThreshold=cfg.solver_residual,
+                                    enableConeFriction=int(cfg.cone_friction), physicsClientId=cid)
         if self.connection is Connection.GUI:
             p.configureDebugVisualizer(p.COV_ENABLE_GUI, 0, physicsClientId=cid)
         self.ground_id = self._build_ground()

@@ -24,7 +24,7 @@ LAYERS: list[tuple[str, ...]] = [
     ("fovgym.scenario",),
     ("fovgym.rna", "fovgym.sim"),
     ("fovgym.paths",),
-    ("fovgym.motion", "fovgym.layouts", "fovgym.tracking", "fovgym.region_maps", "fovgym.video"),
+    ("fovgym.motion", "fovgym.drift", "fovgym.layouts", "fovgym.tracking", "fovgym.region_maps", "fovgym.video"),
     ("fovgym.envs",),
     ("fovgym.planners", "fovgym.shield"),
     ("fovgym.rl",),

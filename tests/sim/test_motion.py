@@ -11,6 +11,7 @@ import pytest
 
 import fovgym
 from fovgym import motion as mo
+from fovgym.drift import Drift, drive, random_commands
 from fovgym.layouts import random_scenario
 from fovgym.rna import analytic_rna
 from fovgym.sim import World, WorldConfig
@@ -24,8 +25,6 @@ MAX_YAW_ERROR = 0.05       # rad
 # at 10)
 MAX_HEAD_ERROR = 0.01      # rad
 MAX_CENTRE_ERROR = 2e-3    # m, optical centre vs the ideal mount (the base does not pitch)
-LIMITS = np.array([1.3, 1.8, 2.5, 2.5])   # command ranges (v, omega, pan rate, tilt rate): beyond
-                                          # the robot's limits, so clipping is exercised too
 
 
 @pytest.fixture(scope="module", autouse=True)
@@ -237,54 +236,11 @@ def _scenarios():
 SCENARIOS = _scenarios()
 
 
-def _commands(rng: np.random.Generator, held: bool) -> np.ndarray:
-    """(STEPS, 4) commands (v, omega, pan rate, tilt rate): a new random command every step,
-    or each held for 1 to 10 steps."""
-    if not held:
-        return rng.uniform(-LIMITS, LIMITS, size=(STEPS, 4))
-    rows: list[np.ndarray] = []
-    while len(rows) < STEPS:
-        rows += [rng.uniform(-LIMITS, LIMITS)] * int(rng.integers(1, 11))
-    return np.array(rows[:STEPS])
-
-
-def _unicycle(x, y, yaw, v, omega, dt):
-    """An ideal unicycle (commands take effect at once): what the test must tell apart."""
-    if abs(omega) < 1e-12:
-        return x + v * dt * math.cos(yaw), y + v * dt * math.sin(yaw), yaw
-    r = v / omega
-    return (x + r * (math.sin(yaw + omega * dt) - math.sin(yaw)),
-            y - r * (math.cos(yaw + omega * dt) - math.cos(yaw)), yaw + omega * dt)
-
-
-def _drive(sc, cfg: WorldConfig, seed: int, held: bool) -> dict[str, float]:
-    """Run World and the model open loop on the same commands; the largest errors."""
-    par = mo.MotionParams.from_world_config(cfg)
-    cmds = _commands(np.random.default_rng(seed), held)
-    errors = dict(position=0.0, yaw=0.0, head=0.0, centre=0.0, unicycle=0.0)
-    with World(sc, cfg) as w:
-        s = w.state()                                   # World starts at the scenario's start
-        base = [np.array([s.x]), np.array([s.y]), np.array([s.yaw]), np.array([s.v]), np.array([s.omega])]
-        head = [np.array([s.pan_joint]), np.array([s.tilt_joint])]
-        uni = (s.x, s.y, s.yaw)
-        lo, hi = sc.camera.tilt_limits
-        for i, (v, om, pr, tr) in enumerate(cmds):
-            w.apply(v, om, pr, tr)
-            w.step()
-            s = w.state()
-            assert not w.in_collision(), f"{sc.name} seed {seed}: the drive hit something at step {i}"
-            base = list(mo.step_base(par, *base, v, om, out=tuple(base)))
-            head = list(mo.step_head(par, *head, pr, tr, (lo, hi))[:2])
-            vc, oc = mo.clip_commands(par, [v], [om])
-            uni = _unicycle(*uni, vc[0], oc[0], cfg.control_dt)
-            errors["position"] = max(errors["position"], math.hypot(s.x - base[0][0], s.y - base[1][0]))
-            errors["yaw"] = max(errors["yaw"], abs(math.remainder(s.yaw - base[2][0], 2 * math.pi)))
-            errors["head"] = max(errors["head"], abs(s.pan_joint - head[0][0]), abs(s.tilt_joint - head[1][0]))
-            # the real optical centre against the ideal mount above the real pose
-            ideal = mo.optical_centre([s.x], [s.y], sc.camera.mount_height)[0]
-            errors["centre"] = max(errors["centre"], float(np.linalg.norm(s.centre - ideal)))
-            errors["unicycle"] = max(errors["unicycle"], math.hypot(s.x - uni[0], s.y - uni[1]))
-    return errors
+def _drive(sc, cfg: WorldConfig, seed: int, held: bool) -> Drift:
+    """World and the model open loop on the same 200 random commands: the largest errors."""
+    e = drive(sc, cfg, random_commands(np.random.default_rng(seed), STEPS, held))
+    assert e.collision_step is None, f"{sc.name} seed {seed}: the drive hit something at step {e.collision_step}"
+    return e
 
 
 @pytest.mark.parametrize("held", [False, True], ids=["new-command-every-step", "held-commands"])
@@ -293,14 +249,14 @@ def test_pybullet_world_stays_on_the_model_for_200_steps(sc, held):
     cfg = WorldConfig(physics_hz=ENV_PHYSICS_HZ)
     for seed in (0, 1):
         e = _drive(sc, cfg, seed, held)
-        print(f"{sc.name} seed {seed} held={held}: position {e['position'] * 100:.2f} cm, yaw {e['yaw']:.4f} rad, "
-              f"head {e['head']:.4f} rad, centre {e['centre'] * 1000:.2f} mm, unicycle {e['unicycle'] * 100:.1f} cm")
-        assert e["position"] < MAX_POSITION_ERROR
-        assert e["yaw"] < MAX_YAW_ERROR
-        assert e["head"] < MAX_HEAD_ERROR
-        assert e["centre"] < MAX_CENTRE_ERROR
+        print(f"{sc.name} seed {seed} held={held}: position {e.position * 100:.2f} cm, yaw {e.yaw:.4f} rad, "
+              f"head {e.head:.4f} rad, centre {e.centre * 1000:.2f} mm, unicycle {e.unicycle * 100:.1f} cm")
+        assert e.position < MAX_POSITION_ERROR
+        assert e.yaw < MAX_YAW_ERROR
+        assert e.head < MAX_HEAD_ERROR
+        assert e.centre < MAX_CENTRE_ERROR
         # the comparison can tell a model apart: an ideal unicycle is far off on the same drive
-        assert e["unicycle"] > 4 * MAX_POSITION_ERROR
+        assert e.unicycle > 4 * MAX_POSITION_ERROR
 
 
 @pytest.mark.parametrize("hz", [ENV_PHYSICS_HZ, 240])
@@ -323,8 +279,8 @@ def test_turn_on_the_spot_matches_pybullet_to_the_micrometre(hz):
 def test_pybullet_world_stays_on_the_model_at_the_default_physics_rate():
     """WorldConfig's default 240 Hz: the same bounds (the model is closer still)."""
     e = _drive(SCENARIOS[1], WorldConfig(), seed=2, held=False)
-    assert e["position"] < MAX_POSITION_ERROR and e["yaw"] < MAX_YAW_ERROR
-    assert e["head"] < MAX_HEAD_ERROR and e["centre"] < MAX_CENTRE_ERROR
+    assert e.position < MAX_POSITION_ERROR and e.yaw < MAX_YAW_ERROR
+    assert e.head < MAX_HEAD_ERROR and e.centre < MAX_CENTRE_ERROR
 
 
 def test_the_model_loads_without_pybullet():
@@ -352,3 +308,8 @@ def test_predict_one_is_step_base_for_one_robot():
         x, y, yaw1, _, _ = mo.step_base(params, [0.0], [0.0], [yaw], [v], [om], [vc], [oc])
         assert abs(dx - x[0]) < 1e-12 and abs(dy - y[0]) < 1e-12
         assert abs(math.remainder(yaw + turn - yaw1[0], 2 * math.pi)) < 1e-12
+
+
+def test_cone_friction_must_be_a_bool():
+    with pytest.raises(ValueError, match="cone_friction"):
+        WorldConfig(cone_friction=0)
