@@ -34,6 +34,7 @@ import statistics
 import subprocess
 import sys
 import time
+import warnings
 from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Sequence
@@ -504,6 +505,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--child", nargs=3, metavar=("BENCH_JSON", "RECIPE", "SEED"), help=argparse.SUPPRESS)
     args = parser.parse_args(argv)
     if args.child:
+        # the recipes train on the v0 ids on purpose (the times compare recipes, not ids):
+        # Gymnasium's "out of date" warning would repeat twice per run
+        warnings.filterwarnings("ignore", message=".*is out of date.*", category=DeprecationWarning)
         settings = TrainBenchSettings.from_dict(json.loads(Path(args.child[0]).read_text()))
         run_one(settings, args.child[1], int(args.child[2]), run_path(settings.out, args.child[1], int(args.child[2])))
         return 0
