@@ -13,20 +13,22 @@ env:
       pool_size: 256
   max_episode_steps: null
 trained:
-  run_dir: runs/study/fovnav_study_v1/trials/ppo_random_v1/seed_0
+  run_dir: runs/study/fovnav_study_v1/trials/ppo_random_v1/seed_2
   model: final
   num_timesteps: 1003520
-  seed: 0
+  seed: 2
   n_envs: 128
   commands:
-  - 'fovgym study: ppo_random_v1 seed 0'
-  wall_time_total_s: 858.74
-  steps_per_s: 1168.6
-  notes: 'seed 0 of seeds 0, 3, 4 of the study configs/study_v1.yaml (fovgym study
-    --config study_v1; stopped after 5 of its 10 trials for time, 2026-12-24): the
-    median validation score (successes with every point in view on seeds 20000-20099,
-    pool_seed 2: 77%, 79%, 68% for seeds 0, 3, 4), not the best; final model of the
-    1M-step run on the native batched env, with other jobs sharing the 2-core machine'
+  - 'fovgym study: ppo_random_v1 seed 2'
+  wall_time_total_s: 617.97
+  steps_per_s: 1623.9
+  notes: 'seed 2 of seeds 0-4 of the study configs/study_v1.yaml (fovgym study --config
+    study_v1, resumed to all 10 trials with fovgym study --resume on 2026-12-24):
+    the median validation score (successes with every point in view on seeds 20000-20099,
+    pool_seed 2: 77%, 71%, 71%, 79%, 68% for seeds 0-4; seeds 1 and 2 tie, median_seed
+    takes the higher-ordered seed of the tie at the middle), not the best; final model
+    of the 1M-step run on the native batched env, with other jobs sharing the 2-core
+    machine'
 ppo:
   learning_rate: 0.0005
   n_steps: 32
