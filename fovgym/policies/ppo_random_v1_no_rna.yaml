@@ -13,19 +13,21 @@ env:
       pool_size: 256
   max_episode_steps: null
 trained:
-  run_dir: runs/study/fovnav_study_v1/trials/ppo_random_v1_no_rna/seed_0
+  run_dir: runs/study/fovnav_study_v1/trials/ppo_random_v1_no_rna/seed_2
   model: final
   num_timesteps: 1003520
-  seed: 0
+  seed: 2
   n_envs: 128
   commands:
-  - 'fovgym study: ppo_random_v1_no_rna seed 0'
-  wall_time_total_s: 1778.92
-  steps_per_s: 564.1
-  notes: 'seed 0 of seeds 0, 3 of the study configs/study_v1.yaml (stopped after 5
-    of its 10 trials for time, 2026-12-24): validation 53% and 53% (a tie; the study''s
-    median rule takes the lower seed); final model of the 1M-step run on the native
-    batched env'
+  - 'fovgym study: ppo_random_v1_no_rna seed 2'
+  wall_time_total_s: 1434.76
+  steps_per_s: 699.4
+  notes: 'seed 2 of seeds 0-4 of the study configs/study_v1.yaml (fovgym study --config
+    study_v1, resumed to all 10 trials with fovgym study --resume on 2026-12-24):
+    the median validation score (successes with every point in view on seeds 20000-20099,
+    pool_seed 2: 53%, 44%, 48%, 53%, 40% for seeds 0-4), not the best; final model
+    of the 1M-step run on the native batched env, with other jobs sharing the 2-core
+    machine'
 ppo:
   learning_rate: 0.0005
   n_steps: 32
