@@ -7,6 +7,7 @@ and every shipped policy through the ``shielded:`` spec of ``fovgym eval``.
     python scripts/shield_measure.py motion   --out docs/shield_motion.json
     python scripts/shield_measure.py pybullet --out docs/shield_pybullet.json
     python scripts/shield_measure.py policies --out docs/shield_policies.json
+    python scripts/shield_measure.py policies --versions v1 --out docs/shield_policies_v1.json
     python scripts/shield_measure.py table    --out docs/shield_motion.json   # markdown tables of all three
 
 Each part writes one JSON atomically after every row (a run cut short keeps its rows).
@@ -141,7 +142,9 @@ def _policy_cases(args: argparse.Namespace) -> list[tuple[str, str, str, dict, l
     cases = [("v0 random layouts (test seeds)", "fovgym/FovNavRandom-v0", "random", {}, random_seeds),
              ("v0 plate layouts (README headline)", "fovgym/FovNavRandom-v0", "random", readme, random_seeds)]
     cases += [(f"v0 {s}", "fovgym/FovNavRandom-v0", s, {}, list(range(args.scenario_episodes))) for s in SCENARIOS]
-    if all(name.partition(":")[2] in shipped_policies() for name in V1_POLICIES):
+    if "v0" not in args.versions:
+        cases = []
+    if "v1" in args.versions and all(name.partition(":")[2] in shipped_policies() for name in V1_POLICIES):
         cases += [("v1 random layouts (test seeds)", "fovgym/FovNavRandom-v1", "random", {}, random_seeds)]
         cases += [(f"v1 {s}", "fovgym/FovNavRandom-v1", s, {}, list(range(args.scenario_episodes))) for s in SCENARIOS]
     return cases
@@ -155,9 +158,7 @@ def part_policies(args: argparse.Namespace) -> None:
             for text in (name, f"shielded:{name}"):
                 t = time.time()
                 spec = parse_policy(text)
-                cfg = dict(config)
-                if spec.observation is not None:
-                    cfg["observation"] = spec.observation
+                cfg = {**config, **spec.interface}      # the sections the policy was trained with
                 env = gym.make(env_id_for(spec.env_id or env_id, scenario), scenario=scenario, config=cfg)
                 policy = spec.build(env)
                 shield = policy.shield if isinstance(policy, ShieldedPolicy) else None
@@ -229,8 +230,7 @@ def part_table(args: argparse.Namespace) -> None:
               f"{sum(r['out_of_view_safe_start'] for r in rows)} out of view (safe starts), "
               f"{sum(r['out_of_view'] for r in rows)} all, {sum(r['interventions'] for r in rows)} interventions, "
               f"{sum(r['episodes'] for r in rows)} episodes, {sum(r['unsafe_starts'] for r in rows)} unsafe starts")
-    path = folder / "shield_policies.json"
-    if path.exists():
+    for path in sorted(folder.glob("shield_policies*.json")):
         data = json.loads(path.read_text())
         print(f"\npolicies: {path} ({data['wall_time_s']} s)\n")
         print("| case | policy | episodes | success, plain / shielded | steps out of view, plain / shielded | "
@@ -261,6 +261,8 @@ def main() -> None:
     p.add_argument("--random-episodes", type=int, default=10, help="pybullet: episodes per random-layout case")
     p.add_argument("--scenario-episodes", type=int, default=3, help="episodes per shipped scenario")
     p.add_argument("--policy-seeds", default="10000-10029", help="policies: seeds of the random-layout cases")
+    p.add_argument("--versions", nargs="+", choices=("v0", "v1"), default=["v0", "v1"],
+                   help="policies: the env versions whose shipped policies to measure")
     args = p.parse_args()
     {"motion": part_motion, "pybullet": part_pybullet, "policies": part_policies, "table": part_table}[args.part](args)
 
