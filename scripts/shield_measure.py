@@ -243,12 +243,17 @@ def part_table(args: argparse.Namespace) -> None:
             q = rows[(r["case"], f"shielded:{r['policy']}")]
             print(f"| {r['case']} | {r['policy']} | {r['episodes']} | {r['success']} / {q['success']} | "
                   f"{r['out_of_view']} of {r['steps']} / {q['out_of_view']} of {q['steps']} | "
-                  f"{q['intervention_rate']:.1%} | {r['mean_time_to_goal_s']:.2f} / {q['mean_time_to_goal_s']:.2f} | "
-                  f"{q['slowdown_median']:.2f} ({q['slowdown_episodes']} episodes) |")
+                  f"{q['intervention_rate']:.1%} | {_num(r['mean_time_to_goal_s'])} / {_num(q['mean_time_to_goal_s'])} | "
+                  f"{_num(q['slowdown_median'])} ({q['slowdown_episodes']} episodes) |")
         print(f"\ntotal shielded: {sum(r['steps'] for r in data['rows'] if r['shielded'])} steps, "
               f"{sum(r['out_of_view'] for r in data['rows'] if r['shielded'])} out of view; plain: "
               f"{sum(r['steps'] for r in data['rows'] if not r['shielded'])} steps, "
               f"{sum(r['out_of_view'] for r in data['rows'] if not r['shielded'])} out of view")
+
+
+def _num(value: "float | None") -> str:
+    """A time or ratio for the tables: 2 decimals, or n/a (no episode reached the goal)."""
+    return "n/a" if value is None or not math.isfinite(value) else f"{value:.2f}"
 
 
 def main() -> None:
