@@ -17,6 +17,8 @@ from fovgym.shield.settings import LEVEL_BEST_EFFORT, LEVEL_PASSED, LEVEL_REPLAC
 
 _SCALES = (0.75, 0.5, 0.25, 0.0)
 """The policy's v scaled by these are candidates too (its omega kept)."""
+_BRAKE = len(_SCALES)
+"""Index of the brake, (0, 0), among the candidates (the first of the fixed grid)."""
 
 
 @dataclass
@@ -99,7 +101,11 @@ class ShieldCore:
         diff = cands - a[bad][:, None, :2]
         dist = np.hypot(diff[..., 0], s.omega_weight * diff[..., 1])
         any_ok, any_settled = okc.any(axis=1), sc.any(axis=1)
-        fallback = np.argmax(np.where(sc | ~any_settled[:, None], wc, -np.inf) - 1e-9 * dist, axis=1)
+        score = np.where(sc | ~any_settled[:, None], wc, -np.inf)
+        fallback = np.argmax(score - 1e-9 * dist, axis=1)
+        # every plan has an undetectable point (-inf ties, which argmax would settle on the
+        # policy's own scaled action): brake, the backup, rather than drive on
+        fallback = np.where(np.isfinite(score).any(axis=1), fallback, _BRAKE)
         choice = np.where(any_ok, np.argmin(np.where(okc, dist, np.inf), axis=1), fallback)
         pick = np.arange(k)
         chosen = cands[pick, choice]
