@@ -8,12 +8,16 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from fovgym import motion as mo
-from fovgym.scenario import Scenario
-from fovgym.sim import World, WorldConfig
+from fovgym.sim import World
+
+if TYPE_CHECKING:
+    from fovgym.scenario import Scenario
+    from fovgym.sim import WorldConfig
 
 COMMAND_LIMITS = np.array([1.3, 1.8, 2.5, 2.5])
 """Default command ranges (v m/s, omega rad/s, pan and tilt rates rad/s): 30 % beyond the
