@@ -1,8 +1,8 @@
 """Measure the view shield (fovgym.shield): steps out of view, interventions and slowdown,
 in the motion model (the native batched env) and in PyBullet, on v0 and v1, on plate
-layouts, random v1 layouts with obstacles and every shipped scenario, under three action
-streams (uniform random, forward-biased random, full speed at the nearest region boundary)
-and every shipped policy through the ``shielded:`` spec of ``fovgym eval``.
+layouts, random v1 layouts with obstacles and every shipped scenario, under four action
+streams (uniform random, forward-biased random, full speed at the nearest region boundary,
+full speed at the nearest obstacle) and every shipped policy through the ``shielded:`` spec of ``fovgym eval``.
 
     python scripts/shield_measure.py motion   --out docs/shield_motion.json
     python scripts/shield_measure.py pybullet --out docs/shield_pybullet.json
@@ -29,6 +29,7 @@ import numpy as np
 
 import fovgym  # noqa: F401
 from fovgym.atomic_files import write_json_atomic
+from fovgym.envs.contact import obstacle_rectangles
 from fovgym.rl.episode import run_episode
 from fovgym.rl.evaluate import env_id_for
 from fovgym.rl.policy import shipped_policies
@@ -36,7 +37,7 @@ from fovgym.rl.policy_specs import ShieldedPolicy, parse_policy
 from fovgym.rl.seeds import parse_seeds
 from fovgym.shield import RNAShield, Shield
 from fovgym.shield.check import run_batched
-from fovgym.shield.streams import STREAMS
+from fovgym.shield.streams import STREAMS, Aims, towards_nearest
 
 SCENARIOS = ("paper_sim", "paper_experiment", "tilted_acute", "tilted_obtuse", "three_markers", "occluded_corridor")
 PLATES = {"layout": {"boundary_offset": [-1.0, 0.3], "plate_clearance": 0.45}}
@@ -74,13 +75,15 @@ def part_motion(args: argparse.Namespace) -> None:
 # ------------------------------------------------------------------ PyBullet, action streams
 class StreamPolicy:
     """A named action stream as a one-robot policy in a PyBullet env (the region grid's
-    direction to the nearest boundary point at the robot's cell)."""
+    direction to the nearest boundary point at the robot's cell, the nearest obstacle of the
+    layout read at the first step after each reset)."""
 
     def __init__(self, env: gym.Env, stream: str, seed: int) -> None:
         self.env, self.stream, self.rng = env.unwrapped, STREAMS[stream], np.random.default_rng(seed)
+        self._centres: np.ndarray | None = None
 
     def reset(self) -> None:
-        pass
+        self._centres = None
 
     def act(self, obs: Any) -> np.ndarray:
         u = self.env
@@ -88,8 +91,12 @@ class StreamPolicy:
         ny, nx = g.sdf.shape
         i = min(max(int((st.x - g.origin[0]) // g.resolution), 0), nx - 1)
         j = min(max(int((st.y - g.origin[1]) // g.resolution), 0), ny - 1)
-        towards = np.asarray(g.direction[j, i], dtype=np.float64)[None]
-        return self.stream(self.rng, np.array([[st.x, st.y, st.yaw]]), towards, u.action_space.shape[0])[0]
+        if self._centres is None:
+            self._centres = obstacle_rectangles(u.scenario, u.config.world_config())[0][None, :, :2]
+        pose = np.array([[st.x, st.y, st.yaw]])
+        aims = Aims(np.asarray(g.direction[j, i], dtype=np.float64)[None],
+                    towards_nearest(pose, self._centres, np.ones(self._centres.shape[:2], dtype=bool)))
+        return self.stream(self.rng, pose, aims, u.action_space.shape[0])[0]
 
 
 def part_pybullet(args: argparse.Namespace) -> None:
@@ -107,10 +114,12 @@ def part_pybullet(args: argparse.Namespace) -> None:
                 probe = env.shield if shielded else Shield()
                 row = {"case": label, "env": env_id, "scenario": scenario or "random", "stream": stream,
                        "shielded": shielded, "episodes": episodes, "unsafe_starts": 0, "steps": 0, "out_of_view": 0,
-                       "out_of_view_safe_start": 0, "interventions": 0, "worst_cases": []}
+                       "out_of_view_safe_start": 0, "interventions": 0, "collisions": 0,
+                       "collisions_safe_start": 0, "worst_cases": []}
                 for seed in range(episodes):
                     policy = StreamPolicy(env, stream, seed)
                     env.reset(seed=seed)
+                    policy.reset()
                     safe = bool(probe.backup_safe(base)[0])
                     row["unsafe_starts"] += int(not safe)
                     k = 0
@@ -126,6 +135,9 @@ def part_pybullet(args: argparse.Namespace) -> None:
                                                            "margins": [round(float(m), 2) for m in info["margins"]],
                                                            "visible_fraction": float(info["visible_fraction"])})
                         if term or trunc:
+                            hit = bool(info["collision"])
+                            row["collisions"] += int(hit)
+                            row["collisions_safe_start"] += int(hit and safe)
                             break
                 row["interventions"] = env.interventions if shielded else 0
                 row["seconds"] = round(time.time() - t, 1)
@@ -209,13 +221,14 @@ def part_table(args: argparse.Namespace) -> None:
         data = json.loads(path.read_text())
         print(f"\n{part}: {path} ({data['wall_time_s']} s)\n")
         print("| case | stream | episodes (unsafe starts) | steps | out of view, shielded | interventions | "
-              "out of view, plain |")
-        print("|---|---|---|---|---|---|---|")
+              "out of view, plain | collisions, shielded / plain |")
+        print("|---|---|---|---|---|---|---|---|")
         groups: dict[tuple[str, str, bool], dict[str, int]] = {}
         for r in data["rows"]:                       # the shipped scenarios of one version summed
             case = r["case"] if r["scenario"] == "random" else f"{r['case'].split()[0]} shipped scenarios ({len(SCENARIOS)})"
             g = groups.setdefault((case, r["stream"], r["shielded"]), dict.fromkeys(
-                ("episodes", "unsafe_starts", "steps", "out_of_view", "out_of_view_safe_start", "interventions"), 0))
+                ("episodes", "unsafe_starts", "steps", "out_of_view", "out_of_view_safe_start", "interventions",
+                 "collisions", "collisions_safe_start"), 0))
             for key in g:
                 g[key] += r[key]
         for (case, stream, shielded), r in groups.items():
@@ -224,18 +237,21 @@ def part_table(args: argparse.Namespace) -> None:
             q = groups.get((case, stream, False), {})
             print(f"| {case} | {stream} | {r['episodes']} ({r['unsafe_starts']}) | {r['steps']} | "
                   f"{r['out_of_view_safe_start']} | {r['interventions'] / max(r['steps'], 1):.1%} | "
-                  f"{q.get('out_of_view', 'n/a')} of {q.get('steps', 'n/a')} |")
+                  f"{q.get('out_of_view', 'n/a')} of {q.get('steps', 'n/a')} | "
+                  f"{r['collisions_safe_start']} / {q.get('collisions', 'n/a')} |")
         rows = [r for r in data["rows"] if r["shielded"]]
         print(f"\ntotal shielded: {sum(r['steps'] for r in rows)} steps, "
               f"{sum(r['out_of_view_safe_start'] for r in rows)} out of view (safe starts), "
               f"{sum(r['out_of_view'] for r in rows)} all, {sum(r['interventions'] for r in rows)} interventions, "
-              f"{sum(r['episodes'] for r in rows)} episodes, {sum(r['unsafe_starts'] for r in rows)} unsafe starts")
+              f"{sum(r['episodes'] for r in rows)} episodes, {sum(r['unsafe_starts'] for r in rows)} unsafe starts, "
+              f"{sum(r['collisions_safe_start'] for r in rows)} collisions (safe starts)")
     for path in sorted(folder.glob("shield_policies*.json")):
         data = json.loads(path.read_text())
         print(f"\npolicies: {path} ({data['wall_time_s']} s)\n")
         print("| case | policy | episodes | success, plain / shielded | steps out of view, plain / shielded | "
-              "interventions | time to goal s, plain / shielded | slowdown (median ratio) |")
-        print("|---|---|---|---|---|---|---|---|")
+              "collisions, plain / shielded | interventions | time to goal s, plain / shielded | "
+              "slowdown (median ratio) |")
+        print("|---|---|---|---|---|---|---|---|---|")
         rows = {(r["case"], r["policy"]): r for r in data["rows"]}
         for r in data["rows"]:
             if r["shielded"]:
@@ -243,7 +259,8 @@ def part_table(args: argparse.Namespace) -> None:
             q = rows[(r["case"], f"shielded:{r['policy']}")]
             print(f"| {r['case']} | {r['policy']} | {r['episodes']} | {r['success']} / {q['success']} | "
                   f"{r['out_of_view']} of {r['steps']} / {q['out_of_view']} of {q['steps']} | "
-                  f"{q['intervention_rate']:.1%} | {_num(r['mean_time_to_goal_s'])} / {_num(q['mean_time_to_goal_s'])} | "
+                  f"{r['collisions']} / {q['collisions']} | {q['intervention_rate']:.1%} | "
+                  f"{_num(r['mean_time_to_goal_s'])} / {_num(q['mean_time_to_goal_s'])} | "
                   f"{_num(q['slowdown_median'])} ({q['slowdown_episodes']} episodes) |")
         print(f"\ntotal shielded: {sum(r['steps'] for r in data['rows'] if r['shielded'])} steps, "
               f"{sum(r['out_of_view'] for r in data['rows'] if r['shielded'])} out of view; plain: "

@@ -13,7 +13,7 @@ import gymnasium as gym
 import numpy as np
 
 from fovgym.shield.settings import ShieldSettings
-from fovgym.shield.streams import STREAMS
+from fovgym.shield.streams import STREAMS, Aims, towards_nearest
 from fovgym.shield.wrappers import RNAShieldVector, Shield
 
 
@@ -22,7 +22,9 @@ class CheckCounts:
     """Counts of one run: ``steps`` (all sub-envs), ``out_of_view`` (steps with cost 1),
     ``out_of_view_safe_start`` (of those, in episodes that started in the safe set; the
     claim is 0), ``episodes`` started, ``unsafe_starts`` (episodes that did not start in the
-    safe set), ``interventions`` (actions replaced), ``left_safe_set`` (below)."""
+    safe set), ``interventions`` (actions replaced), ``collisions`` (episodes that ended in a
+collision) and ``collisions_safe_start`` (of those, started in the safe set; the shield's
+rollouts test contacts, so in the motion model the claim is 0), ``left_safe_set`` (below)."""
 
     steps: int = 0
     out_of_view: int = 0
@@ -30,6 +32,8 @@ class CheckCounts:
     episodes: int = 0
     unsafe_starts: int = 0
     interventions: int = 0
+    collisions: int = 0
+    collisions_safe_start: int = 0
     left_safe_set: int = 0
     """Steps after which a sub-env of a safe-start episode had no safe backup plan (the
     induction's claim in the motion model: 0; counted on shielded runs only)."""
@@ -43,7 +47,7 @@ def run_batched(env_id: str, streams: "str | Sequence[str]", *, num_envs: int = 
                 shielded: "bool | Sequence[bool]" = True, settings: "ShieldSettings | Mapping | None" = None,
                 max_episode_steps: int | None = None) -> "CheckCounts | dict[tuple[str, bool], CheckCounts]":
     """Drive ``num_envs`` sub-envs of the batched ``env_id`` for ``steps`` steps with the
-    named stream (``uniform``, ``forward``, ``at_boundary``), shielded or not, from a reset
+    named stream (``uniform``, ``forward``, ``at_boundary``, ``at_obstacle``), shielded or not, from a reset
     with ``seed``: the counts (:class:`CheckCounts`). With several streams or shield modes
     (one env built for all), a dict by (stream, shielded)."""
     names = [streams] if isinstance(streams, str) else list(streams)
@@ -85,8 +89,11 @@ def _drive(env: Any, probe: Shield, act: Any, steps: int, seed: int) -> CheckCou
     dims = inner.single_action_space.shape[0]
     for _ in range(steps):
         poses = np.stack([inner._x, inner._y, inner._yaw], axis=1)
-        _, _, dx, dy = inner._bank.region_at(inner._slot, inner._x, inner._y)
-        actions = act(rng, poses, np.stack([dx, dy], axis=1), dims).astype(np.float32)
+        bank = inner._bank
+        _, _, dx, dy = bank.region_at(inner._slot, inner._x, inner._y)
+        aims = Aims(np.stack([dx, dy], axis=1),
+                    towards_nearest(poses, bank.rects[inner._slot, :, :2], bank.rect_valid[inner._slot]))
+        actions = act(rng, poses, aims, dims).astype(np.float32)
         _, _, term, trunc, info = env.step(actions)
         cost = np.asarray(info["cost"], dtype=np.float64).copy()
         done = term | trunc
@@ -95,6 +102,10 @@ def _drive(env: Any, probe: Shield, act: Any, steps: int, seed: int) -> CheckCou
         counts.steps += num_envs
         counts.out_of_view += int(cost.sum())
         counts.out_of_view_safe_start += int(cost[safe].sum())
+        if done.any():
+            hit = np.asarray(info["final_info"]["collision"], dtype=bool) & done
+            counts.collisions += int(hit.sum())
+            counts.collisions_safe_start += int(np.sum(hit & safe))
         if shielded or done.any():                # the invariant is the shield's claim: checked when shielded
             now = probe.backup_safe(inner)
         if shielded:

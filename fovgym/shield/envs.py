@@ -9,6 +9,7 @@ from typing import Any
 
 import numpy as np
 
+from fovgym.envs.contact import RobotFootprint
 from fovgym.envs.head import AgentHead, ResidualHead, TrackerHead, layout_field
 from fovgym.envs.layout_bank import LayoutBank
 from fovgym.envs.vector import FovNavVectorEnv
@@ -17,6 +18,7 @@ from fovgym.motion import MotionParams
 from fovgym.rna.hidden import detectability_grid
 from fovgym.shield.heads import AgentHeadRule, HeadRule, ResidualHeadRule
 from fovgym.shield.rollout import RobotStates, ViewModel
+from fovgym.shield.settings import ShieldSettings
 
 HEAD_RULES: dict[type, type[HeadRule]] = {TrackerHead: HeadRule, AgentHead: AgentHeadRule,
                                           ResidualHead: ResidualHeadRule}
@@ -53,15 +55,15 @@ class EnvReader:
     states and the head rule. For a PyBullet env it keeps a one-slot
     :class:`fovgym.envs.layout_bank.LayoutBank` of the current layout (the same field and
     detectability grid the env's tracker and camera model use), rebuilt when the layout
-    changes; a batched env's own bank is read directly."""
+    changes; a batched env's own bank is read directly. The margins come from ``settings``."""
 
-    def __init__(self, env: Any, position_margin: float, angle_margin: float) -> None:
+    def __init__(self, env: Any, settings: ShieldSettings) -> None:
         self.env = env
-        self.position_margin = position_margin
-        self.angle_margin = angle_margin
+        self.settings = settings
         self._key: tuple | None = None
         self._bank: LayoutBank | None = None
         self._motion: MotionParams | None = None
+        self._robot: tuple[Any, RobotFootprint] | None = None
         if is_batched(env):
             return
         require_fovgym_env(env)
@@ -69,8 +71,8 @@ class EnvReader:
     def read(self) -> tuple[ViewModel, RobotStates, HeadRule]:
         inner = self.env.unwrapped
         if isinstance(inner, FovNavVectorEnv):
-            model = ViewModel(inner._motion, inner.camera, inner._bank, inner._camera_model, self.position_margin,
-                              self.angle_margin)
+            model = self._model(inner._motion, inner.camera, inner._bank, inner._camera_model,
+                                inner.config.world_config())
             states = RobotStates(inner._x, inner._y, inner._yaw, inner._v, inner._omega, inner._pan_joint,
                                  inner._tilt, inner._slot)
             return model, states, head_rule(inner._head_kind)
@@ -92,6 +94,13 @@ class EnvReader:
         states = RobotStates(*(np.array([value], dtype=np.float64) for value in
                                (st.x, st.y, st.yaw, st.v, st.omega, st.pan_joint, st.tilt_joint)),
                              slot=np.zeros(1, dtype=np.int64))
-        return (ViewModel(self._motion, u.scenario.camera, self._bank, camera_model, self.position_margin,
-                           self.angle_margin),
+        return (self._model(self._motion, u.scenario.camera, self._bank, camera_model, world),
                 states, head_rule(type(u._head)))
+
+    def _model(self, motion: MotionParams, camera: Any, bank: LayoutBank, camera_model: bool,
+               world: Any) -> ViewModel:
+        s = self.settings
+        if self._robot is None or self._robot[0] != world:
+            self._robot = (world, RobotFootprint.of(world))
+        return ViewModel(motion, camera, bank, camera_model, s.position_margin, s.angle_margin, self._robot[1],
+                         s.contact_margin)

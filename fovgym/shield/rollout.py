@@ -7,12 +7,15 @@ within its joint speed limits. Every step reproduces the native batched env's st
 (:class:`fovgym.envs.vector.FovNavVectorEnv`): :func:`fovgym.motion.step_base`, the tracker
 aimed at the best view from the step's end pose (the layout's best-view field) with the
 base's turn cancelled, :func:`fovgym.motion.step_head`, then the view measured as the env
-measures it (every point projected, detectable under the camera model). Frames and units:
-world, m, rad, s; margins in px (the paper's distances to the image edges).
+measures it (every point projected, detectable under the camera model), and the robot's
+footprint is tested against the layout's obstacles as the env tests it
+(:func:`fovgym.envs.contact.touching`, every obstacle grown by ``contact_margin``). Frames
+and units: world, m, rad, s; margins in px (the paper's distances to the image edges).
 
 Per row the rollout returns the smallest margin over its steps (``-inf`` on a step where
 some point is undetectable, or undetectable from a position ``position_margin`` m off the
-predicted one) and whether it *settles*: at its last step the base is at rest and the
+predicted one, or where the robot touches a grown obstacle: a collision ends the episode
+and pushes the robot off any prediction) and whether it *settles*: at its last step the base is at rest and the
 head reached the tracker's target without hitting a speed limit. A settled end state is a
 fixed point of the backup (at rest the target does not move, so the head stays on it), so a
 rollout that settles with margin >= m keeps margin >= m for ever under the backup.
@@ -27,6 +30,7 @@ import numpy as np
 
 from fovgym.angles import wrap_angle
 from fovgym.camera import margins, project
+from fovgym.envs.contact import RobotFootprint, touching
 from fovgym.motion import MotionParams, step_base, step_head
 
 if TYPE_CHECKING:
@@ -63,16 +67,19 @@ class RobotStates:
 class ViewModel:
     """What a rollout needs besides the states: the motion model, the camera (apertures,
     image size, tilt limits), the per-layout tables (best-view field, feature points,
-    detectability; a :class:`fovgym.envs.layout_bank.LayoutBank`), whether the camera model
-    applies (v1), the position margin of the detectability test, m, and the angle margin
-    of the image test, rad."""
+    detectability, obstacle rectangles; a :class:`fovgym.envs.layout_bank.LayoutBank`),
+    whether the camera model applies (v1), the position margin of the detectability test,
+    m, the angle margin of the image test, rad, the robot's footprint and how far every
+    obstacle is grown in the contact test, m."""
 
     motion: MotionParams
     camera: object
     bank: "LayoutBank"
     camera_model: bool
     position_margin: float
-    angle_margin: float = 0.0
+    angle_margin: float
+    robot: RobotFootprint
+    contact_margin: float
 
     @property
     def threshold_px(self) -> float:
@@ -85,6 +92,15 @@ class ViewModel:
             return np.zeros((0, 2))
         a = np.linspace(0.0, 2 * np.pi, _OFFSET_DIRECTIONS, endpoint=False)
         return self.position_margin * np.stack([np.cos(a), np.sin(a)], axis=1)
+
+
+    def obstacles(self, slot: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The obstacles of the layouts ``slot`` (K,) as :func:`fovgym.envs.contact.touching`
+        takes them, every rectangle grown by ``contact_margin`` on each side (fresh arrays)."""
+        bank = self.bank
+        rects = bank.rects[slot]
+        rects[..., 2:4] += self.contact_margin
+        return rects, bank.rect_parts[slot], bank.rect_valid[slot]
 
 
 def margin_px(camera: object, angle: float) -> float:
@@ -148,7 +164,8 @@ def rollout(model: ViewModel, start: RobotStates, actions: np.ndarray, backup_st
 
     Returns:
         (worst, settled): (K,) the smallest view margin over the 1 + backup_steps steps, px
-        (``-inf``: a point undetectable), and (K,) bool, the last step ended settled.
+        (``-inf``: a point undetectable or a contact), and (K,) bool, the last step ended
+        settled.
     """
     m = model.motion
     st = RobotStates(*(np.array(a, dtype=np.float64) for a in (start.x, start.y, start.yaw, start.v,
@@ -159,6 +176,7 @@ def rollout(model: ViewModel, start: RobotStates, actions: np.ndarray, backup_st
     zero = np.zeros(k)
     worst = np.full(k, np.inf)
     reached = np.ones(k, dtype=bool)
+    obstacles = model.obstacles(st.slot)
     for step in range(1 + backup_steps):
         yaw0 = st.yaw.copy()
         pan0 = wrap_angle(yaw0 + st.pan_joint)
@@ -172,6 +190,7 @@ def rollout(model: ViewModel, start: RobotStates, actions: np.ndarray, backup_st
         st.pan_joint, st.tilt, _, _ = step_head(m, st.pan_joint, st.tilt, pan_rate, tilt_rate,
                                                 model.camera.tilt_limits)
         np.minimum(worst, view_margin(model, st), out=worst)
+        worst[touching(st.x, st.y, st.yaw, model.robot, *obstacles)] = -np.inf
     settled = reached & (np.abs(st.v) < REST_SPEED) & (np.abs(st.omega) < REST_SPEED)
     return worst, settled
 

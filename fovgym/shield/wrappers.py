@@ -51,8 +51,7 @@ class Shield:
         """The state reader of ``env`` (one per env, kept)."""
         reader = self._readers.get(id(env))
         if reader is None or reader.env is not env:
-            reader = self._readers[id(env)] = EnvReader(env, self.settings.position_margin,
-                                                                   self.settings.angle_margin)
+            reader = self._readers[id(env)] = EnvReader(env, self.settings)
         return reader
 
     def decide(self, env: Any, actions: np.ndarray) -> tuple[np.ndarray, ShieldResult]:

@@ -3,7 +3,9 @@
 A shielded policy keeps every feature point in view on every step from a start in the safe
 set: the shielded straight line on every shipped scenario (v0 and v1) and a shielded random
 policy on seeded random layouts, in PyBullet. The unshielded straight line loses points on
-the same episodes (the check of the check). Every wrapper decides, counts and penalises
+the same episodes (the check of the check). A policy driving at the nearest obstacle at
+full speed crashes in PyBullet without the shield and not with it (its rollouts test
+contacts). Every wrapper decides, counts and penalises
 alike; bad input names the argument. (The claim in the motion model, over random and
 adversarial streams: test_shield_motion_model.py.)
 """
@@ -15,9 +17,11 @@ import numpy as np
 import pytest
 
 import fovgym  # noqa: F401
+from fovgym.envs.contact import obstacle_rectangles
 from fovgym.errors import ConfigError
 from fovgym.planners import StraightLinePlanner
 from fovgym.shield import LEVEL_PASSED, RNAShield, ShieldCore, ShieldSettings, motion_of, shield_batch
+from fovgym.shield.streams import Aims, at_obstacle, towards_nearest
 
 SHIPPED = ("paper_sim", "paper_experiment", "tilted_acute", "tilted_obtuse", "three_markers", "occluded_corridor")
 RANDOM_CFG = {"layout": {"pool_size": 4}}
@@ -42,6 +46,21 @@ class HeldRandom:
         return self.a.copy()
 
 
+class AtObstacle:
+    """Full speed at the centre of the nearest obstacle the robot can hit (PyBullet env)."""
+
+    def __init__(self, env) -> None:
+        self.env = env.unwrapped
+
+    def act(self, obs=None) -> np.ndarray:
+        u = self.env
+        st = u.world.state()
+        pose = np.array([[st.x, st.y, st.yaw]])
+        centres = obstacle_rectangles(u.scenario, u.config.world_config())[0][None, :, :2]
+        aims = Aims(np.zeros((1, 2)), towards_nearest(pose, centres, np.ones(centres.shape[:2], dtype=bool)))
+        return at_obstacle(np.random.default_rng(0), pose, aims, 2)[0].astype(np.float32)
+
+
 def _episode(env, act, seed: int) -> dict:
     obs, info = env.reset(seed=seed)
     start_safe = bool(env.shield.backup_safe(env.unwrapped)[0]) if isinstance(env, RNAShield) else None
@@ -52,7 +71,8 @@ def _episode(env, act, seed: int) -> dict:
         shield += info.get("shield", 0.0)
         if term or trunc:
             break
-    return {"start_safe": start_safe, "out_of_view": int(np.sum(costs)), "shield": shield, "steps": len(costs)}
+    return {"start_safe": start_safe, "out_of_view": int(np.sum(costs)), "shield": shield, "steps": len(costs),
+            "collision": bool(info["collision"])}
 
 
 # CI runs two cases (a v0 and an occluded v1 scenario); the other ten are slow (CI keeps under
@@ -85,6 +105,20 @@ def test_unshielded_straight_line_loses_points_where_the_shielded_one_does_not()
             lost += _episode(env, planner.act, seed)["out_of_view"]
         env.close()
     assert lost > 20
+
+
+@pytest.mark.parametrize("env_id", ["fovgym/FovNav-v1", pytest.param("fovgym/FovNav-v0", marks=pytest.mark.slow)])
+def test_driving_at_a_box_crashes_unshielded_and_not_shielded(env_id):
+    """occluded_corridor's boxes, PyBullet's own contacts: the shield's contact test (the
+    batched env's footprints, obstacles grown by ``contact_margin``) keeps the robot off them."""
+    for shielded in (False, True):
+        base = gym.make(env_id, scenario="occluded_corridor", max_episode_steps=MAX_STEPS)
+        env = RNAShield(base) if shielded else base
+        ep = _episode(env, AtObstacle(env).act, 0)
+        assert ep["collision"] is not shielded, f"shielded={shielded}: {ep}"
+        if shielded:
+            assert ep["start_safe"] and ep["out_of_view"] == 0 and ep["shield"] > 0, ep
+        env.close()
 
 
 @pytest.mark.slow  # CI keeps under 10 min; `python -m pytest -m slow` runs it

@@ -1,10 +1,12 @@
 """The view shield's claim in the motion model it predicts with (the native batched env):
-from a start in the safe set, no action stream makes a step with a point out of view, and
-no step leaves the safe set (the induction itself). Uniform random, forward-biased random
-(v in [0.3, 1]) and full speed at the nearest region boundary, on v0 plate layouts, random
-v1 layouts with obstacles and plates, a v1 shipped scenario with shadows and the head-driving
-FovNavPanTilt-v1; the same streams without the shield lose points (the check can fail).
-The big version (every shipped scenario, v0 and v1, thousands of sequences) is slow."""
+from a start in the safe set, no action stream makes a step with a point out of view or
+ends its episode in a collision, and no step leaves the safe set (the induction itself).
+Streams: uniform random, forward-biased random (v in [0.3, 1]), full speed at the nearest
+region boundary and full speed at the nearest obstacle; cases: v0 plate layouts, random v1
+layouts with obstacles and plates, a v1 shipped scenario with shadows and boxes, and the
+head-driving FovNavPanTilt-v1. The same streams without the shield lose points and collide
+(the checks can fail). The big version (every shipped scenario, v0 and v1, thousands of
+sequences) is slow."""
 
 from __future__ import annotations
 
@@ -30,6 +32,7 @@ def _check(env_id, scenario, config, num_envs, steps, streams=tuple(STREAMS), se
         where = f"{env_id} {scenario or 'random'} {stream}: {counts.as_dict()}"
         assert counts.out_of_view_safe_start == 0, where
         assert counts.left_safe_set == 0, where
+        assert counts.collisions_safe_start == 0, where
         assert counts.episodes - counts.unsafe_starts >= num_envs // 2, where
     return runs
 
@@ -39,6 +42,16 @@ def test_no_stream_takes_a_point_out_of_view(env_id, scenario, config):
     runs = _check(env_id, scenario, config, num_envs=8, steps=30)
     assert sum(c.interventions for (_, shielded), c in runs.items() if shielded) > 0     # the shield acted
     assert sum(c.out_of_view_safe_start for (_, shielded), c in runs.items() if not shielded) > 0  # and was needed
+
+
+@pytest.mark.parametrize("env_id,scenario,config", CASES[1:])
+def test_driving_at_obstacles_collides_without_the_shield_and_not_with_it(env_id, scenario, config):
+    """Full speed at the nearest box or plate: unshielded, episodes end in collisions;
+    shielded (its rollouts test contacts), none does. Without the contact test the shield
+    lets this stream hit the occluded_corridor's boxes (32 of 48 episodes, measured)."""
+    runs = _check(env_id, scenario, config, num_envs=16, steps=60, streams=("at_obstacle",))
+    assert runs[("at_obstacle", False)].collisions > 0
+    assert runs[("at_obstacle", True)].collisions == 0
 
 
 def test_head_driving_policy_cannot_take_a_point_out_of_view():
