@@ -135,7 +135,7 @@ def part_pybullet(args: argparse.Namespace) -> None:
                                                            "margins": [round(float(m), 2) for m in info["margins"]],
                                                            "visible_fraction": float(info["visible_fraction"])})
                         if term or trunc:
-                            hit = bool(info["collision"])
+                            hit = bool(info["collision"] or info["out_of_workspace"])
                             row["collisions"] += int(hit)
                             row["collisions_safe_start"] += int(hit and safe)
                             break
@@ -225,7 +225,8 @@ def part_table(args: argparse.Namespace) -> None:
         print("|---|---|---|---|---|---|---|---|")
         groups: dict[tuple[str, str, bool], dict[str, int]] = {}
         for r in data["rows"]:                       # the shipped scenarios of one version summed
-            case = r["case"] if r["scenario"] == "random" else f"{r['case'].split()[0]} shipped scenarios ({len(SCENARIOS)})"
+            case = r["case"] if r["scenario"] == "random" else \
+                f"{r['case'].split()[0]} shipped scenarios ({len(SCENARIOS)})"
             g = groups.setdefault((case, r["stream"], r["shielded"]), dict.fromkeys(
                 ("episodes", "unsafe_starts", "steps", "out_of_view", "out_of_view_safe_start", "interventions",
                  "collisions", "collisions_safe_start"), 0))

@@ -13,12 +13,14 @@ angle, shadows of boxes and plates). A plan is *safe* when on every one of its s
 every point is at least ``angle_margin`` inside the image (in px: the angle times the
 focal length and the stretch at the image edge), every point is detectable
 from the predicted position and from 8 positions ``position_margin`` m around it (camera
-model), the robot's footprint touches no obstacle grown by ``contact_margin`` m (the
-batched env's contact test, :mod:`fovgym.envs.contact`: a collision ends the episode and
-pushes PyBullet's robot off any prediction), and its last step is *settled*: base at
-rest, head on the tracker's target without a clipped rate. The policy's action passes when its plan is safe; otherwise it is replaced
-by the closest candidate with a safe plan (distance in the normalised action space, the
-yaw-rate change weighted by ``omega_weight``) among the policy's action with v scaled by
+model), the robot's footprint touches no obstacle grown by ``clearance`` m (the batched
+env's contact test, :mod:`fovgym.envs.contact`: a collision ends the episode and pushes
+PyBullet's robot off any prediction) and its position stays inside the workspace shrunk by
+``clearance`` (leaving it ends the episode too), and its last step is *settled*: base at
+rest, head on the tracker's target without a clipped rate. The policy's action passes when
+its plan is safe; otherwise it is replaced by the closest candidate with a safe plan
+(distance in the normalised action space, the yaw-rate change weighted by
+``omega_weight``) among the policy's action with v scaled by
 0.75, 0.5, 0.25, 0 and a ``v_levels`` x ``omega_levels`` grid that includes the backup
 (0, 0) itself. When none is safe (the state was not in the safe set, e.g. a start whose
 view at rest has less margin than that), the candidate whose plan has the largest
@@ -31,8 +33,9 @@ state; the candidate (0, 0) from there is P_t's own continuation: its first
 state (at rest the tracker's target does not move, so the state is a fixed point of the
 backup). So that plan is safe too, the candidate set always holds a safe action, and by
 induction every step the shield lets happen keeps every point in view with at least
-``angle_margin`` and touches no obstacle, whatever the policy asks, from any start whose view at rest is safe
-(the robot starts at rest with the head on the best view). The rollouts are the batched
+``angle_margin``, touches no obstacle and stays in the workspace, whatever the policy asks,
+from any start whose view at rest is safe (the robot starts at rest with the head on the
+best view). The rollouts are the batched
 env's step itself, so on the batched env this is exact (tested over random and
 adversarial actions, ``tests/shield/``). Head-driving policies (FovNavPanTilt-v*) are
 covered too: the policy's own step uses its head rates, and a replacement hands the head
@@ -49,10 +52,9 @@ by up to 7 px when the base reverses a slow spin at standstill (the base then tu
 cover that: ``angle_margin`` (15 mrad: 17 px on paper_sim's 1024 px camera, 11 px on
 640 px ones) for the image, ``position_margin`` (3 cm, over the detectability grid's
 2.5 cm cells) for the camera model. So in PyBullet the claim is measured, not proven
-(``docs/agents.md``, the shield section); ``contact_margin`` (2 cm) covers the difference
-between the contact test's rectangles and PyBullet's shapes. What the shield knows nothing
-of: the workspace edge (leaving it ends the episode, the view is not lost) and progress to
-the goal (it can stall a policy).
+(``docs/agents.md``, the shield section); ``clearance`` (2 cm) covers the difference between
+the contact test's rectangles and PyBullet's shapes. What the shield knows nothing of:
+progress to the goal (it can stall a policy).
 
 ``info["shield"]`` is 1.0 on a step whose action the shield replaced, else 0.0. Every
 wrapper goes through :class:`Shield`; they differ only in their env's API:

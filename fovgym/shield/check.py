@@ -23,8 +23,9 @@ class CheckCounts:
     ``out_of_view_safe_start`` (of those, in episodes that started in the safe set; the
     claim is 0), ``episodes`` started, ``unsafe_starts`` (episodes that did not start in the
     safe set), ``interventions`` (actions replaced), ``collisions`` (episodes that ended in a
-collision) and ``collisions_safe_start`` (of those, started in the safe set; the shield's
-rollouts test contacts, so in the motion model the claim is 0), ``left_safe_set`` (below)."""
+collision or by leaving the workspace, as ``fovgym eval``'s collision column) and
+``collisions_safe_start`` (of those, started in the safe set; the shield's rollouts test
+both, so in the motion model the claim is 0), ``left_safe_set`` (below)."""
 
     steps: int = 0
     out_of_view: int = 0
@@ -103,7 +104,8 @@ def _drive(env: Any, probe: Shield, act: Any, steps: int, seed: int) -> CheckCou
         counts.out_of_view += int(cost.sum())
         counts.out_of_view_safe_start += int(cost[safe].sum())
         if done.any():
-            hit = np.asarray(info["final_info"]["collision"], dtype=bool) & done
+            final = info["final_info"]
+            hit = done & (np.asarray(final["collision"], dtype=bool) | np.asarray(final["out_of_workspace"], dtype=bool))
             counts.collisions += int(hit.sum())
             counts.collisions_safe_start += int(np.sum(hit & safe))
         if shielded or done.any():                # the invariant is the shield's claim: checked when shielded

@@ -72,7 +72,7 @@ class EnvReader:
         inner = self.env.unwrapped
         if isinstance(inner, FovNavVectorEnv):
             model = self._model(inner._motion, inner.camera, inner._bank, inner._camera_model,
-                                inner.config.world_config())
+                                inner.config.world_config(), inner._workspace)
             states = RobotStates(inner._x, inner._y, inner._yaw, inner._v, inner._omega, inner._pan_joint,
                                  inner._tilt, inner._slot)
             return model, states, head_rule(inner._head_kind)
@@ -94,13 +94,13 @@ class EnvReader:
         states = RobotStates(*(np.array([value], dtype=np.float64) for value in
                                (st.x, st.y, st.yaw, st.v, st.omega, st.pan_joint, st.tilt_joint)),
                              slot=np.zeros(1, dtype=np.int64))
-        return (self._model(self._motion, u.scenario.camera, self._bank, camera_model, world),
+        return (self._model(self._motion, u.scenario.camera, self._bank, camera_model, world, u._workspace),
                 states, head_rule(type(u._head)))
 
     def _model(self, motion: MotionParams, camera: Any, bank: LayoutBank, camera_model: bool,
-               world: Any) -> ViewModel:
+               world: Any, workspace: Any) -> ViewModel:
         s = self.settings
         if self._robot is None or self._robot[0] != world:
             self._robot = (world, RobotFootprint.of(world))
         return ViewModel(motion, camera, bank, camera_model, s.position_margin, s.angle_margin, self._robot[1],
-                         s.contact_margin)
+                         tuple(float(w) for w in workspace), s.clearance)

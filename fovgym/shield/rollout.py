@@ -7,15 +7,17 @@ within its joint speed limits. Every step reproduces the native batched env's st
 (:class:`fovgym.envs.vector.FovNavVectorEnv`): :func:`fovgym.motion.step_base`, the tracker
 aimed at the best view from the step's end pose (the layout's best-view field) with the
 base's turn cancelled, :func:`fovgym.motion.step_head`, then the view measured as the env
-measures it (every point projected, detectable under the camera model), and the robot's
+measures it (every point projected, detectable under the camera model), the robot's
 footprint is tested against the layout's obstacles as the env tests it
-(:func:`fovgym.envs.contact.touching`, every obstacle grown by ``contact_margin``). Frames
-and units: world, m, rad, s; margins in px (the paper's distances to the image edges).
+(:func:`fovgym.envs.contact.touching`, every obstacle grown by ``clearance``) and its
+position against the workspace (shrunk by ``clearance``). Frames and units: world, m, rad,
+s; margins in px (the paper's distances to the image edges).
 
 Per row the rollout returns the smallest margin over its steps (``-inf`` on a step where
 some point is undetectable, or undetectable from a position ``position_margin`` m off the
-predicted one, or where the robot touches a grown obstacle: a collision ends the episode
-and pushes the robot off any prediction) and whether it *settles*: at its last step the base is at rest and the
+predicted one, or where the robot touches a grown obstacle or leaves the shrunk workspace:
+both end the episode, and a collision pushes the robot off any prediction) and whether it
+*settles*: at its last step the base is at rest and the
 head reached the tracker's target without hitting a speed limit. A settled end state is a
 fixed point of the backup (at rest the target does not move, so the head stays on it), so a
 rollout that settles with margin >= m keeps margin >= m for ever under the backup.
@@ -69,8 +71,9 @@ class ViewModel:
     image size, tilt limits), the per-layout tables (best-view field, feature points,
     detectability, obstacle rectangles; a :class:`fovgym.envs.layout_bank.LayoutBank`),
     whether the camera model applies (v1), the position margin of the detectability test,
-    m, the angle margin of the image test, rad, the robot's footprint and how far every
-    obstacle is grown in the contact test, m."""
+    m, the angle margin of the image test, rad, the robot's footprint, the workspace (x min,
+    y min, x max, y max), m, and the clearance, m: how far every obstacle is grown and the
+    workspace shrunk."""
 
     motion: MotionParams
     camera: object
@@ -79,7 +82,8 @@ class ViewModel:
     position_margin: float
     angle_margin: float
     robot: RobotFootprint
-    contact_margin: float
+    workspace: tuple[float, float, float, float]
+    clearance: float
 
     @property
     def threshold_px(self) -> float:
@@ -96,11 +100,17 @@ class ViewModel:
 
     def obstacles(self, slot: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """The obstacles of the layouts ``slot`` (K,) as :func:`fovgym.envs.contact.touching`
-        takes them, every rectangle grown by ``contact_margin`` on each side (fresh arrays)."""
+        takes them, every rectangle grown by ``clearance`` on each side (fresh arrays)."""
         bank = self.bank
         rects = bank.rects[slot]
-        rects[..., 2:4] += self.contact_margin
+        rects[..., 2:4] += self.clearance
         return rects, bank.rect_parts[slot], bank.rect_valid[slot]
+
+    def outside(self, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+        """(K,) bool: positions (m) outside the workspace shrunk by ``clearance``."""
+        xmin, ymin, xmax, ymax = self.workspace
+        c = self.clearance
+        return (x < xmin + c) | (x > xmax - c) | (y < ymin + c) | (y > ymax - c)
 
 
 def margin_px(camera: object, angle: float) -> float:
@@ -164,8 +174,8 @@ def rollout(model: ViewModel, start: RobotStates, actions: np.ndarray, backup_st
 
     Returns:
         (worst, settled): (K,) the smallest view margin over the 1 + backup_steps steps, px
-        (``-inf``: a point undetectable or a contact), and (K,) bool, the last step ended
-        settled.
+        (``-inf``: a point undetectable, a contact or outside the workspace), and (K,)
+        bool, the last step ended settled.
     """
     m = model.motion
     st = RobotStates(*(np.array(a, dtype=np.float64) for a in (start.x, start.y, start.yaw, start.v,
@@ -190,7 +200,7 @@ def rollout(model: ViewModel, start: RobotStates, actions: np.ndarray, backup_st
         st.pan_joint, st.tilt, _, _ = step_head(m, st.pan_joint, st.tilt, pan_rate, tilt_rate,
                                                 model.camera.tilt_limits)
         np.minimum(worst, view_margin(model, st), out=worst)
-        worst[touching(st.x, st.y, st.yaw, model.robot, *obstacles)] = -np.inf
+        worst[touching(st.x, st.y, st.yaw, model.robot, *obstacles) | model.outside(st.x, st.y)] = -np.inf
     settled = reached & (np.abs(st.v) < REST_SPEED) & (np.abs(st.omega) < REST_SPEED)
     return worst, settled
 

@@ -24,9 +24,9 @@ class ShieldSettings:
                                  "against PyBullet", lo=0.0)
     position_margin: float = option(0.03, "camera model: every point detectable also from positions this far "
                                     "off the predicted one, m (0: at the predicted position only)", lo=0.0)
-    contact_margin: float = option(0.02, "every obstacle the robot can hit (boxes, low plates) grown by this on "
-                                   "each side in the predicted steps' contact test, m; covers the contact "
-                                   "model's difference from PyBullet's shapes", lo=0.0)
+    clearance: float = option(0.02, "in the predicted steps every obstacle the robot can hit (boxes, low plates) "
+                              "is grown and the workspace shrunk by this on each side, m; covers the contact "
+                              "model's difference from PyBullet's shapes", lo=0.0)
     backup_steps: int = option(6, "control steps of the backup (brake, tracker head) checked after each "
                                "action; at least the braking time + 1", lo=1)
     v_levels: int = option(5, "candidate forward speeds in [-1, 1]", lo=2)

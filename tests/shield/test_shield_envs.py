@@ -72,7 +72,7 @@ def _episode(env, act, seed: int) -> dict:
         if term or trunc:
             break
     return {"start_safe": start_safe, "out_of_view": int(np.sum(costs)), "shield": shield, "steps": len(costs),
-            "collision": bool(info["collision"])}
+            "collision": bool(info["collision"] or info["out_of_workspace"])}
 
 
 # CI runs two cases (a v0 and an occluded v1 scenario); the other ten are slow (CI keeps under
@@ -110,7 +110,7 @@ def test_unshielded_straight_line_loses_points_where_the_shielded_one_does_not()
 @pytest.mark.parametrize("env_id", ["fovgym/FovNav-v1", pytest.param("fovgym/FovNav-v0", marks=pytest.mark.slow)])
 def test_driving_at_a_box_crashes_unshielded_and_not_shielded(env_id):
     """occluded_corridor's boxes, PyBullet's own contacts: the shield's contact test (the
-    batched env's footprints, obstacles grown by ``contact_margin``) keeps the robot off them."""
+    batched env's footprints, obstacles grown by ``clearance``) keeps the robot off them."""
     for shielded in (False, True):
         base = gym.make(env_id, scenario="occluded_corridor", max_episode_steps=MAX_STEPS)
         env = RNAShield(base) if shielded else base
