@@ -105,7 +105,8 @@ def _drive(env: Any, probe: Shield, act: Any, steps: int, seed: int) -> CheckCou
         counts.out_of_view_safe_start += int(cost[safe].sum())
         if done.any():
             final = info["final_info"]
-            hit = done & (np.asarray(final["collision"], dtype=bool) | np.asarray(final["out_of_workspace"], dtype=bool))
+            hit = done & (np.asarray(final["collision"], dtype=bool)
+                          | np.asarray(final["out_of_workspace"], dtype=bool))
             counts.collisions += int(hit.sum())
             counts.collisions_safe_start += int(np.sum(hit & safe))
         if shielded or done.any():                # the invariant is the shield's claim: checked when shielded
