@@ -5,7 +5,7 @@ the envs' internals."""
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -19,6 +19,9 @@ from fovgym.rna.hidden import detectability_grid
 from fovgym.shield.heads import AgentHeadRule, HeadRule, ResidualHeadRule
 from fovgym.shield.rollout import RobotStates, ViewModel
 from fovgym.shield.settings import ShieldSettings
+
+if TYPE_CHECKING:
+    from fovgym.sim.config import WorldConfig
 
 HEAD_RULES: dict[type, type[HeadRule]] = {TrackerHead: HeadRule, AgentHead: AgentHeadRule,
                                           ResidualHead: ResidualHeadRule}
@@ -63,7 +66,7 @@ class EnvReader:
         self._key: tuple | None = None
         self._bank: LayoutBank | None = None
         self._motion: MotionParams | None = None
-        self._robot: tuple[Any, RobotFootprint] | None = None
+        self._robot: tuple[WorldConfig, RobotFootprint] | None = None
         if is_batched(env):
             return
         require_fovgym_env(env)
@@ -98,7 +101,9 @@ class EnvReader:
                 states, head_rule(type(u._head)))
 
     def _model(self, motion: MotionParams, camera: Any, bank: LayoutBank, camera_model: bool,
-               world: Any, workspace: Any) -> ViewModel:
+               world: "WorldConfig", workspace: Any) -> ViewModel:
+        """The view model of one env: its tables and the shield's margins; the robot's
+        footprint is rebuilt when the world settings change."""
         s = self.settings
         if self._robot is None or self._robot[0] != world:
             self._robot = (world, RobotFootprint.of(world))

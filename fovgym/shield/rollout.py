@@ -97,7 +97,6 @@ class ViewModel:
         a = np.linspace(0.0, 2 * np.pi, _OFFSET_DIRECTIONS, endpoint=False)
         return self.position_margin * np.stack([np.cos(a), np.sin(a)], axis=1)
 
-
     def obstacles(self, slot: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """The obstacles of the layouts ``slot`` (K,) as :func:`fovgym.envs.contact.touching`
         takes them, every rectangle grown by ``clearance`` on each side (fresh arrays)."""
