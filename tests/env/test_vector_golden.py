@@ -6,8 +6,15 @@ in ``vector_golden.json`` (beside this file) before the batched step was optimis
 of the numbers, down to the last bit, fails here with the names of the arrays that changed;
 a change that is meant to alter results needs a new env version (v0 numbers must not move).
 
-Re-record (only for an intended change that comes with a new env version, or on a platform
-whose libm rounds sin/cos differently): ``FOVGYM_RECORD_GOLDEN=1 python -m pytest
+The runs happen in a child process with NumPy's run-time SIMD dispatch pinned to the targets
+the digests were recorded with (``_numpy_dispatch`` in the JSON, NumPy's names, e.g. X86_V3 =
+AVX2 + FMA): NumPy's AVX-512 kernels of sin, cos and friends round differently in the last bit,
+so without the pin a host with AVX-512 fails every case although no code changed (seen when
+the project machine moved to such a host). A host that lacks a recorded target skips, naming
+it.
+
+Re-record (only for an intended change that comes with a new env version, or for a NumPy
+whose kernels round differently): ``FOVGYM_RECORD_GOLDEN=1 python -m pytest
 tests/env/test_vector_golden.py``.
 
 Also: sub-env i of a batch of N steps exactly as the same sub-env alone (batch size changes
@@ -19,6 +26,8 @@ from __future__ import annotations
 import hashlib
 import json
 import os
+import subprocess
+import sys
 from pathlib import Path
 
 import gymnasium as gym
@@ -88,16 +97,44 @@ def digests(arrays: dict[str, list[np.ndarray]]) -> dict[str, str]:
     return out
 
 
-@pytest.mark.parametrize("case", list(CASES))
-def test_fixed_seed_trajectory_is_bit_identical_to_the_recorded_one(case):
-    got = digests(run_case(*CASES[case]))
+PINNED = ["X86_V3"]          # NumPy dispatch targets new recordings are made with
+
+
+def _dispatch_env(targets: list[str]) -> dict[str, str]:
+    """The environment of a child whose NumPy dispatches to ``targets`` only: every other
+    dispatch target this CPU has is disabled (NPY_DISABLE_CPU_FEATURES)."""
+    from numpy._core._multiarray_umath import __cpu_dispatch__, __cpu_features__
+    missing = [t for t in targets if not __cpu_features__.get(t)]
+    if missing:
+        pytest.skip(f"the digests were recorded with NumPy dispatching to {targets}; this CPU lacks {missing}")
+    extra = [t for t in __cpu_dispatch__ if __cpu_features__.get(t) and t not in targets]
+    return {**os.environ, "NPY_DISABLE_CPU_FEATURES": " ".join(extra)}
+
+
+@pytest.fixture(scope="module")
+def pinned_digests() -> tuple[dict, dict[str, dict[str, str]]]:
+    """(the recorded JSON, every case's digests computed now), the latter in one child process
+    with NumPy's dispatch pinned to the recorded targets."""
     recorded = json.loads(GOLDEN.read_text()) if GOLDEN.exists() else {}
-    if os.environ.get("FOVGYM_RECORD_GOLDEN"):
-        recorded[case] = got
+    record = bool(os.environ.get("FOVGYM_RECORD_GOLDEN"))
+    targets = PINNED if record else recorded.get("_numpy_dispatch", PINNED)
+    child = subprocess.run([sys.executable, __file__], env=_dispatch_env(targets), capture_output=True,
+                           text=True, timeout=600)
+    assert child.returncode == 0, f"the pinned child failed:\n{child.stderr[-3000:]}"
+    got = json.loads(child.stdout.splitlines()[-1])
+    if record:
+        recorded = {**got, "_numpy_dispatch": targets}
         GOLDEN.write_text(json.dumps(recorded, indent=1, sort_keys=True) + "\n")
+    return recorded, got
+
+
+@pytest.mark.parametrize("case", list(CASES))
+def test_fixed_seed_trajectory_is_bit_identical_to_the_recorded_one(case, pinned_digests):
+    recorded, computed = pinned_digests
+    if os.environ.get("FOVGYM_RECORD_GOLDEN"):
         pytest.skip("recorded")
     assert case in recorded, f"no digests for {case!r} in {GOLDEN.name}: record them (see the module doc)"
-    expected = recorded[case]
+    got, expected = computed[case], recorded[case]
     assert set(got) == set(expected), f"array names changed: {sorted(set(got) ^ set(expected))}"
     changed = sorted(k for k in got if got[k] != expected[k])
     assert not changed, f"{case}: these arrays changed: {changed}"
@@ -115,3 +152,7 @@ def test_a_sub_env_steps_the_same_in_a_batch_as_alone(case):
         for name in ("obs.state", "reward", "terminated", "truncated", "info.pose", "info.margins", "info.cost"):
             for step, (b, a) in enumerate(zip(batch[name], alone[name])):
                 assert np.array_equal(b[i], a[0]), f"{name} of sub-env {i} at step {step}"
+
+
+if __name__ == "__main__":      # the pinned child: every case's digests as one JSON line
+    print(json.dumps({case: digests(run_case(*spec)) for case, spec in CASES.items()}))
