@@ -100,26 +100,27 @@ def digests(arrays: dict[str, list[np.ndarray]]) -> dict[str, str]:
 PINNED = ["X86_V3"]          # NumPy dispatch targets new recordings are made with
 
 
-def _dispatch_env(targets: list[str]) -> dict[str, str]:
+def _dispatch_env(targets: list[str], cache: str) -> dict[str, str]:
     """The environment of a child whose NumPy dispatches to ``targets`` only: every other
-    dispatch target this CPU has is disabled (NPY_DISABLE_CPU_FEATURES)."""
+    dispatch target this CPU has is disabled (NPY_DISABLE_CPU_FEATURES), and its region cache
+    is ``cache`` (tables cached by this unpinned session would carry its rounding in)."""
     from numpy._core._multiarray_umath import __cpu_dispatch__, __cpu_features__
     missing = [t for t in targets if not __cpu_features__.get(t)]
     if missing:
         pytest.skip(f"the digests were recorded with NumPy dispatching to {targets}; this CPU lacks {missing}")
     extra = [t for t in __cpu_dispatch__ if __cpu_features__.get(t) and t not in targets]
-    return {**os.environ, "NPY_DISABLE_CPU_FEATURES": " ".join(extra)}
+    return {**os.environ, "NPY_DISABLE_CPU_FEATURES": " ".join(extra), "FOVGYM_CACHE": cache}
 
 
 @pytest.fixture(scope="module")
-def pinned_digests() -> tuple[dict, dict[str, dict[str, str]]]:
+def pinned_digests(tmp_path_factory) -> tuple[dict, dict[str, dict[str, str]]]:
     """(the recorded JSON, every case's digests computed now), the latter in one child process
     with NumPy's dispatch pinned to the recorded targets."""
     recorded = json.loads(GOLDEN.read_text()) if GOLDEN.exists() else {}
     record = bool(os.environ.get("FOVGYM_RECORD_GOLDEN"))
     targets = PINNED if record else recorded.get("_numpy_dispatch", PINNED)
-    child = subprocess.run([sys.executable, __file__], env=_dispatch_env(targets), capture_output=True,
-                           text=True, timeout=600)
+    child = subprocess.run([sys.executable, __file__], capture_output=True, text=True, timeout=600,
+                           env=_dispatch_env(targets, str(tmp_path_factory.mktemp("pinned-cache"))))
     assert child.returncode == 0, f"the pinned child failed:\n{child.stderr[-3000:]}"
     got = json.loads(child.stdout.splitlines()[-1])
     if record:
