@@ -10,8 +10,8 @@ The runs happen in a child process with NumPy's run-time SIMD dispatch pinned to
 the digests were recorded with (``_numpy_dispatch`` in the JSON, NumPy's names, e.g. X86_V3 =
 AVX2 + FMA): NumPy's AVX-512 kernels of sin, cos and friends round differently in the last bit,
 so without the pin a host with AVX-512 fails every case although no code changed (seen when
-the project machine moved to such a host). A host that lacks a recorded target skips, naming
-it.
+the project machine moved to such a host). A host that lacks a recorded target, or a NumPy
+that names its targets otherwise (before 2.4: AVX2, FMA3, ...), skips, naming them.
 
 Re-record (only for an intended change that comes with a new env version, or for a NumPy
 whose kernels round differently): ``FOVGYM_RECORD_GOLDEN=1 python -m pytest
@@ -104,7 +104,10 @@ def _dispatch_env(targets: list[str], cache: str) -> dict[str, str]:
     """The environment of a child whose NumPy dispatches to ``targets`` only: every other
     dispatch target this CPU has is disabled (NPY_DISABLE_CPU_FEATURES), and its region cache
     is ``cache`` (tables cached by this unpinned session would carry its rounding in)."""
-    from numpy._core._multiarray_umath import __cpu_dispatch__, __cpu_features__
+    try:
+        from numpy._core._multiarray_umath import __cpu_dispatch__, __cpu_features__
+    except ImportError:         # NumPy 1.x
+        from numpy.core._multiarray_umath import __cpu_dispatch__, __cpu_features__
     missing = [t for t in targets if not __cpu_features__.get(t)]
     if missing:
         pytest.skip(f"the digests were recorded with NumPy dispatching to {targets}; this CPU lacks {missing}")
