@@ -1,4 +1,4 @@
-"""``python agents/evaluate.py --help``: the same as ``fovgym eval`` (:mod:`fovgym.rl.commands`).
+"""``python agents/evaluate.py --help``: the same as ``fovgym eval`` (:mod:`fovgym.cli.commands`).
 
 A thin entry point: the code lives in the package (:mod:`fovgym.rl`), so it works from
 any install of fovgym.
@@ -6,7 +6,7 @@ any install of fovgym.
 
 import sys
 
-from fovgym.rl.commands import script_main
+from fovgym.cli.commands import script_main
 
 if __name__ == "__main__":
     sys.exit(script_main("eval", "evaluate"))

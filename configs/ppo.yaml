@@ -3,7 +3,7 @@
 # --set env.config.observation.rna=none, its ablation. The shipped policies
 # (fovgym/policies/*.yaml) are the median-validation seeds of the study (configs/study.yaml)
 # of this recipe's previous version (commit 3a624bc: 32 envs x 128 steps, 10 epochs, lr 3e-4,
-# 1.5M steps), which fovgym/bench_train.py keeps as recipe_r2 (--set overrides there).
+# 1.5M steps), which fovgym/bench/train.py keeps as recipe_r2 (--set overrides there).
 # Every key is checked (an unknown key is an error naming its path and the key it probably
 # meant); command-line overrides: --set key.path=value. For a fixed scenario set
 # env.id: fovgym/FovNav-v0 and env.scenario: paper_sim (and drop env.config.layout).

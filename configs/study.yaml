@@ -4,7 +4,7 @@
 # shipped-seed pick: median, not best), the test seeds, unseen layouts and paper_sim; the
 # planners beside them. Then fovgym report runs/study/fovnav_study.
 # The shipped policies and docs/results.md come from the recipe of commit 3a624bc (1.5M steps,
-# 32 envs; recipe_r2 in fovgym/bench_train.py), before configs/ppo.yaml became the faster one.
+# 32 envs; recipe_r2 in fovgym/bench/train.py), before configs/ppo.yaml became the faster one.
 # Cost then: 10 runs x 1.5M steps. Measured on the 2-core project machine (native env, two trials at
 # a time): 5.6-6.6 min of training per run plus ~1 min of evaluation (4 x 20-100 PyBullet
 # episodes), 40 min for the whole grid including a Ctrl-C stop and a SIGKILL, each resumed with

@@ -17,7 +17,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from fovgym.region_maps import policy_colour, save_figure  # noqa: E402
+from fovgym.figures.region_maps import policy_colour, save_figure  # noqa: E402
 from fovgym.rl.checkpoints import read_eval_log  # noqa: E402
 
 

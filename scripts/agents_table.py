@@ -12,7 +12,7 @@ import json
 import math
 from pathlib import Path
 
-from fovgym.atomic_files import write_text_atomic
+from fovgym.core.atomic_files import write_text_atomic
 from fovgym.rl.summary import HEADINGS, margin_cell, policy_cell
 
 

@@ -18,7 +18,7 @@ import warnings
 import numpy as np
 import shapely
 
-from fovgym.detection import VisibilityModel
+from fovgym.geometry.detection import VisibilityModel
 from fovgym.envs.config import VARIANTS, base_config
 from fovgym.envs.layout_source import RegionFn
 from fovgym.layouts import layout_scenario, pool_layout

@@ -1,7 +1,7 @@
 """PyBullet physics settings against the motion model: python scripts/physics_settings.py.
 
 For each setting (physics rate, solver iterations, friction cone or pyramid) the PyBullet
-World drives open loop beside :mod:`fovgym.motion` (fovgym.drift), 200 random control steps,
+World drives open loop beside :mod:`fovgym.sim.motion` (fovgym.testing.drift), 200 random control steps,
 on the shipped scenarios without boxes and two random layouts, both command modes (a new
 command every step, or held 1-10 steps; 30 % beyond the robot's limits), seeds 0 and 1: the
 drive set of tests/sim/test_motion.py. Prints the largest position / yaw / head error, the
@@ -23,9 +23,9 @@ import warnings
 import numpy as np
 
 import fovgym
-from fovgym.drift import drive, random_commands
+from fovgym.testing.drift import drive, random_commands
 from fovgym.layouts import random_scenario
-from fovgym.rna import analytic_rna
+from fovgym.geometry.rna import analytic_rna
 from fovgym.sim import WorldConfig
 
 STEPS = 200

@@ -1,8 +1,8 @@
 """Fidelity study of the paper's analytic RNA and of the conservative region (issue 15).
 
 For every layout: the exact RNA (best_view on a grid, cached on disk), the paper's
-(Ma et al.) analytic RNA and the conservative one (fovgym.rna.conservative); in front of
-the markers (fovgym.rna.fidelity): the exact area each misses, the area ratio, the
+(Ma et al.) analytic RNA and the conservative one (fovgym.geometry.rna.conservative); in front of
+the markers (fovgym.geometry.rna.fidelity): the exact area each misses, the area ratio, the
 time per region; the analytic misses split by which construction step loses them:
 
 * ``coupling``: outside the exact RNH and the exact RNV: each constraint alone can be
@@ -35,13 +35,13 @@ from pathlib import Path
 import numpy as np
 import shapely
 
-from fovgym.atomic_files import write_json_atomic, write_text_atomic
+from fovgym.core.atomic_files import write_json_atomic, write_text_atomic
 from fovgym.layouts import DEFAULT_CAMERA, Layout, LayoutSettings, layout_scenario, marker_normal, pool_layout
-from fovgym.region_maps import save_figure
-from fovgym.rna import analytic_rna, exact_rna
-from fovgym.rna.conservative import conservative_rna
-from fovgym.rna.fidelity import fidelity, front_of_markers
-from fovgym.scenario import Scenario, load_scenario, shipped_scenarios
+from fovgym.figures.region_maps import save_figure
+from fovgym.geometry.rna import analytic_rna, exact_rna
+from fovgym.geometry.rna.conservative import conservative_rna
+from fovgym.geometry.rna.fidelity import fidelity, front_of_markers
+from fovgym.geometry.scenario import Scenario, load_scenario, shipped_scenarios
 
 FAMILIES = ("random", "perpendicular", "obtuse", "narrow")
 CLASSES = ("coupling", "one_box", "rnh_box", "rnv_box")

@@ -13,7 +13,7 @@ from pathlib import Path
 import gymnasium as gym
 
 import fovgym  # noqa: F401
-from fovgym.atomic_files import write_json_atomic
+from fovgym.core.atomic_files import write_json_atomic
 from fovgym.rl.episode import run_episode
 from fovgym.rl.evaluate import env_id_for
 from fovgym.rl.policy_specs import ShieldedPolicy, parse_policy

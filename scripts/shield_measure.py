@@ -28,7 +28,7 @@ import gymnasium as gym
 import numpy as np
 
 import fovgym  # noqa: F401
-from fovgym.atomic_files import write_json_atomic
+from fovgym.core.atomic_files import write_json_atomic
 from fovgym.envs.contact import obstacle_rectangles
 from fovgym.rl.episode import run_episode
 from fovgym.rl.evaluate import env_id_for
@@ -36,8 +36,8 @@ from fovgym.rl.policy import shipped_policies
 from fovgym.rl.policy_specs import ShieldedPolicy, parse_policy
 from fovgym.rl.seeds import parse_seeds
 from fovgym.shield import RNAShield, Shield
-from fovgym.shield.check import run_batched
-from fovgym.shield.streams import STREAMS, Aims, towards_nearest
+from fovgym.testing.shield_check import run_batched
+from fovgym.testing.action_streams import STREAMS, Aims, towards_nearest
 
 SCENARIOS = ("paper_sim", "paper_experiment", "tilted_acute", "tilted_obtuse", "three_markers", "occluded_corridor")
 PLATES = {"layout": {"boundary_offset": [-1.0, 0.3], "plate_clearance": 0.45}}

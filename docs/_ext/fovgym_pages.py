@@ -124,7 +124,7 @@ def key_docs() -> dict[str, str]:
     _, sections = docstring_sections(LayoutSettings.__doc__)
     for key, text in google_items(sections.get("Attributes", "")):
         docs[f"layout.{key}"] = text
-    from fovgym.camera import CameraSpec
+    from fovgym.geometry.camera import CameraSpec
     _, camera = docstring_sections(CameraSpec.__doc__)
     for key, text in google_items(camera.get("Attributes", "")):
         docs[f"layout.camera.{key}"] = text

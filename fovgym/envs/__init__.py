@@ -11,7 +11,7 @@ Versions (Gymnasium's convention: a change that alters results gets a new versio
 
 - ``v0``: the paper's visibility model: a feature point is in view when it projects
   inside the image (through walls and from behind its plate).
-- ``v1``: the camera model (:mod:`fovgym.detection`): a point must also be detectable,
+- ``v1``: the camera model (:mod:`fovgym.geometry.detection`): a point must also be detectable,
   i.e. seen from the front of its plate within the detector's view angle and not hidden
   by an obstacle or another plate. The RNA channel, cost, reward and termination follow
   it; FovNavRandom-v1 draws 0-3 box obstacles and plates that stand inside the workspace.

@@ -2,7 +2,7 @@
 
 The config is one nested dict; every key has a default (see :func:`default_config`).
 ``gym.make("fovgym/FovNav-v0", config={...})`` and ``reset(options={"config": {...}})``
-override parts of it. Reading goes through :class:`fovgym.schema.Section`, so an unknown
+override parts of it. Reading goes through :class:`fovgym.core.schema.Section`, so an unknown
 or misspelled key raises :class:`fovgym.ScenarioError` naming its key path and the
 allowed keys, and a wrong type or out-of-range value names what is allowed.
 
@@ -19,7 +19,7 @@ Default config (units in brackets)::
       model: fov                 # v0 ids: "fov", the paper's model (a point is in view when it
                                  # projects inside the image); v1 ids: "camera" (it must also be
                                  # detectable: in front of its plate within the view angle, not
-                                 # hidden by a box or another plate; fovgym.detection)
+                                 # hidden by a box or another plate; fovgym.geometry.detection)
     rna:
       method: exact              # "exact" | "analytic" (the paper's construction) | "conservative"
       resolution: 0.05           # [m] grid step of the exact region
@@ -69,10 +69,10 @@ from dataclasses import MISSING, asdict, dataclass, field, fields, replace
 from enum import Enum
 from typing import Any, Mapping
 
-from fovgym.detection import VisibilityModel
-from fovgym.errors import ScenarioError
+from fovgym.geometry.detection import VisibilityModel
+from fovgym.core.errors import ScenarioError
 from fovgym.layouts import LayoutSettings
-from fovgym.schema import Section, option, read_dataclass
+from fovgym.core.schema import Section, option, read_dataclass
 from fovgym.sim.config import WorldConfig
 
 SOURCE = "FovNav config"

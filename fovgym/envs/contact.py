@@ -8,7 +8,7 @@ ground plane, from the robot's and the obstacles' footprints (world frame, m, ra
   the chassis width, and the wheels, |x| <= wheel_radius and |y| <= track/2 + wheel_radius
   (their collision shapes are spheres of the wheel radius);
 - a box obstacle is its footprint (it stands on the ground, so it meets the chassis);
-- a marker plate is the ground footprint of its box (:func:`fovgym.sim.markers.plate_footprint`):
+- a marker plate is the ground footprint of its box (:func:`fovgym.geometry.scenario.plate_footprint`):
   a plate whose lowest point is below the chassis top meets the chassis footprint; a higher one
   below the head (mount height + MAST_MARGIN) meets only the mast, a MAST_HALF square at the
   axle midpoint; higher plates are passed under.
@@ -24,10 +24,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from fovgym.scenario import Obstacle, Scenario
+from fovgym.geometry.scenario import Obstacle, Scenario
 from fovgym.sim import robot as rb
 from fovgym.sim.config import WorldConfig
-from fovgym.sim.markers import plate_footprint
+from fovgym.geometry.scenario import plate_footprint
 
 MAST_HALF = 0.05
 """Half side of the square standing for the mast and the head, m."""

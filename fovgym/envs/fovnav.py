@@ -23,8 +23,8 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from fovgym import progress
-from fovgym.detection import VisibilityModel
+from fovgym.core import progress
+from fovgym.geometry.detection import VisibilityModel
 from fovgym.envs import (FOVNAV_ID, FOVNAV_PANTILT_ID, FOVNAV_PANTILT_V1_ID, FOVNAV_RANDOM_ID, FOVNAV_RANDOM_V1_ID,
                          FOVNAV_V1_ID)
 from fovgym.envs.config import EnvVariant, FovNavConfig, parse_config
@@ -34,15 +34,15 @@ from fovgym.envs.head import AgentHead, HeadControl, TrackerHead, head_control_f
 from fovgym.envs.layout_source import RANDOM, FixedLayout, LayoutSource, RandomLayouts, draw_start, load_fixed_scenario
 from fovgym.envs.raster import EgoRaster
 from fovgym.envs.view import ViewProbe
-from fovgym.errors import ScenarioError
-from fovgym.rna import RNARegion, raster_offsets
-from fovgym.rna.hidden import detectability_grid
-from fovgym.rna.region import FAR
-from fovgym.scenario import CameraSpec, Scenario
-from fovgym.schema import Section
+from fovgym.core.errors import ScenarioError
+from fovgym.geometry.rna import RNARegion, raster_offsets
+from fovgym.geometry.rna.hidden import detectability_grid
+from fovgym.geometry.rna.region import FAR
+from fovgym.geometry.scenario import CameraSpec, Scenario
+from fovgym.core.schema import Section
 from fovgym.sim.world import RobotState, World
-from fovgym.angles import wrap_angle
-from fovgym.tracking import PanTiltTracker
+from fovgym.core.angles import wrap_angle
+from fovgym.control.tracking import PanTiltTracker
 
 
 CAMERA_VIEW_PX = 240
@@ -67,9 +67,9 @@ class FovNavEnv(gym.Env):
         one or more planar markers stays in the camera image, as in *The Field-of-View
         Constraint of Markers for Mobile Robot with Pan-Tilt Camera* (Ma et al.). The
         region RNA of the ground is where no pan/tilt keeps every point in view
-        (:mod:`fovgym.rna`); the observation carries it, and crossing it loses points.
+        (:mod:`fovgym.geometry.rna`); the observation carries it, and crossing it loses points.
 
-        In FovNav the head follows the best-view tracker (:mod:`fovgym.tracking`: the pan/tilt
+        In FovNav the head follows the best-view tracker (:mod:`fovgym.control.tracking`: the pan/tilt
         that maximises the smallest pixel margin, the paper's premise) within the joint
         speed limits, so the agent only drives the base. The layout is one scenario
         (``scenario=``, default ``paper_sim``); ``scenario="random"`` draws a random layout
@@ -79,12 +79,12 @@ class FovNavEnv(gym.Env):
         *In view* is the id's visibility model (config ``visibility.model``). In the v0 ids
         (``fov``, the paper's model) a feature point is in view when it projects inside the
         image, even through a wall or from behind its plate. In the v1 ids (``camera``,
-        :mod:`fovgym.detection`) it must also be detectable: in front of its plate within
+        :mod:`fovgym.geometry.detection`) it must also be detectable: in front of its plate within
         the scenario's ``detection.max_view_angle``, not hidden by an obstacle box or another
         marker plate and, when ``detection.min_marker_px`` is set, at least that large in the
         image. The margins, ``visible_fraction``, ``info["visible"]``, the cost, the reward,
         the termination and the RNA channel (RNA united with the region where some point
-        is undetectable, :mod:`fovgym.rna.hidden`) all follow the model.
+        is undetectable, :mod:`fovgym.geometry.rna.hidden`) all follow the model.
 
     Action Space:
         ``Box(-1.0, 1.0, (2,), float32)``: ``(v, omega)``, scaled to the base's speed limits,
@@ -189,7 +189,7 @@ class FovNavEnv(gym.Env):
 
     Version History:
         - v1: the camera model (``visibility.model: camera``). A feature point is in view
-          only when it is also detectable (:mod:`fovgym.detection`): in front of its plate
+          only when it is also detectable (:mod:`fovgym.geometry.detection`): in front of its plate
           within ``detection.max_view_angle`` (a scenario key, 75 degrees by default), not
           hidden by an obstacle box or another marker plate, and optionally at least
           ``detection.min_marker_px`` large. ``info["visible"]`` reports each point; the RNA

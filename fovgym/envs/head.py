@@ -13,12 +13,12 @@ from typing import TYPE_CHECKING, Sequence
 
 import numpy as np
 
-from fovgym.angles import wrap_angle
-from fovgym.motion import MotionParams
-from fovgym.scenario import Scenario
+from fovgym.core.angles import wrap_angle
+from fovgym.sim.motion import MotionParams
+from fovgym.geometry.scenario import Scenario
 from fovgym.sim.config import WorldConfig
-from fovgym.tracking import BestViewField, PanTiltTracker
-from fovgym.visibility import best_view
+from fovgym.control.tracking import BestViewField, PanTiltTracker
+from fovgym.geometry.visibility import best_view
 
 if TYPE_CHECKING:                                   # a type only: no PyBullet import here
     from fovgym.sim.world import RobotState

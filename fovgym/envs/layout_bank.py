@@ -20,12 +20,12 @@ import numpy as np
 
 from fovgym.envs.contact import obstacle_rectangles
 from fovgym.envs.raster import HEADING_BINS, offset_table
-from fovgym.rna import RNARegion
-from fovgym.rna.hidden import DetectabilityGrid
-from fovgym.rna.region import FAR
-from fovgym.scenario import Scenario
+from fovgym.geometry.rna import RNARegion
+from fovgym.geometry.rna.hidden import DetectabilityGrid
+from fovgym.geometry.rna.region import FAR
+from fovgym.geometry.scenario import Scenario
 from fovgym.sim.config import WorldConfig
-from fovgym.tracking import BestViewField
+from fovgym.control.tracking import BestViewField
 
 
 class LayoutBank:
@@ -33,7 +33,7 @@ class LayoutBank:
 
     Args:
         capacity: number of slots.
-        offsets: (cells, cells, 2) robot-frame raster cell centres, m (:func:`fovgym.rna.raster_offsets`).
+        offsets: (cells, cells, 2) robot-frame raster cell centres, m (:func:`fovgym.geometry.rna.raster_offsets`).
         world: the world settings (robot size, for the contact rectangles).
         points: room for this many feature points per layout (the most a layout can have);
             a layout with more widens every slot.
@@ -173,7 +173,7 @@ class LayoutBank:
     # ------------------------------------------------------------------ batched look-ups
     def best_view(self, slots: np.ndarray, x: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Interpolated best (world pan, tilt), rad, above ground points (x, y) m of each
-        sub-env's layout: the batched :meth:`fovgym.tracking.BestViewField.target`."""
+        sub-env's layout: the batched :meth:`fovgym.control.tracking.BestViewField.target`."""
         fy, fx = self.field_tilt.shape[1:]
         gx = np.clip((x - self.field_origin[0]) / self.field_resolution, 0.0, fx - 1.0)
         gy = np.clip((y - self.field_origin[1]) / self.field_resolution, 0.0, fy - 1.0)
@@ -190,7 +190,7 @@ class LayoutBank:
 
     def detectable(self, slots: np.ndarray, x: np.ndarray, y: np.ndarray) -> np.ndarray:
         """(N, points) bool: which of each sub-env's feature points are detectable from above
-        (x, y), m (the batched :meth:`fovgym.rna.hidden.DetectabilityGrid.lookup`; padding
+        (x, y), m (the batched :meth:`fovgym.geometry.rna.hidden.DetectabilityGrid.lookup`; padding
         points read False)."""
         ny, nx = self.detect_bits.shape[1:3]
         i = np.clip(np.floor((x - self.detect_origin[0]) / self.detect_resolution).astype(np.int64), 0, nx - 1)

@@ -13,14 +13,14 @@ from typing import Callable, Mapping
 
 import numpy as np
 
-from fovgym.angles import wrap_angle
-from fovgym.detection import VisibilityModel
+from fovgym.core.angles import wrap_angle
+from fovgym.geometry.detection import VisibilityModel
 from fovgym.envs.config import FovNavConfig, RegionMethod, ResetConfig
 from fovgym.layouts import random_scenario
-from fovgym.progress import task
-from fovgym.rna import RNARegion, analytic_rna, conservative_rna, exact_rna
-from fovgym.rna.hidden import detectability_grid
-from fovgym.scenario import CameraSpec, Scenario, load_scenario, warn_if_infeasible
+from fovgym.core.progress import task
+from fovgym.geometry.rna import RNARegion, analytic_rna, conservative_rna, exact_rna
+from fovgym.geometry.rna.hidden import detectability_grid
+from fovgym.geometry.scenario import CameraSpec, Scenario, load_scenario, warn_if_infeasible
 
 RANDOM = "random"
 """The ``scenario`` argument that asks for random layouts."""
@@ -31,7 +31,7 @@ START_TRIES = 20
 def load_fixed_scenario(scenario: "str | Mapping | Scenario", model: VisibilityModel) -> Scenario:
     """An env's one scenario, loaded with :func:`fovgym.load_scenario`; under the camera
     model its start and goal are also checked for undetectable points (a warning, see
-    :func:`fovgym.scenario.warn_if_infeasible`)."""
+    :func:`fovgym.geometry.scenario.warn_if_infeasible`)."""
     if model is VisibilityModel.FOV:
         return load_scenario(scenario)
     loaded = load_scenario(scenario, warn_infeasible=False)
@@ -198,7 +198,7 @@ def prepare_pool(config: FovNavConfig, workers: int = 1, progress: bool = True) 
     Args:
         config: an env config with a ``layout`` section and a ``pool_size``.
         workers: processes (``spawn``) computing layouts in parallel; 1 computes them here.
-        progress: show a progress line (:mod:`fovgym.progress`; ``FOVGYM_PROGRESS=0`` also silences it).
+        progress: show a progress line (:mod:`fovgym.core.progress`; ``FOVGYM_PROGRESS=0`` also silences it).
 
     Returns:
         The number of layouts in the pool (0 when the config has no pool).

@@ -1,6 +1,6 @@
 """Fast egocentric RNA raster: precomputed flat grid offsets per quantised heading.
 
-:meth:`fovgym.rna.RNARegion.raster` rotates every raster cell centre into the world and
+:meth:`fovgym.geometry.rna.RNARegion.raster` rotates every raster cell centre into the world and
 looks up the region's fine grid (about 80 us for 32 x 32 cells). The env calls it every
 step, so :class:`EgoRaster` precomputes, once per region and raster layout, the flat
 index offsets into a zero-padded copy of the occupancy grid for ``HEADING_BINS`` headings.
@@ -9,7 +9,7 @@ A look-up is then one integer add and one gather (a few us).
 Approximation (documented, tested against ``RNARegion.raster``):
 
 - the robot position is rounded to the nearest grid node (the grid step is
-  ``fovgym.rna.region.GRID_RESOLUTION`` = 2.5 cm, so the error is at most 1.25 cm per
+  ``fovgym.geometry.rna.region.GRID_RESOLUTION`` = 2.5 cm, so the error is at most 1.25 cm per
   axis), and
 - the heading is rounded to the nearest of ``HEADING_BINS`` = 360 bins (at most 0.5 deg,
   i.e. at most 2 cm at the corner of the default 3.2 m x 3.2 m raster).
@@ -25,8 +25,8 @@ import math
 
 import numpy as np
 
-from fovgym.rna import RNARegion
-from fovgym.rna.region import FAR
+from fovgym.geometry.rna import RNARegion
+from fovgym.geometry.rna.region import FAR
 
 HEADING_BINS = 360
 """Quantised headings of the precomputed offsets (1 deg apart)."""
@@ -38,7 +38,7 @@ class EgoRaster:
     Args:
         region: the RNA region (its fine distance grid is used).
         offsets: (cells, cells, 2) robot-frame cell centres (forward, left), m, from
-            :func:`fovgym.rna.raster_offsets`.
+            :func:`fovgym.geometry.rna.raster_offsets`.
     """
 
     def __init__(self, region: RNARegion, offsets: np.ndarray) -> None:

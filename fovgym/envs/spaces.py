@@ -13,8 +13,8 @@ import numpy as np
 from gymnasium import spaces
 
 from fovgym.envs.config import FovNavConfig, RewardConfig
-from fovgym.rna.region import FAR
-from fovgym.scenario import CameraSpec
+from fovgym.geometry.rna.region import FAR
+from fovgym.geometry.scenario import CameraSpec
 
 STATE_FIELDS = ("goal_forward", "goal_left", "distance", "heading_error", "v", "omega",
                 "pan", "tilt", "margin_left", "margin_right", "margin_top", "margin_bottom",

@@ -15,8 +15,8 @@ from typing import Iterable
 
 import numpy as np
 
-from fovgym.rna import RNARegion
-from fovgym.scenario import Scenario
+from fovgym.geometry.rna import RNARegion
+from fovgym.geometry.scenario import Scenario
 from fovgym.sim.world import RobotState
 
 FLOOR = (246, 244, 238)

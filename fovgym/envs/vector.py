@@ -4,7 +4,7 @@
 config=...)`` builds :class:`FovNavVectorEnv` for ``fovgym/FovNav-v0`` (and its subclasses
 for the other ids). It has the single env's spaces, observation keys, reward terms,
 cost, termination, truncation (the registered time limit), info keys (as arrays) and
-config; only the robot's motion comes from the batched model :mod:`fovgym.motion`
+config; only the robot's motion comes from the batched model :mod:`fovgym.sim.motion`
 (identified against the PyBullet robot, see ``docs/motion_model.md``) and contacts from
 :mod:`fovgym.envs.contact`, instead of the physics engine. There is no camera image and no
 rendering: ask the PyBullet env for those.
@@ -36,10 +36,10 @@ from gymnasium.utils import seeding
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
-from fovgym import progress
-from fovgym.angles import wrap_angle
-from fovgym.camera import in_image, margins as camera_margins, project
-from fovgym.detection import VisibilityModel
+from fovgym.core import progress
+from fovgym.core.angles import wrap_angle
+from fovgym.geometry.camera import in_image, margins as camera_margins, project
+from fovgym.geometry.detection import VisibilityModel
 from fovgym.envs import (FOVNAV_ID, FOVNAV_PANTILT_ID, FOVNAV_PANTILT_V1_ID, FOVNAV_RANDOM_ID, FOVNAV_RANDOM_V1_ID,
                          FOVNAV_V1_ID, MAX_EPISODE_STEPS)
 from fovgym.envs.config import EnvVariant, FovNavConfig, parse_config
@@ -48,12 +48,12 @@ from fovgym.envs.head import AgentHead, HeadControl, TrackerHead, head_control_f
 from fovgym.envs.layout_bank import LayoutBank
 from fovgym.envs.layout_source import RANDOM, FixedLayout, LayoutSource, RandomLayouts, draw_start, load_fixed_scenario
 from fovgym.envs.spaces import REWARD_TERMS, observation_space, reward_terms
-from fovgym.errors import ScenarioError
-from fovgym.motion import MotionParams, advance_bases, step_head
-from fovgym.rna import raster_offsets
-from fovgym.rna.hidden import detectability_grid
-from fovgym.rna.region import FAR
-from fovgym.scenario import Scenario
+from fovgym.core.errors import ScenarioError
+from fovgym.sim.motion import MotionParams, advance_bases, step_head
+from fovgym.geometry.rna import raster_offsets
+from fovgym.geometry.rna.hidden import detectability_grid
+from fovgym.geometry.rna.region import FAR
+from fovgym.geometry.scenario import Scenario
 
 _ALL_TRUE: dict[int, np.ndarray] = {}
 
@@ -315,7 +315,7 @@ class FovNavVectorEnv(VectorEnv):
     def _move_base(self, a: np.ndarray, v_cmd: np.ndarray, omega_cmd: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Advance the bases one control step (the motion model) and return the head's
         (pan joint rate, tilt joint rate), rad/s: the agent's scaled actions, or the batched
-        tracker, as :meth:`fovgym.tracking.PanTiltTracker.step_rates` with the motion model:
+        tracker, as :meth:`fovgym.control.tracking.PanTiltTracker.step_rates` with the motion model:
         aimed at the best view from the optical centre at the step's end, the base's turn over
         the step cancelled exactly; for a residual head the agent's scaled actions added to the
         tracker's rates and clipped (:class:`fovgym.envs.head.ResidualHead`)."""

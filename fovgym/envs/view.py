@@ -1,9 +1,9 @@
 """Single-pose projection of a fixed point set (the env's hot path).
 
-:func:`fovgym.camera.project` and :func:`fovgym.camera.margins` are general (batched over
+:func:`fovgym.geometry.camera.project` and :func:`fovgym.geometry.camera.margins` are general (batched over
 poses, shape checks) and cost ~40 us per call; the env projects the same N feature points
 from one pose per step. :class:`ViewProbe` gives the same numbers (same formulas and
-frames as :mod:`fovgym.camera`: world z up, camera X right, Y down, Z forward; pan psi =
+frames as :mod:`fovgym.geometry.camera`: world z up, camera X right, Y down, Z forward; pan psi =
 world yaw of the optical axis, tilt tau its elevation) in a few microseconds. Poses with a
 point behind the camera fall back to ``camera.project`` so the ``BEHIND_PX`` sentinel
 behaves exactly as there.
@@ -18,10 +18,10 @@ import math
 
 import numpy as np
 
-from fovgym.camera import BEHIND_PX, in_image, margins, project
-from fovgym.scenario import CameraSpec
+from fovgym.geometry.camera import BEHIND_PX, in_image, margins, project
+from fovgym.geometry.scenario import CameraSpec
 
-_MIN_DEPTH = 1e-9   # as fovgym.camera
+_MIN_DEPTH = 1e-9   # as fovgym.geometry.camera
 
 
 class ViewProbe:
@@ -31,7 +31,7 @@ class ViewProbe:
     (N,) bool mask of detectable points (the camera model); returns ``(margins (4,)
     float64 px as left, right, top, bottom, visible (N,) bool)``: the margins over the
     ``seen`` points (all points without a mask; ``BEHIND_PX`` in all four when none is
-    seen, see :func:`fovgym.camera.margins`), and per point whether it is seen and inside
+    seen, see :func:`fovgym.geometry.camera.margins`), and per point whether it is seen and inside
     the image. Both arrays are fresh. The projection is a plain Python loop over the points
     (about 6 us for 10 points, three times faster than numpy calls at this size).
     """
@@ -48,7 +48,7 @@ class ViewProbe:
         fx, fy, cx, cy, width, height = self._k
         cp, sp, ct, st = math.cos(pan), math.sin(pan), math.cos(tilt), math.sin(tilt)
         ox, oy, oz = centre.tolist() if isinstance(centre, np.ndarray) else centre
-        # camera axes in the world (fovgym.camera.camera_axes): right (sp, -cp, 0),
+        # camera axes in the world (fovgym.geometry.camera.camera_axes): right (sp, -cp, 0),
         # down (st cp, st sp, -ct), forward (ct cp, ct sp, st)
         f0, f1, f2 = ct * cp, ct * sp, st
         d0, d1, d2 = st * cp, st * sp, -ct

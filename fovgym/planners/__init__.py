@@ -1,6 +1,6 @@
 """Planners: shortest paths around RNA, a unicycle path follower and the pan-tilt tracker.
 
-The geometric core (no Gymnasium): :func:`plan_path` / :func:`plan` (visibility graph, :mod:`fovgym.paths`),
+The geometric core (no Gymnasium): :func:`plan_path` / :func:`plan` (visibility graph, :mod:`fovgym.control.paths`),
 :class:`PurePursuit` (follower) and :class:`PanTiltTracker` (head). The env adapters
 :class:`RNAPlanner` and :class:`StraightLinePlanner` (:mod:`fovgym.planners.env_planners`)
 build on these and turn them into env policies: ``planner.act(obs) -> action``.
@@ -8,9 +8,9 @@ build on these and turn them into env policies: ``planner.act(obs) -> action``.
 
 from fovgym.planners.env_planners import (PLANNERS, EnvPlanner, RNAPlanner, RNAPlannerSettings, StraightLinePlanner,
                                     make_planner, marker_footprint, with_behind_markers, with_marker_obstacles)
-from fovgym.planners.follower import PurePursuit, PursuitSettings
-from fovgym.paths import FreeSpace, NoPathError, PathPlan, PathSettings, path_length, plan, plan_path
-from fovgym.tracking import PanTiltTracker
+from fovgym.control.follower import PurePursuit, PursuitSettings
+from fovgym.control.paths import FreeSpace, NoPathError, PathPlan, PathSettings, path_length, plan, plan_path
+from fovgym.control.tracking import PanTiltTracker
 
 __all__ = ["EnvPlanner", "FreeSpace", "NoPathError", "PLANNERS", "PanTiltTracker", "PathPlan", "PathSettings",
            "PurePursuit", "PursuitSettings", "RNAPlanner", "RNAPlannerSettings", "StraightLinePlanner",

@@ -9,7 +9,7 @@ Actions are the env's normalised ones: ``(v / max_linear_speed, omega / max_yaw_
 in [-1, 1], the limits taken from the env's world config. When the env's action space
 has shape (4,) (``FovNavPanTilt-v0``: the head is commanded by the agent) the planners
 append ``(pan joint rate / max_pan_speed, tilt rate / max_tilt_speed)`` from a
-:class:`~fovgym.tracking.PanTiltTracker` aimed at the best view.
+:class:`~fovgym.control.tracking.PanTiltTracker` aimed at the best view.
 
 Episode detection. The planners plan on every new episode without a call from the user:
 before each action they compare the world's clock (``RobotState.time``, s since the last
@@ -30,18 +30,18 @@ from typing import Any, Callable, Mapping
 import numpy as np
 import shapely
 
-from fovgym.motion import MotionParams
-from fovgym.planners.follower import PurePursuit, PursuitSettings
-from fovgym.paths import FreeSpace, NoPathError, PathPlan, PathSettings
-from fovgym.rna.region import RNARegion
-from fovgym.scenario import Marker, Obstacle, Scenario
-from fovgym.sim.markers import plate_footprint as marker_footprint
+from fovgym.sim.motion import MotionParams
+from fovgym.control.follower import PurePursuit, PursuitSettings
+from fovgym.control.paths import FreeSpace, NoPathError, PathPlan, PathSettings
+from fovgym.geometry.rna.region import RNARegion
+from fovgym.geometry.scenario import Marker, Obstacle, Scenario
+from fovgym.geometry.scenario import plate_footprint as marker_footprint
 from fovgym.sim.world import RobotState
-from fovgym.tracking import PanTiltTracker
-from fovgym.errors import ConfigError
-from fovgym.schema import Section, read_dataclass
-from fovgym.detection import VisibilityModel, detectable, parse_model
-from fovgym.visibility import best_view
+from fovgym.control.tracking import PanTiltTracker
+from fovgym.core.errors import ConfigError
+from fovgym.core.schema import Section, read_dataclass
+from fovgym.geometry.detection import VisibilityModel, detectable, parse_model
+from fovgym.geometry.visibility import best_view
 
 HEAD_ACTION_DIM = 4
 """Action size of envs whose head is commanded by the agent: (v, omega, pan rate, tilt rate)."""
@@ -93,8 +93,8 @@ class RNAPlannerSettings:
     def with_overrides(self, values: Mapping[str, Any] | None,
                        source: str = "RNAPlannerSettings") -> "RNAPlannerSettings":
         """A copy with the keys of ``values`` (a plain dict, e.g. from YAML) read by the one
-        config reader (:func:`fovgym.schema.read_dataclass`); an unknown key is a
-        :class:`~fovgym.errors.ConfigError` naming the allowed ones."""
+        config reader (:func:`fovgym.core.schema.read_dataclass`); an unknown key is a
+        :class:`~fovgym.core.errors.ConfigError` naming the allowed ones."""
         return read_dataclass(Section(dict(values or {}), source, error=ConfigError), self)
 
 
@@ -201,7 +201,7 @@ class RNAPlanner(EnvPlanner):
     goal on the env's own region (``env.region``: exact or analytic, whatever the env's
     ``rna.method`` says), inside the workspace and around the obstacles, then follows the
     path within the robot's speed limits. A start or goal in the inflation zone is joined
-    to the free space by its shortest way out (see :mod:`fovgym.paths`).
+    to the free space by its shortest way out (see :mod:`fovgym.control.paths`).
 
     Args:
         env: the FovNav env (wrapped or not).

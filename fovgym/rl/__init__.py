@@ -1,6 +1,6 @@
 """fovgym's reinforcement-learning library. ``fovgym train``/``eval``/``pick``/``ship``/
 ``study``/``report`` and the scripts in ``agents/`` are thin command lines over it
-(:mod:`fovgym.rl.commands`). Needs the ``train`` extra (``pip install fovgym[train]``).
+(:mod:`fovgym.cli.commands`). Needs the ``train`` extra (``pip install fovgym[train]``).
 
 The SB3 path is flat: recipes (:mod:`~fovgym.rl.recipe`), the model a recipe makes
 (:mod:`~fovgym.rl.sb3_model`), training (:mod:`~fovgym.rl.train`, its envs and

@@ -1,5 +1,5 @@
 """Checkpoints of an SB3 training run: model zip, VecNormalize stats and the manifest
-(:mod:`fovgym.rl.runs`), each written atomically (:func:`fovgym.atomic_files.atomic_write`);
+(:mod:`fovgym.rl.runs`), each written atomically (:func:`fovgym.core.atomic_files.atomic_write`);
 the manifest (file names, sizes, SHA-256) comes last, so a half-written checkpoint (no
 manifest, or files that do not match it) is never loaded. Also the EvalCallback log, which
 SB3 writes in place.
@@ -19,7 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
-from fovgym.atomic_files import write_bytes_atomic
+from fovgym.core.atomic_files import write_bytes_atomic
 from fovgym.rl.runs import (checkpoint_folder, checkpoint_stem, manifest_path, read_manifest, read_manifests,
                             write_manifest)
 

@@ -9,7 +9,7 @@ from typing import TYPE_CHECKING, Any, Sequence
 import gymnasium as gym
 import numpy as np
 
-from fovgym.camera import BEHIND_PX
+from fovgym.geometry.camera import BEHIND_PX
 from fovgym.planners import NoPathError, RNAPlanner
 
 if TYPE_CHECKING:
@@ -17,7 +17,7 @@ if TYPE_CHECKING:
 
 BEHIND_CAMERA_PX = BEHIND_PX / 2
 """A step whose smallest margin is at or below this (px) had a point behind the camera
-(margins about -1e6 px, :data:`fovgym.camera.BEHIND_PX`): counted in
+(margins about -1e6 px, :data:`fovgym.geometry.camera.BEHIND_PX`): counted in
 ``Episode.behind_camera_steps``, never reported as a pixel margin."""
 
 

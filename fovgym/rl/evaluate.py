@@ -42,16 +42,16 @@ from typing import Any, Mapping, Sequence
 import gymnasium as gym
 
 import fovgym  # noqa: F401  (registers the envs)
-from fovgym import progress
+from fovgym.core import progress
 from fovgym.envs import FOVNAV_ID, FOVNAV_RANDOM_ID, FOVNAV_RANDOM_V1_ID, FOVNAV_V1_ID, env_version
-from fovgym.errors import ConfigError
+from fovgym.core.errors import ConfigError
 from fovgym.planners import RNAPlanner
 from fovgym.rl.episode import Episode, reference_lengths, run_episode
 from fovgym.rl.policy import shipped_policies
 from fovgym.rl.policy_specs import PolicySpec, parse_policy
 from fovgym.rl.result_figures import layouts_trajectory_figure, margins_figure, trajectory_figure
 from fovgym.rl.summary import summarise, write_outputs
-from fovgym.video import write_gif
+from fovgym.figures.video import write_gif
 
 DEFAULT_ENV = FOVNAV_ID
 RANDOM_SCENARIO = "random"

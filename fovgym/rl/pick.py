@@ -15,7 +15,7 @@ from typing import Any, Mapping, Sequence
 
 import yaml
 
-from fovgym.atomic_files import write_json_atomic
+from fovgym.core.atomic_files import write_json_atomic
 from fovgym.envs import FOVNAV_ID, FOVNAV_RANDOM_ID
 from fovgym.rl.checkpoints import complete_checkpoints
 from fovgym.rl.evaluate import RANDOM_SCENARIO, evaluate

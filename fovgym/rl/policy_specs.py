@@ -25,7 +25,7 @@ from typing import Any, Callable, Mapping
 import gymnasium as gym
 import numpy as np
 
-from fovgym.errors import ConfigError
+from fovgym.core.errors import ConfigError
 from fovgym.planners import PLANNERS, RNAPlanner
 from fovgym.envs import env_version
 from fovgym.rl.policy import (SHIPPED, Policy, PPOPolicy, TrainedPolicy, find_policy_files, shipped_display_name,

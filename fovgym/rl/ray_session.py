@@ -13,7 +13,7 @@ from contextlib import contextmanager
 from dataclasses import dataclass
 from typing import Any, Iterator
 
-from fovgym.errors import ConfigError
+from fovgym.core.errors import ConfigError
 
 
 def require_ray(what: str) -> Any:

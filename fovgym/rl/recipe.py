@@ -4,8 +4,8 @@
 A recipe is a YAML file of :class:`TrainConfig` keys. Shipped recipes live in the
 repository's ``configs/`` (installed as ``fovgym.configs``) and are named like scenarios:
 ``load_recipe("ppo")`` reads the shipped ``ppo.yaml``; a path works too. Every key is
-checked by :func:`fovgym.schema.read_dataclass`: an unknown key is a
-:class:`fovgym.errors.ConfigError` naming its path (and the key it probably meant).
+checked by :func:`fovgym.core.schema.read_dataclass`: an unknown key is a
+:class:`fovgym.core.errors.ConfigError` naming its path (and the key it probably meant).
 """
 
 from __future__ import annotations
@@ -18,10 +18,10 @@ from typing import Any, Mapping, Sequence
 
 import yaml
 
-from fovgym.errors import ConfigError
-from fovgym.resources import DataKind, resolve_yaml
+from fovgym.core.errors import ConfigError
+from fovgym.core.resources import DataKind, resolve_yaml
 from fovgym.rl.multipliers import MultiplierKind
-from fovgym.schema import Section, option, plain, read_dataclass
+from fovgym.core.schema import Section, option, plain, read_dataclass
 from fovgym.shield import ShieldSettings
 
 SOURCE = "PPO config"

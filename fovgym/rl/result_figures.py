@@ -1,5 +1,5 @@
 """Figures of an evaluation: trajectories over the RNA map and pixel margins over time.
-Each policy keeps its colour in every figure (:func:`fovgym.region_maps.policy_colour`)."""
+Each policy keeps its colour in every figure (:func:`fovgym.figures.region_maps.policy_colour`)."""
 
 from __future__ import annotations
 
@@ -36,8 +36,8 @@ def trajectory_figure(scenario, episodes: Sequence[Episode], path: Path, resolut
                       names: Mapping[str, str] | None = None) -> Path:
     """Every policy's trajectories (all seeds, one style per policy) over the RNA map;
     ``names`` {label: display name} for the legend."""
-    from fovgym.region_maps import rna_map
-    from fovgym.rna import analytic_rna, exact_rna
+    from fovgym.figures.region_maps import rna_map
+    from fovgym.geometry.rna import analytic_rna, exact_rna
     paths: dict[str, list[np.ndarray]] = {}
     for e in episodes:
         if len(e.trajectory):
@@ -60,7 +60,7 @@ def layouts_trajectory_figure(env: gym.Env, episodes: Sequence[Episode], seeds: 
     where policies differ), then the other seeds in order if there are too few; the title
     and each panel say which kind each panel is."""
     from fovgym.layouts import crosses
-    from fovgym.region_maps import layouts_figure
+    from fovgym.figures.region_maps import layouts_figure
     crossing, clear = [], []
     for seed in seeds:
         env.reset(seed=seed)                      # the seed's layout (start, goal, markers)
@@ -89,7 +89,7 @@ def margins_figure(episodes: Sequence[Episode], path: Path, width: int, height: 
     policy on shared axes (like the paper's Fig. 8(c, d)); ``names`` {label: display name}."""
     import matplotlib.pyplot as plt
 
-    from fovgym.region_maps import save_figure
+    from fovgym.figures.region_maps import save_figure
 
     firsts: dict[str, Episode] = {}
     for e in episodes:
@@ -136,7 +136,7 @@ def training_time_figure(runs: dict[str, Path], path: Path, title: str = "") -> 
 
     import matplotlib.pyplot as plt
 
-    from fovgym.region_maps import save_figure
+    from fovgym.figures.region_maps import save_figure
     from fovgym.rl.runs import CONFIG_FILE, manifest_path
 
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.8), dpi=110)

@@ -22,7 +22,7 @@ from typing import TYPE_CHECKING, Any, Callable, TypeVar
 
 import yaml
 
-from fovgym.atomic_files import write_json_atomic, write_text_atomic
+from fovgym.core.atomic_files import write_json_atomic, write_text_atomic
 
 if TYPE_CHECKING:
     from fovgym.rl.recipe import TrainConfig

@@ -14,7 +14,7 @@ from typing import Any
 from stable_baselines3 import PPO
 from stable_baselines3.common.running_mean_std import RunningMeanStd
 
-from fovgym.errors import ConfigError
+from fovgym.core.errors import ConfigError
 from fovgym.rl.extractors import RasterCNN
 from fovgym.rl.lagrangian import CostMultiInputPolicy, PPOLagrangian
 from fovgym.rl.multipliers import MULTIPLIERS, Multiplier, MultiplierKind

@@ -3,7 +3,7 @@ configs). Imports nothing heavy, so reading a study's config loads neither PyBul
 
 from __future__ import annotations
 
-from fovgym.errors import ConfigError
+from fovgym.core.errors import ConfigError
 
 
 def parse_seeds(text: str) -> list[int]:

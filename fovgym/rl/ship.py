@@ -21,7 +21,7 @@ from typing import Any
 import yaml
 from stable_baselines3 import PPO
 
-from fovgym.atomic_files import write_bytes_atomic, write_text_atomic
+from fovgym.core.atomic_files import write_bytes_atomic, write_text_atomic
 from fovgym.rl.checkpoints import (BEST_MODEL, BEST_STATS, MODEL_FILE, STATS_FILE, STATS_SUFFIX, checkpoint_at,
                                    latest_checkpoint, model_bytes)
 from fovgym.rl.policy import SHIPPED

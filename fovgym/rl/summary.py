@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING, Any, Mapping, Sequence
 
 import numpy as np
 
-from fovgym.atomic_files import write_json_atomic, write_text_atomic
+from fovgym.core.atomic_files import write_json_atomic, write_text_atomic
 
 if TYPE_CHECKING:
     from fovgym.rl.episode import Episode

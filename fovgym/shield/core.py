@@ -9,8 +9,8 @@ from typing import Mapping
 
 import numpy as np
 
-from fovgym.errors import ConfigError
-from fovgym.motion import MotionParams
+from fovgym.core.errors import ConfigError
+from fovgym.sim.motion import MotionParams
 from fovgym.shield.heads import HeadRule
 from fovgym.shield.rollout import RobotStates, ViewModel, rollout, steps_to_stop
 from fovgym.shield.settings import LEVEL_BEST_EFFORT, LEVEL_PASSED, LEVEL_REPLACED, ShieldSettings

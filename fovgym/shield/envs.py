@@ -13,9 +13,9 @@ from fovgym.envs.contact import RobotFootprint
 from fovgym.envs.head import AgentHead, ResidualHead, TrackerHead, layout_field
 from fovgym.envs.layout_bank import LayoutBank
 from fovgym.envs.vector import FovNavVectorEnv
-from fovgym.detection import VisibilityModel
-from fovgym.motion import MotionParams
-from fovgym.rna.hidden import detectability_grid
+from fovgym.geometry.detection import VisibilityModel
+from fovgym.sim.motion import MotionParams
+from fovgym.geometry.rna.hidden import detectability_grid
 from fovgym.shield.heads import AgentHeadRule, HeadRule, ResidualHeadRule
 from fovgym.shield.rollout import RobotStates, ViewModel
 from fovgym.shield.settings import ShieldSettings

@@ -4,9 +4,9 @@
 A rollout starts from K robot states, applies one action, then ``backup_steps`` steps of the
 *backup*: base commands (0, 0) (brake to a stop) while the best-view tracker drives the head
 within its joint speed limits. Every step reproduces the native batched env's step
-(:class:`fovgym.envs.vector.FovNavVectorEnv`): :func:`fovgym.motion.step_base`, the tracker
+(:class:`fovgym.envs.vector.FovNavVectorEnv`): :func:`fovgym.sim.motion.step_base`, the tracker
 aimed at the best view from the step's end pose (the layout's best-view field) with the
-base's turn cancelled, :func:`fovgym.motion.step_head`, then the view measured as the env
+base's turn cancelled, :func:`fovgym.sim.motion.step_head`, then the view measured as the env
 measures it (every point projected, detectable under the camera model), the robot's
 footprint is tested against the layout's obstacles as the env tests it
 (:func:`fovgym.envs.contact.touching`, every obstacle grown by ``clearance``) and its
@@ -30,10 +30,10 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from fovgym.angles import wrap_angle
-from fovgym.camera import margins, project
+from fovgym.core.angles import wrap_angle
+from fovgym.geometry.camera import margins, project
 from fovgym.envs.contact import RobotFootprint, touching
-from fovgym.motion import MotionParams, step_base, step_head
+from fovgym.sim.motion import MotionParams, step_base, step_head
 
 if TYPE_CHECKING:
     from fovgym.envs.layout_bank import LayoutBank

@@ -5,8 +5,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any, Mapping
 
-from fovgym.errors import ConfigError
-from fovgym.schema import Section, option, read_dataclass
+from fovgym.core.errors import ConfigError
+from fovgym.core.schema import Section, option, read_dataclass
 
 LEVEL_PASSED, LEVEL_REPLACED, LEVEL_BEST_EFFORT = 0, 1, 2
 """How an action was chosen: the policy's passed; replaced by the closest candidate whose
@@ -37,7 +37,7 @@ class ShieldSettings:
 
     @classmethod
     def read(cls, values: "Mapping[str, Any] | ShieldSettings | None", source: str = "shield") -> "ShieldSettings":
-        """Settings from a mapping (every key checked, :func:`fovgym.schema.read_dataclass`)."""
+        """Settings from a mapping (every key checked, :func:`fovgym.core.schema.read_dataclass`)."""
         if isinstance(values, ShieldSettings):
             return values
         if values is not None and not isinstance(values, Mapping):

@@ -1,7 +1,7 @@
 """PyBullet world of fovgym: robot URDF, markers, obstacles, camera images (no Gymnasium here).
 
 ``World``, ``RobotState`` and ``Connection`` load on first use, so that the pure parts
-(``fovgym.sim.config``, ``fovgym.sim.robot``'s constants, used by :mod:`fovgym.motion`)
+(``fovgym.sim.config``, ``fovgym.sim.robot``'s constants, used by :mod:`fovgym.sim.motion`)
 import without PyBullet.
 """
 

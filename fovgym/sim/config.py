@@ -23,7 +23,7 @@ class WorldConfig:
             motor reaches its target speed or applies this torque (PyBullet used to get
             substeps times it, see World). With the 7.1 kg robot and its wheels' 0.006 kg m^2
             spin inertia the base accelerates at up to 3.6 m/s^2 and yaws at up to
-            20 rad/s^2 (measured, and :mod:`fovgym.motion`'s model), below the wheels'
+            20 rad/s^2 (measured, and :mod:`fovgym.sim.motion`'s model), below the wheels'
             friction limit.
         head_torque: maximum torque of the pan and tilt motors, N m.
         gravity: gravitational acceleration, m/s^2 (acts along -z).
@@ -31,14 +31,14 @@ class WorldConfig:
             default is 50). At the env's 60 Hz, 10 left the contacts unconverged: under hard
             command changes the wheels briefly lost traction and the base drifted up to 14 cm
             and 0.2 rad from the torque-limited response over 200 random steps; at 20 it stays
-            within ~2 cm and 0.02 rad of :mod:`fovgym.motion` (docs/motion_model.md), for ~6 %
+            within ~2 cm and 0.02 rad of :mod:`fovgym.sim.motion` (docs/motion_model.md), for ~6 %
             more time per step (142 -> 151 us per 60 Hz control step here). Over a 1 s drive
             the pan/tilt joints held at rate 0 drift by < 2e-5 rad.
         solver_residual: the solver stops early once its residual is below this. Keep
             it small: 1e-4 lets the held pan/tilt joints drift by ~6 mrad per second (and
             1e-5 lets the base drift 32 cm from the model in 200 steps).
         cone_friction: PyBullet's friction cone (its default, True) or the pyramid
-            approximation (False). Neither is reliably closer to :mod:`fovgym.motion` or
+            approximation (False). Neither is reliably closer to :mod:`fovgym.sim.motion` or
             much cheaper at 60 Hz (scripts/physics_settings.py, docs/motion_model.md
             "Physics settings"); the envs keep the cone.
     """

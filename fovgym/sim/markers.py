@@ -17,7 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from fovgym.scenario import PLATE_QUIET_ZONE, PLATE_THICKNESS, Marker, Obstacle
+from fovgym.geometry.scenario import PLATE_QUIET_ZONE, PLATE_THICKNESS, Marker, Obstacle
 
 QUIET_ZONE = PLATE_QUIET_ZONE   # quiet-zone width per side, in units of the marker size
 DOT_RADIUS = 0.05        # feature-point disc radius, in units of the marker size
@@ -206,25 +206,6 @@ def quaternion_from_matrix(rot: np.ndarray) -> tuple[float, float, float, float]
         q = (v[0], v[1], v[2], (m[j, i] - m[i, j]) / s)
     norm = math.sqrt(sum(c * c for c in q))
     return tuple(float(c / norm) for c in q)  # type: ignore[return-value]
-
-
-def plate_footprint(marker: Marker, thickness: float = THICKNESS) -> Obstacle:
-    """The ground footprint of a marker plate as a box obstacle (world frame, m).
-
-    The plate is the square of side ``size`` spanned by the marker axes (u horizontal,
-    w = n x u) plus ``thickness`` behind the marker plane (along -n). Its orthographic
-    projection on the ground is a rectangle: ``size`` along u, and ``size * |w_xy|`` plus
-    the projected thickness across it.
-    """
-    u, w = marker.axes()
-    n = marker.normal / np.linalg.norm(marker.normal)
-    across = np.array([-u[1], u[0]])                        # ground direction across u
-    w_xy, n_xy = float(abs(w[:2] @ across)), float(n[:2] @ across)
-    depth = marker.size * w_xy + thickness * abs(n_xy)
-    centre = marker.center[:2] - 0.5 * thickness * n[:2]
-    return Obstacle(center=np.asarray(centre, dtype=np.float64),
-                    size=np.array([marker.size, max(depth, thickness)], dtype=np.float64),
-                    yaw=math.atan2(u[1], u[0]), height=float(marker.center[2] + 0.5 * marker.size))
 
 
 def png_bytes(rgb: np.ndarray) -> bytes:

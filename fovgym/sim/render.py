@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from dataclasses import replace
 
-from fovgym.scenario import CameraSpec
+from fovgym.geometry.scenario import CameraSpec
 
 NEAR = 0.01   # m
 FAR = 100.0   # m

@@ -12,8 +12,8 @@ from functools import lru_cache
 from pathlib import Path
 from string import Template
 
-from fovgym.scenario import CameraSpec
-from fovgym.cache import cached_file
+from fovgym.geometry.scenario import CameraSpec
+from fovgym.core.cache import cached_file
 from fovgym.sim.config import WorldConfig
 
 TEMPLATE = Path(__file__).resolve().parent / "assets" / "robot.urdf.in"
@@ -28,7 +28,7 @@ CASTER_X = -0.28        # m, rear caster
 FRONT_CASTER_X = 0.12   # m, front caster: a pitch stop under hard braking
 WHEEL_WIDTH = 0.04      # m
 HEAD_CLEARANCE = 0.10   # m, free space between the chassis top and the optical centre
-# inertials (fovgym.motion derives the base's effective mass and yaw inertia from these)
+# inertials (fovgym.sim.motion derives the base's effective mass and yaw inertia from these)
 BASE_MASS = 6.0                      # kg, chassis, casters and mast
 BASE_INERTIA = (0.09, 0.14, 0.19)    # kg m^2, principal (x, y, z) about the base's centre of mass
 WHEEL_MASS = 0.4                     # kg, each driven wheel

@@ -16,13 +16,13 @@ from typing import Mapping
 import numpy as np
 from fovgym.sim.bullet import p, quietly
 
-from fovgym.scenario import CameraSpec, Scenario, load_scenario
+from fovgym.geometry.scenario import CameraSpec, Scenario, load_scenario
 from fovgym.sim import markers as mk
-from fovgym.cache import cached_file
+from fovgym.core.cache import cached_file
 from fovgym.sim.config import WorldConfig
 from fovgym.sim.render import camera_at_resolution, projection_matrix, view_matrix
 from fovgym.sim.robot import JOINTS, robot_urdf
-from fovgym.angles import wrap_angle
+from fovgym.core.angles import wrap_angle
 
 GROUND_MARGIN = 4.0   # m, floor drawn beyond the workspace on every side
 
@@ -120,7 +120,7 @@ class World:
             p.configureDebugVisualizer(p.COV_ENABLE_GUI, 0, physicsClientId=cid)
         self.ground_id = self._build_ground()
         # the URDF's inertials as written (PyBullet's default recomputes the inertia tensors
-        # from the collision shapes): fovgym.motion derives its effective mass and yaw
+        # from the collision shapes): fovgym.sim.motion derives its effective mass and yaw
         # inertia from the same numbers (fovgym.sim.robot)
         self.robot_id = p.loadURDF(str(urdf), [0, 0, cfg.wheel_radius], flags=p.URDF_USE_INERTIA_FROM_FILE,
                                    physicsClientId=cid)
@@ -440,7 +440,7 @@ class World:
         return body, dist
 
     def camera_at(self, width: int, height: int | None = None) -> CameraSpec:
-        """The camera model of a :meth:`render_camera` image of that size (for ``fovgym.camera.project``)."""
+        """The camera model of a :meth:`render_camera` image of that size (for ``fovgym.geometry.camera.project``)."""
         return camera_at_resolution(self.scenario.camera, width, height)
 
     # ------------------------------------------------------------------ lifetime

@@ -16,7 +16,7 @@ import pytest
 from matplotlib.collections import QuadMesh
 from matplotlib.colors import to_rgb
 
-from fovgym import region_maps
+from fovgym.figures import region_maps
 from fovgym.cli import main
 from support import REPO
 

@@ -6,8 +6,8 @@ frame lies in the ``fovgym`` package, never deep inside numpy, shapely, PyYAML o
 
 The cases here come on top of the ~64 in tests/geometry/test_scenario.py (same base scenario).
 "A marker behind every reachable position" is decided in
-``fovgym.scenario._check_markers_face_workspace``: a marker whose front side no optical
-centre of the workspace can see loads with a :class:`~fovgym.scenario.ScenarioWarning`
+``fovgym.geometry.scenario._check_markers_face_workspace``: a marker whose front side no optical
+centre of the workspace can see loads with a :class:`~fovgym.geometry.scenario.ScenarioWarning`
 naming it (see :func:`test_marker_facing_away_warns`).
 """
 
@@ -26,13 +26,13 @@ import pytest
 import shapely
 
 import fovgym
-import fovgym.rna.exact as exact_module
+import fovgym.geometry.rna.exact as exact_module
 from fovgym import ScenarioError, load_scenario
-from fovgym.errors import ConfigError
+from fovgym.core.errors import ConfigError
 from fovgym.planners import NoPathError, PathSettings, plan, plan_path
-from fovgym.rna import analytic_rna, exact_rna
-from fovgym.scenario import CameraSpec, ScenarioWarning
-from fovgym.visibility import best_view
+from fovgym.geometry.rna import analytic_rna, exact_rna
+from fovgym.geometry.scenario import CameraSpec, ScenarioWarning
+from fovgym.geometry.visibility import best_view
 
 from support import BASE_YAML, base, setv
 
@@ -340,7 +340,7 @@ def test_exact_rna_suggested_resolution_is_accepted(workspace):
     """The resolution named in the message is accepted by the grid check (elongated
     workspaces too); only the check runs here, the grid is not built."""
     import re
-    import fovgym.rna.exact as exact_module
+    import fovgym.geometry.rna.exact as exact_module
     d = base()
     d["workspace"] = list(workspace)
     d["start"], d["goal"] = [0.0, 0.0, 0.0], [0.5, 0.5]
@@ -405,8 +405,8 @@ def test_region_queries_accept_empty_and_single_points(region):
 PLAN_CASES = [
     ("scenario-string", dict(scenario="paper_sim"), "scenario", "expected a fovgym.Scenario"),
     ("scenario-dict", dict(scenario={"name": "x"}), "scenario", "expected a fovgym.Scenario"),
-    ("region-none", dict(region=None), "region", "expected a fovgym.rna.RNARegion"),
-    ("region-polygon", dict(region=shapely.box(0, 0, 1, 1)), "region", "expected a fovgym.rna.RNARegion"),
+    ("region-none", dict(region=None), "region", "expected a fovgym.geometry.rna.RNARegion"),
+    ("region-polygon", dict(region=shapely.box(0, 0, 1, 1)), "region", "expected a fovgym.geometry.rna.RNARegion"),
     ("settings-dict", dict(settings={"quad_segs": 3}), "settings", "expected a PathSettings"),
     ("margin-nan", dict(safety_margin=NAN), "safety_margin", "finite number >= 0 m"),
     ("margin-negative", dict(safety_margin=-0.1), "safety_margin", "finite number >= 0 m"),

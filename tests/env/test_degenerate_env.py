@@ -31,7 +31,7 @@ LAYOUTS = {
 def test_observations_stay_finite_and_in_bounds(name, method):
     scenario = {**BASE, "name": name, "markers": LAYOUTS[name]}
     with warnings.catch_warnings():
-        warnings.simplefilter("ignore", fovgym.scenario.ScenarioWarning)
+        warnings.simplefilter("ignore", fovgym.geometry.scenario.ScenarioWarning)
         env = gym.make("fovgym/FovNav-v0", scenario=scenario,
                        config={"rna": {"method": method, "resolution": 0.1}})
     try:

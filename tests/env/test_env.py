@@ -303,8 +303,8 @@ def test_wrapped_env_runs_without_warnings(env_id):
 
 def test_tracker_field_is_close_to_best_view(env):
     """The interpolated best-view field loses at most a few px of margin against best_view."""
-    from fovgym.camera import margins, project
-    from fovgym.visibility import best_view
+    from fovgym.geometry.camera import margins, project
+    from fovgym.geometry.visibility import best_view
 
     inner = env.unwrapped
     sc = inner.scenario
@@ -499,7 +499,7 @@ def test_human_render_mode_opens_the_pybullet_gui(display):
 # ---------------------------------------------------------------------------- hot-path helpers
 def test_fast_raster_matches_the_exact_raster():
     from fovgym.envs.raster import EgoRaster
-    from fovgym.rna import exact_rna, raster_offsets
+    from fovgym.geometry.rna import exact_rna, raster_offsets
 
     region = exact_rna(fovgym.load_scenario("paper_sim"), resolution=0.05)
     offsets = raster_offsets(32, 0.1)
@@ -517,7 +517,7 @@ def test_fast_raster_matches_the_exact_raster():
 
 
 def test_view_probe_matches_camera_project():
-    from fovgym.camera import in_image, margins, project
+    from fovgym.geometry.camera import in_image, margins, project
     from fovgym.envs.view import ViewProbe
 
     sc = fovgym.load_scenario("three_markers")
@@ -537,7 +537,7 @@ def test_view_probe_matches_camera_project():
 
 def test_fast_lookup_matches_region_lookup():
     from fovgym.envs.raster import EgoRaster
-    from fovgym.rna import exact_rna, raster_offsets
+    from fovgym.geometry.rna import exact_rna, raster_offsets
 
     region = exact_rna(fovgym.load_scenario("paper_sim"), resolution=0.05)
     fast = EgoRaster(region, raster_offsets(8, 0.1))

@@ -13,11 +13,11 @@ import pytest
 import shapely
 
 import fovgym
-from fovgym.detection import DetectionModel, detectable
+from fovgym.geometry.detection import DetectionModel, detectable
 from fovgym.envs import (FOVNAV_ID, FOVNAV_PANTILT_V1_ID, FOVNAV_RANDOM_ID, FOVNAV_RANDOM_V1_ID, FOVNAV_V1_ID,
                          env_version)
 from fovgym.envs.config import default_config
-from fovgym.rna.hidden import detectability_grid, hidden_polygons
+from fovgym.geometry.rna.hidden import detectability_grid, hidden_polygons
 
 ONE_MARKER = {"camera": {"h_fov": 1.1, "v_fov": 0.85, "width": 640, "height": 480, "mount_height": 0.4,
                          "tilt_limits": [-1.2, 1.2]},
@@ -54,7 +54,7 @@ def test_the_issue_cases_lose_every_point_in_v1_and_none_in_v0(scenario):
 
 
 def test_a_v1_start_inside_the_camera_model_region_warns():
-    with pytest.warns(fovgym.scenario.ScenarioWarning, match="start: lies inside RNA under the camera model"):
+    with pytest.warns(fovgym.geometry.scenario.ScenarioWarning, match="start: lies inside RNA under the camera model"):
         gym.make(FOVNAV_V1_ID, scenario=WALLED).close()
 
 

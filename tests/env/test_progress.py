@@ -1,4 +1,4 @@
-"""Progress lines (fovgym.progress): shown on stderr for slow work only, from the env paths
+"""Progress lines (fovgym.core.progress): shown on stderr for slow work only, from the env paths
 a user takes (make_vec + reset, make + reset, check_env, pool builds), silenced by
 FOVGYM_PROGRESS=0, and nested work shows no line of its own."""
 
@@ -15,7 +15,7 @@ import pytest
 from gymnasium.utils.env_checker import check_env
 
 import fovgym  # noqa: F401
-from fovgym import progress
+from fovgym.core import progress
 from fovgym.envs import FOVNAV_RANDOM_ID
 
 

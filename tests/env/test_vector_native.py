@@ -12,10 +12,10 @@ import pytest
 from gymnasium.vector import AutoresetMode
 
 import fovgym
-from fovgym.camera import margins, project
+from fovgym.geometry.camera import margins, project
 from fovgym.envs import ENV_IDS, FOVNAV_ID, FOVNAV_PANTILT_ID, FOVNAV_RANDOM_ID, FOVNAV_RANDOM_V1_ID
 from fovgym.envs.vector import FovNavVectorEnv
-from fovgym.errors import ConfigError
+from fovgym.core.errors import ConfigError
 
 FAST = {"rna": {"resolution": 0.1}}
 RANDOM = {"layout": {"pool_size": 8}}
@@ -120,7 +120,7 @@ def test_margins_are_the_camera_projection_at_the_reported_pose_and_in_rna_the_r
     venv = make_native(FOVNAV_ID, 8)
     venv.reset(seed=3)
     rng = np.random.default_rng(2)
-    region = fovgym.rna.exact_rna(venv.scenarios[0], resolution=0.1)
+    region = fovgym.geometry.rna.exact_rna(venv.scenarios[0], resolution=0.1)
     points = venv.scenarios[0].feature_points()
     checked = 0
     for _ in range(40):

@@ -1,4 +1,4 @@
-"""Pinhole pan-tilt camera model (fovgym.camera)."""
+"""Pinhole pan-tilt camera model (fovgym.geometry.camera)."""
 
 from __future__ import annotations
 
@@ -10,8 +10,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import fovgym
-from fovgym.camera import BEHIND_PX, Margins, camera_axes, margins, project, to_camera_frame, visible_fraction
-from fovgym.scenario import CameraSpec
+from fovgym.geometry.camera import BEHIND_PX, Margins, camera_axes, margins, project, to_camera_frame, visible_fraction
+from fovgym.geometry.scenario import CameraSpec
 
 SQUARE = CameraSpec(h_fov=1.13, v_fov=1.13, width=1024, height=1024, mount_height=0.4)
 WIDE = CameraSpec(h_fov=1.4, v_fov=0.7, width=640, height=360, mount_height=0.3)

@@ -31,11 +31,11 @@ from hypothesis import HealthCheck, Phase, given, settings
 from hypothesis import strategies as st
 
 from fovgym import load_scenario
-from fovgym.camera import margins, project
+from fovgym.geometry.camera import margins, project
 from fovgym.planners import NoPathError, plan, plan_path
-from fovgym.rna import RNARegion, analytic_rna, exact_rna
-from fovgym.scenario import CameraSpec, ScenarioWarning
-from fovgym.visibility import VERY_NEGATIVE_PX, best_view
+from fovgym.geometry.rna import RNARegion, analytic_rna, exact_rna
+from fovgym.geometry.scenario import CameraSpec, ScenarioWarning
+from fovgym.geometry.visibility import VERY_NEGATIVE_PX, best_view
 
 # no "explain" phase: on a slow failing example it can run for minutes
 _PHASES = [Phase.explicit, Phase.reuse, Phase.generate, Phase.target, Phase.shrink]

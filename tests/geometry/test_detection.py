@@ -1,5 +1,5 @@
-"""The camera model's geometry: which points are detectable (fovgym.detection), where they
-are hidden (fovgym.rna.hidden), and the regions under model="camera"."""
+"""The camera model's geometry: which points are detectable (fovgym.geometry.detection), where they
+are hidden (fovgym.geometry.rna.hidden), and the regions under model="camera"."""
 
 from __future__ import annotations
 
@@ -10,10 +10,10 @@ import pytest
 import shapely
 
 import fovgym
-from fovgym.detection import DetectionModel, DetectionSpec, VisibilityModel, detectable
-from fovgym.rna import analytic_rna, conservative_rna, exact_rna
-from fovgym.rna.hidden import hidden_polygons, hidden_region
-from fovgym.visibility import detectable as contract_detectable
+from fovgym.geometry.detection import DetectionModel, DetectionSpec, VisibilityModel, detectable
+from fovgym.geometry.rna import analytic_rna, conservative_rna, exact_rna
+from fovgym.geometry.rna.hidden import hidden_polygons, hidden_region
+from fovgym.geometry.visibility import detectable as contract_detectable
 
 from support import random_occluded_scenario
 

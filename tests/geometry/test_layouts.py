@@ -11,7 +11,7 @@ import pytest
 
 import fovgym
 from fovgym.layouts import LayoutSettings, crosses, draw_markers, random_scenario
-from fovgym.rna import analytic_rna
+from fovgym.geometry.rna import analytic_rna
 
 DEFAULT = LayoutSettings()
 
@@ -89,7 +89,7 @@ def test_start_and_goal_outside_rna_with_clearance_inside_the_workspace():
 
 
 def test_exact_region_at_a_coarse_resolution(cache_folder):
-    from fovgym.rna import exact
+    from fovgym.geometry.rna import exact
 
     def files():
         return sorted(str(p) for p in Path(cache_folder).rglob("*.npz"))
@@ -188,7 +188,7 @@ def test_markers_inside_the_workspace_keep_start_and_goal_clear_of_their_plates(
     and goal then keep plate_clearance from every plate footprint (checked with shapely,
     independently of the numpy distance the generator uses)."""
     import shapely
-    from fovgym.sim.markers import plate_footprint
+    from fovgym.geometry.scenario import plate_footprint
 
     s = LayoutSettings(boundary_offset=(-1.0, 0.3), plate_clearance=0.45)
     xmin, ymin, xmax, ymax = s.workspace

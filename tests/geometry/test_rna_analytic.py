@@ -1,4 +1,4 @@
-"""The paper's analytic RNA (fovgym.rna.analytic): shapes, cases, degenerate input,
+"""The paper's analytic RNA (fovgym.geometry.rna.analytic): shapes, cases, degenerate input,
 and agreement with a brute-force pan/tilt search where the answer is clear."""
 
 from __future__ import annotations
@@ -11,8 +11,8 @@ import shapely
 from shapely.geometry import Point
 
 import fovgym
-from fovgym.camera import margins, project
-from fovgym.rna.analytic import (analytic_rna, box_frame, circle_parameters, constraint_box, mean_normal,
+from fovgym.geometry.camera import margins, project
+from fovgym.geometry.rna.analytic import (analytic_rna, box_frame, circle_parameters, constraint_box, mean_normal,
                                  rnh_vertices, section_interval, sv_profile)
 
 H_C = 0.4

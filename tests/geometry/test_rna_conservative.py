@@ -10,14 +10,14 @@ import pytest
 import shapely
 
 import fovgym  # noqa: F401  (registers the envs)
-from fovgym.camera import project
+from fovgym.geometry.camera import project
 from fovgym.layouts import LayoutSettings, layout_scenario, pool_layout, random_scenario
 from fovgym.planners import RNAPlanner
-from fovgym.rna import analytic_rna, exact_rna
-from fovgym.rna.conservative import aimed_view, certified, conservative_rna, lipschitz_px_per_rad
-from fovgym.rna.fidelity import fidelity
-from fovgym.scenario import load_scenario, shipped_scenarios
-from fovgym.visibility import best_view
+from fovgym.geometry.rna import analytic_rna, exact_rna
+from fovgym.geometry.rna.conservative import aimed_view, certified, conservative_rna, lipschitz_px_per_rad
+from fovgym.geometry.rna.fidelity import fidelity
+from fovgym.geometry.scenario import load_scenario, shipped_scenarios
+from fovgym.geometry.visibility import best_view
 from support import REPO
 
 SEEDED_LAYOUTS = range(8)

@@ -9,11 +9,11 @@ import pytest
 import shapely
 
 import fovgym
-from fovgym import cache
-from fovgym.rna import exact
-from fovgym.rna.exact import exact_rna
-from fovgym.rna.region import raster_offsets
-from fovgym.visibility import best_view
+from fovgym.core import cache
+from fovgym.geometry.rna import exact
+from fovgym.geometry.rna.exact import exact_rna
+from fovgym.geometry.rna.region import raster_offsets
+from fovgym.geometry.visibility import best_view
 
 THETA, PHI, SIZE, HEIGHT = 1.0, 0.8, 0.6, 0.5
 

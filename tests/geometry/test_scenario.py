@@ -1,4 +1,4 @@
-"""Scenario loading, feature points and validation (fovgym.scenario / fovgym.schema)."""
+"""Scenario loading, feature points and validation (fovgym.geometry.scenario / fovgym.core.schema)."""
 
 from __future__ import annotations
 

@@ -7,7 +7,7 @@ import pytest
 import shapely
 
 import fovgym
-from fovgym.rna import analytic_rna, exact_rna
+from fovgym.geometry.rna import analytic_rna, exact_rna
 
 
 @pytest.mark.parametrize("name", fovgym.shipped_scenarios())

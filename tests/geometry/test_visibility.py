@@ -7,9 +7,9 @@ import math
 import numpy as np
 import pytest
 
-from fovgym.camera import margins, project
-from fovgym.scenario import CameraSpec
-from fovgym.visibility import VERY_NEGATIVE_PX, best_view
+from fovgym.geometry.camera import margins, project
+from fovgym.geometry.scenario import CameraSpec
+from fovgym.geometry.visibility import VERY_NEGATIVE_PX, best_view
 
 
 def brute_force_margin(cam: CameraSpec, points: np.ndarray, centre: np.ndarray) -> float:
@@ -167,7 +167,7 @@ def test_two_close_optima_in_one_scan_bracket():
 def test_certified_tilts_match_plain_bisection():
     # the Newton-polished, certified tilt optimum against 19 halvings of the admissible
     # interval, for many pans of the random cases (cold and warm-started brackets)
-    from fovgym import visibility
+    from fovgym.geometry import visibility
 
     rng = np.random.default_rng(7)
     for _ in range(40):

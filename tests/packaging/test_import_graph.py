@@ -17,22 +17,20 @@ import pytest
 PACKAGE = Path(__file__).resolve().parents[2] / "fovgym"
 
 LAYERS: list[tuple[str, ...]] = [
-    ("fovgym.errors", "fovgym.atomic_files", "fovgym.cache", "fovgym.angles", "fovgym.timing",
-     "fovgym.resources", "fovgym.schema", "fovgym.progress"),
-    ("fovgym.camera",),
-    ("fovgym.visibility", "fovgym.detection"),
-    ("fovgym.scenario",),
-    ("fovgym.rna", "fovgym.sim"),
-    ("fovgym.paths",),
-    ("fovgym.motion", "fovgym.drift", "fovgym.layouts", "fovgym.tracking", "fovgym.region_maps", "fovgym.video"),
+    ("fovgym.core", "fovgym._moved"),
+    ("fovgym.geometry",),
+    ("fovgym.sim",),
+    ("fovgym.control",),
+    ("fovgym.layouts", "fovgym.figures"),
     ("fovgym.envs",),
     ("fovgym.planners", "fovgym.shield"),
     ("fovgym.rl",),
-    ("fovgym.bench_train",),
-    ("fovgym.bench", "fovgym.cli", "fovgym.__main__"),
+    ("fovgym.bench", "fovgym.testing"),
+    ("fovgym.cli", "fovgym.__main__"),
 ]
-"""Bottom first. A module belongs to the entry that is its longest prefix."""
-PACKAGE_INIT_LAYER = 7
+"""Bottom first: the packages under ``fovgym/`` are the layers (a module belongs to its
+package's entry; ``fovgym._moved``, the old import paths, imports nothing of fovgym)."""
+PACKAGE_INIT_LAYER = 5
 """``fovgym/__init__.py`` registers the env ids, so it sits with ``fovgym.envs``."""
 
 
@@ -147,7 +145,7 @@ def test_the_walker_sees_function_level_imports_and_skips_type_checking(tmp_path
     # the walker itself must be able to fail: a cycle hidden in a function is one
     graph = {"a": {"b"}, "b": {"c"}, "c": {"a"}, "d": {"a"}}
     assert cycles(graph) == [["a", "b", "c"]]
-    assert "fovgym.camera" in GRAPH["fovgym.visibility"]
+    assert "fovgym.geometry.camera" in GRAPH["fovgym.geometry.visibility"]
     source = ast.parse("from typing import TYPE_CHECKING\nif TYPE_CHECKING:\n    import fovgym.envs\n"
                        "def f():\n    import fovgym.rl\n")
     skipped = _type_checking_nodes(source)
@@ -173,7 +171,7 @@ def test_imports_point_downwards(module):
 
 
 def test_geometry_imports_neither_pybullet_nor_gymnasium():
-    code = ("import sys\nimport fovgym.camera, fovgym.visibility, fovgym.scenario, fovgym.rna\n"
+    code = ("import sys\nimport fovgym.geometry.camera, fovgym.geometry.visibility, fovgym.geometry.scenario, fovgym.geometry.rna\n"
             "bad = [m for m in ('pybullet', 'gymnasium', 'torch') if m in sys.modules]\n"
             "print(','.join(bad))\n")
     # import the geometry modules without the package's env registration

@@ -10,8 +10,8 @@ import tomllib
 import pytest
 
 import fovgym
-from fovgym.errors import ConfigError, ScenarioError
-from fovgym.resources import DataKind, resolve_yaml, shipped_names
+from fovgym.core.errors import ConfigError, ScenarioError
+from fovgym.core.resources import DataKind, resolve_yaml, shipped_names
 from fovgym.rl.recipe import load_recipe
 from support import REPO
 

@@ -7,7 +7,7 @@ import pytest
 
 import fovgym
 from fovgym.planners import NoPathError, RNAPlanner
-from fovgym.scenario import ScenarioWarning
+from fovgym.geometry.scenario import ScenarioWarning
 
 INSIDE_RNA = [0.46, 1.65]       # 1.18 m deep inside paper_sim's exact RNA (in front of the marker)
 

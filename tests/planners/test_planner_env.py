@@ -13,7 +13,7 @@ import shapely
 import fovgym  # noqa: F401  (registers the envs)
 from fovgym.planners import (NoPathError, RNAPlanner, RNAPlannerSettings, StraightLinePlanner, make_planner,
                              marker_footprint)
-from fovgym.rna import RNARegion
+from fovgym.geometry.rna import RNARegion
 
 
 def run_episode(env, planner, seed: int) -> dict:

@@ -35,7 +35,7 @@ def test_occluded_corridor_the_straight_line_loses_the_markers_and_the_planner_d
 def test_v1_plans_skip_the_behind_marker_half_planes_and_v0_plans_keep_them():
     import shapely
     from fovgym.planners.env_planners import RNAPlannerSettings, planner_free_space
-    from fovgym.rna import exact_rna
+    from fovgym.geometry.rna import exact_rna
 
     sc = fovgym.load_scenario("paper_sim")
     behind = shapely.Point(-0.5, -2.0)                # behind the markers' plane x = 0, far from them
@@ -54,7 +54,7 @@ def test_a_goal_hidden_under_the_camera_model_is_refused():
            "markers": [{"center": [0.0, 0.0, 0.5], "normal": [1, 0, 0], "size": 0.4}],
            "obstacles": [{"center": [1.5, 0.0], "size": [0.3, 1.5], "height": 1.5}],
            "workspace": [-1, -4, 5, 4], "start": [3.0, 2.5, 3.14], "goal": [3.0, 0.0]}
-    from fovgym.rna import exact_rna
+    from fovgym.geometry.rna import exact_rna
 
     sc = fovgym.load_scenario(doc, warn_infeasible=False)
     with pytest.raises(NoPathError, match="under the camera model: feature points"):

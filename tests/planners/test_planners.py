@@ -12,9 +12,9 @@ import shapely
 from fovgym import load_scenario
 from fovgym.planners import (FreeSpace, NoPathError, PanTiltTracker, PathSettings, PurePursuit, path_length,
                              plan, plan_path)
-from fovgym.rna import RNARegion, analytic_rna, exact_rna
+from fovgym.geometry.rna import RNARegion, analytic_rna, exact_rna
 from fovgym.sim.config import WorldConfig
-from fovgym.visibility import best_view
+from fovgym.geometry.visibility import best_view
 
 MARGIN = 0.15
 RADIUS = 0.3
@@ -78,7 +78,7 @@ def test_path_goes_around_rna(paper_sim, region):
 
 
 def test_planning_is_fast_on_every_shipped_scenario():
-    from fovgym.scenario import shipped_scenarios
+    from fovgym.geometry.scenario import shipped_scenarios
     worst = 0.0
     for name in shipped_scenarios():
         sc = load_scenario(name)

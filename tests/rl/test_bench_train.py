@@ -4,8 +4,8 @@ import json
 
 import pytest
 
-from fovgym.bench_train import QualityBar, TrainBenchSettings, main, summarise_runs
-from fovgym.errors import ConfigError
+from fovgym.bench.train import QualityBar, TrainBenchSettings, main, summarise_runs
+from fovgym.core.errors import ConfigError
 
 TINY = ["--max-steps", "600", "--check-seconds", "0", "--episodes", "2",
         "--set", "n_envs=4", "--set", "ppo.n_steps=32", "--set", "ppo.batch_size=64",

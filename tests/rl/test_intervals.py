@@ -14,7 +14,7 @@ import pytest
 import yaml
 
 from fovgym.cli import main
-from fovgym.errors import ConfigError
+from fovgym.core.errors import ConfigError
 from fovgym.rl.study import intervals, report
 from fovgym.rl.study.config import VALIDATION, load_study, parse_study_config
 from fovgym.rl.study.results import TRIAL_FILE, read_study_dir, trial_dir

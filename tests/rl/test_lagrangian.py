@@ -8,7 +8,7 @@ import glob
 import numpy as np
 import pytest
 
-from fovgym.errors import ConfigError
+from fovgym.core.errors import ConfigError
 from fovgym.rl import recipe
 from fovgym.rl.train import train
 

@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from fovgym.errors import ConfigError
+from fovgym.core.errors import ConfigError
 from fovgym.rl import recipe
 from fovgym.rl.multipliers import MULTIPLIERS, GradientAscent, MultiplierKind, PIDMultiplier
 

@@ -38,7 +38,7 @@ import yaml
 import fovgym  # noqa: F401  (registers the ids)
 from fovgym.envs import FOVNAV_ID
 
-from fovgym.atomic_files import write_bytes_atomic
+from fovgym.core.atomic_files import write_bytes_atomic
 from fovgym.rl import checkpoints, summary
 from fovgym.sim import connected_clients
 
@@ -332,7 +332,7 @@ def test_same_seed_bit_identical_across_subproc_start_methods():
 
 @pytest.mark.parametrize("kind", ["rna", "bestview"])
 def test_truncated_cache_files_are_never_loaded(tmp_path, monkeypatch, kind):
-    from fovgym import cache
+    from fovgym.core import cache
 
     monkeypatch.setenv("FOVGYM_CACHE", str(tmp_path))
     arrays = {"a": np.arange(5000, dtype=np.float64), "b": np.ones((40, 40), np.float32)}

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from fovgym.cli import main
-from fovgym.errors import ConfigError
+from fovgym.core.errors import ConfigError
 from fovgym.rl import checkpoints, evaluate, pick, policy, recipe, ship, training_envs, validation
 from fovgym.rl.train import train
 
@@ -112,7 +112,7 @@ def test_pick_prefers_all_in_view_successes_then_steps_in_view_then_fewer_steps(
 
 
 def test_write_gif_checks_its_frames(tmp_path):
-    from fovgym.video import write_gif
+    from fovgym.figures.video import write_gif
     frame = np.zeros((8, 10, 3), np.uint8)
     with pytest.raises(ValueError, match="at least one frame"):
         write_gif([], tmp_path / "a.gif", fps=10)
@@ -207,6 +207,6 @@ def test_shipped_policy_on_random_layouts_with_the_layout_figure(tmp_path):
 
 
 def test_layouts_figure_needs_a_panel(tmp_path):
-    from fovgym.region_maps import layouts_figure
+    from fovgym.figures.region_maps import layouts_figure
     with pytest.raises(ValueError, match="at least one"):
         layouts_figure([], tmp_path / "x.png")

@@ -12,7 +12,7 @@ import types
 
 import pytest
 
-from fovgym.errors import ConfigError
+from fovgym.core.errors import ConfigError
 from fovgym.rl import checkpoints, recipe, runs
 from fovgym.rl.ray_session import ray_session
 from fovgym.rl.rllib import checkpoints as rllib_checkpoints

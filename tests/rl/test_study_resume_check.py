@@ -6,7 +6,7 @@ from __future__ import annotations
 import pytest
 import yaml
 
-from fovgym.errors import ConfigError
+from fovgym.core.errors import ConfigError
 from fovgym.rl.study.config import load_study, variant_recipe
 from fovgym.rl.study.results import STUDY_FILE, recipe_path
 from fovgym.rl.study.runner import run_study

@@ -6,7 +6,7 @@ from __future__ import annotations
 import pytest
 
 from fovgym.cli import main
-from fovgym.errors import ConfigError
+from fovgym.core.errors import ConfigError
 from fovgym.rl.evaluate import env_id_for, evaluate
 from fovgym.rl.policy import shipped_env_id, shipped_policies
 from fovgym.rl.policy_specs import default_policies

@@ -18,10 +18,10 @@ import pytest
 
 import fovgym  # noqa: F401
 from fovgym.envs.contact import obstacle_rectangles
-from fovgym.errors import ConfigError
+from fovgym.core.errors import ConfigError
 from fovgym.planners import StraightLinePlanner
 from fovgym.shield import LEVEL_PASSED, RNAShield, ShieldCore, ShieldSettings, motion_of, shield_batch
-from fovgym.shield.streams import Aims, at_obstacle, towards_nearest
+from fovgym.testing.action_streams import Aims, at_obstacle, towards_nearest
 
 SHIPPED = ("paper_sim", "paper_experiment", "tilted_acute", "tilted_obtuse", "three_markers", "occluded_corridor")
 RANDOM_CFG = {"layout": {"pool_size": 4}}

@@ -11,11 +11,11 @@ import pytest
 import shapely
 
 import fovgym
-from fovgym.camera import project
-from fovgym.detection import DetectionModel
-from fovgym.rna.hidden import hidden_polygons
+from fovgym.geometry.camera import project
+from fovgym.geometry.detection import DetectionModel
+from fovgym.geometry.rna.hidden import hidden_polygons
 from fovgym.sim.world import World
-from fovgym.visibility import best_view
+from fovgym.geometry.visibility import best_view
 
 from support import random_occluded_scenario
 

@@ -1,4 +1,4 @@
-"""Tests of the batched motion model (fovgym.motion): unit tests of the model, and the real
+"""Tests of the batched motion model (fovgym.sim.motion): unit tests of the model, and the real
 PyBullet World against the model on the same command sequences (open loop, 200 steps)."""
 
 from __future__ import annotations
@@ -10,10 +10,10 @@ import pybullet as p
 import pytest
 
 import fovgym
-from fovgym import motion as mo
-from fovgym.drift import Drift, drive, random_commands
+from fovgym.sim import motion as mo
+from fovgym.testing.drift import Drift, drive, random_commands
 from fovgym.layouts import random_scenario
-from fovgym.rna import analytic_rna
+from fovgym.geometry.rna import analytic_rna
 from fovgym.sim import World, WorldConfig
 
 ENV_PHYSICS_HZ = 60        # FovNav's default world.physics_hz (fovgym/envs/config.py)
@@ -284,11 +284,11 @@ def test_pybullet_world_stays_on_the_model_at_the_default_physics_rate():
 
 
 def test_the_model_loads_without_pybullet():
-    """fovgym.motion (and its parameters from a WorldConfig) must not load PyBullet: a safety
+    """fovgym.sim.motion (and its parameters from a WorldConfig) must not load PyBullet: a safety
     shield imports it next to the batched env."""
     import subprocess
     import sys
-    code = ("import sys, fovgym.motion as mo; from fovgym.sim import WorldConfig; "
+    code = ("import sys, fovgym.sim.motion as mo; from fovgym.sim import WorldConfig; "
             "mo.MotionParams.from_world_config(WorldConfig()); "
             "print('pybullet' in sys.modules)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
@@ -297,7 +297,7 @@ def test_the_model_loads_without_pybullet():
 
 def test_predict_one_is_step_base_for_one_robot():
     """The float fast path the PyBullet env's tracker uses per step equals the batched model."""
-    from fovgym.motion import predict_one
+    from fovgym.sim.motion import predict_one
 
     params = mo.MotionParams.from_world_config(WorldConfig(physics_hz=60, control_hz=10))
     rng = np.random.default_rng(0)

@@ -12,7 +12,7 @@ import pytest
 from scipy import ndimage
 
 import fovgym
-from fovgym.camera import project
+from fovgym.geometry.camera import project
 from fovgym.sim import World, WorldConfig
 from fovgym.sim.markers import DOT_RADIUS
 

@@ -1,7 +1,7 @@
 """A study's config (``configs/study.yaml``, ``fovgym study --config``): a grid of recipe
 variants x training seeds, how each trial's final model is evaluated (the validation set
 and the reported sets) and what ``fovgym report`` computes. Every key is checked
-(:func:`fovgym.schema.read_dataclass`). Reading a study config imports neither Ray nor
+(:func:`fovgym.core.schema.read_dataclass`). Reading a study config imports neither Ray nor
 PyBullet nor torch.
 """
 
@@ -11,11 +11,11 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Mapping, Sequence
 
-from fovgym.errors import ConfigError
+from fovgym.core.errors import ConfigError
 from fovgym.rl.recipe import TrainConfig, load_recipe, read_config_yaml
 from fovgym.rl.seeds import parse_seeds
 from fovgym.rl.validation import VALIDATION_SEEDS
-from fovgym.schema import Section, option, plain, read_dataclass
+from fovgym.core.schema import Section, option, plain, read_dataclass
 
 SOURCE = "study config"
 DEFAULT_STUDY = "study"

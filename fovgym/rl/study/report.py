@@ -25,7 +25,7 @@ from typing import Any, Mapping
 
 import numpy as np
 
-from fovgym.atomic_files import write_json_atomic, write_text_atomic
+from fovgym.core.atomic_files import write_json_atomic, write_text_atomic
 from fovgym.rl.study import intervals
 from fovgym.rl.study.config import StudyConfig
 from fovgym.rl.study.results import read_baseline, read_study_dir, read_trial, study_status
@@ -194,7 +194,7 @@ def _cost_table(data: Mapping[str, Any]) -> list[str]:
 def profile_figure(data: Mapping[str, Any], path: Path, taus: np.ndarray | None = None) -> Path:
     """Performance profiles: per metric, the fraction of (run, set) scores above each
     threshold, with the bootstrap band; planners dashed."""
-    from fovgym.region_maps import plt, policy_colour, save_figure      # matplotlib: only for the figure
+    from fovgym.figures.region_maps import plt, policy_colour, save_figure      # matplotlib: only for the figure
 
     taus = np.linspace(0.0, 1.0, 101) if taus is None else taus
     fig, axes = plt.subplots(1, len(METRICS), figsize=(4.0 * len(METRICS), 3.4), sharey=True)

@@ -18,7 +18,7 @@ import json
 from pathlib import Path
 from typing import Any
 
-from fovgym.errors import ConfigError
+from fovgym.core.errors import ConfigError
 from fovgym.rl.study.config import VALIDATION, StudyConfig, load_study
 from fovgym.rl.summary import EVAL_SUMMARY
 from fovgym.rl.validation import SEED_RULE, VALIDATION_SCORE, median_seed

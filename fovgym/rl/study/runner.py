@@ -33,8 +33,8 @@ from typing import Sequence
 
 import yaml
 
-from fovgym.atomic_files import write_json_atomic, write_text_atomic
-from fovgym.errors import ConfigError
+from fovgym.core.atomic_files import write_json_atomic, write_text_atomic
+from fovgym.core.errors import ConfigError
 from fovgym.rl.checkpoints import latest_checkpoint
 from fovgym.rl.evaluate import evaluate
 from fovgym.rl.ray_session import ray_session, require_ray

@@ -1,0 +1,7 @@
+"""``python -m fovgym``: the ``fovgym`` command (:mod:`fovgym.cli`)."""
+
+import sys
+
+from fovgym.cli import main
+
+sys.exit(main())

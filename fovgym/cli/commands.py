@@ -1,0 +1,337 @@
+"""Command lines of the RL library: ``fovgym train|eval|pick|ship|study|report`` and the scripts in ``agents/``
+(train_ppo, evaluate, pick_checkpoint, ship_policy) share these parsers and runners.
+
+Each command is a :class:`Command`: its help, its description, how it adds its arguments
+and how it runs parsed arguments. :func:`script_main` runs one as a script: exit status 0,
+or 2 with a one-line ``prog: message`` on stderr for bad input (:class:`fovgym.core.errors.ConfigError`,
+missing or existing files, bad values, unknown env ids, bad arguments).
+
+The modules behind a command are imported when it runs (recipes and studies bring shapely
+and scipy, training and evaluation PyBullet, torch, SB3 and Ray), so ``fovgym --help``
+starts fast and ``fovgym report`` loads neither PyBullet nor torch nor Ray.
+"""
+
+from __future__ import annotations
+
+import argparse
+import shlex
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Callable
+
+import gymnasium
+import yaml
+
+from fovgym.core.errors import ConfigError
+from fovgym.rl.policy import SHIPPED
+from fovgym.rl.runs import CONFIG_FILE
+from fovgym.rl.seeds import parse_seeds
+from fovgym.rl.summary import markdown_table
+from fovgym.rl.validation import VALIDATION_SEEDS
+
+EXPECTED_ERRORS = (ConfigError, FileNotFoundError, FileExistsError, ValueError, gymnasium.error.Error)
+"""Errors reported as one line (exit status 2) instead of a traceback."""
+
+
+class HelpFormatter(argparse.ArgumentDefaultsHelpFormatter):
+    """Each option's default after its help, unless the help already speaks of it or there is
+    nothing to show (None, False, "", []); in descriptions and epilogs, paragraphs are
+    wrapped and blocks with indented lines (lists, examples) kept as written."""
+
+    def _get_help_string(self, action: argparse.Action) -> str:
+        text = action.help or ""
+        default = action.default
+        if ("default" in text or default is None or default is False or default is argparse.SUPPRESS
+                or (isinstance(default, (str, list)) and not default)):
+            return text
+        return super()._get_help_string(action)
+
+    def _fill_text(self, text: str, width: int, indent: str) -> str:
+        blocks = []
+        for block in text.split("\n\n"):
+            if any(line.startswith(" ") for line in block.splitlines()):
+                blocks.append(indent + block.replace("\n", "\n" + indent))
+            else:
+                blocks.append(super()._fill_text(block, width, indent))
+        return "\n\n".join(blocks)
+
+
+class ArgumentParser(argparse.ArgumentParser):
+    """argparse with :class:`HelpFormatter` and one-line errors, ``prog: message (usage:
+    prog verb --help)`` with exit status 2, as every other mistake is reported."""
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        kwargs.setdefault("formatter_class", HelpFormatter)
+        super().__init__(*args, **kwargs)
+
+    def error(self, message: str):
+        self.exit(2, f"{self.prog.split()[0]}: {message} (usage: {self.prog} --help)\n")
+
+
+@dataclass(frozen=True)
+class Command:
+    """One command: the one-line help of the command list, the description its own
+    ``--help`` starts with, argument adder and runner of the parsed arguments (which also
+    gets the program name the command was started as, for provenance)."""
+
+    help: str
+    add_arguments: Callable[[argparse.ArgumentParser], None]
+    run: Callable[[argparse.Namespace, str], Any]
+    description: str = ""
+    epilog: str = ""
+
+    def add_to(self, sub: "argparse._SubParsersAction", name: str) -> argparse.ArgumentParser:
+        """Add this command as sub-command ``name`` of a parser's ``sub``-parsers."""
+        parser = sub.add_parser(name, help=self.help, description=self.description or self.help,
+                                epilog=self.epilog or None)
+        self.add_arguments(parser)
+        return parser
+
+
+def _env_config(text: str | None, flag: str = "--env-config") -> dict | None:
+    if not text:
+        return None
+    value = yaml.safe_load(text)
+    if not isinstance(value, dict):
+        raise ConfigError(flag, "", f"expected a mapping of config sections as YAML/JSON text, got {text!r}")
+    return value
+
+
+def command_line(prog: str) -> str:
+    """The command line that started this process, as ``prog args...`` (for provenance):
+    ``prog`` names the program (``fovgym``, ``python agents/train_ppo.py``), the arguments
+    (the sub-command included) are this process's."""
+    return " ".join([prog, *(shlex.quote(a) for a in sys.argv[1:])])
+
+
+# ---------------------------------------------------------------------------- train
+def add_train_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--config", default="ppo",
+                        help="training recipe: a shipped name (configs/<name>.yaml) or a YAML path")
+    parser.add_argument("--run-dir", default=None, help="run directory (default runs/ppo/<name>)")
+    parser.add_argument("--resume", metavar="RUN_DIR", default=None,
+                        help="continue the run in RUN_DIR from its last complete checkpoint")
+    parser.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
+                        help="override a config key, e.g. env.config.observation.rna=none (repeatable)")
+    parser.add_argument("--steps", type=int, default=None, help="override total_timesteps (env steps)")
+    parser.add_argument("--seed", type=int, default=None, help="override seed")
+    parser.add_argument("--n-envs", type=int, default=None, help="override n_envs")
+    parser.add_argument("--no-progress", action="store_true",
+                        help="no progress bars (the layout pool's and SB3's); FOVGYM_PROGRESS=0 also silences the pool's")
+    parser.add_argument("--engine", choices=("sb3", "rllib"), default=None,
+                        help="training library (default: the recipe's engine, sb3); rllib needs the [ray] extra")
+    parser.add_argument("--address", default=None,
+                        help="engine rllib: Ray cluster address (HEAD:6379 or auto; default a local Ray instance)")
+
+
+def run_train(args: argparse.Namespace, prog: str = "fovgym"):
+    """Train as the command line says (``--resume`` reads the run's own config.yaml)."""
+    from fovgym.rl.recipe import EngineKind, load_recipe     # shapely, scipy (the shield's geometry)
+
+    overrides = list(args.overrides)
+    for key, value in (("total_timesteps", args.steps), ("seed", args.seed), ("n_envs", args.n_envs)):
+        if value is not None:
+            overrides.append(f"{key}={value}")
+    if args.no_progress:
+        overrides.append("progress_bar=false")
+    if getattr(args, "engine", None) is not None:
+        overrides.append(f"engine={args.engine}")
+    command = command_line(prog)
+    if args.resume is not None:
+        run_dir = Path(args.resume)
+        if not (run_dir / CONFIG_FILE).is_file():
+            raise FileNotFoundError(f"--resume {run_dir}: no {CONFIG_FILE} (is it a training run directory?)")
+        cfg, run_dir, resume = load_recipe(run_dir / CONFIG_FILE, overrides), run_dir, True
+    else:
+        cfg, run_dir, resume = load_recipe(args.config, overrides), args.run_dir, False
+    if cfg.engine is EngineKind.RLLIB:
+        from fovgym.rl.rllib.trainer import train_rllib
+        result = train_rllib(cfg, run_dir, resume=resume, command=command, address=getattr(args, "address", None))
+    else:
+        from fovgym.rl.train import train           # SB3 and torch
+        result = train(cfg, run_dir, resume=resume, command=command)
+    print(f"{result.run_dir}: {result.num_timesteps} steps ({result.steps_this_run} in this run, "
+          f"{result.wall_time_s:.1f} s, {result.steps_per_s:.0f} steps/s)"
+          + (f", resumed from {result.resumed_from}" if result.resumed_from is not None else ""))
+    return result
+
+
+# ---------------------------------------------------------------------------- eval
+def add_eval_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("policies", nargs="*", default=None, metavar="POLICY",
+                        help="policy specs (see below), each optionally LABEL=SPEC (default: rna_planner, straight "
+                             "and the shipped policies)")
+    parser.add_argument("--scenario", action="append", default=None,
+                        help="scenario name, YAML path or 'random' (repeatable; default paper_sim)")
+    parser.add_argument("--seeds", default="10000-10019",
+                        help="episode seeds, e.g. 0-9 or 1,2,3 (10000-10099: the held-out evaluation seeds)")
+    parser.add_argument("--env", default="fovgym/FovNav-v0", help="env id")
+    parser.add_argument("--env-config", default=None, help="env config overrides as YAML/JSON text")
+    parser.add_argument("--safety-margin", type=float, default=None,
+                        help="RNA planner safety margin, m (default: the planner's)")
+    parser.add_argument("--out", default="runs/eval", help="output folder")
+    parser.add_argument("--no-figures", action="store_true", help="skip the figures")
+    parser.add_argument("--gif", action="store_true",
+                        help="also write camera_<scenario>_<policy>.gif (camera view and map, first seed)")
+
+
+def run_eval(args: argparse.Namespace, prog: str = "fovgym"):
+    from fovgym.rl.evaluate import evaluate                 # PyBullet and the planners
+    from fovgym.rl.policy_specs import default_policies
+
+    try:
+        gymnasium.spec(args.env)
+    except gymnasium.error.Error as exc:
+        raise ConfigError("--env", args.env, str(exc)) from None
+    planner_kwargs = {} if args.safety_margin is None else {"safety_margin": args.safety_margin}
+    result = evaluate(args.policies or default_policies(args.env), scenarios=args.scenario or ["paper_sim"],
+                      seeds=parse_seeds(args.seeds), out=args.out, env_id=args.env,
+                      env_config=_env_config(args.env_config), planner_kwargs=planner_kwargs,
+                      figures=not args.no_figures, gif=args.gif)
+    print(markdown_table(result.rows), end="")
+    print(f"wrote {', '.join(str(p) for p in result.outputs.values())} ({result.wall_time_s:.1f} s)")
+    return result
+
+
+# ---------------------------------------------------------------------------- pick, ship
+def add_pick_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("run_dir", type=Path, help="training run directory (holds config.yaml, checkpoints/)")
+    parser.add_argument("--seeds", default=VALIDATION_SEEDS, help="validation seeds")
+    parser.add_argument("--env-config", default=None, help="evaluation env overrides as YAML/JSON text")
+
+
+def run_pick(args: argparse.Namespace, prog: str = "fovgym"):
+    from fovgym.rl.pick import pick                          # PyBullet and the planners
+
+    chosen = pick(args.run_dir, parse_seeds(args.seeds), _env_config(args.env_config))
+    print(markdown_table(chosen["rows"]), end="")
+    n = chosen["num_timesteps"]
+    print(f"pick: step {n} -> fovgym ship {args.run_dir} --name NAME --which step:{n}")
+    return chosen
+
+
+def add_ship_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("run_dir", type=Path, help="training run directory to take the model from (see --which)")
+    parser.add_argument("--name", required=True, help="policy name (file stem in fovgym/policies/)")
+    parser.add_argument("--which", default="best", help="the run's model: final, best, latest or step:N")
+    parser.add_argument("--out", type=Path, default=SHIPPED, help="folder (default: the package's policies/)")
+    parser.add_argument("--notes", default="", help="free text stored with the policy")
+    parser.add_argument("--display-name", default=None,
+                        help="how tables and figures name the policy, e.g. 'PPO, RNA channel' (default: NAME)")
+
+
+def run_ship(args: argparse.Namespace, prog: str = "fovgym"):
+    from fovgym.rl.ship import ship                          # SB3 and torch
+
+    info = ship(args.run_dir, args.name, args.which, args.out, args.notes, args.display_name)
+    print(f"shipped {args.out / args.name}.zip ({info['trained']['num_timesteps']} steps, {args.which})")
+    return info
+
+
+# ---------------------------------------------------------------------------- study, report
+def add_study_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--config", default="study",
+                        help="study config: a shipped name (configs/<name>.yaml) or a YAML path")
+    parser.add_argument("--study-dir", default=None, help="study directory (default runs/study/<name>)")
+    parser.add_argument("--resume", metavar="STUDY_DIR", default=None,
+                        help="restore the study in STUDY_DIR after a stop (finished trials are not rerun)")
+    parser.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
+                        help="override a study key, e.g. seeds=[0,1] (repeatable)")
+    parser.add_argument("--address", default=None,
+                        help="Ray cluster address (HEAD:6379 or auto; default: a local Ray instance)")
+    parser.add_argument("--num-cpus", type=int, default=None, help="CPUs of the local Ray instance (default all)")
+    parser.add_argument("--verbose", type=int, default=1, help="Ray Tune verbosity 0-3")
+
+
+def run_study_command(args: argparse.Namespace, prog: str = "fovgym"):
+    from fovgym.rl.study.config import load_study           # shapely, scipy
+    from fovgym.rl.study.report import make_report
+    from fovgym.rl.study.results import read_study_dir
+    from fovgym.rl.study.runner import run_study             # Ray, SB3, PyBullet
+
+    if args.resume is not None:
+        study = read_study_dir(args.resume)
+        if args.overrides:
+            raise ConfigError("--set", "", "a resumed study keeps its own study.yaml; --set applies to new studies")
+        result = run_study(study, args.resume, resume=True, address=args.address, num_cpus=args.num_cpus,
+                           verbose=args.verbose)
+    else:
+        result = run_study(load_study(args.config, args.overrides), args.study_dir, address=args.address,
+                           num_cpus=args.num_cpus, verbose=args.verbose)
+    status = result.status
+    print(f"{result.study_dir}: {status['finished']}/{status['total']} trials finished "
+          f"({result.wall_time_s:.1f} s, Ray start {result.ray_init_s:.1f} s)")
+    for error in result.errors:
+        print(f"trial error: {error}", file=sys.stderr)
+    report = make_report(result.study_dir)
+    print(f"wrote {', '.join(str(p) for p in report.outputs.values())}")
+    return result
+
+
+def add_report_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("study_dir", type=Path, help="study directory (holds study.yaml, trials/)")
+    parser.add_argument("--no-figures", action="store_true", help="skip the performance-profile figure")
+    parser.add_argument("--no-figure", dest="no_figures", action="store_true", help=argparse.SUPPRESS)
+
+
+def run_report(args: argparse.Namespace, prog: str = "fovgym"):
+    from fovgym.rl.study.report import make_report           # scipy; matplotlib for the figure
+
+    report = make_report(args.study_dir, figure=not args.no_figures)
+    print(report.markdown, end="")
+    print(f"wrote {', '.join(str(p) for p in report.outputs.values())}")
+    return report
+
+
+POLICY_SPECS = """policy specs:
+  rna_planner        plans around the RNA (fovgym.planners.RNAPlanner)
+  straight           turns to the goal and drives straight
+  shipped[:NAME]     a policy in fovgym/policies/ (no NAME: the first by name)
+  RUN_DIR, FILE.zip  a PPO run (its final model) or a model file; an RLlib run
+  shielded:SPEC      SPEC with the RNA shield (fovgym.shield) between it and
+                     the env
+  LABEL=SPEC         SPEC, named LABEL in the tables and figures
+
+example:
+  fovgym eval rna_planner straight shipped:ppo_random \\
+      shielded:shipped:ppo_random --seeds 10000-10019"""
+
+COMMANDS: dict[str, Command] = {
+    "train": Command("train PPO on a recipe (default: the shipped configs/ppo.yaml)", add_train_arguments, run_train,
+                     "Train PPO (SB3, or RLlib with --engine rllib) on a training recipe. The run directory gets "
+                     "config.yaml, checkpoints, the final model and summary.json; a stopped run continues with "
+                     "--resume RUN_DIR."),
+    "eval": Command("evaluate policies and planners on the same seeds", add_eval_arguments, run_eval,
+                    "Run each policy for one episode per scenario and seed, print the summary table and write "
+                    "summary.csv, summary.json, summary.md and the figures into --out.", POLICY_SPECS),
+    "pick": Command("pick a run's checkpoint on validation seeds", add_pick_arguments, run_pick,
+                    "Evaluate every complete checkpoint of a training run on the validation seeds and name the "
+                    "one to ship (the outputs go to RUN_DIR/pick/)."),
+    "ship": Command("copy a trained policy into fovgym/policies/", add_ship_arguments, run_ship,
+                    "Copy a training run's model, normalisation statistics and env settings into "
+                    "fovgym/policies/ (or --out) as NAME.zip, NAME.vecnormalize.pkl and NAME.yaml."),
+    "study": Command("variants x training seeds as Ray Tune trials (needs the [ray] extra)",
+                     add_study_arguments, run_study_command,
+                     "Train every variant of a study config for each of its seeds as Ray Tune trials, evaluate "
+                     "their final models on the study's sets and write the report (needs the [ray] extra)."),
+    "report": Command("interval estimates and performance profiles of a study", add_report_arguments, run_report,
+                      "Mean and IQM with bootstrap confidence intervals over a study's finished runs, the "
+                      "probability of improvement of each named pair and the performance profiles: "
+                      "report.md, report.json and profile.png in STUDY_DIR/report/."),
+}
+
+
+def script_main(name: str, prog: str, argv: list[str] | None = None) -> int:
+    """Run command ``name`` as the script ``prog`` (the ``agents/*.py`` entry points)."""
+    command = COMMANDS[name]
+    parser = ArgumentParser(prog=prog, description=command.description or command.help,
+                            epilog=command.epilog or None)
+    command.add_arguments(parser)
+    args = parser.parse_args(argv)
+    try:
+        command.run(args, f"python agents/{prog}.py")
+    except EXPECTED_ERRORS as exc:
+        print(f"{prog}: {exc}", file=sys.stderr)
+        return 2
+    return 0

@@ -1,9 +1,0 @@
-"""RNA regions: the paper's analytic construction, the exact region, the conservative
-region that provably holds the exact one, and RNARegion (their common interface)."""
-
-from fovgym.rna.analytic import analytic_rna
-from fovgym.rna.conservative import conservative_rna
-from fovgym.rna.exact import exact_rna
-from fovgym.rna.region import RNARegion, raster_offsets
-
-__all__ = ["RNARegion", "analytic_rna", "conservative_rna", "exact_rna", "raster_offsets"]
