@@ -22,13 +22,15 @@ def table(rows: list[dict]) -> str:
         v = r.get(key, float("nan"))
         return "n/a" if v is None or (isinstance(v, float) and not math.isfinite(v)) else format(v, fmt)
     h = HEADINGS
-    lines = [f"| policy | {h['success_rate']} | {h['success_in_view_rate']} | {h['in_view_fraction']} | steps out of view "
-             f"| {h['min_margin_px']} | {h['mean_cost']} | {h['spl']} | {h['mean_time_to_goal_s']} |",
+    lines = [f"| policy | {h['success_rate']} | {h['success_in_view_rate']} | {h['in_view_fraction']} "
+             f"| steps out of view | {h['min_margin_px']} | {h['mean_cost']} | {h['spl']} "
+             f"| {h['mean_time_to_goal_s']} |",
              "|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         lines.append(f"| {policy_cell(r['policy'], r.get('display_name'))} | {f(r, 'success_rate', '.0%')} "
                      f"| {f(r, 'success_in_view_rate', '.0%')} "
-                     f"| {f(r, 'in_view_fraction', '.1%')} | {round(r['mean_cost'] * r['episodes'])} | {margin_cell(r)} | {f(r, 'mean_cost', '.2f')} "
+                     f"| {f(r, 'in_view_fraction', '.1%')} | {round(r['mean_cost'] * r['episodes'])} "
+                     f"| {margin_cell(r)} | {f(r, 'mean_cost', '.2f')} "
                      f"| {f(r, 'spl', '.2f')} | {f(r, 'mean_time_to_goal_s', '.1f')} |")
     return "\n".join(lines) + "\n"
 

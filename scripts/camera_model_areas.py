@@ -18,9 +18,9 @@ import warnings
 import numpy as np
 import shapely
 
-from fovgym.geometry.detection import VisibilityModel
 from fovgym.envs.config import VARIANTS, base_config
 from fovgym.envs.layout_source import RegionFn
+from fovgym.geometry.detection import VisibilityModel
 from fovgym.layouts import layout_scenario, pool_layout
 
 

@@ -23,10 +23,10 @@ import warnings
 import numpy as np
 
 import fovgym
-from fovgym.testing.drift import drive, random_commands
-from fovgym.layouts import random_scenario
 from fovgym.geometry.rna import analytic_rna
+from fovgym.layouts import random_scenario
 from fovgym.sim import WorldConfig
+from fovgym.testing.drift import drive, random_commands
 
 STEPS = 200
 REFERENCE = (60, 20, True)

@@ -23,8 +23,8 @@ from stable_baselines3 import PPO
 from stable_baselines3.common.vec_env import VecMonitor, VecNormalize
 
 import fovgym  # noqa: F401
-from fovgym.envs.layout_source import prepare_pool
 from fovgym.envs.config import config_for
+from fovgym.envs.layout_source import prepare_pool
 from fovgym.rl.sb3_vec import NativeVecEnv
 
 ENV_ID = "fovgym/FovNavRandom-v0"

@@ -36,12 +36,12 @@ import numpy as np
 import shapely
 
 from fovgym.core.atomic_files import write_json_atomic, write_text_atomic
-from fovgym.layouts import DEFAULT_CAMERA, Layout, LayoutSettings, layout_scenario, marker_normal, pool_layout
 from fovgym.figures.region_maps import save_figure
 from fovgym.geometry.rna import analytic_rna, exact_rna
 from fovgym.geometry.rna.conservative import conservative_rna
 from fovgym.geometry.rna.fidelity import fidelity, front_of_markers
 from fovgym.geometry.scenario import Scenario, load_scenario, shipped_scenarios
+from fovgym.layouts import DEFAULT_CAMERA, Layout, LayoutSettings, layout_scenario, marker_normal, pool_layout
 
 FAMILIES = ("random", "perpendicular", "obtuse", "narrow")
 CLASSES = ("coupling", "one_box", "rnh_box", "rnv_box")
@@ -242,7 +242,8 @@ def region_table(rows: list[dict]) -> str:
         kc = np.array([x["coverage"] for x in k])
         kr = np.array([x["ratio"] for x, r in zip(k, sel) if r["exact_area"] > 0.01])
         kt = np.array([x["ms"] for x in k])
-        lines.append(f"| {family} | {len(sel)} | {_pct(ca.mean())} / {_pct(ca.min())} | {int((mi >= MISS_FLOOR).sum())} | "
+        lines.append(f"| {family} | {len(sel)} | {_pct(ca.mean())} / {_pct(ca.min())} "
+                     f"| {int((mi >= MISS_FLOOR).sum())} | "
                      f"{mi.mean():.3f} / {mi.max():.3f} | {100 * cc.min():.3f}% | "
                      f"{np.median(ra):.2f} / {ra.max():.2f} | {np.median(ta):.1f} / {ta.max():.1f}, "
                      f"{np.median(tc):.1f} / {tc.max():.1f} | {100 * kc.min():.3f}%, "

@@ -36,8 +36,8 @@ from fovgym.rl.policy import shipped_policies
 from fovgym.rl.policy_specs import ShieldedPolicy, parse_policy
 from fovgym.rl.seeds import parse_seeds
 from fovgym.shield import RNAShield, Shield
-from fovgym.testing.shield_check import run_batched
 from fovgym.testing.action_streams import STREAMS, Aims, towards_nearest
+from fovgym.testing.shield_check import run_batched
 
 SCENARIOS = ("paper_sim", "paper_experiment", "tilted_acute", "tilted_obtuse", "three_markers", "occluded_corridor")
 PLATES = {"layout": {"boundary_offset": [-1.0, 0.3], "plate_clearance": 0.45}}

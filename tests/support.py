@@ -104,7 +104,8 @@ def random_occluded_scenario(rng: np.random.Generator, detection: dict | None = 
         markers = []
         for _ in range(rng.integers(1, 4)):
             yaw, lean = rng.uniform(-np.pi, np.pi), rng.uniform(-0.4, 0.4)
-            markers.append({"center": [float(rng.uniform(-3, 3)), float(rng.uniform(-3, 3)), float(rng.uniform(0.35, 1.5))],
+            markers.append({"center": [float(rng.uniform(-3, 3)), float(rng.uniform(-3, 3)),
+                                       float(rng.uniform(0.35, 1.5))],
                             "normal": [float(np.cos(yaw) * np.cos(lean)), float(np.sin(yaw) * np.cos(lean)),
                                        float(np.sin(lean))],
                             "size": float(rng.uniform(0.2, 0.5)), "points": int(rng.choice([4, 5, 9]))})

@@ -1,7 +1,7 @@
 """Time to quality (``fovgym bench train``): the wall time a training recipe needs, on this
 machine, to reach validation success >= 95% with >= 99% of steps in view on unseen layouts.
 
-Each (recipe, seed) trains in a fresh process (``python -m fovgym.bench.train --child JOB``)
+Each (recipe, seed) trains in a fresh process (``python -m fovgym.bench.train JOB RECIPE SEED``)
 from a warm disk cache: the parent builds every layout pool first (training pools and the
 validation pool), so pool building is not timed. The clock starts in the child before the
 envs and the model are built and runs during training only: validation checks stop it.
@@ -43,6 +43,7 @@ import numpy as np
 import yaml
 
 from fovgym.core.atomic_files import write_json_atomic
+from fovgym.core.errors import ConfigError
 
 if TYPE_CHECKING:
     from fovgym.rl.recipe import TrainConfig
@@ -142,7 +143,8 @@ class TrainBenchSettings:
     def to_dict(self) -> dict[str, Any]:
         return {"seeds": {k: list(v) for k, v in self.seeds.items()}, "max_steps": self.max_steps,
                 "check_seconds": self.check_seconds, "episodes": self.episodes, "bar": asdict(self.bar),
-                "overrides": list(self.overrides), "recipe_files": dict(self.recipe_files), "validation_layout": dict(self.validation_layout),
+                "overrides": list(self.overrides), "recipe_files": dict(self.recipe_files),
+                "validation_layout": dict(self.validation_layout),
                 "out": str(self.out)}
 
     @classmethod
@@ -377,7 +379,7 @@ def run_bench(settings: TrainBenchSettings, verbose: bool = True) -> dict[str, A
         if found is None or not found.get("done"):
             if verbose:
                 print(f"bench train: {name} seed {seed} ...", file=sys.stderr, flush=True)
-            subprocess.run([sys.executable, "-m", "fovgym.bench.train", "--child", str(job_path), name, str(seed)],
+            subprocess.run([sys.executable, "-m", "fovgym.bench.train", str(job_path), name, str(seed)],
                            check=True, env={**os.environ, "FOVGYM_PROGRESS": "0"})
             found = _read(path)
             if found is None or not found.get("done"):
@@ -415,11 +417,6 @@ def result_rows(results: dict[str, Any]) -> list[tuple[str, str]]:
     ratio = summary["ratio_recipe_r2_over_ppo"]
     rows.append(("recipe_r2 / ppo median time to quality (target >= 4x)", f"{ratio:.1f}x" if ratio else "n/a"))
     return rows
-
-
-def bench_train() -> list[tuple[str, str]]:
-    """``fovgym bench train`` with the default settings (see :class:`TrainBenchSettings`)."""
-    return result_rows(run_bench(TrainBenchSettings()))
 
 
 # ---------------------------------------------------------------------------- figure
@@ -461,7 +458,8 @@ def time_to_quality_figure(results: dict[str, Any], path: Path) -> Path:
         ax.set_ylim(max(0.0, min(0.8, lowest - 0.02)) if key == "in_view" else 0.0, 1.005)
         ax.grid(alpha=0.3)
     axes[0].legend(fontsize=7, loc="lower right")
-    fig.suptitle(f"Time to quality on FovNavRandom-v0: validation (seeds 20000-{20000 + results['settings']['episodes'] - 1}, "
+    last = VALIDATION_FIRST_SEED + results["settings"]["episodes"] - 1
+    fig.suptitle(f"Time to quality on FovNavRandom-v0: validation (seeds {VALIDATION_FIRST_SEED}-{last}, "
                  "unseen layouts) against training time\nlines: native-env screen; circles: PyBullet checks "
                  "(the first PyBullet pass of both bars ends a run)", fontsize=10)
     atomic_write(path, lambda fh: fig.savefig(fh, format="png", dpi=110))
@@ -476,54 +474,60 @@ def _seeds(items: Sequence[str]) -> dict[str, tuple[int, ...]]:
     for item in items:
         name, sep, text = item.partition("=")
         if not sep:
-            raise SystemExit(f"--seeds: expected RECIPE=SEEDS (e.g. ppo=0-2), got {item!r}")
+            raise ConfigError("--seeds", item, "expected RECIPE=SEEDS, e.g. ppo=0-2")
         out[name] = tuple(parse_seeds(text))
     return out
 
 
-def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m fovgym.bench.train", description="Time to quality: wall time of training "
-                                     "recipes to validation success >= 95%% with >= 99%% of steps in view, each "
-                                     "run in a fresh process, old recipe (recipe_r2) and new (ppo) side by side.")
-    parser.add_argument("--seeds", nargs="+", metavar="RECIPE=SEEDS",
-                        help=f"recipes ({', '.join(RECIPES)}) and their seeds (default: ppo=0-2 recipe_r2=0-2)")
-    parser.add_argument("--max-steps", type=int, default=TrainBenchSettings.max_steps, help="step cap per run")
-    parser.add_argument("--check-seconds", type=float, default=TrainBenchSettings.check_seconds,
-                        help="training seconds between validation checks")
-    parser.add_argument("--bar", type=float, nargs=2, metavar=("SUCCESS", "IN_VIEW"),
-                        default=(QualityBar.success, QualityBar.in_view),
-                        help="validation success rate and fraction of steps in view to reach (default: %(default)s)")
-    parser.add_argument("--episodes", type=int, default=TrainBenchSettings.episodes, help="validation episodes")
-    parser.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
-                        help="override a key of every recipe (repeatable)")
-    parser.add_argument("--recipe-file", action="append", default=[], metavar="RECIPE=PATH",
-                        help="train RECIPE from another recipe file (its overrides still apply)")
-    parser.add_argument("--validation-layout", type=yaml.safe_load, default=dict(VALIDATION_LAYOUT),
-                        help="layout section of the validation episodes (default: %(default)s)")
-    parser.add_argument("--out", type=Path, default=DEFAULT_OUT, help="output folder")
-    parser.add_argument("--figure", type=Path, help="also write the figure here")
-    parser.add_argument("--child", nargs=3, metavar=("BENCH_JSON", "RECIPE", "SEED"), help=argparse.SUPPRESS)
-    args = parser.parse_args(argv)
-    if args.child:
-        # the recipes train on the v0 ids on purpose (the times compare recipes, not ids):
-        # Gymnasium's "out of date" warning would repeat twice per run
-        warnings.filterwarnings("ignore", message=".*is out of date.*", category=DeprecationWarning)
-        settings = TrainBenchSettings.from_dict(json.loads(Path(args.child[0]).read_text()))
-        run_one(settings, args.child[1], int(args.child[2]), run_path(settings.out, args.child[1], int(args.child[2])))
-        return 0
+def add_arguments(group: "argparse._ArgumentGroup") -> None:
+    """The options of ``fovgym bench train``."""
+    group.add_argument("--seeds", nargs="+", metavar="RECIPE=SEEDS",
+                       help=f"train: recipes ({', '.join(RECIPES)}) and their seeds (default: ppo=0-2 recipe_r2=0-2)")
+    group.add_argument("--max-steps", type=int, default=TrainBenchSettings.max_steps, help="train: step cap per run")
+    group.add_argument("--check-seconds", type=float, default=TrainBenchSettings.check_seconds,
+                       help="train: training seconds between validation checks")
+    group.add_argument("--bar", type=float, nargs=2, metavar=("SUCCESS", "IN_VIEW"),
+                       default=(QualityBar.success, QualityBar.in_view),
+                       help="train: validation success rate and fraction of steps in view to reach")
+    group.add_argument("--episodes", type=int, default=TrainBenchSettings.episodes, help="train: validation episodes")
+    group.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
+                       help="train: override a key of every recipe (repeatable)")
+    group.add_argument("--recipe-file", action="append", default=[], metavar="RECIPE=PATH",
+                       help="train: train RECIPE from another recipe file (its overrides still apply)")
+    group.add_argument("--validation-layout", type=yaml.safe_load, default=dict(VALIDATION_LAYOUT),
+                       help="train: layout section of the validation episodes")
+    group.add_argument("--out", type=Path, default=DEFAULT_OUT, help="train: output folder")
+    group.add_argument("--figure", type=Path, help="train: also write the figure here")
+
+
+def settings_from(args: argparse.Namespace) -> TrainBenchSettings:
+    """The bench settings of parsed ``fovgym bench train`` options."""
     files = dict(item.partition("=")[::2] for item in args.recipe_file)
-    settings = TrainBenchSettings(max_steps=args.max_steps, check_seconds=args.check_seconds, episodes=args.episodes,
-                                  bar=QualityBar(*args.bar),
-                                  overrides=tuple(args.overrides), recipe_files=files,
-                                  validation_layout=args.validation_layout, out=args.out,
-                                  **({"seeds": _seeds(args.seeds)} if args.seeds else {}))
-    results = run_bench(settings)
-    for label, value in result_rows(results):
-        print(f"{label:60s} {value}", flush=True)
+    return TrainBenchSettings(max_steps=args.max_steps, check_seconds=args.check_seconds, episodes=args.episodes,
+                              bar=QualityBar(*args.bar), overrides=tuple(args.overrides), recipe_files=files,
+                              validation_layout=args.validation_layout, out=args.out,
+                              **({"seeds": _seeds(args.seeds)} if args.seeds else {}))
+
+
+def run(args: argparse.Namespace) -> list[tuple[str, str]]:
+    """``fovgym bench train``: the bench as the options say; the figure with ``--figure``."""
+    results = run_bench(settings_from(args))
+    rows = result_rows(results)
     if args.figure:
-        print(f"wrote {time_to_quality_figure(results, args.figure)}")
+        rows.append(("figure", str(time_to_quality_figure(results, args.figure))))
+    return rows
+
+
+def _child(argv: list[str]) -> int:
+    """One (recipe, seed) of the bench in this fresh process: ``BENCH_JSON RECIPE SEED``."""
+    bench_json, name, seed = argv
+    # the recipes train on the v0 ids on purpose (the times compare recipes, not ids):
+    # Gymnasium's "out of date" warning would repeat twice per run
+    warnings.filterwarnings("ignore", message=".*is out of date.*", category=DeprecationWarning)
+    settings = TrainBenchSettings.from_dict(json.loads(Path(bench_json).read_text()))
+    run_one(settings, name, int(seed), run_path(settings.out, name, int(seed)))
     return 0
 
 
-if __name__ == "__main__":
-    sys.exit(main())
+if __name__ == "__main__":      # the bench's child process (run_bench starts it)
+    sys.exit(_child(sys.argv[1:]))

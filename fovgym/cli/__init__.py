@@ -1,148 +1,27 @@
 """The ``fovgym`` command: demo, rna, bench, train, eval, pick, ship, study, report.
 
-Heavy modules (PyBullet, torch, SB3) are imported by the commands that use them, so
-``fovgym --help`` starts fast and prints nothing but the help. Every mistake in the
-arguments or the inputs is one line ``fovgym: ...`` on stderr with exit status 2.
+Each verb lives in a module of this package (:mod:`fovgym.cli.geometry_verbs`,
+:mod:`fovgym.cli.bench_verb`, :mod:`fovgym.cli.rl_verbs`) as a
+:class:`fovgym.cli.parsing.Command`. Heavy modules (PyBullet, torch, SB3) are imported by
+the verbs that use them, so ``fovgym --help`` starts fast and prints nothing but the help.
+Every mistake in the arguments or the inputs is one line ``fovgym: ...`` on stderr with exit
+status 2; a benchmark that finds a bound broken exits with status 1.
 """
 
 from __future__ import annotations
 
 import argparse
 import sys
-from pathlib import Path
-import numpy as np
 
 import fovgym
-from fovgym.cli import commands as rl_commands
-from fovgym.cli.commands import ArgumentParser, Command
+from fovgym.cli import bench_verb, geometry_verbs, rl_verbs
+from fovgym.cli.parsing import ArgumentParser, Command, expected_errors
 
-DEFAULT_SCENARIO = "paper_sim"
 DESCRIPTION = ("fovgym: field-of-view-constrained navigation. A robot with a pan-tilt camera drives to a goal "
                "while keeping every marker point in view; RNA is the ground region where no pan/tilt can. "
                "Run 'fovgym COMMAND --help' for a command's arguments.")
 
-
-def cmd_demo(args: argparse.Namespace, prog: str = "fovgym") -> None:
-    """Default scenario: feature points, the best view from the start, both regions, then the
-    straight line, the RNA planner and the shipped PPO policy on the same seeds (table and
-    figures in ``--out``)."""
-    from fovgym.geometry.camera import margins, project
-    from fovgym.geometry.scenario import load_scenario
-    from fovgym.geometry.visibility import best_view
-
-    sc = load_scenario(args.scenario)
-    cam = sc.camera
-    points = sc.feature_points()
-    print(f"scenario {sc.name}: {sc.description}")
-    print(f"camera: theta {cam.h_fov} rad, phi {cam.v_fov} rad, {cam.width}x{cam.height} px, "
-          f"h_c {cam.mount_height} m, tilt limits {cam.tilt_limits}")
-    print(f"{len(points)} feature points (world, m):")
-    for p in points:
-        print(f"  ({p[0]: .3f}, {p[1]: .3f}, {p[2]: .3f})")
-    centre = np.array([sc.start[0], sc.start[1], cam.mount_height])
-    bv = best_view(cam, points, centre)
-    m = margins(cam, project(cam, points, centre, bv.pan[0], bv.tilt[0]))
-    print(f"best view from the start {sc.start[:2]}: pan {bv.pan[0]:.4f} rad, tilt {bv.tilt[0]:.4f} rad, "
-          f"margins left {m.left:.1f} right {m.right:.1f} top {m.top:.1f} bottom {m.bottom:.1f} px")
-    _region_outputs(sc, Path(args.out), args.resolution)
-    if args.seeds:
-        _demo_policies(args)
-
-
-def _demo_policies(args: argparse.Namespace) -> None:
-    from fovgym.rl.evaluate import evaluate
-    from fovgym.rl.policy import shipped_policies
-    from fovgym.rl.seeds import parse_seeds
-    from fovgym.rl.summary import markdown_table
-
-    policies = ["straight", "rna_planner"] + [f"shipped:{n}" for n in shipped_policies(version=0)]
-    if len(policies) == 2:
-        print("no shipped PPO policy in fovgym/policies/: comparing the planners only")
-    print(f"\npolicies on {args.scenario}, seeds {args.seeds} (env rna.resolution {args.resolution} m):")
-    result = evaluate(policies, scenarios=[args.scenario], seeds=parse_seeds(args.seeds), out=args.out,
-                      env_config={"rna": {"resolution": args.resolution}}, resolution=args.resolution)
-    print(markdown_table(result.rows), end="")
-    print(f"wrote {', '.join(str(p) for p in result.outputs.values())} ({result.wall_time_s:.1f} s)")
-
-
-def _region_outputs(sc, out: Path, resolution: float) -> None:
-    from fovgym.figures.region_maps import camera_model_map, rna_map
-    from fovgym.core.atomic_files import write_json_atomic
-    from fovgym.control.paths import NoPathError
-    from fovgym.planners import RNAPlanner
-    from fovgym.geometry.rna.accuracy import RegionReport, compare_regions, report_dict
-
-    report, exact, analytic, camera = compare_regions(sc, resolution)
-    print()
-    print(RegionReport.ROW_HEADER)
-    print(report.row())
-    print(f"straight start-goal line inside the exact RNA: {report.straight_in_exact_rna_m:.2f} m "
-          f"(FOV-only model, v0 ids), {report.straight_in_camera_rna_m:.2f} m (camera model, v1 ids)")
-    print(f"RNA area: {report.exact_rna:.2f} m² FOV-only (the paper's model), {report.camera_rna:.2f} m² under the "
-          f"camera model (+{report.camera_rna - report.exact_rna:.2f} m² where some point is undetectable)")
-    line = np.array([sc.start[:2], sc.goal])
-    figure = rna_map(sc, exact, analytic, out / f"rna_{sc.name}.png", paths={"straight line": [line]})
-    paths = {"straight line": [line]}
-    try:
-        paths["rna_planner"] = [RNAPlanner.plan_for(sc, camera).points]
-    except NoPathError as err:
-        print(f"no RNA-planner path under the camera model: {err}")
-    camera_figure = camera_model_map(sc, exact, camera, out / f"rna_camera_{sc.name}.png", paths=paths,
-                                     names={"rna_planner": "RNA planner (camera-model region)"})
-    write_json_atomic(out / f"rna_{sc.name}.json", report_dict(report))
-    print(f"wrote {figure}, {camera_figure} and {out / f'rna_{sc.name}.json'}")
-
-
-def cmd_rna(args: argparse.Namespace, prog: str = "fovgym") -> None:
-    """Accuracy report: analytic against exact RNA, with the Fig. 8(a)-like map."""
-    from fovgym.geometry.scenario import load_scenario, shipped_scenarios
-
-    names = shipped_scenarios() if args.scenario == "all" else [args.scenario]
-    for name in names:
-        _region_outputs(load_scenario(name), Path(args.out), args.resolution)
-
-
-def cmd_bench(args: argparse.Namespace, prog: str = "fovgym") -> None:
-    from fovgym.bench import run
-
-    run(args.names)
-
-
-def _region_arguments(name: str):
-    def add(p: argparse.ArgumentParser) -> None:
-        p.add_argument("--scenario", default=DEFAULT_SCENARIO,
-                       help="shipped name or YAML path" + (", or 'all' (every shipped scenario)" if name == "rna" else ""))
-        p.add_argument("--out", default=f"runs/{name}", help="output folder")
-        p.add_argument("--resolution", type=float, default=0.05, help="exact-region grid step, m")
-        if name == "demo":
-            p.add_argument("--seeds", default="10000-10004",
-                           help="episode seeds of the policy comparison, 5 of the held-out evaluation seeds; "
-                                "'' skips the comparison")
-    return add
-
-
-def _bench_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("names", nargs="*", default=["geometry", "rna", "env", "vector"], metavar="NAME",
-                   help="benchmarks to run: any of geometry, rna, env, vector, train (default: all but train, "
-                        "which trains for ~25 min: python -m fovgym.bench.train --help has its options)")
-
-
-COMMANDS: dict[str, Command] = {
-    "demo": Command("paper_sim: regions, then straight line vs RNA planner vs shipped PPO", _region_arguments("demo"),
-                    cmd_demo,
-                    "Run fovgym on one scenario: print its feature points and the best pan/tilt and pixel margins "
-                    "from the start, compute the analytic and the exact RNA, run the straight line, the RNA "
-                    "planner and the shipped PPO policies on --seeds, print their table and write the region map, "
-                    "the trajectories and the margins over time into --out."),
-    "rna": Command("analytic vs exact RNA report and figure", _region_arguments("rna"), cmd_rna,
-                   "Compare the paper's analytic RNA with the exact one: areas, IoU, the straight line's length "
-                   "inside RNA and timings, printed and written with the region map (rna_<scenario>.json and "
-                   ".png) into --out."),
-    "bench": Command("benchmarks: geometry, rna, env, vector", _bench_arguments, cmd_bench,
-                     "Time the geometry, the regions, the PyBullet env and the batched env (medians of "
-                     "repeated calls) and print the results."),
-    **rl_commands.COMMANDS,
-}
+COMMANDS: dict[str, Command] = {**geometry_verbs.COMMANDS, **bench_verb.COMMANDS, **rl_verbs.COMMANDS}
 """Sub-commands by name."""
 
 
@@ -155,17 +34,18 @@ def build_parsers() -> tuple[argparse.ArgumentParser, dict[str, argparse.Argumen
 
 
 def main(argv: list[str] | None = None) -> int:
+    from fovgym.bench.measure import BenchmarkFailed
+
     parser, verbs = build_parsers()
     args, unknown = parser.parse_known_args(argv)
     if unknown:                                   # the sub-command's usage, not fovgym's
         verbs[args.command].error(f"unrecognized arguments: {' '.join(unknown)}")
     try:
         COMMANDS[args.command].run(args, "fovgym")
-    except rl_commands.EXPECTED_ERRORS as exc:
+    except BenchmarkFailed as exc:
+        print(f"fovgym: {exc}", file=sys.stderr)
+        return 1
+    except expected_errors() as exc:
         print(f"fovgym: {exc}", file=sys.stderr)
         return 2
     return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

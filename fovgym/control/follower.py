@@ -10,9 +10,8 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+
 from fovgym.core.angles import wrap_angle
-
-
 
 
 @dataclass(frozen=True)

@@ -23,10 +23,10 @@ from typing import Any, Callable
 import numpy as np
 
 from fovgym.core import cache
-from fovgym.sim.motion import MotionParams, predict_one
+from fovgym.core.angles import wrap_angle
 from fovgym.geometry.scenario import CameraSpec, Scenario
 from fovgym.geometry.visibility import BEST_VIEW_VERSION, best_view
-from fovgym.core.angles import wrap_angle
+from fovgym.sim.motion import MotionParams, predict_one
 
 ViewFunction = Callable[[np.ndarray], "tuple[float, float]"]
 """Optical centre (3,) world m -> best (world pan, tilt), rad."""

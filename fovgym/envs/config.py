@@ -69,10 +69,10 @@ from dataclasses import MISSING, asdict, dataclass, field, fields, replace
 from enum import Enum
 from typing import Any, Mapping
 
-from fovgym.geometry.detection import VisibilityModel
 from fovgym.core.errors import ScenarioError
-from fovgym.layouts import LayoutSettings
 from fovgym.core.schema import Section, option, read_dataclass
+from fovgym.geometry.detection import VisibilityModel
+from fovgym.layouts import LayoutSettings
 from fovgym.sim.config import WorldConfig
 
 SOURCE = "FovNav config"

@@ -24,10 +24,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from fovgym.geometry.scenario import Obstacle, Scenario
+from fovgym.geometry.scenario import Obstacle, Scenario, plate_footprint
 from fovgym.sim import robot as rb
 from fovgym.sim.config import WorldConfig
-from fovgym.geometry.scenario import plate_footprint
 
 MAST_HALF = 0.05
 """Half side of the square standing for the mast and the head, m."""

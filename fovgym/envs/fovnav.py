@@ -16,34 +16,36 @@ import math
 import os
 import sys
 from collections import deque
-from dataclasses import replace
 from typing import Any, Mapping
 
 import gymnasium as gym
 import numpy as np
-from gymnasium import spaces
 
+from fovgym.control.tracking import PanTiltTracker
 from fovgym.core import progress
-from fovgym.geometry.detection import VisibilityModel
-from fovgym.envs import (FOVNAV_ID, FOVNAV_PANTILT_ID, FOVNAV_PANTILT_V1_ID, FOVNAV_RANDOM_ID, FOVNAV_RANDOM_V1_ID,
-                         FOVNAV_V1_ID)
-from fovgym.envs.config import EnvVariant, FovNavConfig, parse_config
-from fovgym.envs.topdown_map import MapPainter
-from fovgym.envs.spaces import REWARD_TERMS, STATE_FIELDS, observation_space, reward_terms  # noqa: F401
-from fovgym.envs.head import AgentHead, HeadControl, TrackerHead, head_control_for
-from fovgym.envs.layout_source import RANDOM, FixedLayout, LayoutSource, RandomLayouts, draw_start, load_fixed_scenario
-from fovgym.envs.raster import EgoRaster
-from fovgym.envs.view import ViewProbe
 from fovgym.core.errors import ScenarioError
+from fovgym.core.schema import Section
+from fovgym.envs import (
+    FOVNAV_ID,
+    FOVNAV_PANTILT_ID,
+    FOVNAV_PANTILT_V1_ID,
+    FOVNAV_RANDOM_ID,
+    FOVNAV_RANDOM_V1_ID,
+    FOVNAV_V1_ID,
+    common,
+)
+from fovgym.envs.common import REWARD_TERMS
+from fovgym.envs.config import EnvVariant, parse_config
+from fovgym.envs.head import AgentHead, HeadControl, TrackerHead
+from fovgym.envs.layout_source import LayoutSource, draw_start
+from fovgym.envs.raster import EgoRaster
+from fovgym.envs.topdown_map import MapPainter
+from fovgym.envs.view import ViewProbe
+from fovgym.geometry.detection import VisibilityModel
 from fovgym.geometry.rna import RNARegion, raster_offsets
 from fovgym.geometry.rna.hidden import detectability_grid
-from fovgym.geometry.rna.region import FAR
 from fovgym.geometry.scenario import CameraSpec, Scenario
-from fovgym.core.schema import Section
 from fovgym.sim.world import RobotState, World
-from fovgym.core.angles import wrap_angle
-from fovgym.control.tracking import PanTiltTracker
-
 
 CAMERA_VIEW_PX = 240
 """Width of the camera view in ``render()``, px (height keeps the camera's aspect)."""
@@ -106,7 +108,7 @@ class FovNavEnv(gym.Env):
                                          tilt (rad, within the tilt limits); margins left, right, top,
                                          bottom divided by the image width or height, clipped to
                                          [-1, 1]; fraction of the feature points in view, [0, 1]
-                                         (names: :data:`fovgym.envs.spaces.STATE_FIELDS`)
+                                         (names: :data:`fovgym.envs.common.STATE_FIELDS`)
         ``rna``      (32*32,) float32    egocentric, heading-aligned RNA occupancy (1 inside), 0.1 m
                                          cells, flattened row-major, row 0 the farthest ahead and
                                          column 0 the farthest left (reshape to 32 x 32; flat because
@@ -214,7 +216,6 @@ class FovNavEnv(gym.Env):
                  config: Mapping[str, Any] | None = None) -> None:
         self._world: World | None = None
         self._closed = False
-        env_id = type(self).variant.env_id
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode: expected None or one of {self.metadata['render_modes']}, "
                              f"got {render_mode!r}")
@@ -222,38 +223,26 @@ class FovNavEnv(gym.Env):
             raise RuntimeError("render_mode='human' opens the PyBullet GUI and needs a display (DISPLAY is "
                                "not set); use render_mode='rgb_array' when headless")
         self.render_mode = render_mode
-        wants_random = isinstance(scenario, str) and scenario == RANDOM
-        random_layout = type(self).variant.random_layout or wants_random
-        if type(self).variant.random_layout and not wants_random:
-            raise ScenarioError(f"{env_id} config", "scenario",
-                                f"{env_id} draws a random layout each reset: leave scenario out (or pass "
-                                "'random') and set the generator with config={'layout': {...}}")
-        self._variant = replace(type(self).variant, random_layout=random_layout)
-        self.config: FovNavConfig = parse_config(config, variant=self._variant)
+        parts = common.build_parts(type(self).variant, type(self).head_control, scenario, config)
+        self._variant, self.config = parts.variant, parts.config
+        cfg = self.config
         # "human" is declared on the instance only where a display exists, so checkers that
         # try every declared mode (gymnasium's check_env) work headless
         modes = [m for m in type(self).metadata["render_modes"] if m != "human" or display_available()]
-        self.metadata = {**type(self).metadata, "render_modes": modes, "render_fps": self.config.world.control_hz}
-        cfg = self.config
-        self._layouts: LayoutSource = RandomLayouts(cfg) if random_layout else FixedLayout(
-            load_fixed_scenario(scenario, cfg.visibility.model))
-        self._head: HeadControl = head_control_for(type(self).head_control,
-                                                   cfg.action.head.value if cfg.action is not None else None)()
+        self.metadata = {**type(self).metadata, "render_modes": modes, "render_fps": cfg.world.control_hz}
+        self._layouts: LayoutSource = parts.layouts
+        self._head: HeadControl = parts.head()
         self.scenario: Scenario | None = None
         self._region: RNARegion | None = None
         self._layout_key: str | None = None
-        self._workspace = self._layouts.workspace
+        self._workspace = np.array(self._layouts.workspace, dtype=np.float64)
         self._camera: CameraSpec = self._layouts.camera
         self._max_points = self._layouts.max_points
-        world_cfg = cfg.world_config()
-        self._limits = (world_cfg.max_linear_speed, world_cfg.max_yaw_rate,
-                        world_cfg.max_pan_speed, world_cfg.max_tilt_speed)
-        self._dt = world_cfg.control_dt
+        self._limits = parts.limits
+        self._dt = parts.world.control_dt
         self._offsets = raster_offsets(cfg.observation.raster_cells, cfg.observation.raster_cell_size)
-        self.action_space = spaces.Box(-1.0, 1.0, shape=(self._head.action_dim,), dtype=np.float32)
-        self.observation_space = observation_space(cfg, self._workspace, self._camera, *self._limits[:2])
-        self._state_low = self.observation_space["state"].low
-        self._state_high = self.observation_space["state"].high
+        self.action_space = parts.action_space
+        self.observation_space = parts.observation_space
         self._trail: deque[tuple[float, float]] = deque(maxlen=TRAIL_LENGTH)
         self._painter: MapPainter | None = None
         self._distance = 0.0
@@ -275,7 +264,7 @@ class FovNavEnv(gym.Env):
         self.scenario = scenario
         if region is not self._region:
             self._region = region
-            region.grid   # build the look-up grid now, not in the first step
+            _ = region.grid   # build the look-up grid now, not in the first step
             self._raster = EgoRaster(region, self._offsets)
             self._raster_size = self._offsets.shape[0] * self._offsets.shape[1]
             self._painter = None
@@ -317,12 +306,13 @@ class FovNavEnv(gym.Env):
         state = self._world_or_fail().reset(x, y, yaw, pan, tilt)
         self._reset_episode_state(state)
         obs, view = self._observe(state)
-        return obs, self._info(state, view, dict.fromkeys(REWARD_TERMS, 0.0), success=False)
+        return obs, self._info(state, view, common.zero_rewards(REWARD_TERMS, 1), common.Outcome.none(1))
 
     def step(self, action: np.ndarray) -> tuple[dict[str, np.ndarray], float, bool, bool, dict[str, Any]]:
         """One control step (1/control_hz s) with ``action`` in [-1, 1] (values outside are
-        clipped; NaN or inf raise ValueError): (v, omega) scaled to the speed limits, plus (pan rate, tilt rate) when the agent
-        drives the head; otherwise the head follows the best-view tracker."""
+        clipped; NaN or inf raise ValueError): (v, omega) scaled to the speed limits, plus (pan
+        rate, tilt rate) when the agent drives the head; otherwise the head follows the
+        best-view tracker."""
         world = self._world_or_fail()
         n = self.action_space.shape[0]
         a = np.asarray(action, dtype=np.float64).reshape(-1).tolist()
@@ -339,19 +329,16 @@ class FovNavEnv(gym.Env):
         state = world.state()
         self._trail.append((state.x, state.y))
         obs, view = self._observe(state)
-        distance = view["distance"]
-        success = distance <= self.scenario.goal_tolerance
-        collision = world.in_collision()
-        outside = not self._in_workspace(state.x, state.y)
-        self._out_of_view_steps = self._out_of_view_steps + 1 if view["cost"] > 0 else 0
-        k = self.config.termination.max_consecutive_out_of_view
-        lost = k > 0 and self._out_of_view_steps >= k
-        rewards = self._rewards(view, success, collision or outside)
-        self._distance = distance
-        terminated = bool(success or collision or outside or lost)
-        info = self._info(state, view, rewards, success, collision=collision, out_of_workspace=outside,
-                          lost_view=lost)
-        return obs, float(sum(rewards.values())), terminated, False, info
+        self._out_of_view_steps = common.out_of_view_count(self._out_of_view_steps, view["cost"])
+        x, y = np.array([state.x]), np.array([state.y])
+        outcome = common.step_outcome(view["distance"], self._tolerance, np.array([world.in_collision()]),
+                                      ~common.in_workspace(x, y, self._workspace), self._out_of_view_steps,
+                                      self.config.termination.max_consecutive_out_of_view)
+        rewards = common.step_rewards(self.config.reward, self._distance - view["distance"],
+                                      view["visible_fraction"], view["margins"], view["in_rna"], outcome)
+        self._distance = view["distance"]
+        info = self._info(state, view, rewards, outcome)
+        return obs, float(sum(rewards.values())[0]), bool(outcome.terminated[0]), False, info
 
     def render(self) -> np.ndarray | None:
         """``rgb_array``: the camera view (240 px wide) beside a top-down map of the same
@@ -431,84 +418,49 @@ class FovNavEnv(gym.Env):
             if first is not None:
                 self._use_layout(*first)
 
-    def _in_workspace(self, x: float, y: float) -> bool:
-        xmin, ymin, xmax, ymax = self._workspace
-        return xmin <= x <= xmax and ymin <= y <= ymax
-
     def _reset_episode_state(self, state: RobotState) -> None:
         gx, gy = self.scenario.goal
-        self._distance = math.hypot(gx - state.x, gy - state.y)
-        self._out_of_view_steps = 0
+        self._goal = np.array([[gx, gy]], dtype=np.float64)
+        self._tolerance = np.array([self.scenario.goal_tolerance])
+        self._distance = np.hypot(self._goal[:, 0] - state.x, self._goal[:, 1] - state.y)
+        self._out_of_view_steps = np.zeros(1, dtype=np.int64)
         self._trail.clear()
         self._trail.append((state.x, state.y))
 
     def _observe(self, state: RobotState) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
-        """Observation dict and the per-step quantities behind it (distance, margins, ...)."""
-        cam = self._camera
+        """Observation dict and the per-step quantities behind it (distance, margins, ...),
+        as batches of one (:mod:`fovgym.envs.common`)."""
         seen = self._detect.lookup(state.x, state.y) if self._detect is not None else None
         px, in_view = self._probe(state.centre, state.pan, state.tilt, seen)
-        visible = float(in_view.mean())
-        if len(in_view) < self._max_points:          # random layouts: one length for every layout
-            in_view = np.concatenate([in_view, np.zeros(self._max_points - len(in_view), dtype=bool)])
-        gx, gy = self.scenario.goal
-        dx, dy = gx - state.x, gy - state.y
-        c, s = math.cos(state.yaw), math.sin(state.yaw)
-        distance = math.hypot(dx, dy)
-        heading_error = wrap_angle(math.atan2(dy, dx) - state.yaw) if distance > 1e-9 else 0.0
-        w, h = cam.width, cam.height
-        left, right, top, bottom = px.tolist()
-        values = (c * dx + s * dy, -s * dx + c * dy, distance, heading_error, state.v, state.omega,
-                  wrap_angle(state.pan - state.yaw), state.tilt, left / w, right / w, top / h, bottom / h, visible)
-        vec = np.array(values, dtype=np.float32)
-        if not math.isfinite(sum(values)):          # NaN or inf anywhere
-            vec = np.nan_to_num(vec, nan=0.0)
-        np.maximum(vec, self._state_low, out=vec)
-        obs = {"state": np.minimum(vec, self._state_high, out=vec)}
+        count = len(in_view)
+        if count < self._max_points:          # random layouts: one length for every layout
+            in_view = np.concatenate([in_view, np.zeros(self._max_points - count, dtype=bool)])
+        margins, in_view = px[None], in_view[None]
+        visible, cost = common.view_summary(margins, in_view, np.array([count]))
+        x, y, yaw = np.array([state.x]), np.array([state.y]), np.array([state.yaw])
+        vec, distance = common.state_vector(self._goal, x, y, yaw, np.array([state.v]), np.array([state.omega]),
+                                     np.array([state.pan]), np.array([state.tilt]), margins, visible, self._camera,
+                                     self.observation_space["state"])
+        obs = {"state": vec[0]}
         inside, sdf, dfx, dfy = self._raster.lookup(state.x, state.y)
         obs_cfg = self.config.observation
         if obs_cfg.rna.raster:
             obs["rna"] = self._raster(state.x, state.y, state.yaw, np.empty(self._raster_size, np.float32))
         if obs_cfg.rna.sdf:
-            obs["rna_sdf"] = np.array((min(max(sdf, -FAR), FAR), c * dfx + s * dfy, -s * dfx + c * dfy),
-                                      dtype=np.float32)
+            obs["rna_sdf"] = common.rna_sdf_channel(np.array([sdf]), np.array([dfx]), np.array([dfy]), yaw)[0]
         if obs_cfg.image:
             obs["image"] = self._world.render_camera(obs_cfg.image_width, obs_cfg.image_height)
-        view = {"margins": px, "visible_fraction": visible, "visible": in_view, "in_rna": bool(inside),
-                "distance": distance, "cost": 0.0 if visible >= 1.0 and px.min() >= 0.0 else 1.0}
+        view = {"margins": margins, "visible_fraction": visible, "visible": in_view, "in_rna": np.array([inside]),
+                "distance": distance, "cost": cost}
         return obs, view
 
-    def _rewards(self, view: Mapping[str, Any], success: bool, crashed: bool) -> dict[str, float]:
-        terms = reward_terms(self.config.reward, self._distance - view["distance"], view["visible_fraction"],
-                             float(view["margins"].min()), view["in_rna"], success, crashed)
-        return {k: float(v) for k, v in terms.items()}
-
-    def _info(self, state: RobotState, view: Mapping[str, Any], rewards: dict[str, float],
-              success: bool, collision: bool = False, out_of_workspace: bool = False,
-              lost_view: bool = False) -> dict[str, Any]:
-        """The info dict: pose (x m, y m, yaw rad), pan_tilt (world pan, tilt; rad), margins
-        (left, right, top, bottom; px, over the detectable points under the camera model),
-        visible ((N,) bool: each feature point in the image, and detectable under the camera
-        model; on random layouts N is the generator's most points, n_markers max x
-        marker_points, and the points a layout lacks read False), visible_fraction (of the
-        layout's own points), in_rna, cost, is_success, rewards, why an episode ended
-        (collision, out_of_workspace, lost_view), the goal (x, y) m and camera_centre (the
-        optical centre the margins were computed from, world m)."""
-        return {
-            "pose": np.array((state.x, state.y, state.yaw)),
-            "pan_tilt": np.array((state.pan, state.tilt)),
-            "margins": view["margins"],
-            "visible": view["visible"],
-            "visible_fraction": view["visible_fraction"],
-            "in_rna": view["in_rna"],
-            "cost": view["cost"],
-            "is_success": bool(success),
-            "rewards": rewards,
-            "collision": bool(collision),
-            "out_of_workspace": bool(out_of_workspace),
-            "lost_view": bool(lost_view),
-            "goal": np.array(self.scenario.goal, dtype=np.float64),
-            "camera_centre": np.array(state.centre, dtype=np.float64),
-        }
+    def _info(self, state: RobotState, view: Mapping[str, Any], rewards: Mapping[str, np.ndarray],
+              outcome: common.Outcome) -> dict[str, Any]:
+        """The info dict (the Info section; :func:`fovgym.envs.common.info_dict` of a batch of one)."""
+        batch = common.info_dict(np.array([[state.x, state.y, state.yaw]]), np.array([[state.pan, state.tilt]]),
+                          view["margins"], view["visible"], view["visible_fraction"], view["in_rna"], view["cost"],
+                          rewards, outcome, self._goal.copy(), np.asarray(state.centre, dtype=np.float64)[None])
+        return common.single_info(batch)
 
 
 class FovNavPanTiltEnv(FovNavEnv):
@@ -541,9 +493,9 @@ class FovNavRandomEnv(FovNavEnv):
         sides, their heights, sizes and inclinations, the camera, and a start and goal.
         By default the env draws from a pool of 32 layouts (``layout.pool_size``) whose
         regions and best-view fields are computed once (about 0.4 s each on the project
-        machine, ``docs/performance_notes.md``) and kept in memory (~3.5 MB each) and on disk; ``pool_size: null`` draws a fresh layout every
-        reset. The observation space is the same for every layout (its bounds come from the
-        generator's workspace and camera).
+        machine, ``docs/performance_notes.md``) and kept in memory (~3.5 MB each) and on
+        disk; ``pool_size: null`` draws a fresh layout every reset. The observation space is
+        the same for every layout (its bounds come from the generator's workspace and camera).
 
     Starting State:
         A layout, then its start and goal: at least ``layout.min_start_goal_distance``

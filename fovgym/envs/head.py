@@ -13,12 +13,12 @@ from typing import TYPE_CHECKING, Sequence
 
 import numpy as np
 
-from fovgym.core.angles import wrap_angle
-from fovgym.sim.motion import MotionParams
-from fovgym.geometry.scenario import Scenario
-from fovgym.sim.config import WorldConfig
 from fovgym.control.tracking import BestViewField, PanTiltTracker
+from fovgym.core.angles import wrap_angle
+from fovgym.geometry.scenario import Scenario
 from fovgym.geometry.visibility import best_view
+from fovgym.sim.config import WorldConfig
+from fovgym.sim.motion import MotionParams
 
 if TYPE_CHECKING:                                   # a type only: no PyBullet import here
     from fovgym.sim.world import RobotState

@@ -18,6 +18,7 @@ from typing import Callable
 
 import numpy as np
 
+from fovgym.control.tracking import BestViewField
 from fovgym.envs.contact import obstacle_rectangles
 from fovgym.envs.raster import HEADING_BINS, offset_table
 from fovgym.geometry.rna import RNARegion
@@ -25,7 +26,6 @@ from fovgym.geometry.rna.hidden import DetectabilityGrid
 from fovgym.geometry.rna.region import FAR
 from fovgym.geometry.scenario import Scenario
 from fovgym.sim.config import WorldConfig
-from fovgym.control.tracking import BestViewField
 
 
 class LayoutBank:

@@ -14,13 +14,13 @@ from typing import Callable, Mapping
 import numpy as np
 
 from fovgym.core.angles import wrap_angle
-from fovgym.geometry.detection import VisibilityModel
-from fovgym.envs.config import FovNavConfig, RegionMethod, ResetConfig
-from fovgym.layouts import random_scenario
 from fovgym.core.progress import task
+from fovgym.envs.config import FovNavConfig, RegionMethod, ResetConfig
+from fovgym.geometry.detection import VisibilityModel
 from fovgym.geometry.rna import RNARegion, analytic_rna, conservative_rna, exact_rna
 from fovgym.geometry.rna.hidden import detectability_grid
 from fovgym.geometry.scenario import CameraSpec, Scenario, load_scenario, warn_if_infeasible
+from fovgym.layouts import random_scenario
 
 RANDOM = "random"
 """The ``scenario`` argument that asks for random layouts."""

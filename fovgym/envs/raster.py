@@ -110,9 +110,9 @@ def offset_table(offsets: np.ndarray, res: float, width: int) -> np.ndarray:
     if table is None:
         angles = np.arange(HEADING_BINS) * (2.0 * math.pi / HEADING_BINS)
         c, s = np.cos(angles)[:, None], np.sin(angles)[:, None]
-        f, l = offsets[..., 0].reshape(1, -1), offsets[..., 1].reshape(1, -1)
-        di = np.floor((c * f - s * l) / res).astype(np.int64)
-        dj = np.floor((s * f + c * l) / res).astype(np.int64)
+        fwd, left = offsets[..., 0].reshape(1, -1), offsets[..., 1].reshape(1, -1)
+        di = np.floor((c * fwd - s * left) / res).astype(np.int64)
+        dj = np.floor((s * fwd + c * left) / res).astype(np.int64)
         table = (dj * width + di).astype(np.int32)
         if len(_TABLES) >= _TABLES_KEPT:
             _TABLES.pop(next(iter(_TABLES)))

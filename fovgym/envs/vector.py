@@ -27,33 +27,39 @@ loop over the sub-envs being reset.
 from __future__ import annotations
 
 import math
-from dataclasses import replace
 from typing import Any, Mapping
 
 import numpy as np
-from gymnasium import spaces
 from gymnasium.utils import seeding
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
 from fovgym.core import progress
 from fovgym.core.angles import wrap_angle
-from fovgym.geometry.camera import in_image, margins as camera_margins, project
-from fovgym.geometry.detection import VisibilityModel
-from fovgym.envs import (FOVNAV_ID, FOVNAV_PANTILT_ID, FOVNAV_PANTILT_V1_ID, FOVNAV_RANDOM_ID, FOVNAV_RANDOM_V1_ID,
-                         FOVNAV_V1_ID, MAX_EPISODE_STEPS)
-from fovgym.envs.config import EnvVariant, FovNavConfig, parse_config
-from fovgym.envs.contact import RobotFootprint, touching
-from fovgym.envs.head import AgentHead, HeadControl, TrackerHead, head_control_for, layout_field
-from fovgym.envs.layout_bank import LayoutBank
-from fovgym.envs.layout_source import RANDOM, FixedLayout, LayoutSource, RandomLayouts, draw_start, load_fixed_scenario
-from fovgym.envs.spaces import REWARD_TERMS, observation_space, reward_terms
 from fovgym.core.errors import ScenarioError
-from fovgym.sim.motion import MotionParams, advance_bases, step_head
+from fovgym.envs import (
+    FOVNAV_ID,
+    FOVNAV_PANTILT_ID,
+    FOVNAV_PANTILT_V1_ID,
+    FOVNAV_RANDOM_ID,
+    FOVNAV_RANDOM_V1_ID,
+    FOVNAV_V1_ID,
+    MAX_EPISODE_STEPS,
+    common,
+)
+from fovgym.envs.common import REWARD_TERMS
+from fovgym.envs.config import EnvVariant
+from fovgym.envs.contact import RobotFootprint, touching
+from fovgym.envs.head import AgentHead, HeadControl, TrackerHead, layout_field
+from fovgym.envs.layout_bank import LayoutBank
+from fovgym.envs.layout_source import RANDOM, LayoutSource, draw_start
+from fovgym.geometry.camera import in_image, project
+from fovgym.geometry.camera import margins as camera_margins
+from fovgym.geometry.detection import VisibilityModel
 from fovgym.geometry.rna import raster_offsets
 from fovgym.geometry.rna.hidden import detectability_grid
-from fovgym.geometry.rna.region import FAR
 from fovgym.geometry.scenario import Scenario
+from fovgym.sim.motion import MotionParams, advance_bases, step_head
 
 _ALL_TRUE: dict[int, np.ndarray] = {}
 
@@ -92,46 +98,35 @@ class FovNavVectorEnv(VectorEnv):
         except ValueError:
             raise ValueError(f"autoreset_mode: expected one of {[m.value for m in AutoresetMode]}, "
                              f"got {autoreset_mode!r}") from None
-        wants_random = isinstance(scenario, str) and scenario == RANDOM
-        if type(self).variant.random_layout and not wants_random:
-            raise ScenarioError(f"{env_id} config", "scenario",
-                                f"{env_id} draws a random layout each reset: leave scenario out (or pass "
-                                "'random') and set the generator with config={'layout': {...}}")
-        random_layout = type(self).variant.random_layout or wants_random
-        self._variant = replace(type(self).variant, random_layout=random_layout)
-        self.config: FovNavConfig = parse_config(config, variant=self._variant)
+        parts = common.build_parts(type(self).variant, type(self).head_control, scenario, config)
+        self._variant, self.config = parts.variant, parts.config
         if self.config.observation.image:
             raise ScenarioError(self._variant.source, "observation.image",
                                 "camera images are not available in the batched env (it has no renderer); use "
                                 f"the PyBullet env: gym.make({env_id!r}, config=...) or gym.make_vec(..., "
                                 "vectorization_mode='sync')")
+        random_layout = self._variant.random_layout
         self.num_envs = int(num_envs)
         self.max_episode_steps = max_episode_steps
         self.render_mode = None
         self.metadata = {**type(self).metadata, "autoreset_mode": self.autoreset_mode,
                          "render_fps": self.config.world.control_hz}
         cfg = self.config
-        self._layouts: LayoutSource = RandomLayouts(cfg) if random_layout else FixedLayout(
-            load_fixed_scenario(scenario, cfg.visibility.model))
-        self._head_kind = head_control_for(type(self).head_control,
-                                           cfg.action.head.value if cfg.action is not None else None)
-        self._world_cfg = cfg.world_config()
+        self._layouts: LayoutSource = parts.layouts
+        self._head_kind = parts.head
+        self._world_cfg = parts.world
         self._motion = MotionParams.from_world_config(self._world_cfg)
         self._dt = self._world_cfg.control_dt
-        self._limits = (self._world_cfg.max_linear_speed, self._world_cfg.max_yaw_rate,
-                        self._world_cfg.max_pan_speed, self._world_cfg.max_tilt_speed)
+        self._limits = parts.limits
         self._workspace = np.array(self._layouts.workspace, dtype=np.float64)
         self.camera = self._layouts.camera
         self._robot = RobotFootprint.of(self._world_cfg)
         self._camera_model = cfg.visibility.model is VisibilityModel.CAMERA
 
-        self.single_observation_space = observation_space(cfg, self._layouts.workspace, self.camera,
-                                                          *self._limits[:2])
-        self.single_action_space = spaces.Box(-1.0, 1.0, shape=(self._head_kind.action_dim,), dtype=np.float32)
+        self.single_observation_space = parts.observation_space
+        self.single_action_space = parts.action_space
         self.observation_space = batch_space(self.single_observation_space, self.num_envs)
         self.action_space = batch_space(self.single_action_space, self.num_envs)
-        self._state_low = self.single_observation_space["state"].low
-        self._state_high = self.single_observation_space["state"].high
 
         n = self.num_envs
         pool = cfg.layout.pool_size if cfg.layout is not None else None
@@ -188,9 +183,7 @@ class FovNavVectorEnv(VectorEnv):
                 bar.advance()
         self._started = True
         obs, view = self._observe()
-        info = self._info(view, dict.fromkeys(REWARD_TERMS, np.zeros(n)), np.zeros(n, bool),
-                          np.zeros(n, bool), np.zeros(n, bool), np.zeros(n, bool))
-        return obs, info
+        return obs, self._info(view, common.zero_rewards(REWARD_TERMS, n), common.Outcome.none(n))
 
     def step(self, actions: np.ndarray) -> tuple[dict[str, np.ndarray], np.ndarray, np.ndarray, np.ndarray,
                                                   dict[str, Any]]:
@@ -218,25 +211,23 @@ class FovNavVectorEnv(VectorEnv):
 
         obs, view = self._observe()
         distance = view["distance"]
-        success = (distance <= self._tolerance) & ~restart
-        ws = self._workspace
-        outside = ~((self._x >= ws[0]) & (self._x <= ws[2]) & (self._y >= ws[1]) & (self._y <= ws[3])) & ~restart
         collision = touching(self._x, self._y, self._yaw, self._robot, self._bank.rects[self._slot],
-                             self._bank.rect_parts[self._slot], self._bank.rect_valid[self._slot]) & ~restart
-        self._out_of_view_steps = np.where(view["cost"] > 0, self._out_of_view_steps + 1, 0)
+                             self._bank.rect_parts[self._slot], self._bank.rect_valid[self._slot])
+        self._out_of_view_steps = common.out_of_view_count(self._out_of_view_steps, view["cost"])
         self._out_of_view_steps[restart] = 0
-        k = self.config.termination.max_consecutive_out_of_view
-        lost = (self._out_of_view_steps >= k) & ~restart if k > 0 else np.zeros(n, bool)
-        rewards = reward_terms(self.config.reward, self._distance - distance, view["visible_fraction"],
-                               view["margins"].min(axis=1), view["in_rna"], success, collision | outside)
+        outside = ~common.in_workspace(self._x, self._y, self._workspace)
+        outcome = common.step_outcome(distance, self._tolerance, collision, outside, self._out_of_view_steps,
+                                      self.config.termination.max_consecutive_out_of_view)
+        outcome = outcome.only(~restart)
+        rewards = common.step_rewards(self.config.reward, self._distance - distance, view["visible_fraction"],
+                               view["margins"], view["in_rna"], outcome)
         for term in rewards.values():
             term[restart] = 0.0
         self._distance = distance
-        terminated = success | collision | outside | lost
-        truncated = ~terminated & ~restart & (self._elapsed >= self.max_episode_steps
-                                              if self.max_episode_steps is not None else False)
+        terminated = outcome.terminated
+        truncated = common.truncation(terminated | restart, self._elapsed, self.max_episode_steps)
         reward = sum(rewards.values())
-        info = self._info(view, rewards, success, collision, outside, lost)
+        info = self._info(view, rewards, outcome)
         done = terminated | truncated
         if self.autoreset_mode is AutoresetMode.SAME_STEP and done.any():
             obs, info = self._same_step_reset(done, obs, info)
@@ -304,9 +295,10 @@ class FovNavVectorEnv(VectorEnv):
         for i in np.flatnonzero(done):
             self._reset_one(int(i))
         new_obs, view = self._observe()
-        new_info = self._info(view, {k: np.where(done, 0.0, v) for k, v in info["rewards"].items()},
-                              np.where(done, False, info["is_success"]), np.where(done, False, info["collision"]),
-                              np.where(done, False, info["out_of_workspace"]), np.where(done, False, info["lost_view"]))
+        kept = common.Outcome(info["is_success"], info["collision"], info["out_of_workspace"],
+                              info["lost_view"]).only(~done)
+        new_info = self._info(view, {k: np.where(done, 0.0, v) for k, v in info["rewards"].items()
+                                     if not k.startswith("_")}, kept)
         new_info["final_obs"], new_info["_final_obs"] = final_obs, done.copy()
         new_info["final_info"], new_info["_final_info"] = final_info, done.copy()
         return new_obs, new_info
@@ -352,18 +344,10 @@ class FovNavVectorEnv(VectorEnv):
             seen = self._bank.point_valid[self._slot]
             margins = np.stack(camera_margins(cam, uv), axis=1)
         in_view = in_image(cam, uv) & seen
-        visible = in_view.sum(axis=1) / self._bank.point_count[self._slot]
+        visible, cost = common.view_summary(margins, in_view, self._bank.point_count[self._slot])
 
-        gx, gy = self._goal[:, 0] - self._x, self._goal[:, 1] - self._y
-        c, s = np.cos(self._yaw), np.sin(self._yaw)
-        distance = np.hypot(gx, gy)
-        heading_error = np.where(distance > 1e-9, wrap_angle(np.arctan2(gy, gx) - self._yaw), 0.0)
-        state = np.stack([c * gx + s * gy, -s * gx + c * gy, distance, heading_error, self._v, self._omega,
-                          wrap_angle(pan - self._yaw), self._tilt, margins[:, 0] / cam.width,
-                          margins[:, 1] / cam.width, margins[:, 2] / cam.height, margins[:, 3] / cam.height,
-                          visible], axis=1).astype(np.float32)
-        np.nan_to_num(state, copy=False, nan=0.0)
-        np.clip(state, self._state_low, self._state_high, out=state)
+        state, distance = common.state_vector(self._goal, self._x, self._y, self._yaw, self._v, self._omega, pan,
+                                              self._tilt, margins, visible, cam, self.single_observation_space["state"])
         obs = {"state": state}
         inside, sdf, ddx, ddy = self._bank.region_at(self._slot, self._x, self._y)
         rna_obs = self.config.observation.rna
@@ -371,34 +355,20 @@ class FovNavVectorEnv(VectorEnv):
             obs["rna"] = self._bank.raster(self._slot, self._x, self._y, self._yaw,
                                            np.empty((n, self._offsets.shape[0] * self._offsets.shape[1]), np.float32))
         if rna_obs.sdf:
-            obs["rna_sdf"] = np.stack([np.clip(sdf, -FAR, FAR), c * ddx + s * ddy, -s * ddx + c * ddy],
-                                      axis=1).astype(np.float32)
-        cost = np.where((visible >= 1.0) & (margins.min(axis=1) >= 0.0), 0.0, 1.0)
+            obs["rna_sdf"] = common.rna_sdf_channel(sdf, ddx, ddy, self._yaw)
         view = {"margins": margins, "visible_fraction": visible, "visible": in_view, "in_rna": inside,
                 "distance": distance, "cost": cost, "pan": pan, "centre": centre}
         return obs, view
 
-    def _info(self, view: Mapping[str, np.ndarray], rewards: Mapping[str, np.ndarray], success: np.ndarray,
-              collision: np.ndarray, outside: np.ndarray, lost: np.ndarray) -> dict[str, Any]:
-        """The single env's info keys as (N, ...) arrays, each with gymnasium's ``_key`` mask."""
-        n = self.num_envs
-        info = {
-            "pose": np.stack([self._x, self._y, self._yaw], axis=1),
-            "pan_tilt": np.stack([view["pan"], self._tilt], axis=1),
-            "margins": view["margins"],
-            "visible": view["visible"],
-            "visible_fraction": view["visible_fraction"],
-            "in_rna": view["in_rna"],
-            "cost": view["cost"],
-            "is_success": np.asarray(success, dtype=bool),
-            "rewards": {k: np.asarray(v, dtype=np.float64) for k, v in rewards.items()},
-            "collision": np.asarray(collision, dtype=bool),
-            "out_of_workspace": np.asarray(outside, dtype=bool),
-            "lost_view": np.asarray(lost, dtype=bool),
-            "goal": self._goal.copy(),
-            "camera_centre": view["centre"],
-        }
-        mask = _ALL_TRUE.setdefault(n, np.ones(n, dtype=bool))
+    def _info(self, view: Mapping[str, np.ndarray], rewards: Mapping[str, np.ndarray],
+              outcome: common.Outcome) -> dict[str, Any]:
+        """The single env's info keys as (N, ...) arrays (:func:`fovgym.envs.common.info_dict`),
+        each with gymnasium's ``_key`` mask."""
+        info = common.info_dict(np.stack([self._x, self._y, self._yaw], axis=1),
+                                np.stack([view["pan"], self._tilt], axis=1), view["margins"], view["visible"],
+                                view["visible_fraction"], view["in_rna"], view["cost"], rewards, outcome,
+                                self._goal.copy(), view["centre"])
+        mask = _ALL_TRUE.setdefault(self.num_envs, np.ones(self.num_envs, dtype=bool))
         info["rewards"].update({f"_{k}": mask for k in list(info["rewards"])})
         info.update({f"_{k}": mask for k in list(info)})
         return info

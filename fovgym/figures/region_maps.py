@@ -2,10 +2,9 @@
 
 from __future__ import annotations
 
+import zlib
 from pathlib import Path
 from typing import Mapping, Sequence
-
-import zlib
 
 import matplotlib
 

@@ -19,13 +19,12 @@ from typing import Any, Mapping
 import numpy as np
 import yaml
 
-from fovgym.geometry.camera import CameraSpec
-from fovgym.geometry.detection import Box, DetectionSpec, VisibilityModel, detectable, parse_model
 from fovgym.core.errors import ScenarioError
 from fovgym.core.resources import DataKind, resolve_yaml, shipped_names
 from fovgym.core.schema import Section, check_vector
+from fovgym.geometry.camera import CameraSpec
+from fovgym.geometry.detection import Box, DetectionSpec, VisibilityModel, detectable, parse_model
 from fovgym.geometry.visibility import best_view
-
 
 POINT_LAYOUTS = (4, 5, 9)
 PLATE_QUIET_ZONE = 0.15

@@ -40,7 +40,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-
 from scipy.spatial import ConvexHull, QhullError
 
 from fovgym.geometry.camera import CameraSpec, margins, project
@@ -485,7 +484,8 @@ def _refine(camera: CameraSpec, pts: _PointsFromCentres, rows: np.ndarray, centr
         # the full grid of 2S + 1 pans, with the known ends and middle
         grid_t = np.concatenate([t_l[None], tilts[:split - 1], t_c[None], tilts[split - 1:], t_r[None]])
         grid_v = np.concatenate([v_l[None], values[:split - 1], v_c[None], values[split - 1:], v_r[None]])
-        grid_p = centre[None] + np.concatenate([[-width], offsets[:split - 1], [0.0], offsets[split - 1:], [width]])[:, None]
+        grid_p = centre[None] + np.concatenate([[-width], offsets[:split - 1], [0.0], offsets[split - 1:],
+                                                [width]])[:, None]
         cols = np.arange(r)
         top = np.argmax(grid_v, axis=0)
         improved = grid_v[top, cols] > best_val
@@ -534,7 +534,8 @@ def best_view(camera: CameraSpec, points: np.ndarray, centres: np.ndarray) -> Be
         # (equal blocks: none is small enough to switch the pan refinement to another split)
         blocks = np.array_split(np.arange(m), -(-m // _CENTRE_BLOCK))
         parts = [_best_view(camera, points, centres[block]) for block in blocks]
-        return BestView(*(np.concatenate([getattr(b, f) for b in parts]) for f in ("pan", "tilt", "margin", "feasible")))
+        return BestView(*(np.concatenate([getattr(b, f) for b in parts])
+                          for f in ("pan", "tilt", "margin", "feasible")))
     return _best_view(camera, points, centres)
 
 

@@ -38,12 +38,19 @@ from typing import Any, Callable, Mapping
 import numpy as np
 import shapely
 
-from fovgym.core.errors import ScenarioError
 from fovgym.control.paths import NoPathError, plan_path
-from fovgym.geometry.rna import RNARegion, exact_rna
-from fovgym.geometry.scenario import CameraSpec, Marker, Obstacle, Scenario, _parse_camera, load_scenario
-from fovgym.geometry.scenario import plate_footprint
+from fovgym.core.errors import ScenarioError
 from fovgym.core.schema import Section, option, read_dataclass
+from fovgym.geometry.rna import RNARegion, exact_rna
+from fovgym.geometry.scenario import (
+    CameraSpec,
+    Marker,
+    Obstacle,
+    Scenario,
+    _parse_camera,
+    load_scenario,
+    plate_footprint,
+)
 
 RegionFn = Callable[[Scenario], RNARegion]
 

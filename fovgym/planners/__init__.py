@@ -6,11 +6,20 @@ The geometric core (no Gymnasium): :func:`plan_path` / :func:`plan` (visibility 
 build on these and turn them into env policies: ``planner.act(obs) -> action``.
 """
 
-from fovgym.planners.env_planners import (PLANNERS, EnvPlanner, RNAPlanner, RNAPlannerSettings, StraightLinePlanner,
-                                    make_planner, marker_footprint, with_behind_markers, with_marker_obstacles)
 from fovgym.control.follower import PurePursuit, PursuitSettings
 from fovgym.control.paths import FreeSpace, NoPathError, PathPlan, PathSettings, path_length, plan, plan_path
 from fovgym.control.tracking import PanTiltTracker
+from fovgym.planners.env_planners import (
+                                    PLANNERS,
+                                    EnvPlanner,
+                                    RNAPlanner,
+                                    RNAPlannerSettings,
+                                    StraightLinePlanner,
+                                    make_planner,
+                                    marker_footprint,
+                                    with_behind_markers,
+                                    with_marker_obstacles,
+)
 
 __all__ = ["EnvPlanner", "FreeSpace", "NoPathError", "PLANNERS", "PanTiltTracker", "PathPlan", "PathSettings",
            "PurePursuit", "PursuitSettings", "RNAPlanner", "RNAPlannerSettings", "StraightLinePlanner",

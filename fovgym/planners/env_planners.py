@@ -30,18 +30,18 @@ from typing import Any, Callable, Mapping
 import numpy as np
 import shapely
 
-from fovgym.sim.motion import MotionParams
 from fovgym.control.follower import PurePursuit, PursuitSettings
 from fovgym.control.paths import FreeSpace, NoPathError, PathPlan, PathSettings
-from fovgym.geometry.rna.region import RNARegion
-from fovgym.geometry.scenario import Marker, Obstacle, Scenario
-from fovgym.geometry.scenario import plate_footprint as marker_footprint
-from fovgym.sim.world import RobotState
 from fovgym.control.tracking import PanTiltTracker
 from fovgym.core.errors import ConfigError
 from fovgym.core.schema import Section, read_dataclass
 from fovgym.geometry.detection import VisibilityModel, detectable, parse_model
+from fovgym.geometry.rna.region import RNARegion
+from fovgym.geometry.scenario import Marker, Obstacle, Scenario
+from fovgym.geometry.scenario import plate_footprint as marker_footprint
 from fovgym.geometry.visibility import best_view
+from fovgym.sim.motion import MotionParams
+from fovgym.sim.world import RobotState
 
 HEAD_ACTION_DIM = 4
 """Action size of envs whose head is commanded by the agent: (v, omega, pan rate, tilt rate)."""

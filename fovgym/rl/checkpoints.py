@@ -20,8 +20,14 @@ from pathlib import Path
 import numpy as np
 
 from fovgym.core.atomic_files import write_bytes_atomic
-from fovgym.rl.runs import (checkpoint_folder, checkpoint_stem, manifest_path, read_manifest, read_manifests,
-                            write_manifest)
+from fovgym.rl.runs import (
+    checkpoint_folder,
+    checkpoint_stem,
+    manifest_path,
+    read_manifest,
+    read_manifests,
+    write_manifest,
+)
 
 MODEL_FILE = "final_model.zip"
 STATS_FILE = "vecnormalize.pkl"

@@ -40,6 +40,8 @@ class Episode:
     time_to_goal: float                # nan unless success
     ret: float
     behind_camera_steps: int = 0       # steps with a feature point behind the camera
+    replaced_actions: int | None = None  # actions the RNA shield replaced (None: no shield)
+    time_limit: bool = False           # ended by the time limit (truncated)
     error: str = ""
     trajectory: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)), repr=False)
     margins: np.ndarray = field(default_factory=lambda: np.zeros((0, 4)), repr=False)
@@ -66,6 +68,8 @@ def run_episode(env: gym.Env, policy: Policy, seed: int, label: str, scenario: s
     traj, margins, costs = [info["pose"][:2]], [info["margins"]], []
     ret, steps, error = 0.0, 0, ""
     info_last = info
+    terminated = truncated = False
+    replaced0 = getattr(policy, "interventions", None)      # a shielded policy counts its replacements
     try:
         while True:
             obs, reward, terminated, truncated, info_last = env.step(policy.act(obs))
@@ -94,7 +98,9 @@ def run_episode(env: gym.Env, policy: Policy, seed: int, label: str, scenario: s
                    in_view_fraction=in_view, min_margin=float(front.min()) if front.size else float("nan"),
                    behind_camera_steps=int(behind.sum()),
                    cost=float(sum(costs)), time_to_goal=steps * dt if success else float("nan"), ret=ret,
-                   error=error, trajectory=traj_a, margins=margins_a, times=np.arange(len(traj_a)) * dt)
+                   replaced_actions=None if replaced0 is None else int(policy.interventions - replaced0),
+                   time_limit=bool(truncated and not terminated) and not error, error=error, trajectory=traj_a,
+                   margins=margins_a, times=np.arange(len(traj_a)) * dt)
 
 
 def reference_lengths(env: gym.Env, seeds: Sequence[int]) -> dict[int, float]:

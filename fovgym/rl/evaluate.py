@@ -43,15 +43,15 @@ import gymnasium as gym
 
 import fovgym  # noqa: F401  (registers the envs)
 from fovgym.core import progress
-from fovgym.envs import FOVNAV_ID, FOVNAV_RANDOM_ID, FOVNAV_RANDOM_V1_ID, FOVNAV_V1_ID, env_version
 from fovgym.core.errors import ConfigError
+from fovgym.envs import FOVNAV_ID, FOVNAV_RANDOM_ID, FOVNAV_RANDOM_V1_ID, FOVNAV_V1_ID, env_version
+from fovgym.figures.video import write_gif
 from fovgym.planners import RNAPlanner
 from fovgym.rl.episode import Episode, reference_lengths, run_episode
 from fovgym.rl.policy import shipped_policies
 from fovgym.rl.policy_specs import PolicySpec, parse_policy
 from fovgym.rl.result_figures import layouts_trajectory_figure, margins_figure, trajectory_figure
 from fovgym.rl.summary import summarise, write_outputs
-from fovgym.figures.video import write_gif
 
 DEFAULT_ENV = FOVNAV_ID
 RANDOM_SCENARIO = "random"
@@ -168,8 +168,8 @@ def evaluate(policies: Sequence[str | PolicySpec], scenarios: Sequence[str] = ("
                 outputs[f"margins_{name}"] = margins_figure(scenario_eps, out / f"margins_{name}.png",
                                                             sc.camera.width, sc.camera.height, names)
     rows = summarise(episodes, names)
-    meta = {"policies": [{"label": s.label, "spec": s.spec, "display_name": s.display_name} for s in specs], "scenarios": list(scenarios),
-            "seeds": list(seeds), "env_id": env_id, "env_config": base,
+    meta = {"policies": [{"label": s.label, "spec": s.spec, "display_name": s.display_name} for s in specs],
+            "scenarios": list(scenarios), "seeds": list(seeds), "env_id": env_id, "env_config": base,
             "wall_time_s": round(time.perf_counter() - t0, 2)}
     outputs.update(write_outputs(out, rows, episodes, meta))
     return EvalResult(rows, episodes, outputs, time.perf_counter() - t0)

@@ -26,10 +26,17 @@ import gymnasium as gym
 import numpy as np
 
 from fovgym.core.errors import ConfigError
-from fovgym.planners import PLANNERS, RNAPlanner
 from fovgym.envs import env_version
-from fovgym.rl.policy import (SHIPPED, Policy, PPOPolicy, TrainedPolicy, find_policy_files, shipped_display_name,
-                              shipped_policies)
+from fovgym.planners import PLANNERS, RNAPlanner
+from fovgym.rl.policy import (
+    SHIPPED,
+    Policy,
+    PPOPolicy,
+    TrainedPolicy,
+    find_policy_files,
+    shipped_display_name,
+    shipped_policies,
+)
 from fovgym.rl.rllib.checkpoints import is_rllib_run
 from fovgym.rl.rllib.policy import RLlibPolicy
 from fovgym.shield import RNAShield, ShieldCounts, ShieldSettings

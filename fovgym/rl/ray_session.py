@@ -19,7 +19,7 @@ from fovgym.core.errors import ConfigError
 def require_ray(what: str) -> Any:
     """``import ray``, or a ConfigError saying that ``what`` needs the ``[ray]`` extra."""
     try:
-        import ray      # optional: only the Ray commands need it
+        import ray  # optional: only the Ray commands need it
     except ImportError:
         raise ConfigError(what, "", "needs Ray: pip install 'fovgym[ray]' (in a venv of its own: ray[rllib] "
                           "pins gymnasium)") from None

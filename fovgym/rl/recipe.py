@@ -20,8 +20,8 @@ import yaml
 
 from fovgym.core.errors import ConfigError
 from fovgym.core.resources import DataKind, resolve_yaml
-from fovgym.rl.multipliers import MultiplierKind
 from fovgym.core.schema import Section, option, plain, read_dataclass
+from fovgym.rl.multipliers import MultiplierKind
 from fovgym.shield import ShieldSettings
 
 SOURCE = "PPO config"

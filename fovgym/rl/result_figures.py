@@ -12,7 +12,6 @@ import numpy as np
 from fovgym.rl.episode import Episode
 from fovgym.rl.summary import policy_cell
 
-
 MARGIN_NAMES = ("left", "right", "top", "bottom")
 MARGIN_STYLES = (dict(color="#0072B2", lw=3.6, ls="-"), dict(color="#E69F00", lw=2.4, ls=(0, (5, 2))),
                  dict(color="#009E73", lw=1.8, ls="-"), dict(color="#CC79A7", lw=1.4, ls=(0, (1, 1.5))))
@@ -43,7 +42,8 @@ def trajectory_figure(scenario, episodes: Sequence[Episode], path: Path, resolut
         if len(e.trajectory):
             paths.setdefault(e.policy, []).append(e.trajectory)
     seeds = list(dict.fromkeys(e.seed for e in episodes))
-    title = (f"{scenario.name}: trajectories of {len(paths)} policies, {len(seeds)} seed{'s' if len(seeds) != 1 else ''}"
+    title = (f"{scenario.name}: trajectories of {len(paths)} policies, "
+             f"{len(seeds)} seed{'s' if len(seeds) != 1 else ''}"
              f" each (seeds {seed_text(seeds)}),\nover the exact (solid) and analytic (dashed) RNA")
     return rna_map(scenario, exact_rna(scenario, resolution=resolution), analytic_rna(scenario), path, paths=paths,
                    title=title, regions=("rna",), names={label: _name(label, names) for label in paths})
@@ -59,8 +59,8 @@ def layouts_trajectory_figure(env: gym.Env, episodes: Sequence[Episode], seeds: 
     :data:`LAYOUT_PANELS` seeds whose straight start-goal segment crosses RNA (the layouts
     where policies differ), then the other seeds in order if there are too few; the title
     and each panel say which kind each panel is."""
-    from fovgym.layouts import crosses
     from fovgym.figures.region_maps import layouts_figure
+    from fovgym.layouts import crosses
     crossing, clear = [], []
     for seed in seeds:
         env.reset(seed=seed)                      # the seed's layout (start, goal, markers)
@@ -120,7 +120,8 @@ def margins_figure(episodes: Sequence[Episode], path: Path, width: int, height: 
     fig.suptitle(f"{scenario}: pixel margins over time, first seed of each policy ({seeds}); "
                  f"below 0 px a feature point is outside the image", fontsize=9)
     handles, texts = ax0.get_legend_handles_labels()
-    fig.legend(handles, texts, loc="outside lower center", ncol=4, fontsize=8, frameon=False, title="margin", title_fontsize=8)
+    fig.legend(handles, texts, loc="outside lower center", ncol=4, fontsize=8, frameon=False, title="margin",
+               title_fontsize=8)
     return save_figure(fig, path)
 
 

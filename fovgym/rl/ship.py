@@ -22,8 +22,16 @@ import yaml
 from stable_baselines3 import PPO
 
 from fovgym.core.atomic_files import write_bytes_atomic, write_text_atomic
-from fovgym.rl.checkpoints import (BEST_MODEL, BEST_STATS, MODEL_FILE, STATS_FILE, STATS_SUFFIX, checkpoint_at,
-                                   latest_checkpoint, model_bytes)
+from fovgym.rl.checkpoints import (
+    BEST_MODEL,
+    BEST_STATS,
+    MODEL_FILE,
+    STATS_FILE,
+    STATS_SUFFIX,
+    checkpoint_at,
+    latest_checkpoint,
+    model_bytes,
+)
 from fovgym.rl.policy import SHIPPED
 from fovgym.rl.runs import CONFIG_FILE, SUMMARY_FILE
 

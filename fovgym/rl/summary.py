@@ -25,13 +25,14 @@ EVAL_SUMMARY = "summary.json"
 """The evaluation's rows, meta and episodes, in its output folder."""
 SUMMARY_COLUMNS = ("policy", "display_name", "episodes", "success_rate", "success_in_view_rate", "collision_rate",
                    "mean_path_length_m", "spl", "in_view_fraction", "min_margin_px", "behind_camera_steps", "mean_cost",
-                   "mean_time_to_goal_s", "mean_return")
+                   "mean_time_to_goal_s", "mean_return", "time_limit_rate", "replaced_share")
 """The keys of a summary row (``summary.csv``'s columns, ``summary.json``'s rows)."""
 HEADINGS: dict[str, str] = {
     "policy": "policy", "episodes": "episodes", "success_rate": "success",
     "success_in_view_rate": "success, all in view", "collision_rate": "collision", "mean_path_length_m": "path m",
     "spl": "SPL", "in_view_fraction": "steps all in view", "min_margin_px": "min margin px", "mean_cost": "cost/ep",
-    "mean_time_to_goal_s": "time to goal s", "mean_return": "return",
+    "mean_time_to_goal_s": "time to goal s", "mean_return": "return", "time_limit_rate": "time limit",
+    "replaced_share": "actions replaced",
 }
 """The heading of each summary-row key in every table: the command line's, ``summary.md``,
 the study report's and the docs' (``summary.json`` carries it as ``columns``)."""
@@ -64,8 +65,17 @@ def summarise(episodes: Sequence[Episode], display_names: Mapping[str, str] | No
             "mean_cost": _mean([e.cost for e in eps]),
             "mean_time_to_goal_s": _mean([e.time_to_goal for e in eps]),
             "mean_return": _mean([e.ret for e in eps]),
+            "time_limit_rate": _mean([float(e.time_limit) for e in eps]),
+            "replaced_share": _replaced_share(eps),
         })
     return rows
+
+
+def _replaced_share(eps: Sequence[Episode]) -> float:
+    """Share of the steps whose action the RNA shield replaced (nan without a shield)."""
+    shielded = [e for e in eps if e.replaced_actions is not None]
+    steps = sum(e.steps for e in shielded)
+    return sum(e.replaced_actions for e in shielded) / steps if shielded and steps else math.nan
 
 
 def margin_cell(row: Mapping[str, Any]) -> str:
@@ -90,8 +100,8 @@ def markdown_table(rows: Sequence[Mapping[str, Any]]) -> str:
     head = "| " + " | ".join(HEADINGS.values()) + " |"
     lines = [head, "|" + "---|" * len(HEADINGS)]
     for r in rows:
-        def f(key: str, fmt: str) -> str:
-            value = r[key]
+        def f(key: str, fmt: str, row: Mapping[str, Any] = r) -> str:
+            value = row[key]
             return "n/a" if isinstance(value, float) and not math.isfinite(value) else format(value, fmt)
         name = policy_cell(r["policy"], r.get("display_name"))
         lines.append(f"| {name} | {r['episodes']} | {f('success_rate', '.0%')} "
@@ -99,7 +109,8 @@ def markdown_table(rows: Sequence[Mapping[str, Any]]) -> str:
                      f"| {f('collision_rate', '.0%')} "
                      f"| {f('mean_path_length_m', '.2f')} | {f('spl', '.2f')} | {f('in_view_fraction', '.1%')} "
                      f"| {margin_cell(r)} | {f('mean_cost', '.1f')} | {f('mean_time_to_goal_s', '.1f')} "
-                     f"| {f('mean_return', '.1f')} |")
+                     f"| {f('mean_return', '.1f')} | {f('time_limit_rate', '.0%')} "
+                     f"| {f('replaced_share', '.1%')} |")
     return "\n".join(lines) + "\n"
 
 

@@ -38,8 +38,18 @@ from stable_baselines3.common.vec_env import VecNormalize
 import fovgym  # noqa: F401  (registers the envs)
 from fovgym.envs.config import config_for
 from fovgym.envs.layout_source import prepare_pool
-from fovgym.rl.checkpoints import (BEST_MODEL, BEST_STATS, EVAL_DIR, EVAL_LOG, MODEL_FILE, STATS_FILE, latest_checkpoint,
-                                   read_eval_log, save_checkpoint, save_model_and_stats)
+from fovgym.rl.checkpoints import (
+    BEST_MODEL,
+    BEST_STATS,
+    EVAL_DIR,
+    EVAL_LOG,
+    MODEL_FILE,
+    STATS_FILE,
+    latest_checkpoint,
+    read_eval_log,
+    save_checkpoint,
+    save_model_and_stats,
+)
 from fovgym.rl.recipe import TrainConfig
 from fovgym.rl.runs import CHECKPOINTS, TrainResult, open_run_dir, write_summary
 from fovgym.rl.sb3_model import algorithm_class, build_model, norm_obs_keys, wrap_envs

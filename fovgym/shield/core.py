@@ -10,10 +10,10 @@ from typing import Mapping
 import numpy as np
 
 from fovgym.core.errors import ConfigError
-from fovgym.sim.motion import MotionParams
 from fovgym.shield.heads import HeadRule
 from fovgym.shield.rollout import RobotStates, ViewModel, rollout, steps_to_stop
 from fovgym.shield.settings import LEVEL_BEST_EFFORT, LEVEL_PASSED, LEVEL_REPLACED, ShieldSettings
+from fovgym.sim.motion import MotionParams
 
 _SCALES = (0.75, 0.5, 0.25, 0.0)
 """The policy's v scaled by these are candidates too (its omega kept)."""

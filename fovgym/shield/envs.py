@@ -14,11 +14,11 @@ from fovgym.envs.head import AgentHead, ResidualHead, TrackerHead, layout_field
 from fovgym.envs.layout_bank import LayoutBank
 from fovgym.envs.vector import FovNavVectorEnv
 from fovgym.geometry.detection import VisibilityModel
-from fovgym.sim.motion import MotionParams
 from fovgym.geometry.rna.hidden import detectability_grid
 from fovgym.shield.heads import AgentHeadRule, HeadRule, ResidualHeadRule
 from fovgym.shield.rollout import RobotStates, ViewModel
 from fovgym.shield.settings import ShieldSettings
+from fovgym.sim.motion import MotionParams
 
 if TYPE_CHECKING:
     from fovgym.sim.config import WorldConfig

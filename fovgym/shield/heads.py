@@ -9,9 +9,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from fovgym.sim.motion import step_base
-from fovgym.shield.rollout import RobotStates, ViewModel, tracker_rates
 from fovgym.core.angles import wrap_angle
+from fovgym.shield.rollout import RobotStates, ViewModel, tracker_rates
+from fovgym.sim.motion import step_base
 
 
 def first_step_tracker(model: ViewModel, states: RobotStates, base_actions: np.ndarray) -> np.ndarray:

@@ -31,8 +31,8 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from fovgym.core.angles import wrap_angle
-from fovgym.geometry.camera import margins, project
 from fovgym.envs.contact import RobotFootprint, touching
+from fovgym.geometry.camera import margins, project
 from fovgym.sim.motion import MotionParams, step_base, step_head
 
 if TYPE_CHECKING:

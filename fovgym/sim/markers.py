@@ -17,7 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from fovgym.geometry.scenario import PLATE_QUIET_ZONE, PLATE_THICKNESS, Marker, Obstacle
+from fovgym.geometry.scenario import PLATE_QUIET_ZONE, PLATE_THICKNESS, Marker
 
 QUIET_ZONE = PLATE_QUIET_ZONE   # quiet-zone width per side, in units of the marker size
 DOT_RADIUS = 0.05        # feature-point disc radius, in units of the marker size

@@ -120,7 +120,7 @@ class MotionParams:
         Raises:
             ValueError: if ``config`` is not a WorldConfig or ``integration`` is unknown.
         """
-        from fovgym.sim import robot as rb   # constants only: loads no pybullet (fovgym.sim is lazy)
+        from fovgym.sim import robot as rb  # constants only: loads no pybullet (fovgym.sim is lazy)
         from fovgym.sim.config import WorldConfig
         if not isinstance(config, WorldConfig):
             raise ValueError(f"config: expected a WorldConfig, got {type(config).__name__}")

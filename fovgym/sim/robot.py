@@ -12,8 +12,8 @@ from functools import lru_cache
 from pathlib import Path
 from string import Template
 
-from fovgym.geometry.scenario import CameraSpec
 from fovgym.core.cache import cached_file
+from fovgym.geometry.scenario import CameraSpec
 from fovgym.sim.config import WorldConfig
 
 TEMPLATE = Path(__file__).resolve().parent / "assets" / "robot.urdf.in"

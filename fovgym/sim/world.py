@@ -14,15 +14,15 @@ from enum import Enum
 from typing import Mapping
 
 import numpy as np
-from fovgym.sim.bullet import p, quietly
 
+from fovgym.core.angles import wrap_angle
+from fovgym.core.cache import cached_file
 from fovgym.geometry.scenario import CameraSpec, Scenario, load_scenario
 from fovgym.sim import markers as mk
-from fovgym.core.cache import cached_file
+from fovgym.sim.bullet import p, quietly
 from fovgym.sim.config import WorldConfig
 from fovgym.sim.render import camera_at_resolution, projection_matrix, view_matrix
 from fovgym.sim.robot import JOINTS, robot_urdf
-from fovgym.core.angles import wrap_angle
 
 GROUND_MARGIN = 4.0   # m, floor drawn beyond the workspace on every side
 

@@ -12,8 +12,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from fovgym.sim import motion as mo
 from fovgym.sim import World
+from fovgym.sim import motion as mo
 
 if TYPE_CHECKING:
     from fovgym.geometry.scenario import Scenario

@@ -13,8 +13,8 @@ import gymnasium as gym
 import numpy as np
 
 from fovgym.shield.settings import ShieldSettings
-from fovgym.testing.action_streams import STREAMS, Aims, towards_nearest
 from fovgym.shield.wrappers import RNAShieldVector, Shield
+from fovgym.testing.action_streams import STREAMS, Aims, towards_nearest
 
 
 @dataclass

@@ -10,10 +10,10 @@ import sys
 from pathlib import Path
 
 import pytest
+from support import REPO
 
 import fovgym
 from fovgym.cli import COMMANDS, build_parsers, main
-from support import REPO
 
 
 def test_demo_prints_the_summary_and_writes_the_figure(tmp_path, capsys):

@@ -15,10 +15,10 @@ import numpy as np
 import pytest
 from matplotlib.collections import QuadMesh
 from matplotlib.colors import to_rgb
-
-from fovgym.figures import region_maps
-from fovgym.cli import main
 from support import REPO
+
+from fovgym.cli import main
+from fovgym.figures import region_maps
 
 
 class Drawn:
@@ -163,34 +163,6 @@ def _load_script(name: str):
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
     return module
-
-
-def _training_run(run: Path, successes: list[float]) -> None:
-    from fovgym.rl.runs import CHECKPOINTS, CONFIG_FILE
-    (run / CHECKPOINTS).mkdir(parents=True)
-    (run / "pick").mkdir()
-    (run / CONFIG_FILE).write_text("name: x\n")
-    start = (run / CONFIG_FILE).stat().st_mtime
-    rows = []
-    for k, success in enumerate(successes):
-        steps = 100_000 * (k + 1)
-        (run / CHECKPOINTS / f"step_{steps:010d}.json").write_text(json.dumps({"time": start + 60.0 * (k + 1)}))
-        rows.append({"num_timesteps": steps, "success_rate": success, "in_view_fraction": 0.95 + 0.01 * k,
-                     "episodes": 100})
-    (run / "pick" / "pick.json").write_text(json.dumps({"rows": rows}))
-
-
-def test_training_time_figure(tmp_path, drawn):
-    _training_run(tmp_path / "a", [0.2, 0.6, 0.9])
-    _training_run(tmp_path / "b", [0.1, 0.3])
-    script = _load_script("training_time_figure")
-    assert script.main([f"native={tmp_path / 'a'}", f"PyBullet={tmp_path / 'b'}", "--out", str(tmp_path / "t.png")]) == 0
-    fig = drawn["t.png"]
-    assert "the same 100 validation episodes, against wall-clock time" in fig.suptitle
-    assert all(fig.titles())
-    for ax in fig.axes:
-        assert ax.get_xlabel() == "wall-clock time since the run started (min)" and "(%)" in ax.get_ylabel()
-    fig.assert_legends_outside()
 
 
 @pytest.mark.slow  # CI keeps under 10 min; `python -m pytest -m slow` runs it

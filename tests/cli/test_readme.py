@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import re
+
 from support import REPO
 
 README = REPO / "README.md"

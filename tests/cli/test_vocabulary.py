@@ -7,11 +7,11 @@ import re
 
 import pytest
 import yaml
+from support import REPO
 
 from fovgym.rl.policy import SHIPPED, shipped_display_name, shipped_policies
 from fovgym.rl.study.report import METRICS
 from fovgym.rl.summary import HEADINGS, markdown_table, policy_cell
-from support import REPO
 
 DOCS = [REPO / "README.md", REPO / "fovgym" / "policies" / "README.md", REPO / "docs" / "results.md"]
 """The documents whose tables of policies must use the CLI's column names (the README's headline
@@ -30,8 +30,8 @@ def _policy_tables(text: str) -> list[list[str]]:
 
 
 def test_the_cli_table_uses_the_headings():
-    row = {"policy": "p", "display_name": "P", "episodes": 1, **{k: 0.5 for k in HEADINGS if k not in ("policy", "episodes")},
-           "behind_camera_steps": 0}
+    row = {"policy": "p", "display_name": "P", "episodes": 1,
+           **{k: 0.5 for k in HEADINGS if k not in ("policy", "episodes")}, "behind_camera_steps": 0}
     head, rule, body = markdown_table([row]).splitlines()
     assert [c.strip() for c in head.strip("|").split("|")] == list(HEADINGS.values())
     assert body.startswith("| P (p) | 1 |")

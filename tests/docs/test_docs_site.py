@@ -10,10 +10,10 @@ import sys
 from pathlib import Path
 
 import pytest
+from support import REPO
 
 from fovgym.envs import ENV_IDS
 from fovgym.envs.config import default_config
-from support import REPO
 
 DOCS = REPO / "docs"
 README = REPO / "README.md"
@@ -125,7 +125,8 @@ def test_the_readme_is_a_front_door():
     for verb in COMMANDS:
         assert f"| `fovgym {verb}` |" in text, f"the README's command table lacks fovgym {verb}"
     links = re.findall(r"\]\((?!https?:)([^)#]+)", text)
-    assert links and all((REPO / link).exists() for link in links), [l for l in links if not (REPO / l).exists()]
+    assert links and all((REPO / link).exists() for link in links), [
+        link for link in links if not (REPO / link).exists()]
     assert 'pip install -e ".[train]" && fovgym demo' in text
 
 

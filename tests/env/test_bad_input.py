@@ -24,17 +24,16 @@ from pathlib import Path
 import numpy as np
 import pytest
 import shapely
+from support import BASE_YAML, base, setv
 
 import fovgym
 import fovgym.geometry.rna.exact as exact_module
 from fovgym import ScenarioError, load_scenario
 from fovgym.core.errors import ConfigError
-from fovgym.planners import NoPathError, PathSettings, plan, plan_path
 from fovgym.geometry.rna import analytic_rna, exact_rna
 from fovgym.geometry.scenario import CameraSpec, ScenarioWarning
 from fovgym.geometry.visibility import best_view
-
-from support import BASE_YAML, base, setv
+from fovgym.planners import NoPathError, PathSettings, plan, plan_path
 
 PACKAGE = Path(fovgym.__file__).resolve().parent
 
@@ -339,8 +338,6 @@ def test_exact_rna_resolution_too_fine(sc):
 def test_exact_rna_suggested_resolution_is_accepted(workspace):
     """The resolution named in the message is accepted by the grid check (elongated
     workspaces too); only the check runs here, the grid is not built."""
-    import re
-    import fovgym.geometry.rna.exact as exact_module
     d = base()
     d["workspace"] = list(workspace)
     d["start"], d["goal"] = [0.0, 0.0, 0.0], [0.5, 0.5]

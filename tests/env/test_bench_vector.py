@@ -6,7 +6,7 @@ import re
 
 import pytest
 
-from fovgym import bench
+from fovgym.bench import vector as bench
 
 
 @pytest.mark.slow    # 25 s: the bench's plumbing, not the env's behaviour (CI stays under 10 min)
@@ -21,8 +21,9 @@ def test_bench_vector_has_every_row_at_tiny_sizes(monkeypatch):
     monkeypatch.setattr(bench, "BENCH_STEPS", 5)
     monkeypatch.setattr(bench, "TRAIN_CONFIG", {"observation": {"rna": "sdf"}, "layout": {"pool_size": 8}})
     monkeypatch.setattr(bench, "ENV_STEPS", 8)
+    monkeypatch.setattr(bench, "env_steps_per_second", lambda make, steps=8, repeats=1, seed=0: 100.0)
     monkeypatch.setattr(bench, "_native_kb_per_sub_env", lambda: 1.0)
-    rows = dict(bench.bench_vector())
+    rows = dict(bench.run())
     labels = "\n".join(rows)
     for pattern in [r"FovNav-v0, PyBullet env", r"FovNav-v1, PyBullet env", r"PyBullet env v1 / v0",
                     r"FovNav-v0 native batched env, 2 sub-envs", r"batched FovNav-v1 / v0 at 2",

@@ -11,11 +11,11 @@ import gymnasium as gym
 import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env as gym_check_env
+from support import REPO
 
 import fovgym
 from fovgym.envs import FOVNAV_ID, FOVNAV_PANTILT_ID, FOVNAV_RANDOM_ID, MAX_EPISODE_STEPS
 from fovgym.envs.config import EnvVariant, default_config, parse_config
-from support import REPO
 
 RANDOM_CONFIG = {"layout": {"pool_size": 3}}
 """A small pool keeps the cost of computing layouts (exact region + tracker field) bounded."""
@@ -278,7 +278,7 @@ def test_consecutive_out_of_view_terminates_when_enabled():
 
 def test_registered_time_limit_truncates(env):
     env.reset(seed=0)
-    for k in range(MAX_EPISODE_STEPS):
+    for _ in range(MAX_EPISODE_STEPS):
         _, _, terminated, truncated, _ = env.step(np.zeros(2, np.float32))
         assert not terminated
     assert truncated
@@ -517,8 +517,8 @@ def test_fast_raster_matches_the_exact_raster():
 
 
 def test_view_probe_matches_camera_project():
-    from fovgym.geometry.camera import in_image, margins, project
     from fovgym.envs.view import ViewProbe
+    from fovgym.geometry.camera import in_image, margins, project
 
     sc = fovgym.load_scenario("three_markers")
     points, cam = sc.feature_points(), sc.camera
@@ -549,7 +549,6 @@ def test_fast_lookup_matches_region_lookup():
 
 def test_readme_env_example_runs():
     import re
-    from pathlib import Path
 
     text = (REPO / "README.md").read_text()
     blocks = [b for b in re.findall(r"```python\n(.*?)```", text, flags=re.S) if "gym.make" in b]
@@ -560,17 +559,15 @@ def test_readme_env_example_runs():
 
 
 def test_bench_env_reports_a_note_without_panda_gym(monkeypatch):
-    from fovgym import bench
+    from fovgym.bench import BENCHMARKS
+    from fovgym.bench import env as bench_env
 
-    assert "env" in bench.BENCHES
-    monkeypatch.setattr(bench, "_panda_steps_per_second", lambda: None)
-    monkeypatch.setattr(bench, "_vec_steps_per_second", lambda: 1.0)
-    monkeypatch.setattr(bench, "_mb_per_env", lambda: 2.0)
-    monkeypatch.setattr(bench, "ENV_STEPS", 8)
-    monkeypatch.setattr(bench, "ENV_REPEATS", 1)
-    monkeypatch.setattr(bench, "_env_steps_per_second",
-                        lambda make, steps=8, repeats=1, seed=0: 100.0)
-    rows = dict(bench.bench_env())
+    assert "env" in BENCHMARKS
+    monkeypatch.setattr(bench_env, "_panda_steps_per_second", lambda: None)
+    monkeypatch.setattr(bench_env, "_vec_steps_per_second", lambda: 1.0)
+    monkeypatch.setattr(bench_env, "_mb_per_env", lambda: 2.0)
+    monkeypatch.setattr(bench_env, "env_steps_per_second", lambda make, steps=8, repeats=1, seed=0: 100.0)
+    rows = dict(bench_env.run())
     assert "panda-gym not installed" in rows["PandaReach-v3"]
     assert rows["memory per FovNav-v0 env (RSS growth, target <= 250 MB)"] == "2.0 MB"
 

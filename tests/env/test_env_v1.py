@@ -13,10 +13,16 @@ import pytest
 import shapely
 
 import fovgym
-from fovgym.geometry.detection import DetectionModel, detectable
-from fovgym.envs import (FOVNAV_ID, FOVNAV_PANTILT_V1_ID, FOVNAV_RANDOM_ID, FOVNAV_RANDOM_V1_ID, FOVNAV_V1_ID,
-                         env_version)
+from fovgym.envs import (
+    FOVNAV_ID,
+    FOVNAV_PANTILT_V1_ID,
+    FOVNAV_RANDOM_ID,
+    FOVNAV_RANDOM_V1_ID,
+    FOVNAV_V1_ID,
+    env_version,
+)
 from fovgym.envs.config import default_config
+from fovgym.geometry.detection import DetectionModel, detectable
 from fovgym.geometry.rna.hidden import detectability_grid, hidden_polygons
 
 ONE_MARKER = {"camera": {"h_fov": 1.1, "v_fov": 0.85, "width": 640, "height": 480, "mount_height": 0.4,
@@ -200,7 +206,7 @@ def test_a_residual_head_is_the_tracker_plus_the_agent_and_the_batched_env_agree
         fractions, poses = [], []
         try:
             env.reset(seed=0)
-            for t in range(60):
+            for _ in range(60):
                 _, _, terminated, truncated, info = env.step(np.array([0.6, 0.0, head, -head], np.float32))
                 fractions.append(info["visible_fraction"])
                 poses.append(np.concatenate([info["pose"], info["pan_tilt"]]))
@@ -215,10 +221,11 @@ def test_a_residual_head_is_the_tracker_plus_the_agent_and_the_batched_env_agree
     venv = gym.make_vec(env_id, num_envs=1, vectorization_mode="vector_entry_point", scenario="paper_sim",
                         config={"action": {"head": "residual"}})
     venv.reset(seed=0)
-    for t, expected in enumerate(single):
+    for _t, expected in enumerate(single):
         _, _, terminated, truncated, info = venv.step(np.array([[0.6, 0.0, 0.3, -0.3]], np.float32))
         got = np.concatenate([info["pose"][0], info["pan_tilt"][0]])
-        assert math.hypot(*(got[:2] - expected[:2])) < 0.05 and abs(math.remainder(got[3] - expected[3], 2 * math.pi)) < 0.05
+        assert (math.hypot(*(got[:2] - expected[:2])) < 0.05
+                and abs(math.remainder(got[3] - expected[3], 2 * math.pi)) < 0.05)
     venv.close()
     with pytest.raises(fovgym.ScenarioError, match=r"action\.head"):
         gym.make(env_id, scenario="paper_sim", config={"action": {"head": "tracker"}})

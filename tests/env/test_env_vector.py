@@ -4,17 +4,17 @@ trajectory in another process; SyncVectorEnv, AsyncVectorEnv and SB3's SubprocVe
 
 from __future__ import annotations
 
-import hashlib
 import subprocess
 import sys
 
 import gymnasium as gym
 import numpy as np
 import pytest
+from support import TESTS, make_env, trajectory_hash
 
 import fovgym  # noqa: F401  (registers the ids)
-from support import TESTS, make_env, trajectory_hash
 from fovgym.envs import FOVNAV_ID, FOVNAV_PANTILT_ID, FOVNAV_RANDOM_ID
+
 
 @pytest.mark.parametrize("env_id", [FOVNAV_ID, FOVNAV_PANTILT_ID, FOVNAV_RANDOM_ID])
 def test_same_seed_same_trajectory_in_one_process(env_id):

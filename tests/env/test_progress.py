@@ -106,7 +106,8 @@ def test_check_env_on_cold_layouts_shows_its_progress(no_delay, capfd):
 
 @pytest.mark.slow  # CI keeps under 10 min; `python -m pytest -m slow` runs it
 def test_the_readme_make_vec_example_shows_progress_on_a_cold_cache(tmp_path):
-    # the batched-env example of docs/environments/index.md with fewer sub-envs and layouts: 8 cold layouts take well over DELAY_S
+    # the batched-env example of docs/environments/index.md with fewer sub-envs and layouts: 8 cold layouts take
+    # well over DELAY_S
     code = textwrap.dedent("""
         import gymnasium as gym
         import fovgym

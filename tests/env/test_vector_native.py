@@ -12,10 +12,10 @@ import pytest
 from gymnasium.vector import AutoresetMode
 
 import fovgym
-from fovgym.geometry.camera import margins, project
+from fovgym.core.errors import ConfigError
 from fovgym.envs import ENV_IDS, FOVNAV_ID, FOVNAV_PANTILT_ID, FOVNAV_RANDOM_ID, FOVNAV_RANDOM_V1_ID
 from fovgym.envs.vector import FovNavVectorEnv
-from fovgym.core.errors import ConfigError
+from fovgym.geometry.camera import margins, project
 
 FAST = {"rna": {"resolution": 0.1}}
 RANDOM = {"layout": {"pool_size": 8}}

@@ -269,22 +269,22 @@ def test_project_shipped_scenario():
 # ---------------------------------------------------------------------------- inscribed angle (paper eq. 15-16)
 def chord_setup(rng):
     """A random chord AB in the plane, the circle on which AB subtends theta, and its side."""
-    l, theta = rng.uniform(0.1, 5.0), rng.uniform(0.05, math.pi / 2 - 0.05)
-    r = l / (2 * math.sin(theta))                      # eq. 15
-    d = l / (2 * math.tan(theta))                      # eq. 16
+    length, theta = rng.uniform(0.1, 5.0), rng.uniform(0.05, math.pi / 2 - 0.05)
+    r = length / (2 * math.sin(theta))                 # eq. 15
+    d = length / (2 * math.tan(theta))                 # eq. 16
     mid, phi = rng.uniform(-5, 5, 2), rng.uniform(-math.pi, math.pi)
     t = np.array([math.cos(phi), math.sin(phi)])       # along the chord
     n = np.array([-t[1], t[0]])                        # towards the viewing side
-    a, b = mid - (l / 2) * t, mid + (l / 2) * t
+    a, b = mid - (length / 2) * t, mid + (length / 2) * t
     o = mid + d * n                                    # centre on the same side as the viewer
-    return l, theta, r, d, a, b, o, t, n
+    return length, theta, r, d, a, b, o, t, n
 
 
-def on_major_arc(rng, r, d, o, t, n, l):
+def on_major_arc(rng, r, d, o, t, n, length):
     """A random point of the circle on the viewing side of the chord."""
     # angles (in the (t, n) frame about o) of the chord ends
-    alpha_b = math.atan2(-d, l / 2)
-    alpha_a = math.atan2(-d, -l / 2) + 2 * math.pi
+    alpha_b = math.atan2(-d, length / 2)
+    alpha_a = math.atan2(-d, -length / 2) + 2 * math.pi
     alpha = alpha_b + rng.uniform(0.01, 0.99) * (alpha_a - alpha_b)
     return o + r * (math.cos(alpha) * t + math.sin(alpha) * n)
 
@@ -297,15 +297,15 @@ def angle_at(p, a, b):
 def test_inscribed_angle_numerically():
     rng = np.random.default_rng(15)
     for _ in range(300):
-        l, theta, r, d, a, b, o, t, n = chord_setup(rng)
+        length, theta, r, d, a, b, o, t, n = chord_setup(rng)
         assert np.linalg.norm(a - o) == pytest.approx(r) and np.linalg.norm(b - o) == pytest.approx(r)
         assert r - d > 0  # the far side of the circle lies beyond the chord
         for _ in range(5):
-            p = on_major_arc(rng, r, d, o, t, n, l)
+            p = on_major_arc(rng, r, d, o, t, n, length)
             assert (p - (a + b) / 2) @ n > 0
             assert angle_at(p, a, b) == pytest.approx(theta, abs=1e-9)
         # inside the circle (on the viewing side) the chord looks larger, outside smaller
-        p, mid = on_major_arc(rng, r, d, o, t, n, l), (a + b) / 2
+        p, mid = on_major_arc(rng, r, d, o, t, n, length), (a + b) / 2
         assert angle_at((p + mid) / 2, a, b) > theta        # strictly inside the disc
         outer = o + 1.3 * (p - o)
         if (outer - mid) @ n > 0:
@@ -317,9 +317,9 @@ def test_inscribed_angle_through_the_camera(seed):
     """From a point of the circle, a camera with h_fov = theta at tilt 0 fits the chord exactly."""
     rng = np.random.default_rng(seed)
     for _ in range(40):
-        l, theta, r, d, a, b, o, t, n = chord_setup(rng)
+        length, theta, r, d, a, b, o, t, n = chord_setup(rng)
         cam = CameraSpec(h_fov=theta, v_fov=1.0, width=800, height=600, mount_height=0.4)
-        p = on_major_arc(rng, r, d, o, t, n, l)
+        p = on_major_arc(rng, r, d, o, t, n, length)
         centre = np.array([p[0], p[1], cam.mount_height])
         ua, ub = (a - p) / np.linalg.norm(a - p), (b - p) / np.linalg.norm(b - p)
         bis = ua + ub

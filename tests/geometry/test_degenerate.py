@@ -32,10 +32,10 @@ from hypothesis import strategies as st
 
 from fovgym import load_scenario
 from fovgym.geometry.camera import margins, project
-from fovgym.planners import NoPathError, plan, plan_path
 from fovgym.geometry.rna import RNARegion, analytic_rna, exact_rna
 from fovgym.geometry.scenario import CameraSpec, ScenarioWarning
 from fovgym.geometry.visibility import VERY_NEGATIVE_PX, best_view
+from fovgym.planners import NoPathError, plan, plan_path
 
 # no "explain" phase: on a slow failing example it can run for minutes
 _PHASES = [Phase.explicit, Phase.reuse, Phase.generate, Phase.target, Phase.shrink]
@@ -163,7 +163,8 @@ def make_scenario(markers: list[dict], h_fov=1.13, v_fov=1.0, tilt=(-math.pi / 2
     doc = {"camera": {"h_fov": h_fov, "v_fov": v_fov, "width": 640, "height": 480, "mount_height": H_C,
                       "tilt_limits": list(tilt)},
            "markers": markers,
-           "start": list(start) if start is not None else [xmin + 0.05 * (xmax - xmin), ymin + 0.05 * (ymax - ymin), 0.0],
+           "start": (list(start) if start is not None
+                     else [xmin + 0.05 * (xmax - xmin), ymin + 0.05 * (ymax - ymin), 0.0]),
            "goal": list(goal) if goal is not None else [xmax - 0.05 * (xmax - xmin), ymax - 0.05 * (ymax - ymin)],
            "workspace": list(workspace)}
     with warnings.catch_warnings():
@@ -198,10 +199,11 @@ def check_region(reg: RNARegion, workspace) -> None:
 
 ALPHAS = [0.0, 1e-12, 1e-6, 1e-3, math.pi / 2 - 1e-9, math.pi / 2, math.pi / 2 + 1e-6,
           math.pi - 1e-3, math.pi - 1e-9, math.pi]
+ALPHA_STRATEGY = st.sampled_from(ALPHAS)
 
 
 @st.composite
-def inclined_markers(draw, alphas=st.sampled_from(ALPHAS)) -> dict:
+def inclined_markers(draw, alphas=ALPHA_STRATEGY) -> dict:
     """One marker with inclination alpha (acos n_z), any azimuth, above the ground."""
     alpha = draw(alphas)
     yaw = draw(st.floats(-math.pi, math.pi))

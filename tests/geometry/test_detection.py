@@ -8,14 +8,13 @@ import math
 import numpy as np
 import pytest
 import shapely
+from support import random_occluded_scenario
 
 import fovgym
 from fovgym.geometry.detection import DetectionModel, DetectionSpec, VisibilityModel, detectable
 from fovgym.geometry.rna import analytic_rna, conservative_rna, exact_rna
 from fovgym.geometry.rna.hidden import hidden_polygons, hidden_region
 from fovgym.geometry.visibility import detectable as contract_detectable
-
-from support import random_occluded_scenario
 
 # the scenario: one marker at the origin facing +x
 ONE_MARKER = {"camera": {"h_fov": 1.1, "v_fov": 0.85, "width": 640, "height": 480, "mount_height": 0.4,
@@ -46,7 +45,7 @@ def brute_force_detectable(scenario: fovgym.Scenario, centres: np.ndarray, sampl
                 cos_m = model.marker_normals[m] @ dm / np.linalg.norm(dm)
                 ok &= model.fx * model.marker_sizes[m] * cos_m / np.linalg.norm(dm) >= scenario.detection.min_marker_px
             along = p + s[:, None] * d
-            for k, box in enumerate(model.boxes):
+            for _k, box in enumerate(model.boxes):
                 if box.distance(p[None])[0] < 1e-3:       # touching occluders are not counted
                     continue
                 local = (along - box.centre) @ box.axes.T
@@ -119,7 +118,8 @@ def grid_against_polygons(scenario: fovgym.Scenario, nodes: int = 200, tolerance
     model = DetectionModel.from_scenario(scenario)
     polygons = hidden_polygons(model, scenario.camera.mount_height, scenario.workspace)
     x0, y0, x1, y1 = scenario.workspace
-    gx, gy = np.meshgrid(x0 + (np.arange(nodes) + 0.5) * (x1 - x0) / nodes, y0 + (np.arange(nodes) + 0.5) * (y1 - y0) / nodes)
+    gx, gy = np.meshgrid(x0 + (np.arange(nodes) + 0.5) * (x1 - x0) / nodes,
+                         y0 + (np.arange(nodes) + 0.5) * (y1 - y0) / nodes)
     centres = np.column_stack([gx.ravel(), gy.ravel(), np.full(gx.size, scenario.camera.mount_height)])
     seen = model.detectable(centres)
     checked = wrong = 0

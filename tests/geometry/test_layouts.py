@@ -10,8 +10,8 @@ import numpy as np
 import pytest
 
 import fovgym
-from fovgym.layouts import LayoutSettings, crosses, draw_markers, random_scenario
 from fovgym.geometry.rna import analytic_rna
+from fovgym.layouts import LayoutSettings, crosses, draw_markers, random_scenario
 
 DEFAULT = LayoutSettings()
 
@@ -188,6 +188,7 @@ def test_markers_inside_the_workspace_keep_start_and_goal_clear_of_their_plates(
     and goal then keep plate_clearance from every plate footprint (checked with shapely,
     independently of the numpy distance the generator uses)."""
     import shapely
+
     from fovgym.geometry.scenario import plate_footprint
 
     s = LayoutSettings(boundary_offset=(-1.0, 0.3), plate_clearance=0.45)

@@ -12,8 +12,16 @@ from shapely.geometry import Point
 
 import fovgym
 from fovgym.geometry.camera import margins, project
-from fovgym.geometry.rna.analytic import (analytic_rna, box_frame, circle_parameters, constraint_box, mean_normal,
-                                 rnh_vertices, section_interval, sv_profile)
+from fovgym.geometry.rna.analytic import (
+    analytic_rna,
+    box_frame,
+    circle_parameters,
+    constraint_box,
+    mean_normal,
+    rnh_vertices,
+    section_interval,
+    sv_profile,
+)
 
 H_C = 0.4
 THETA = 1.13

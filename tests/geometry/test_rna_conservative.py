@@ -8,17 +8,17 @@ import gymnasium as gym
 import numpy as np
 import pytest
 import shapely
+from support import REPO
 
 import fovgym  # noqa: F401  (registers the envs)
 from fovgym.geometry.camera import project
-from fovgym.layouts import LayoutSettings, layout_scenario, pool_layout, random_scenario
-from fovgym.planners import RNAPlanner
 from fovgym.geometry.rna import analytic_rna, exact_rna
 from fovgym.geometry.rna.conservative import aimed_view, certified, conservative_rna, lipschitz_px_per_rad
 from fovgym.geometry.rna.fidelity import fidelity
 from fovgym.geometry.scenario import load_scenario, shipped_scenarios
 from fovgym.geometry.visibility import best_view
-from support import REPO
+from fovgym.layouts import LayoutSettings, layout_scenario, pool_layout, random_scenario
+from fovgym.planners import RNAPlanner
 
 SEEDED_LAYOUTS = range(8)
 """Pool layouts (default LayoutSettings, pool seed 0) checked here; the study covers 200+."""

@@ -9,10 +9,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
+from support import BASE_YAML, base, delete, setv
 
 import fovgym
 from fovgym import Marker, Obstacle, Scenario, ScenarioError, load_scenario
-from support import BASE_YAML, base, delete, setv
+
 
 def write(tmp_path: Path, text: str, name: str = "layout.yaml") -> Path:
     path = tmp_path / name

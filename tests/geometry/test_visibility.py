@@ -81,7 +81,7 @@ def random_results():
 def test_best_view_matches_brute_force_within_half_pixel(random_results):
     compared = 0
     at_limit = 0
-    for cam, points, centre, bv, brute in random_results:
+    for cam, points, _centre, bv, brute in random_results:
         if brute < -max(cam.width, cam.height):
             continue            # hopeless views: the margin is then only a (valid) lower bound
         compared += 1

@@ -171,7 +171,8 @@ def test_imports_point_downwards(module):
 
 
 def test_geometry_imports_neither_pybullet_nor_gymnasium():
-    code = ("import sys\nimport fovgym.geometry.camera, fovgym.geometry.visibility, fovgym.geometry.scenario, fovgym.geometry.rna\n"
+    code = ("import sys\n"
+            "import fovgym.geometry.camera, fovgym.geometry.visibility, fovgym.geometry.scenario, fovgym.geometry.rna\n"
             "bad = [m for m in ('pybullet', 'gymnasium', 'torch') if m in sys.modules]\n"
             "print(','.join(bad))\n")
     # import the geometry modules without the package's env registration

@@ -5,15 +5,15 @@ shipped. (The wheel itself is built and run from outside the checkout by .ci/whe
 from __future__ import annotations
 
 import re
-import tomllib
 
 import pytest
+import tomllib
+from support import REPO
 
 import fovgym
 from fovgym.core.errors import ConfigError, ScenarioError
 from fovgym.core.resources import DataKind, resolve_yaml, shipped_names
 from fovgym.rl.recipe import load_recipe
-from support import REPO
 
 
 def test_every_package_under_fovgym_is_listed_for_the_wheel():

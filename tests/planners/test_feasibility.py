@@ -6,8 +6,8 @@ import gymnasium as gym
 import pytest
 
 import fovgym
-from fovgym.planners import NoPathError, RNAPlanner
 from fovgym.geometry.scenario import ScenarioWarning
+from fovgym.planners import NoPathError, RNAPlanner
 
 INSIDE_RNA = [0.46, 1.65]       # 1.18 m deep inside paper_sim's exact RNA (in front of the marker)
 

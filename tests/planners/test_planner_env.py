@@ -11,9 +11,15 @@ import pytest
 import shapely
 
 import fovgym  # noqa: F401  (registers the envs)
-from fovgym.planners import (NoPathError, RNAPlanner, RNAPlannerSettings, StraightLinePlanner, make_planner,
-                             marker_footprint)
 from fovgym.geometry.rna import RNARegion
+from fovgym.planners import (
+    NoPathError,
+    RNAPlanner,
+    RNAPlannerSettings,
+    StraightLinePlanner,
+    make_planner,
+    marker_footprint,
+)
 
 
 def run_episode(env, planner, seed: int) -> dict:

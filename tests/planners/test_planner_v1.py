@@ -9,7 +9,7 @@ import pytest
 
 import fovgym
 from fovgym.envs import FOVNAV_RANDOM_V1_ID, FOVNAV_V1_ID
-from fovgym.planners import NoPathError, RNAPlanner, StraightLinePlanner
+from fovgym.planners import NoPathError, RNAPlanner
 from fovgym.rl.evaluate import evaluate
 
 
@@ -34,8 +34,9 @@ def test_occluded_corridor_the_straight_line_loses_the_markers_and_the_planner_d
 
 def test_v1_plans_skip_the_behind_marker_half_planes_and_v0_plans_keep_them():
     import shapely
-    from fovgym.planners.env_planners import RNAPlannerSettings, planner_free_space
+
     from fovgym.geometry.rna import exact_rna
+    from fovgym.planners.env_planners import RNAPlannerSettings, planner_free_space
 
     sc = fovgym.load_scenario("paper_sim")
     behind = shapely.Point(-0.5, -2.0)                # behind the markers' plane x = 0, far from them

@@ -10,11 +10,19 @@ import pytest
 import shapely
 
 from fovgym import load_scenario
-from fovgym.planners import (FreeSpace, NoPathError, PanTiltTracker, PathSettings, PurePursuit, path_length,
-                             plan, plan_path)
 from fovgym.geometry.rna import RNARegion, analytic_rna, exact_rna
-from fovgym.sim.config import WorldConfig
 from fovgym.geometry.visibility import best_view
+from fovgym.planners import (
+    FreeSpace,
+    NoPathError,
+    PanTiltTracker,
+    PathSettings,
+    PurePursuit,
+    path_length,
+    plan,
+    plan_path,
+)
+from fovgym.sim.config import WorldConfig
 
 MARGIN = 0.15
 RADIUS = 0.3

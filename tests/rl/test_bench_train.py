@@ -4,8 +4,15 @@ import json
 
 import pytest
 
-from fovgym.bench.train import QualityBar, TrainBenchSettings, main, summarise_runs
+from fovgym.bench.train import QualityBar, TrainBenchSettings, summarise_runs
+from fovgym.cli import main as fovgym_main
 from fovgym.core.errors import ConfigError
+
+
+def main(argv: list[str]) -> int:
+    """``fovgym bench train ARGV``."""
+    return fovgym_main(["bench", "train", *argv])
+
 
 TINY = ["--max-steps", "600", "--check-seconds", "0", "--episodes", "2",
         "--set", "n_envs=4", "--set", "ppo.n_steps=32", "--set", "ppo.batch_size=64",

@@ -104,7 +104,8 @@ def _study_dir(tmp_path: Path) -> tuple[Path, dict]:
     validation = {"a": [0.9, 0.3, 0.6, 0.5], "b": [0.4, 0.8, 0.2]}
     for variant, values in success.items():
         for seed, s in enumerate(values):
-            metrics = {"test": _metrics(s, s - 0.1, 0.95, s * 0.9, cost=10 * (1 - s)), "paper_sim": _metrics(1.0, 1.0, 1.0, 0.8),
+            metrics = {"test": _metrics(s, s - 0.1, 0.95, s * 0.9, cost=10 * (1 - s)),
+                       "paper_sim": _metrics(1.0, 1.0, 1.0, 0.8),
                        VALIDATION: _metrics(1.0, validation[variant][seed], 1.0, 1.0)}
             path = trial_dir(tmp_path, variant, seed) / TRIAL_FILE
             path.parent.mkdir(parents=True)
@@ -112,7 +113,8 @@ def _study_dir(tmp_path: Path) -> tuple[Path, dict]:
     base = tmp_path / "baselines" / "test"
     base.mkdir(parents=True)
     base.joinpath("summary.json").write_text(json.dumps({"summary": [
-        {"policy": "rna_planner", **_metrics(1.0, 0.98, 1.0, 1.0)}, {"policy": "straight", **_metrics(1.0, 0.5, 0.87, 1.0)}]}))
+        {"policy": "rna_planner", **_metrics(1.0, 0.98, 1.0, 1.0)},
+        {"policy": "straight", **_metrics(1.0, 0.5, 0.87, 1.0)}]}))
     return tmp_path, {"success": success, "validation": validation}
 
 

@@ -25,6 +25,7 @@ TINY = {
 
 def _model(**kwargs):
     import gymnasium as gym
+
     from fovgym.rl.lagrangian import PPOLagrangian
     from fovgym.rl.sb3_vec import NativeVecEnv
     venv = NativeVecEnv(gym.make_vec("fovgym/FovNavRandom-v0", num_envs=2, vectorization_mode="vector_entry_point",
@@ -50,7 +51,8 @@ def test_cost_gae_matches_a_hand_computation():
     m._cost_values[:3] = 0.0
     m._cost_starts[:3] = np.array([[1.0, 1.0], [0.0, 0.0], [0.0, 1.0]])   # env 1: new episode at t=2
     m.policy.predict_cost_values = lambda obs: __import__("torch").zeros((2, 1))
-    m._finish_costs({"new_obs": {k: np.zeros((2,) + s.shape, np.float32) for k, s in m.observation_space.spaces.items()},
+    m._finish_costs({"new_obs": {k: np.zeros((2,) + s.shape, np.float32)
+                                 for k, s in m.observation_space.spaces.items()},
                      "dones": np.array([False, False])})
     np.testing.assert_allclose(m._cost_adv[:3, 0], [1.0, 0.0, 0.0])
     np.testing.assert_allclose(m._cost_adv[:3, 1], [0.0, 0.0, 1.0])      # the episode start cuts the sum
@@ -59,6 +61,7 @@ def test_cost_gae_matches_a_hand_computation():
 def test_tiny_run_logs_the_multiplier_and_saves_it(tmp_path):
     from stable_baselines3 import PPO
     from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
+
     from fovgym.rl.lagrangian import CostMultiInputPolicy, PPOLagrangian
 
     cfg = recipe.parse_train_config(TINY)

@@ -74,6 +74,7 @@ def test_bad_gains_name_the_setting():
 
 def _model(**kwargs):
     import gymnasium as gym
+
     from fovgym.rl.lagrangian import PPOLagrangian
     from fovgym.rl.sb3_vec import NativeVecEnv
     venv = NativeVecEnv(gym.make_vec("fovgym/FovNavRandom-v0", num_envs=2, vectorization_mode="vector_entry_point",

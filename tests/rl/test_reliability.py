@@ -36,9 +36,8 @@ import pytest
 import yaml
 
 import fovgym  # noqa: F401  (registers the ids)
-from fovgym.envs import FOVNAV_ID
-
 from fovgym.core.atomic_files import write_bytes_atomic
+from fovgym.envs import FOVNAV_ID
 from fovgym.rl import checkpoints, summary
 from fovgym.sim import connected_clients
 
@@ -64,20 +63,11 @@ def make_env(max_episode_steps: int | None = None) -> gym.Env:
 
 
 # ============================================================================ long runs
-def _long_run_script():
-    """scripts/long_run.py as a module (the script is not part of the installed package)."""
-    import importlib.util
-
-    path = Path(__file__).resolve().parents[2] / "scripts" / "long_run.py"
-    spec = importlib.util.spec_from_file_location("long_run", path)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
 @pytest.mark.slow  # CI keeps under 10 min; `python -m pytest -m slow` runs it
 def test_20000_steps_flat_memory_and_no_client_leak(capsys):
-    result = _long_run_script().run(FOVNAV_ID, 20_000, 2_000, seed=1, config={})
+    from fovgym.bench.long_run import drive
+
+    result = drive(FOVNAV_ID, 20_000, 2_000, seed=1, config={})
     assert result["lines"][-1]["steps"] == 20_000 and result["lines"][-1]["episodes"] > 20
     # after the first 2,000 steps (allocator pools, caches warm) the RSS stays flat
     assert result["rss_end_mb"] - result["rss_warm_mb"] < 5.0, capsys.readouterr().out
@@ -229,7 +219,9 @@ def test_sigkill_resume_loses_at_most_one_interval_and_skips_a_torn_checkpoint(t
     # tear the newest checkpoint (a half-written zip): it is detected and never loaded
     data = newest.model.read_bytes()
     newest.model.write_bytes(data[: len(data) // 2])
-    with pytest.raises(Exception):
+    # SB3 raises ValueError for a file that is no zip at all, AssertionError ("No data found")
+    # when the cut leaves an embedded .pth archive's end record to be read as the archive
+    with pytest.raises((AssertionError, ValueError)):
         PPO.load(str(newest.model))
     fallback = checkpoints.latest_checkpoint(run)
     assert fallback is not None and fallback.num_timesteps == seen[-2]

@@ -86,7 +86,7 @@ def test_tiny_study_retries_a_killed_trial_and_resumes_without_rerunning(tmp_pat
     worker = json.loads((run / WORKER_FILE).read_text())
     assert worker["pid"] != killed["pid"] and worker["resume"], "the retry runs in a new worker and resumes"
     assert summary["resumed_from"] is not None and summary["num_timesteps"] == 2048, summary
-    for key, trial in _trials(study_dir).items():
+    for _key, trial in _trials(study_dir).items():
         data = json.loads((trial / TRIAL_FILE).read_text())
         assert set(data["metrics"]) == {"validation", "paper_sim"} and data["num_timesteps"] == 2048
         assert (trial / "eval" / "paper_sim" / "summary.json").is_file()
@@ -150,7 +150,7 @@ def test_killed_driver_resumes_where_it_stopped(tmp_path):
     for key in interrupted:
         summary = json.loads((trials[key] / "summary.json").read_text())
         assert summary["resumed_from"] is not None and summary["num_timesteps"] == 4096, (key, summary)
-    for key, trial in trials.items():
+    for _key, trial in trials.items():
         assert json.loads((trial / TRIAL_FILE).read_text())["num_timesteps"] == 4096
     assert (study_dir / "report" / "report.md").is_file()
 

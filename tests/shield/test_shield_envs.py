@@ -17,8 +17,8 @@ import numpy as np
 import pytest
 
 import fovgym  # noqa: F401
-from fovgym.envs.contact import obstacle_rectangles
 from fovgym.core.errors import ConfigError
+from fovgym.envs.contact import obstacle_rectangles
 from fovgym.planners import StraightLinePlanner
 from fovgym.shield import LEVEL_PASSED, RNAShield, ShieldCore, ShieldSettings, motion_of, shield_batch
 from fovgym.testing.action_streams import Aims, at_obstacle, towards_nearest

@@ -13,8 +13,8 @@ from __future__ import annotations
 import pytest
 
 import fovgym  # noqa: F401
-from fovgym.testing.shield_check import run_batched
 from fovgym.testing.action_streams import STREAMS
+from fovgym.testing.shield_check import run_batched
 
 PLATES = {"layout": {"boundary_offset": [-1.0, 0.3], "plate_clearance": 0.45, "pool_size": 4}}
 SMALL_POOL = {"layout": {"pool_size": 8}}

@@ -9,15 +9,14 @@ import zlib
 import numpy as np
 import pytest
 import shapely
+from support import random_occluded_scenario
 
 import fovgym
 from fovgym.geometry.camera import project
 from fovgym.geometry.detection import DetectionModel
 from fovgym.geometry.rna.hidden import hidden_polygons
-from fovgym.sim.world import World
 from fovgym.geometry.visibility import best_view
-
-from support import random_occluded_scenario
+from fovgym.sim.world import World
 
 GRAZING_DEG = 80.0
 """Points seen more than this far off their plate's normal (but within the detector's limit,

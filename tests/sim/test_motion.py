@@ -10,11 +10,11 @@ import pybullet as p
 import pytest
 
 import fovgym
+from fovgym.geometry.rna import analytic_rna
+from fovgym.layouts import random_scenario
+from fovgym.sim import World, WorldConfig
 from fovgym.sim import motion as mo
 from fovgym.testing.drift import Drift, drive, random_commands
-from fovgym.layouts import random_scenario
-from fovgym.geometry.rna import analytic_rna
-from fovgym.sim import World, WorldConfig
 
 ENV_PHYSICS_HZ = 60        # FovNav's default world.physics_hz (fovgym/envs/config.py)
 STEPS = 200

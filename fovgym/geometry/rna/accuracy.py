@@ -8,13 +8,13 @@ from dataclasses import asdict, dataclass
 
 import shapely
 
-from fovgym.geometry.rna.analytic import analytic_rna
+from fovgym.core.timing import median_seconds
 from fovgym.geometry.detection import VisibilityModel
+from fovgym.geometry.rna import exact as exact_module
+from fovgym.geometry.rna.analytic import analytic_rna
 from fovgym.geometry.rna.exact import exact_rna
 from fovgym.geometry.rna.hidden import hidden_region
-from fovgym.geometry.rna import exact as exact_module
 from fovgym.geometry.scenario import Scenario
-from fovgym.core.timing import median_seconds
 
 
 @dataclass

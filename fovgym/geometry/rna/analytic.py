@@ -194,10 +194,10 @@ def constraint_box(points: np.ndarray, frame: BoxFrame) -> ConstraintBox:
 
 @dataclass(frozen=True)
 class CircleParameters:
-    """Inscribed-angle circle of a chord: ``l`` chord length, ``r`` radius, ``d`` distance
+    """Inscribed-angle circle of a chord: ``length`` chord length l, ``r`` radius, ``d`` distance
     of the centre from the chord (negative for apertures above pi/2), m."""
 
-    l: float
+    length: float
     r: float
     d: float
 
@@ -226,7 +226,7 @@ class CircleParameters:
     def reach(self) -> float:
         """Largest distance of the shape from the chord's midpoint, m: d + r (>= l/2)
         for d >= 0, l/2 for d < 0."""
-        return max(self.apex, 0.5 * self.l)
+        return max(self.apex, 0.5 * self.length)
 
     def arc(self) -> np.ndarray:
         """(ARC_SEGMENTS + 1, 2) arc points (along chord, depth), m, about the chord's
@@ -236,11 +236,12 @@ class CircleParameters:
         return np.column_stack([self.r * np.cos(beta), self.d + self.r * np.sin(beta)])
 
 
-def circle_parameters(l: float, aperture: float) -> CircleParameters:
+def circle_parameters(length: float, aperture: float) -> CircleParameters:
     """Eq. 14-16 (BH, aperture theta) and 23-25 (BV, aperture phi; the paper prints theta):
-    the chord of length l (m) subtends ``aperture`` (rad) on a circle of radius
+    the chord of length l = ``length`` (m) subtends ``aperture`` (rad) on a circle of radius
     r = l / (2 sin) whose centre is d = l / (2 tan) from the chord."""
-    return CircleParameters(l=l, r=l / (2.0 * math.sin(aperture)), d=l / (2.0 * math.tan(aperture)))
+    return CircleParameters(length=length, r=length / (2.0 * math.sin(aperture)),
+                            d=length / (2.0 * math.tan(aperture)))
 
 
 def chord_shape(circle: CircleParameters) -> np.ndarray:

@@ -32,9 +32,9 @@ Construction (:func:`conservative_rna`):
    on the sphere of norm <= sqrt(X^2 + Z^2) / Z^2 <= 1 / Z^2 = 1 / cos^2(angle to the
    axis); likewise v with fy. Each of the four edge distances of a point is 1-Lipschitz
    in (u, v), so while the point is in the image m_i falls by at most L_i * turn_i: it
-   cannot reach 0, so every point stays in the image. The aimed view is a real pan/tilt within the limits, so this proves
-   visibility at every point of the cell; no optimality of the aim is needed (a poor
-   aim only leaves more cells uncertified).
+   cannot reach 0, so every point stays in the image. The aimed view is a real pan/tilt
+   within the limits, so this proves visibility at every point of the cell; no
+   optimality of the aim is needed (a poor aim only leaves more cells uncertified).
 3. Cells that fail are split in four down to ``min_cell``. A cell is kept whole without
    evaluating its quarters when its aimed margin is far below zero (:data:`HOPELESS_FACTOR`;
    it then most likely lies inside RNA) or, with ``with_paper``, when its corners lie
@@ -64,15 +64,14 @@ from __future__ import annotations
 
 import math
 import time
+from typing import NamedTuple
 
 import numpy as np
 import shapely
 
-from typing import NamedTuple
-
+from fovgym.geometry.detection import VisibilityModel, parse_model
 from fovgym.geometry.rna.analytic import analytic_rna
 from fovgym.geometry.rna.contours import filled_polygons
-from fovgym.geometry.detection import VisibilityModel, parse_model
 from fovgym.geometry.rna.hidden import with_camera_model
 from fovgym.geometry.rna.region import RNARegion, clean_area
 from fovgym.geometry.scenario import CameraSpec, Scenario, check_scenario
@@ -314,7 +313,8 @@ def _cells_polygon(kept: list[tuple[np.ndarray, float]], origin: tuple[float, fl
     nodes = np.zeros((ny + 3, nx + 3), np.float64)          # one node ring of zeros around
     for dj in (0, 1):
         for di in (0, 1):
-            nodes[1 + dj:ny + 1 + dj, 1 + di:nx + 1 + di] = np.maximum(nodes[1 + dj:ny + 1 + dj, 1 + di:nx + 1 + di], grid)
+            window = (slice(1 + dj, ny + 1 + dj), slice(1 + di, nx + 1 + di))
+            nodes[window] = np.maximum(nodes[window], grid)
     xs = origin[0] + min_cell * (np.arange(nx + 3) - 1)
     ys = origin[1] + min_cell * (np.arange(ny + 3) - 1)
     polygons = filled_polygons(xs, ys, nodes, 0.5, 2.0)

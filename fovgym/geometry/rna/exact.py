@@ -40,8 +40,8 @@ from scipy import ndimage
 from scipy.interpolate import RegularGridInterpolator
 
 from fovgym.core import cache
-from fovgym.geometry.rna.contours import filled_polygons
 from fovgym.geometry.detection import VisibilityModel, parse_model
+from fovgym.geometry.rna.contours import filled_polygons
 from fovgym.geometry.rna.hidden import with_camera_model
 from fovgym.geometry.rna.region import RNARegion
 from fovgym.geometry.scenario import CameraSpec, Scenario, check_scenario

@@ -185,8 +185,8 @@ def raster_offsets(cells: int, cell_size: float) -> np.ndarray:
     half = cells / 2
     forward = (half - np.arange(cells) - 0.5) * cell_size
     left = (half - np.arange(cells) - 0.5) * cell_size
-    f, l = np.meshgrid(forward, left, indexing="ij")
-    return np.stack([f, l], axis=-1)
+    grid_forward, grid_left = np.meshgrid(forward, left, indexing="ij")
+    return np.stack([grid_forward, grid_left], axis=-1)
 
 
 def clean_area(geom: BaseGeometry) -> BaseGeometry:

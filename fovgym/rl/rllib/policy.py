@@ -64,7 +64,7 @@ class RLlibPolicy:
         """Nothing to forget between episodes (an MLP policy)."""
 
     def act(self, obs: Any) -> np.ndarray:
-        import torch                 # with Ray's episode type: loaded with the policy, see __init__
+        import torch  # with Ray's episode type: loaded with the policy, see __init__
         from ray.rllib.env.single_agent_episode import SingleAgentEpisode
 
         if self._spaces is None:

@@ -12,10 +12,10 @@ from pathlib import Path
 from typing import Any, Mapping, Sequence
 
 from fovgym.core.errors import ConfigError
+from fovgym.core.schema import Section, option, plain, read_dataclass
 from fovgym.rl.recipe import TrainConfig, load_recipe, read_config_yaml
 from fovgym.rl.seeds import parse_seeds
 from fovgym.rl.validation import VALIDATION_SEEDS
-from fovgym.core.schema import Section, option, plain, read_dataclass
 
 SOURCE = "study config"
 DEFAULT_STUDY = "study"

@@ -51,7 +51,8 @@ def run_scores(study: StudyConfig, study_dir: Path, variant: str) -> tuple[list[
         seeds.append(seed)
         rows.append(result["metrics"])
     sets = list(study.evaluation.sets)
-    scores = {m: np.array([[_score(r[s].get(m)) for s in sets] for r in rows], dtype=float).reshape(len(rows), len(sets))
+    scores = {m: np.array([[_score(r[s].get(m)) for s in sets] for r in rows],
+                          dtype=float).reshape(len(rows), len(sets))
               for m in (*METRICS, COST_METRIC)}
     return seeds, scores
 
@@ -164,7 +165,8 @@ def markdown(data: Mapping[str, Any]) -> str:
                 f"{per[m]['value']:.2f} [{per[m]['low']:.2f}, {per[m]['high']:.2f}]" for m in METRICS) + " |")
         lines.append("")
     if data["shipped"]:
-        lines += ["## Shipped seed", "", "Per variant the seed whose validation score is the median (not the best):", ""]
+        lines += ["## Shipped seed", "",
+                  "Per variant the seed whose validation score is the median (not the best):", ""]
         for variant, pick in data["shipped"].items():
             lines.append(f"- {variant}: seed {pick['seed']} (validation {pick['validation_score']:.1%}; "
                          f"all: {', '.join(f'{k}: {v:.1%}' for k, v in pick['scores'].items())})")
@@ -194,7 +196,7 @@ def _cost_table(data: Mapping[str, Any]) -> list[str]:
 def profile_figure(data: Mapping[str, Any], path: Path, taus: np.ndarray | None = None) -> Path:
     """Performance profiles: per metric, the fraction of (run, set) scores above each
     threshold, with the bootstrap band; planners dashed."""
-    from fovgym.figures.region_maps import plt, policy_colour, save_figure      # matplotlib: only for the figure
+    from fovgym.figures.region_maps import plt, policy_colour, save_figure  # matplotlib: only for the figure
 
     taus = np.linspace(0.0, 1.0, 101) if taus is None else taus
     fig, axes = plt.subplots(1, len(METRICS), figsize=(4.0 * len(METRICS), 3.4), sharey=True)

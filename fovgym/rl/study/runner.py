@@ -41,9 +41,21 @@ from fovgym.rl.ray_session import ray_session, require_ray
 from fovgym.rl.recipe import load_recipe
 from fovgym.rl.runs import CONFIG_FILE
 from fovgym.rl.study.config import VALIDATION, EvalSet, StudyConfig, parse_study_config, variant_recipe
-from fovgym.rl.study.results import (DEFAULT_STUDIES, STATUS_FILE, STUDY_FILE, TRIAL_FILE, TUNE_NAME, WORKER_FILE,
-                                     baseline_dir, read_study_dir, read_trial, recipe_path, study_status, trial_dir,
-                                     trial_eval_dir)
+from fovgym.rl.study.results import (
+    DEFAULT_STUDIES,
+    STATUS_FILE,
+    STUDY_FILE,
+    TRIAL_FILE,
+    TUNE_NAME,
+    WORKER_FILE,
+    baseline_dir,
+    read_study_dir,
+    read_trial,
+    recipe_path,
+    study_status,
+    trial_dir,
+    trial_eval_dir,
+)
 from fovgym.rl.summary import EVAL_SUMMARY
 from fovgym.rl.train import train
 
@@ -109,7 +121,7 @@ def tune_trial(config: dict, study: dict, study_dir: str, cwd: str | None = None
     flat (``<set>/<metric>``). Runs in the driver's working directory ``cwd`` when that
     exists on the node (Tune starts trials in their own folders), so relative scenario
     paths mean what they meant to the driver."""
-    import ray                     # Ray (the [ray] extra): only inside a Tune trial
+    import ray  # Ray (the [ray] extra): only inside a Tune trial
     from ray import tune
     if cwd is not None and Path(cwd).is_dir():
         os.chdir(cwd)
@@ -194,7 +206,7 @@ def run_study(study: StudyConfig | None, study_dir: "str | Path | None" = None, 
     if resume:
         _check_stored_recipes(study, study_dir)
     require_ray(RAY_COMMAND)
-    from ray import tune           # Ray (the [ray] extra): only to run a study
+    from ray import tune  # Ray (the [ray] extra): only to run a study
 
     if not resume and (study_dir / STUDY_FILE).exists():
         raise FileExistsError(f"{study_dir} already holds a study; pass --resume {study_dir} or another --study-dir")

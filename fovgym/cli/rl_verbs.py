@@ -1,108 +1,25 @@
-"""Command lines of the RL library: ``fovgym train|eval|pick|ship|study|report`` and the scripts in ``agents/``
-(train_ppo, evaluate, pick_checkpoint, ship_policy) share these parsers and runners.
+"""The RL verbs: ``fovgym train|eval|pick|ship|study|report``.
 
-Each command is a :class:`Command`: its help, its description, how it adds its arguments
-and how it runs parsed arguments. :func:`script_main` runs one as a script: exit status 0,
-or 2 with a one-line ``prog: message`` on stderr for bad input (:class:`fovgym.core.errors.ConfigError`,
-missing or existing files, bad values, unknown env ids, bad arguments).
-
-The modules behind a command are imported when it runs (recipes and studies bring shapely
-and scipy, training and evaluation PyBullet, torch, SB3 and Ray), so ``fovgym --help``
-starts fast and ``fovgym report`` loads neither PyBullet nor torch nor Ray.
+Each verb is a :class:`fovgym.cli.parsing.Command`: its help, its description, how it adds
+its arguments and how it runs parsed arguments. The modules behind a verb are imported when
+it runs (recipes and studies bring shapely and scipy, training and evaluation PyBullet,
+torch, SB3 and Ray), so ``fovgym --help`` starts fast and ``fovgym report`` loads neither
+PyBullet nor torch nor Ray.
 """
 
 from __future__ import annotations
 
 import argparse
-import shlex
 import sys
-from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Callable
 
-import gymnasium
-import yaml
-
+from fovgym.cli.parsing import Command, command_line, parse_env_config
 from fovgym.core.errors import ConfigError
 from fovgym.rl.policy import SHIPPED
 from fovgym.rl.runs import CONFIG_FILE
 from fovgym.rl.seeds import parse_seeds
 from fovgym.rl.summary import markdown_table
 from fovgym.rl.validation import VALIDATION_SEEDS
-
-EXPECTED_ERRORS = (ConfigError, FileNotFoundError, FileExistsError, ValueError, gymnasium.error.Error)
-"""Errors reported as one line (exit status 2) instead of a traceback."""
-
-
-class HelpFormatter(argparse.ArgumentDefaultsHelpFormatter):
-    """Each option's default after its help, unless the help already speaks of it or there is
-    nothing to show (None, False, "", []); in descriptions and epilogs, paragraphs are
-    wrapped and blocks with indented lines (lists, examples) kept as written."""
-
-    def _get_help_string(self, action: argparse.Action) -> str:
-        text = action.help or ""
-        default = action.default
-        if ("default" in text or default is None or default is False or default is argparse.SUPPRESS
-                or (isinstance(default, (str, list)) and not default)):
-            return text
-        return super()._get_help_string(action)
-
-    def _fill_text(self, text: str, width: int, indent: str) -> str:
-        blocks = []
-        for block in text.split("\n\n"):
-            if any(line.startswith(" ") for line in block.splitlines()):
-                blocks.append(indent + block.replace("\n", "\n" + indent))
-            else:
-                blocks.append(super()._fill_text(block, width, indent))
-        return "\n\n".join(blocks)
-
-
-class ArgumentParser(argparse.ArgumentParser):
-    """argparse with :class:`HelpFormatter` and one-line errors, ``prog: message (usage:
-    prog verb --help)`` with exit status 2, as every other mistake is reported."""
-
-    def __init__(self, *args: Any, **kwargs: Any) -> None:
-        kwargs.setdefault("formatter_class", HelpFormatter)
-        super().__init__(*args, **kwargs)
-
-    def error(self, message: str):
-        self.exit(2, f"{self.prog.split()[0]}: {message} (usage: {self.prog} --help)\n")
-
-
-@dataclass(frozen=True)
-class Command:
-    """One command: the one-line help of the command list, the description its own
-    ``--help`` starts with, argument adder and runner of the parsed arguments (which also
-    gets the program name the command was started as, for provenance)."""
-
-    help: str
-    add_arguments: Callable[[argparse.ArgumentParser], None]
-    run: Callable[[argparse.Namespace, str], Any]
-    description: str = ""
-    epilog: str = ""
-
-    def add_to(self, sub: "argparse._SubParsersAction", name: str) -> argparse.ArgumentParser:
-        """Add this command as sub-command ``name`` of a parser's ``sub``-parsers."""
-        parser = sub.add_parser(name, help=self.help, description=self.description or self.help,
-                                epilog=self.epilog or None)
-        self.add_arguments(parser)
-        return parser
-
-
-def _env_config(text: str | None, flag: str = "--env-config") -> dict | None:
-    if not text:
-        return None
-    value = yaml.safe_load(text)
-    if not isinstance(value, dict):
-        raise ConfigError(flag, "", f"expected a mapping of config sections as YAML/JSON text, got {text!r}")
-    return value
-
-
-def command_line(prog: str) -> str:
-    """The command line that started this process, as ``prog args...`` (for provenance):
-    ``prog`` names the program (``fovgym``, ``python agents/train_ppo.py``), the arguments
-    (the sub-command included) are this process's."""
-    return " ".join([prog, *(shlex.quote(a) for a in sys.argv[1:])])
 
 
 # ---------------------------------------------------------------------------- train
@@ -118,7 +35,8 @@ def add_train_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--seed", type=int, default=None, help="override seed")
     parser.add_argument("--n-envs", type=int, default=None, help="override n_envs")
     parser.add_argument("--no-progress", action="store_true",
-                        help="no progress bars (the layout pool's and SB3's); FOVGYM_PROGRESS=0 also silences the pool's")
+                        help="no progress bars (the layout pool's and SB3's); FOVGYM_PROGRESS=0 also silences "
+                             "the pool's")
     parser.add_argument("--engine", choices=("sb3", "rllib"), default=None,
                         help="training library (default: the recipe's engine, sb3); rllib needs the [ray] extra")
     parser.add_argument("--address", default=None,
@@ -127,7 +45,7 @@ def add_train_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run_train(args: argparse.Namespace, prog: str = "fovgym"):
     """Train as the command line says (``--resume`` reads the run's own config.yaml)."""
-    from fovgym.rl.recipe import EngineKind, load_recipe     # shapely, scipy (the shield's geometry)
+    from fovgym.rl.recipe import EngineKind, load_recipe  # shapely, scipy (the shield's geometry)
 
     overrides = list(args.overrides)
     for key, value in (("total_timesteps", args.steps), ("seed", args.seed), ("n_envs", args.n_envs)):
@@ -149,7 +67,7 @@ def run_train(args: argparse.Namespace, prog: str = "fovgym"):
         from fovgym.rl.rllib.trainer import train_rllib
         result = train_rllib(cfg, run_dir, resume=resume, command=command, address=getattr(args, "address", None))
     else:
-        from fovgym.rl.train import train           # SB3 and torch
+        from fovgym.rl.train import train  # SB3 and torch
         result = train(cfg, run_dir, resume=resume, command=command)
     print(f"{result.run_dir}: {result.num_timesteps} steps ({result.steps_this_run} in this run, "
           f"{result.wall_time_s:.1f} s, {result.steps_per_s:.0f} steps/s)"
@@ -177,7 +95,9 @@ def add_eval_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run_eval(args: argparse.Namespace, prog: str = "fovgym"):
-    from fovgym.rl.evaluate import evaluate                 # PyBullet and the planners
+    import gymnasium
+
+    from fovgym.rl.evaluate import evaluate  # PyBullet and the planners
     from fovgym.rl.policy_specs import default_policies
 
     try:
@@ -187,7 +107,7 @@ def run_eval(args: argparse.Namespace, prog: str = "fovgym"):
     planner_kwargs = {} if args.safety_margin is None else {"safety_margin": args.safety_margin}
     result = evaluate(args.policies or default_policies(args.env), scenarios=args.scenario or ["paper_sim"],
                       seeds=parse_seeds(args.seeds), out=args.out, env_id=args.env,
-                      env_config=_env_config(args.env_config), planner_kwargs=planner_kwargs,
+                      env_config=parse_env_config(args.env_config), planner_kwargs=planner_kwargs,
                       figures=not args.no_figures, gif=args.gif)
     print(markdown_table(result.rows), end="")
     print(f"wrote {', '.join(str(p) for p in result.outputs.values())} ({result.wall_time_s:.1f} s)")
@@ -202,9 +122,9 @@ def add_pick_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run_pick(args: argparse.Namespace, prog: str = "fovgym"):
-    from fovgym.rl.pick import pick                          # PyBullet and the planners
+    from fovgym.rl.pick import pick  # PyBullet and the planners
 
-    chosen = pick(args.run_dir, parse_seeds(args.seeds), _env_config(args.env_config))
+    chosen = pick(args.run_dir, parse_seeds(args.seeds), parse_env_config(args.env_config))
     print(markdown_table(chosen["rows"]), end="")
     n = chosen["num_timesteps"]
     print(f"pick: step {n} -> fovgym ship {args.run_dir} --name NAME --which step:{n}")
@@ -222,7 +142,7 @@ def add_ship_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run_ship(args: argparse.Namespace, prog: str = "fovgym"):
-    from fovgym.rl.ship import ship                          # SB3 and torch
+    from fovgym.rl.ship import ship  # SB3 and torch
 
     info = ship(args.run_dir, args.name, args.which, args.out, args.notes, args.display_name)
     print(f"shipped {args.out / args.name}.zip ({info['trained']['num_timesteps']} steps, {args.which})")
@@ -245,10 +165,10 @@ def add_study_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run_study_command(args: argparse.Namespace, prog: str = "fovgym"):
-    from fovgym.rl.study.config import load_study           # shapely, scipy
+    from fovgym.rl.study.config import load_study  # shapely, scipy
     from fovgym.rl.study.report import make_report
     from fovgym.rl.study.results import read_study_dir
-    from fovgym.rl.study.runner import run_study             # Ray, SB3, PyBullet
+    from fovgym.rl.study.runner import run_study  # Ray, SB3, PyBullet
 
     if args.resume is not None:
         study = read_study_dir(args.resume)
@@ -276,7 +196,7 @@ def add_report_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run_report(args: argparse.Namespace, prog: str = "fovgym"):
-    from fovgym.rl.study.report import make_report           # scipy; matplotlib for the figure
+    from fovgym.rl.study.report import make_report  # scipy; matplotlib for the figure
 
     report = make_report(args.study_dir, figure=not args.no_figures)
     print(report.markdown, end="")
@@ -320,18 +240,3 @@ COMMANDS: dict[str, Command] = {
                       "probability of improvement of each named pair and the performance profiles: "
                       "report.md, report.json and profile.png in STUDY_DIR/report/."),
 }
-
-
-def script_main(name: str, prog: str, argv: list[str] | None = None) -> int:
-    """Run command ``name`` as the script ``prog`` (the ``agents/*.py`` entry points)."""
-    command = COMMANDS[name]
-    parser = ArgumentParser(prog=prog, description=command.description or command.help,
-                            epilog=command.epilog or None)
-    command.add_arguments(parser)
-    args = parser.parse_args(argv)
-    try:
-        command.run(args, f"python agents/{prog}.py")
-    except EXPECTED_ERRORS as exc:
-        print(f"{prog}: {exc}", file=sys.stderr)
-        return 2
-    return 0
