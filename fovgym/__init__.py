@@ -13,11 +13,11 @@ from fovgym import _moved
 _moved.install()
 
 from fovgym.core.errors import ScenarioError  # noqa: E402
-from fovgym.geometry.scenario import CameraSpec, Marker, Obstacle, Scenario, load_scenario, shipped_scenarios  # noqa: E402
+from fovgym.geometry.scenario import CameraConfig, Marker, Obstacle, Scenario, load_scenario, shipped_scenarios  # noqa: E402
 
 __version__ = "0.2.0"
 
-__all__ = ["CameraSpec", "Marker", "Obstacle", "Scenario", "ScenarioError", "load_scenario",
+__all__ = ["CameraConfig", "Marker", "Obstacle", "Scenario", "ScenarioError", "load_scenario",
            "shipped_scenarios", "__version__"]
 
 from fovgym.envs import register_envs  # noqa: E402  (registers the fovgym/FovNav* ids with Gymnasium)
@@ -26,4 +26,9 @@ register_envs()
 
 
 def __getattr__(name: str):
+    if name == "CameraSpec":           # renamed in 0.2 (fovgym.core.deprecation)
+        import warnings
+        warnings.warn("fovgym.CameraSpec is now fovgym.CameraConfig (fovgym 0.2); the old name goes in fovgym 0.3",
+                      DeprecationWarning, stacklevel=2)
+        return CameraConfig
     return _moved.old_attribute(name)

@@ -41,7 +41,7 @@ from fovgym.geometry.rna import analytic_rna, exact_rna
 from fovgym.geometry.rna.conservative import conservative_rna
 from fovgym.geometry.rna.fidelity import fidelity, front_of_markers
 from fovgym.geometry.scenario import Scenario, load_scenario, shipped_scenarios
-from fovgym.layouts import DEFAULT_CAMERA, Layout, LayoutSettings, layout_scenario, marker_normal, pool_layout
+from fovgym.layouts import DEFAULT_CAMERA, Layout, LayoutConfig, layout_scenario, marker_normal, pool_layout
 
 FAMILIES = ("random", "perpendicular", "obtuse", "narrow")
 CLASSES = ("coupling", "one_box", "rnh_box", "rnv_box")
@@ -66,7 +66,7 @@ def _marker(rng: np.random.Generator, xy, inward, alpha: float, height: float) -
 
 def family_layout(family: str, index: int) -> Scenario:
     """Layout ``index`` of a family (deterministic in (family, index))."""
-    settings = LayoutSettings()
+    settings = LayoutConfig()
     if family == "random":
         return layout_scenario(settings, pool_layout(settings, index), f"random-{index}")
     rng = np.random.default_rng([15, FAMILIES.index(family), index])

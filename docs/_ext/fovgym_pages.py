@@ -5,7 +5,7 @@
   docstrings (``fovgym/envs/vector.py``), the id's registration and its default config
   (:func:`fovgym.envs.config.default_config`, one line of doc per key from
   :func:`fovgym.envs.config.config_docs` and, for ``layout``, the ``Attributes`` of
-  :class:`fovgym.layouts.LayoutSettings`).
+  :class:`fovgym.layouts.LayoutConfig`).
 - :func:`layers_table`: the import layers of ``tests/packaging/test_import_graph.py`` (its
   ``LAYERS`` is the truth), bottom first, as a Markdown table.
 
@@ -116,16 +116,16 @@ def flat_config(config: dict[str, dict[str, Any]]) -> list[tuple[str, Any]]:
 
 
 def key_docs() -> dict[str, str]:
-    """One line of doc per dotted config key: :func:`config_docs` and LayoutSettings' Attributes."""
+    """One line of doc per dotted config key: :func:`config_docs` and LayoutConfig' Attributes."""
     from fovgym.envs.config import config_docs
-    from fovgym.layouts import LayoutSettings
+    from fovgym.layouts import LayoutConfig
 
     docs = {f"{section}.{key}": text for section, keys in config_docs().items() for key, text in keys.items()}
-    _, sections = docstring_sections(LayoutSettings.__doc__)
+    _, sections = docstring_sections(LayoutConfig.__doc__)
     for key, text in google_items(sections.get("Attributes", "")):
         docs[f"layout.{key}"] = text
-    from fovgym.geometry.camera import CameraSpec
-    _, camera = docstring_sections(CameraSpec.__doc__)
+    from fovgym.geometry.camera import CameraConfig
+    _, camera = docstring_sections(CameraConfig.__doc__)
     for key, text in google_items(camera.get("Attributes", "")):
         docs[f"layout.camera.{key}"] = text
     return docs

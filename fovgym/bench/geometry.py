@@ -46,7 +46,7 @@ def rna_rows(args: "argparse.Namespace | None" = None, repeats: int = 3) -> list
     from fovgym.control.tracking import BestViewField
     from fovgym.envs.head import RANDOM_FIELD_RESOLUTION
     from fovgym.geometry.rna import analytic_rna, exact_rna
-    from fovgym.layouts import LayoutSettings, draw_layout, layout_scenario
+    from fovgym.layouts import LayoutConfig, draw_layout, layout_scenario
 
     sc = load_scenario("paper_sim")                               # 6 m x 8 m workspace
     t_analytic = median_seconds(lambda: analytic_rna(sc), 50)
@@ -60,7 +60,7 @@ def rna_rows(args: "argparse.Namespace | None" = None, repeats: int = 3) -> list
         exact_rna(sc, resolution=0.05)
 
     t_disk = median_seconds(from_disk, 20)
-    settings = LayoutSettings()
+    settings = LayoutConfig()
     rng = np.random.default_rng(12)
     layouts = 9
 

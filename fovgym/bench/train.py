@@ -44,16 +44,12 @@ import yaml
 
 from fovgym.core.atomic_files import write_json_atomic
 from fovgym.core.errors import ConfigError
+from fovgym.rl.validation import VALIDATION_EPISODES, VALIDATION_FIRST_SEED, VALIDATION_LAYOUT
 
 if TYPE_CHECKING:
-    from fovgym.rl.recipe import TrainConfig
+    from fovgym.rl.recipe import RecipeConfig
 
 DEFAULT_OUT = Path("runs") / "bench_train"
-VALIDATION_FIRST_SEED = 20000
-"""First validation seed (:data:`fovgym.rl.validation.VALIDATION_SEEDS` is 20000-20099)."""
-VALIDATION_LAYOUT = {"pool_seed": 2}
-"""The validation set's layouts (a ``layout`` section): 32 of the env's default family that
-no run trains on."""
 
 
 @dataclass(frozen=True)
@@ -95,7 +91,7 @@ RECIPES: dict[str, BenchRecipe] = {
 
 
 @dataclass(frozen=True)
-class TrainBenchSettings:
+class TrainBenchConfig:
     """What ``fovgym bench train`` runs.
 
     Attributes:
@@ -113,7 +109,7 @@ class TrainBenchSettings:
     seeds: dict[str, tuple[int, ...]] = field(default_factory=lambda: {"ppo": (0, 1, 2), "recipe_r2": (0, 1, 2)})
     max_steps: int = 2_000_000
     check_seconds: float = 10.0
-    episodes: int = 100
+    episodes: int = VALIDATION_EPISODES
     bar: QualityBar = QualityBar()
     overrides: tuple[str, ...] = ()
     recipe_files: dict[str, str] = field(default_factory=dict)
@@ -127,7 +123,7 @@ class TrainBenchSettings:
         found = RECIPES[name]
         return replace(found, recipe=self.recipe_files[name]) if name in self.recipe_files else found
 
-    def config(self, name: str, seed: int) -> "TrainConfig":
+    def config(self, name: str, seed: int) -> "RecipeConfig":
         """The training config of recipe ``name`` with ``seed``."""
         from fovgym.rl.recipe import load_recipe
         r = self.recipe(name)
@@ -148,14 +144,14 @@ class TrainBenchSettings:
                 "out": str(self.out)}
 
     @classmethod
-    def from_dict(cls, data: dict[str, Any]) -> "TrainBenchSettings":
+    def from_dict(cls, data: dict[str, Any]) -> "TrainBenchConfig":
         return cls(seeds={k: tuple(v) for k, v in data["seeds"].items()}, max_steps=data["max_steps"],
                    check_seconds=data["check_seconds"], episodes=data["episodes"], bar=QualityBar(**data["bar"]),
                    overrides=tuple(data["overrides"]), recipe_files=dict(data["recipe_files"]),
                    validation_layout=dict(data["validation_layout"]), out=Path(data["out"]))
 
 
-def validation_config(cfg: "TrainConfig", layout: dict[str, Any]) -> dict[str, Any]:
+def validation_config(cfg: "RecipeConfig", layout: dict[str, Any]) -> dict[str, Any]:
     """Env config of the validation episodes: the recipe's observation, the validation layouts."""
     config: dict[str, Any] = {"layout": dict(layout)}
     if "observation" in cfg.env.config:
@@ -232,13 +228,12 @@ class PyBulletValidation:
 
 
 # ---------------------------------------------------------------------------- one run (child process)
-def run_one(settings: TrainBenchSettings, name: str, seed: int, path: Path) -> dict[str, Any]:
+def run_one(settings: TrainBenchConfig, name: str, seed: int, path: Path) -> dict[str, Any]:
     """Train recipe ``name`` with ``seed`` until the bar is met (a PyBullet pass) or
     ``max_steps``; write the run's record to ``path`` after every check. Run it in a fresh
     process (the bench's parent does)."""
     start = time.perf_counter()
     import torch
-    from stable_baselines3.common.callbacks import BaseCallback
     from stable_baselines3.common.vec_env import VecNormalize
 
     import fovgym  # noqa: F401  (registers the envs)
@@ -261,26 +256,53 @@ def run_one(settings: TrainBenchSettings, name: str, seed: int, path: Path) -> d
     record["setup_s"] = round(time.perf_counter() - clock0, 2)
     val_config = validation_config(cfg, settings.validation_layout)
     screen = NativeValidation(cfg.env.id, val_config, settings.episodes)
-    full: list[PyBulletValidation] = []              # made at the first screen pass
-    paused = [0.0]                                   # seconds spent in checks (off the clock)
+    clock = TrainingClock(clock0)
+    check = quality_check(settings, cfg.env.id, val_config, screen, record, path, clock)
+    try:
+        model.learn(settings.max_steps, callback=check, progress_bar=False)
+        record.update(done=True, steps=int(model.num_timesteps), training_s=round(clock.training_seconds(), 2),
+                      steps_per_s=round(model.num_timesteps / max(clock.training_seconds(), 1e-9), 1),
+                      checks_s=round(clock.paused, 2), process_s=round(time.perf_counter() - start, 2))
+        write_json_atomic(path, record)
+    finally:
+        venv.close()
+        screen.close()
+        check.close()
+    return record
+
+
+class TrainingClock:
+    """Training seconds since ``start`` (``time.perf_counter``), less the time spent in checks."""
+
+    def __init__(self, start: float) -> None:
+        self.start, self.paused = start, 0.0
+
+    def training_seconds(self) -> float:
+        return time.perf_counter() - self.start - self.paused
+
+
+def quality_check(settings: TrainBenchConfig, env_id: str, val_config: dict[str, Any], screen: NativeValidation,
+                  record: dict[str, Any], path: Path, clock: TrainingClock) -> Any:
+    """The SB3 callback that validates every ``check_seconds`` of training, at the end of a
+    rollout: the native screen, then (once it passes) the PyBullet episodes; the first
+    PyBullet pass of the bar stops training and is the time to quality. Each check goes into
+    ``record`` (written to ``path``) and off ``clock``."""
+    from stable_baselines3.common.callbacks import BaseCallback
+
     bar = settings.bar
 
-    def training_seconds() -> float:
-        return time.perf_counter() - clock0 - paused[0]
-
     class QualityCheck(BaseCallback):
-        """Validates every ``check_seconds`` of training, at the end of a rollout."""
-
         def __init__(self) -> None:
             super().__init__()
             self.next_check = settings.check_seconds
             self.stop = False
+            self.full: list[PyBulletValidation] = []       # made at the first screen pass
 
         def _on_step(self) -> bool:
             return not self.stop
 
         def _on_rollout_end(self) -> None:
-            t = training_seconds()
+            t = clock.training_seconds()
             if t < self.next_check:
                 return
             self.next_check = t + settings.check_seconds
@@ -290,9 +312,9 @@ def run_one(settings: TrainBenchSettings, name: str, seed: int, path: Path) -> d
             entry: dict[str, Any] = {"training_s": round(t, 2), "steps": int(self.model.num_timesteps),
                                      "native_success": s, "native_in_view": v}
             if bar.met(s, v):
-                if not full:
-                    full.append(PyBulletValidation(cfg.env.id, val_config, settings.episodes))
-                ps, pv = full[0].run(self.model, stats)
+                if not self.full:
+                    self.full.append(PyBulletValidation(env_id, val_config, settings.episodes))
+                ps, pv = self.full[0].run(self.model, stats)
                 entry.update(pybullet_success=ps, pybullet_in_view=pv)
                 if bar.met(ps, pv):
                     self.stop = True
@@ -301,24 +323,17 @@ def run_one(settings: TrainBenchSettings, name: str, seed: int, path: Path) -> d
             entry["check_s"] = round(time.perf_counter() - check_start, 2)
             record["checks"].append(entry)
             write_json_atomic(path, record)
-            paused[0] += time.perf_counter() - check_start
+            clock.paused += time.perf_counter() - check_start
 
-    try:
-        model.learn(settings.max_steps, callback=QualityCheck(), progress_bar=False)
-        record.update(done=True, steps=int(model.num_timesteps), training_s=round(training_seconds(), 2),
-                      steps_per_s=round(model.num_timesteps / max(training_seconds(), 1e-9), 1),
-                      checks_s=round(paused[0], 2), process_s=round(time.perf_counter() - start, 2))
-        write_json_atomic(path, record)
-    finally:
-        venv.close()
-        screen.close()
-        for env in full:
-            env.close()
-    return record
+        def close(self) -> None:
+            for env in self.full:
+                env.close()
+
+    return QualityCheck()
 
 
 # ---------------------------------------------------------------------------- the bench (parent)
-def warm_caches(settings: TrainBenchSettings) -> float:
+def warm_caches(settings: TrainBenchConfig) -> float:
     """Build every layout pool the bench uses into the disk cache (not timed); seconds taken."""
     from fovgym.envs.config import config_for
     from fovgym.envs.layout_source import prepare_pool
@@ -347,7 +362,7 @@ def _read(path: Path) -> dict[str, Any] | None:
     return data if isinstance(data, dict) else None
 
 
-def summarise_runs(runs: Sequence[dict[str, Any]], settings: TrainBenchSettings) -> dict[str, Any]:
+def summarise_runs(runs: Sequence[dict[str, Any]], settings: TrainBenchConfig) -> dict[str, Any]:
     """Per recipe: seconds to quality per seed, the median (None if any seed did not reach),
     steps/s; and the ratio of the medians (recipe_r2 over ppo) when both exist."""
     recipes: dict[str, Any] = {}
@@ -364,7 +379,7 @@ def summarise_runs(runs: Sequence[dict[str, Any]], settings: TrainBenchSettings)
     return {"recipes": recipes, "ratio_recipe_r2_over_ppo": round(old / new, 2) if old and new else None}
 
 
-def run_bench(settings: TrainBenchSettings, verbose: bool = True) -> dict[str, Any]:
+def run_bench(settings: TrainBenchConfig, verbose: bool = True) -> dict[str, Any]:
     """Warm the caches, run every (recipe, seed) not yet done in a fresh process, and write
     ``results.json``; returns its content."""
     out = settings.out
@@ -483,13 +498,13 @@ def add_arguments(group: "argparse._ArgumentGroup") -> None:
     """The options of ``fovgym bench train``."""
     group.add_argument("--seeds", nargs="+", metavar="RECIPE=SEEDS",
                        help=f"train: recipes ({', '.join(RECIPES)}) and their seeds (default: ppo=0-2 recipe_r2=0-2)")
-    group.add_argument("--max-steps", type=int, default=TrainBenchSettings.max_steps, help="train: step cap per run")
-    group.add_argument("--check-seconds", type=float, default=TrainBenchSettings.check_seconds,
+    group.add_argument("--max-steps", type=int, default=TrainBenchConfig.max_steps, help="train: step cap per run")
+    group.add_argument("--check-seconds", type=float, default=TrainBenchConfig.check_seconds,
                        help="train: training seconds between validation checks")
     group.add_argument("--bar", type=float, nargs=2, metavar=("SUCCESS", "IN_VIEW"),
                        default=(QualityBar.success, QualityBar.in_view),
                        help="train: validation success rate and fraction of steps in view to reach")
-    group.add_argument("--episodes", type=int, default=TrainBenchSettings.episodes, help="train: validation episodes")
+    group.add_argument("--episodes", type=int, default=TrainBenchConfig.episodes, help="train: validation episodes")
     group.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
                        help="train: override a key of every recipe (repeatable)")
     group.add_argument("--recipe-file", action="append", default=[], metavar="RECIPE=PATH",
@@ -500,10 +515,10 @@ def add_arguments(group: "argparse._ArgumentGroup") -> None:
     group.add_argument("--figure", type=Path, help="train: also write the figure here")
 
 
-def settings_from(args: argparse.Namespace) -> TrainBenchSettings:
+def settings_from(args: argparse.Namespace) -> TrainBenchConfig:
     """The bench settings of parsed ``fovgym bench train`` options."""
     files = dict(item.partition("=")[::2] for item in args.recipe_file)
-    return TrainBenchSettings(max_steps=args.max_steps, check_seconds=args.check_seconds, episodes=args.episodes,
+    return TrainBenchConfig(max_steps=args.max_steps, check_seconds=args.check_seconds, episodes=args.episodes,
                               bar=QualityBar(*args.bar), overrides=tuple(args.overrides), recipe_files=files,
                               validation_layout=args.validation_layout, out=args.out,
                               **({"seeds": _seeds(args.seeds)} if args.seeds else {}))
@@ -524,7 +539,7 @@ def _child(argv: list[str]) -> int:
     # the recipes train on the v0 ids on purpose (the times compare recipes, not ids):
     # Gymnasium's "out of date" warning would repeat twice per run
     warnings.filterwarnings("ignore", message=".*is out of date.*", category=DeprecationWarning)
-    settings = TrainBenchSettings.from_dict(json.loads(Path(bench_json).read_text()))
+    settings = TrainBenchConfig.from_dict(json.loads(Path(bench_json).read_text()))
     run_one(settings, name, int(seed), run_path(settings.out, name, int(seed)))
     return 0
 

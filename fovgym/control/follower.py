@@ -12,10 +12,11 @@ from dataclasses import dataclass
 import numpy as np
 
 from fovgym.core.angles import wrap_angle
+from fovgym.core.deprecation import renamed
 
 
 @dataclass(frozen=True)
-class PursuitSettings:
+class PursuitConfig:
     """Tuning of :class:`PurePursuit`.
 
     Attributes:
@@ -45,9 +46,9 @@ class PursuitSettings:
                      "max_decel", "search_window"):
             value = getattr(self, name)
             if not (math.isfinite(value) and value > 0):
-                raise ValueError(f"PursuitSettings.{name}: expected a finite value > 0, got {value!r}")
+                raise ValueError(f"PursuitConfig.{name}: expected a finite value > 0, got {value!r}")
         if self.resume_angle > self.turn_in_place_angle:
-            raise ValueError(f"PursuitSettings.resume_angle ({self.resume_angle}) must not exceed "
+            raise ValueError(f"PursuitConfig.resume_angle ({self.resume_angle}) must not exceed "
                              f"turn_in_place_angle ({self.turn_in_place_angle})")
 
 
@@ -61,11 +62,11 @@ class PurePursuit:
         lookahead: distance along the path from the robot's projection to the pursued
             point, m.
         goal_tolerance: :attr:`done` once the robot is this close to the goal, m.
-        settings: see :class:`PursuitSettings`.
+        settings: see :class:`PursuitConfig`.
     """
 
     def __init__(self, path: np.ndarray, max_speed: float, max_yaw_rate: float, lookahead: float = 0.3,
-                 goal_tolerance: float = 0.1, settings: PursuitSettings = PursuitSettings()):
+                 goal_tolerance: float = 0.1, settings: PursuitConfig = PursuitConfig()):
         path = np.asarray(path, dtype=np.float64).reshape(-1, 2)
         if len(path) == 0 or not np.all(np.isfinite(path)):
             raise ValueError("path: expected at least one finite (x, y) waypoint")
@@ -192,3 +193,6 @@ class PurePursuit:
             v_c = self.max_yaw_rate * self.lookahead / (2.0 * math.sin(0.5 * beta))
             limit = min(limit, math.sqrt(v_c * v_c + 2.0 * self.settings.max_decel * max(d, 0.0)))
         return limit
+
+__getattr__ = renamed(__name__, {'PursuitSettings': 'PursuitConfig'})
+"""The 0.1 names, with a warning (:mod:`fovgym.core.deprecation`)."""

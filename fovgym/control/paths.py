@@ -18,7 +18,7 @@ and overshoots them by at most ``simplify_tolerance`` plus 3.5 % (quad_segs=3).
 The tolerance doubles until the inflated RNA has at most ``max_vertices`` vertices, which
 bounds the graph (shipped scenarios: 26-41 vertices, planning in about 2 ms).
 
-Endpoints outside the free space (policy, see :class:`PathSettings`):
+Endpoints outside the free space (policy, see :class:`PathConfig`):
 
 * inside the inflation zone (or within the robot radius of the workspace edge) but
   outside the true RNA and obstacles: the path first leaves the zone by the shortest way
@@ -44,6 +44,7 @@ from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import dijkstra
 from shapely.geometry.base import BaseGeometry
 
+from fovgym.core.deprecation import renamed
 from fovgym.geometry.rna.region import RNARegion
 from fovgym.geometry.scenario import Scenario, check_scenario
 
@@ -60,7 +61,7 @@ class NoPathError(RuntimeError):
 
 
 @dataclass(frozen=True)
-class PathSettings:
+class PathConfig:
     """Technical knobs of :func:`plan` (the physical ones are its arguments).
 
     Attributes:
@@ -78,13 +79,13 @@ class PathSettings:
     allow_endpoints_in_rna: bool = True
 
     def __post_init__(self) -> None:
-        _check_length("PathSettings.simplify_tolerance", self.simplify_tolerance, positive=True)
+        _check_length("PathConfig.simplify_tolerance", self.simplify_tolerance, positive=True)
         for name, low in (("max_vertices", 8), ("quad_segs", 1)):
             value = getattr(self, name)
             if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < low:
-                raise ValueError(f"PathSettings.{name}: expected an integer >= {low}, got {value!r}")
+                raise ValueError(f"PathConfig.{name}: expected an integer >= {low}, got {value!r}")
         if not isinstance(self.allow_endpoints_in_rna, (bool, np.bool_)):
-            raise ValueError(f"PathSettings.allow_endpoints_in_rna: expected True or False, "
+            raise ValueError(f"PathConfig.allow_endpoints_in_rna: expected True or False, "
                              f"got {self.allow_endpoints_in_rna!r}")
 
 
@@ -151,14 +152,14 @@ class FreeSpace:
 
     @classmethod
     def build(cls, scenario: Scenario, region: RNARegion, safety_margin: float = 0.15,
-              robot_radius: float = 0.3, settings: PathSettings = PathSettings()) -> "FreeSpace":
+              robot_radius: float = 0.3, settings: PathConfig = PathConfig()) -> "FreeSpace":
         """Inflate RNA and obstacles, shrink the workspace and collect the graph nodes."""
         check_scenario(scenario)
         if not isinstance(region, RNARegion):
             raise ValueError(f"region: expected a fovgym.geometry.rna.RNARegion (from analytic_rna or exact_rna), "
                              f"got {type(region).__name__}")
-        if not isinstance(settings, PathSettings):
-            raise ValueError(f"settings: expected a PathSettings, got {type(settings).__name__}")
+        if not isinstance(settings, PathConfig):
+            raise ValueError(f"settings: expected a PathConfig, got {type(settings).__name__}")
         safety_margin = _check_length("safety_margin", safety_margin)
         robot_radius = _check_length("robot_radius", robot_radius)
         t0 = time.perf_counter()
@@ -328,7 +329,7 @@ class FreeSpace:
 
 
 def plan(scenario: Scenario, region: RNARegion, safety_margin: float = 0.15, robot_radius: float = 0.3,
-         settings: PathSettings = PathSettings(), start: "tuple[float, float] | None" = None,
+         settings: PathConfig = PathConfig(), start: "tuple[float, float] | None" = None,
          goal: "tuple[float, float] | None" = None) -> PathPlan:
     """Shortest path around RNA (inflated by ``safety_margin``, m) and obstacles (inflated by
     ``robot_radius``, m) inside the workspace shrunk by ``robot_radius``, with details.
@@ -341,7 +342,7 @@ def plan(scenario: Scenario, region: RNARegion, safety_margin: float = 0.15, rob
 
 
 def plan_path(scenario: Scenario, region: RNARegion, safety_margin: float = 0.15,
-              robot_radius: float = 0.3, settings: PathSettings = PathSettings()) -> np.ndarray:
+              robot_radius: float = 0.3, settings: PathConfig = PathConfig()) -> np.ndarray:
     """(K, 2) waypoints (world, m) of the shortest path from ``scenario.start`` to
     ``scenario.goal``; see :func:`plan`. Raises :class:`NoPathError`."""
     return plan(scenario, region, safety_margin, robot_radius, settings).points
@@ -397,3 +398,6 @@ def _dedupe(path: np.ndarray, tol: float = 1e-9) -> np.ndarray:
     keep = np.ones(len(path), dtype=bool)
     keep[1:] = np.hypot(*np.diff(path, axis=0).T) > tol
     return path[keep]
+
+__getattr__ = renamed(__name__, {'PathSettings': 'PathConfig'})
+"""The 0.1 names, with a warning (:mod:`fovgym.core.deprecation`)."""

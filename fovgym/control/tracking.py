@@ -24,9 +24,9 @@ import numpy as np
 
 from fovgym.core import cache
 from fovgym.core.angles import wrap_angle
-from fovgym.geometry.scenario import CameraSpec, Scenario
+from fovgym.geometry.scenario import CameraConfig, Scenario
 from fovgym.geometry.visibility import BEST_VIEW_VERSION, best_view
-from fovgym.sim.motion import MotionParams, predict_one
+from fovgym.sim.motion import MotionConfig, predict_one
 
 ViewFunction = Callable[[np.ndarray], "tuple[float, float]"]
 """Optical centre (3,) world m -> best (world pan, tilt), rad."""
@@ -105,20 +105,20 @@ class PanTiltTracker:
     Args:
         camera: the camera (apertures, image size, tilt limits).
         points: (N, 3) feature points, world frame, m (copied once).
-        max_pan_speed: pan joint speed limit, rad/s.
-        max_tilt_speed: tilt joint speed limit, rad/s.
+        max_pan_rate: pan joint speed limit, rad/s.
+        max_tilt_rate: tilt joint speed limit, rad/s.
         refresh_distance: recompute the best view only when the optical centre has moved
             more than this since the last computation, m (0: every call).
         view: optional replacement for ``best_view``: centre (3,) -> (world pan, tilt).
     """
 
-    def __init__(self, camera: CameraSpec, points: np.ndarray, max_pan_speed: float, max_tilt_speed: float,
+    def __init__(self, camera: CameraConfig, points: np.ndarray, max_pan_rate: float, max_tilt_rate: float,
                  *, refresh_distance: float = 0.005, view: ViewFunction | None = None,
-                 motion: MotionParams | None = None):
+                 motion: MotionConfig | None = None):
         pts = np.array(points, dtype=np.float64, copy=True).reshape(-1, 3)
         if len(pts) == 0 or not np.all(np.isfinite(pts)):
             raise ValueError("points: expected at least one finite (x, y, z) feature point")
-        for name, value in (("max_pan_speed", max_pan_speed), ("max_tilt_speed", max_tilt_speed)):
+        for name, value in (("max_pan_rate", max_pan_rate), ("max_tilt_rate", max_tilt_rate)):
             if not (math.isfinite(value) and value > 0):
                 raise ValueError(f"{name}: expected a finite value > 0 rad/s, got {value!r}")
         if not (math.isfinite(refresh_distance) and refresh_distance >= 0):
@@ -126,8 +126,8 @@ class PanTiltTracker:
         pts.setflags(write=False)
         self.camera = camera
         self.points = pts
-        self.max_pan_speed = float(max_pan_speed)
-        self.max_tilt_speed = float(max_tilt_speed)
+        self.max_pan_rate = float(max_pan_rate)
+        self.max_tilt_rate = float(max_tilt_rate)
         self.refresh_distance = float(refresh_distance)
         self._view = view
         self.motion = motion
@@ -141,12 +141,12 @@ class PanTiltTracker:
         """Smallest pixel margin of the last computed best view (NaN with a custom ``view``)."""
 
     @classmethod
-    def for_scenario(cls, scenario: Scenario, max_pan_speed: float, max_tilt_speed: float,
-                     resolution: float = FIELD_RESOLUTION, motion: MotionParams | None = None) -> "PanTiltTracker":
+    def for_scenario(cls, scenario: Scenario, max_pan_rate: float, max_tilt_rate: float,
+                     resolution: float = FIELD_RESOLUTION, motion: MotionConfig | None = None) -> "PanTiltTracker":
         """A tracker whose targets come from the scenario's cached :class:`BestViewField`
         (a few microseconds per call)."""
         field = BestViewField.for_scenario(scenario, resolution)
-        return cls(scenario.camera, scenario.feature_points(), max_pan_speed, max_tilt_speed,
+        return cls(scenario.camera, scenario.feature_points(), max_pan_rate, max_tilt_rate,
                    refresh_distance=0.0, view=lambda c: field.target(c[0], c[1]), motion=motion)
 
     def reset(self) -> None:
@@ -191,7 +191,7 @@ class PanTiltTracker:
         target_pan, target_tilt = self.target(centre)
         pan_rate = wrap_angle(target_pan - pan) / dt - base_yaw_rate
         tilt_rate = (target_tilt - tilt) / dt
-        limit_p, limit_t = self.max_pan_speed, self.max_tilt_speed
+        limit_p, limit_t = self.max_pan_rate, self.max_tilt_rate
         return (min(max(pan_rate, -limit_p), limit_p), min(max(tilt_rate, -limit_t), limit_t))
 
     def step_rates(self, state: Any, v: float, omega: float, dt: float) -> tuple[float, float]:

@@ -18,7 +18,7 @@ import math
 import types
 import typing
 from collections.abc import Mapping, Sequence
-from dataclasses import field, fields, is_dataclass, replace
+from dataclasses import dataclass, field, fields, is_dataclass, replace
 from enum import Enum
 from typing import Any, Callable
 
@@ -221,7 +221,8 @@ def _read_value(sec: Section, key: str, default: Any, kind: Any, meta: Mapping[s
 
 
 def _read_tuple(sec: Section, key: str, default: Any, args: tuple, meta: Mapping[str, Any]) -> tuple:
-    """``tuple[float, float]`` (fixed length) or ``tuple[int, ...]`` (non-empty, any length)."""
+    """``tuple[float, float]`` (fixed length) or ``tuple[int, ...]`` (non-empty, any length), of
+    numbers or (``tuple[str, ...]``) strings."""
     item = args[0] if args else float
     value = sec.raw(key, list(default) if default is not None else _MISSING)
     variable = len(args) == 2 and args[1] is Ellipsis
@@ -231,6 +232,13 @@ def _read_tuple(sec: Section, key: str, default: Any, args: tuple, meta: Mapping
             (length is not None and len(value) != length) or (length is None and not len(value)):
         want = f"a list of {length} {noun}" if length is not None else f"a non-empty list of {noun}"
         raise sec.fail(key, f"expected {want}, got {value!r}")
+    if item is str:
+        choices = meta.get("choices")
+        for i, v in enumerate(value):
+            if not isinstance(v, str) or (choices is not None and v not in choices):
+                allowed = f"one of {', '.join(map(repr, choices))}" if choices is not None else "a string"
+                raise sec.error(sec.source, f"{sec.key_path(key)}[{i}]", f"expected {allowed}, got {v!r}")
+        return tuple(value)
     bounds = {k: meta[k] for k in ("lo", "hi", "lo_open", "hi_open") if k in meta}
     numbers = [check_number(v, sec.source, f"{sec.key_path(key)}[{i}]", error=sec.error, **bounds)
                for i, v in enumerate(value)]
@@ -265,6 +273,50 @@ def read_dataclass(sec: Section, base: Any) -> Any:
         raise sec.error(sec.source, sec.key_path(exc.key) if exc.key else sec.path, exc.problem) from None
 
 
+@dataclass(frozen=True)
+class Rule:
+    """A check across fields of a config dataclass: ``holds(config)`` must be true, else
+    ``problem(config)`` says what is wrong with the field ``key``."""
+
+    key: str
+    holds: Callable[[Any], bool]
+    problem: Callable[[Any], str]
+
+
+def check_fields(config: Any, source: str, rules: Sequence[Rule] = (),
+                 error: type[ConfigError] = ScenarioError) -> None:
+    """Check a config dataclass made in code as :func:`read_dataclass` checks one read from a
+    document: every number (and every element of a tuple) against its field's ``lo``/``hi``
+    bounds, ``choices``, ``ordered`` tuples (min <= max), then each of ``rules``.
+
+    Raises:
+        error: naming ``source``, the field and what is allowed.
+    """
+    for f in fields(config):
+        meta, value = f.metadata, getattr(config, f.name)
+        if value is None or isinstance(value, (bool, str, Enum)) or is_dataclass(value):
+            if isinstance(value, str) and meta.get("choices") and value not in meta["choices"]:
+                raise error(source, f.name, f"expected one of {', '.join(map(repr, meta['choices']))}, got {value!r}")
+            continue
+        bounds = {k: meta[k] for k in ("lo", "hi", "lo_open", "hi_open") if k in meta}
+        items = list(value) if isinstance(value, tuple) else [value]
+        for i, item in enumerate(items):
+            path = f"{f.name}[{i}]" if isinstance(value, tuple) else f.name
+            if isinstance(item, str):
+                if meta.get("choices") and item not in meta["choices"]:
+                    raise error(source, path, f"expected one of {', '.join(map(repr, meta['choices']))}, "
+                                              f"got {item!r}")
+                continue
+            if meta.get("choices") and item not in meta["choices"]:
+                raise error(source, path, f"expected one of {', '.join(map(str, meta['choices']))}, got {item}")
+            check_number(item, source, path, error=error, **bounds)
+        if meta.get("ordered") and any(a > b for a, b in zip(items, items[1:])):
+            raise error(source, f.name, f"expected [min, max] with min <= max, got {items}")
+    for rule in rules:
+        if not rule.holds(config):
+            raise error(source, rule.key, rule.problem(config))
+
+
 def config_docs(cls: type) -> dict[str, str]:
     """One-line doc of every field of config dataclass ``cls`` (for help texts)."""
     return {f.name: f.metadata.get("doc", "") for f in fields(cls)}
@@ -284,4 +336,5 @@ def plain(value: Any) -> Any:
     return value
 
 
-__all__ = ["Section", "check_number", "check_vector", "config_docs", "option", "plain", "read_dataclass"]
+__all__ = ["Rule", "Section", "check_fields", "check_number", "check_vector", "config_docs", "option", "plain",
+           "read_dataclass"]

@@ -28,7 +28,7 @@ from fovgym.envs.layout_source import RANDOM, FixedLayout, LayoutSource, RandomL
 from fovgym.geometry.rna.region import FAR
 
 if TYPE_CHECKING:
-    from fovgym.geometry.scenario import CameraSpec, Scenario
+    from fovgym.geometry.scenario import CameraConfig, Scenario
     from fovgym.sim.config import WorldConfig
 
 
@@ -41,7 +41,7 @@ REWARD_TERMS = ("progress", "out_of_view", "low_margin", "in_rna", "time", "succ
 """Keys of ``info["rewards"]``; the reward is their sum."""
 
 
-def observation_space(config: FovNavConfig, workspace: tuple[float, float, float, float], camera: CameraSpec,
+def observation_space(config: FovNavConfig, workspace: tuple[float, float, float, float], camera: CameraConfig,
                       max_linear_speed: float, max_yaw_rate: float) -> spaces.Dict:
     """The Dict observation space of one env (finite bounds from the workspace and camera,
     so the same for every random layout over that workspace)."""
@@ -134,7 +134,7 @@ def build_parts(variant: EnvVariant, head: type[HeadControl], scenario: "str | M
         load_fixed_scenario(scenario, cfg.visibility.model))
     head_kind = head_control_for(head, cfg.action.head.value if cfg.action is not None else None)
     world = cfg.world_config()
-    limits = (world.max_linear_speed, world.max_yaw_rate, world.max_pan_speed, world.max_tilt_speed)
+    limits = (world.max_linear_speed, world.max_yaw_rate, world.max_pan_rate, world.max_tilt_rate)
     return EnvParts(variant=variant, config=cfg, layouts=layouts, head=head_kind, world=world, limits=limits,
                     observation_space=observation_space(cfg, layouts.workspace, layouts.camera, *limits[:2]),
                     action_space=spaces.Box(-1.0, 1.0, shape=(head_kind.action_dim,), dtype=np.float32))
@@ -143,7 +143,7 @@ def build_parts(variant: EnvVariant, head: type[HeadControl], scenario: "str | M
 # ---------------------------------------------------------------------------- observation
 def state_vector(goal: np.ndarray, x: np.ndarray, y: np.ndarray, yaw: np.ndarray, v: np.ndarray,
                  omega: np.ndarray, pan: np.ndarray, tilt: np.ndarray, margins: np.ndarray,
-                 visible_fraction: np.ndarray, camera: "CameraSpec",
+                 visible_fraction: np.ndarray, camera: "CameraConfig",
                  space: spaces.Box) -> tuple[np.ndarray, np.ndarray]:
     """``obs["state"]`` of N robots, (N, 13) float32 clipped into ``space`` (NaN read as 0),
     and the distance to the goal, (N,) m.

@@ -51,7 +51,7 @@ Only in ``fovgym/FovNavPanTilt-v0`` (the agent drives the head)::
 
 Only with random layouts (``fovgym/FovNavRandom-v*``, or ``scenario="random"``)::
 
-    layout: {...}                # fovgym.layouts.LayoutSettings keys (LayoutSettings.from_dict);
+    layout: {...}                # fovgym.layouts.LayoutConfig keys (LayoutConfig.from_dict);
                                  # the env's default sets pool_size: 32, resolution: 0.1;
                                  # the env's exact region uses rna.resolution (0.1 m here),
                                  # not layout.resolution. FovNavRandom-v1 also sets
@@ -72,7 +72,7 @@ from typing import Any, Mapping
 from fovgym.core.errors import ScenarioError
 from fovgym.core.schema import Section, option, read_dataclass
 from fovgym.geometry.detection import VisibilityModel
-from fovgym.layouts import LayoutSettings
+from fovgym.layouts import LayoutConfig
 from fovgym.sim.config import WorldConfig
 
 SOURCE = "FovNav config"
@@ -80,7 +80,7 @@ SOURCE = "FovNav config"
 ``"<env id> config"``)."""
 
 RANDOM_LAYOUT_DEFAULTS = {"pool_size": 32, "resolution": 0.1}
-"""LayoutSettings overrides of the env's default layout section: a pool of 32 layouts
+"""LayoutConfig overrides of the env's default layout section: a pool of 32 layouts
 whose regions and best-view fields are computed once (about 1-3 s each) and cached.
 Each layout kept in memory costs ~3.5 MB (mostly the region's 2.5 cm distance grid), so
 32 keep a random env within the 250 MB per env budget; raise ``pool_size`` for more
@@ -170,7 +170,7 @@ class TerminationConfig:
 
 
 @dataclass(frozen=True)
-class WorldSettings:
+class RatesConfig:
     """Simulation rates.
 
     physics_hz defaults to 60, not PyBullet's usual 240, for speed: one 0.1 s control step
@@ -220,17 +220,17 @@ class FovNavConfig:
     rna: RegionConfig = field(default_factory=RegionConfig)
     reward: RewardConfig = field(default_factory=RewardConfig)
     termination: TerminationConfig = field(default_factory=TerminationConfig)
-    world: WorldSettings = field(default_factory=WorldSettings)
+    world: RatesConfig = field(default_factory=RatesConfig)
     reset: ResetConfig = field(default_factory=ResetConfig)
     action: ActionConfig | None = None
     """Head action scaling; set only for envs whose agent drives the head."""
-    layout: LayoutSettings | None = None
+    layout: LayoutConfig | None = None
     """Random layout settings; set only for envs with random layouts."""
 
     def world_config(self) -> WorldConfig:
         """The :class:`WorldConfig` of these settings (other robot limits at their defaults)."""
-        head = {} if self.action is None else {"max_pan_speed": self.action.max_pan_rate,
-                                               "max_tilt_speed": self.action.max_tilt_rate}
+        head = {} if self.action is None else {"max_pan_rate": self.action.max_pan_rate,
+                                               "max_tilt_rate": self.action.max_tilt_rate}
         return WorldConfig(physics_hz=self.world.physics_hz, control_hz=self.world.control_hz, **head)
 
     def to_dict(self) -> dict[str, dict[str, Any]]:
@@ -240,7 +240,7 @@ class FovNavConfig:
             value = getattr(self, f.name)
             if value is None:
                 continue
-            if isinstance(value, LayoutSettings):
+            if isinstance(value, LayoutConfig):
                 out[f.name] = value.to_dict()
             else:
                 out[f.name] = {k: (v.value if isinstance(v, Enum) else v) for k, v in asdict(value).items()}
@@ -317,7 +317,7 @@ def base_config(variant: "str | EnvVariant" = EnvVariant()) -> FovNavConfig:
         config = replace(config, action=ActionConfig())
     if variant.random_layout:
         defaults = RANDOM_LAYOUT_V1_DEFAULTS if variant.version >= 1 else RANDOM_LAYOUT_DEFAULTS
-        config = replace(config, layout=LayoutSettings(**defaults),
+        config = replace(config, layout=LayoutConfig(**defaults),
                          rna=replace(config.rna, resolution=defaults["resolution"]))
     return config
 
@@ -330,19 +330,19 @@ def default_config(env_id: "str | EnvVariant" = "fovgym/FovNav-v0") -> dict[str,
 
 
 # ---------------------------------------------------------------------------- reading
-def _read_layout(root: Section, base: LayoutSettings) -> LayoutSettings:
+def _read_layout(root: Section, base: LayoutConfig) -> LayoutConfig:
     """``base`` with the ``layout`` overrides of ``root`` merged in (camera keys merged too);
-    LayoutSettings.from_dict rejects unknown keys, naming ``layout.<key>``."""
+    LayoutConfig.from_dict rejects unknown keys, naming ``layout.<key>``."""
     raw = root.raw("layout", {})
     if not isinstance(raw, Mapping):
-        raise root.fail("layout", f"expected a mapping of LayoutSettings keys, got {type(raw).__name__}")
+        raise root.fail("layout", f"expected a mapping of LayoutConfig keys, got {type(raw).__name__}")
     merged = base.to_dict()
     for key, value in raw.items():
         if key == "camera" and isinstance(value, Mapping):
             merged["camera"] = {**merged["camera"], **value}
         else:
             merged[key] = value
-    return LayoutSettings.from_dict(merged, root.source, "layout")
+    return LayoutConfig.from_dict(merged, root.source, "layout")
 
 
 def parse_config(overrides: Mapping[str, Any] | None = None, base: FovNavConfig | None = None,
@@ -374,7 +374,7 @@ def parse_config(overrides: Mapping[str, Any] | None = None, base: FovNavConfig 
         current = getattr(base, f.name)
         if current is None:
             parts[f.name] = None
-        elif isinstance(current, LayoutSettings):
+        elif isinstance(current, LayoutConfig):
             parts[f.name] = _read_layout(root, current)
         else:
             parts[f.name] = read_dataclass(root.section(f.name, {}), current)

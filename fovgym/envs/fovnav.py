@@ -44,7 +44,7 @@ from fovgym.envs.view import ViewProbe
 from fovgym.geometry.detection import VisibilityModel
 from fovgym.geometry.rna import RNARegion, raster_offsets
 from fovgym.geometry.rna.hidden import detectability_grid
-from fovgym.geometry.scenario import CameraSpec, Scenario
+from fovgym.geometry.scenario import CameraConfig, Scenario
 from fovgym.sim.world import RobotState, World
 
 CAMERA_VIEW_PX = 240
@@ -236,7 +236,7 @@ class FovNavEnv(gym.Env):
         self._region: RNARegion | None = None
         self._layout_key: str | None = None
         self._workspace = np.array(self._layouts.workspace, dtype=np.float64)
-        self._camera: CameraSpec = self._layouts.camera
+        self._camera: CameraConfig = self._layouts.camera
         self._max_points = self._layouts.max_points
         self._limits = parts.limits
         self._dt = parts.world.control_dt
@@ -489,7 +489,7 @@ class FovNavRandomEnv(FovNavEnv):
     Description:
         FovNav (the tracker drives the head) where each reset draws a layout from the
         generator :func:`fovgym.layouts.random_scenario`, set by the config's ``layout``
-        section (:class:`fovgym.layouts.LayoutSettings`): 1-3 markers on the workspace's
+        section (:class:`fovgym.layouts.LayoutConfig`): 1-3 markers on the workspace's
         sides, their heights, sizes and inclinations, the camera, and a start and goal.
         By default the env draws from a pool of 32 layouts (``layout.pool_size``) whose
         regions and best-view fields are computed once (about 0.4 s each on the project

@@ -18,7 +18,7 @@ from fovgym.core.angles import wrap_angle
 from fovgym.geometry.scenario import Scenario
 from fovgym.geometry.visibility import best_view
 from fovgym.sim.config import WorldConfig
-from fovgym.sim.motion import MotionParams
+from fovgym.sim.motion import MotionConfig
 
 if TYPE_CHECKING:                                   # a type only: no PyBullet import here
     from fovgym.sim.world import RobotState
@@ -72,10 +72,10 @@ class TrackerHead(HeadControl):
 
     def bind(self, scenario: Scenario, world: WorldConfig, random_layout: bool, pooled: bool) -> None:
         field = layout_field(scenario, random_layout, pooled)
-        self._tracker = PanTiltTracker(scenario.camera, scenario.feature_points(), world.max_pan_speed,
-                                       world.max_tilt_speed, refresh_distance=0.0,
+        self._tracker = PanTiltTracker(scenario.camera, scenario.feature_points(), world.max_pan_rate,
+                                       world.max_tilt_rate, refresh_distance=0.0,
                                        view=lambda c: field.target(c[0], c[1]),
-                                       motion=MotionParams.from_world_config(world))
+                                       motion=MotionConfig.from_world_config(world))
         self._centre[2] = scenario.camera.mount_height
 
     @property
@@ -106,7 +106,7 @@ class AgentHead(HeadControl):
         # the start view needs one best view per episode: the scenario's cached field, or one
         # best_view call on a random layout
         self._start_field = None if random_layout else BestViewField.for_scenario(scenario)
-        self._limits = (world.max_pan_speed, world.max_tilt_speed)
+        self._limits = (world.max_pan_rate, world.max_tilt_rate)
 
     def start_view(self, scenario: Scenario, x: float, y: float) -> tuple[float, float]:
         if self._start_field is not None:
@@ -133,7 +133,7 @@ class ResidualHead(TrackerHead):
 
     def bind(self, scenario: Scenario, world: WorldConfig, random_layout: bool, pooled: bool) -> None:
         super().bind(scenario, world, random_layout, pooled)
-        self._limits = (world.max_pan_speed, world.max_tilt_speed)
+        self._limits = (world.max_pan_rate, world.max_tilt_rate)
 
     def rates(self, before: "RobotState", action: Sequence[float], v: float, omega: float,
               dt: float) -> tuple[float, float]:

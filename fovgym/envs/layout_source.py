@@ -19,7 +19,7 @@ from fovgym.envs.config import FovNavConfig, RegionMethod, ResetConfig
 from fovgym.geometry.detection import VisibilityModel
 from fovgym.geometry.rna import RNARegion, analytic_rna, conservative_rna, exact_rna
 from fovgym.geometry.rna.hidden import detectability_grid
-from fovgym.geometry.scenario import CameraSpec, Scenario, load_scenario, warn_if_infeasible
+from fovgym.geometry.scenario import CameraConfig, Scenario, load_scenario, warn_if_infeasible
 from fovgym.layouts import random_scenario
 
 RANDOM = "random"
@@ -95,7 +95,7 @@ class LayoutSource:
         raise NotImplementedError
 
     @property
-    def camera(self) -> CameraSpec:
+    def camera(self) -> CameraConfig:
         raise NotImplementedError
 
     @property
@@ -131,7 +131,7 @@ class FixedLayout(LayoutSource):
         return self.scenario.workspace
 
     @property
-    def camera(self) -> CameraSpec:
+    def camera(self) -> CameraConfig:
         return self.scenario.camera
 
     @property
@@ -159,7 +159,7 @@ class RandomLayouts(LayoutSource):
         return self._layout.workspace
 
     @property
-    def camera(self) -> CameraSpec:
+    def camera(self) -> CameraConfig:
         return self._layout.camera
 
     @property
@@ -168,7 +168,7 @@ class RandomLayouts(LayoutSource):
 
     @property
     def max_points(self) -> int:
-        return self._layout.n_markers[1] * self._layout.marker_points
+        return self._layout.max_points
 
     def draw(self, rng: np.random.Generator, config: FovNavConfig) -> tuple[Scenario, RNARegion]:
         self._layout = config.layout          # reset options may change the generator (not its workspace)

@@ -59,7 +59,7 @@ from fovgym.geometry.detection import VisibilityModel
 from fovgym.geometry.rna import raster_offsets
 from fovgym.geometry.rna.hidden import detectability_grid
 from fovgym.geometry.scenario import Scenario
-from fovgym.sim.motion import MotionParams, advance_bases, step_head
+from fovgym.sim.motion import MotionConfig, advance_bases, step_head
 
 _ALL_TRUE: dict[int, np.ndarray] = {}
 
@@ -115,7 +115,7 @@ class FovNavVectorEnv(VectorEnv):
         self._layouts: LayoutSource = parts.layouts
         self._head_kind = parts.head
         self._world_cfg = parts.world
-        self._motion = MotionParams.from_world_config(self._world_cfg)
+        self._motion = MotionConfig.from_world_config(self._world_cfg)
         self._dt = self._world_cfg.control_dt
         self._limits = parts.limits
         self._workspace = np.array(self._layouts.workspace, dtype=np.float64)

@@ -19,7 +19,7 @@ import math
 import numpy as np
 
 from fovgym.geometry.camera import BEHIND_PX, in_image, margins, project
-from fovgym.geometry.scenario import CameraSpec
+from fovgym.geometry.scenario import CameraConfig
 
 _MIN_DEPTH = 1e-9   # as fovgym.geometry.camera
 
@@ -36,7 +36,7 @@ class ViewProbe:
     (about 6 us for 10 points, three times faster than numpy calls at this size).
     """
 
-    def __init__(self, camera: CameraSpec, points: np.ndarray) -> None:
+    def __init__(self, camera: CameraConfig, points: np.ndarray) -> None:
         self.camera = camera
         self.points = np.array(points, dtype=np.float64, copy=True).reshape(-1, 3)
         self._tuples = [tuple(float(c) for c in p) for p in self.points]

@@ -13,9 +13,11 @@ from typing import NamedTuple
 
 import numpy as np
 
+from fovgym.core.deprecation import renamed
+
 
 @dataclass(frozen=True)
-class CameraSpec:
+class CameraConfig:
     """Pinhole pan-tilt camera.
 
     Attributes:
@@ -52,7 +54,7 @@ class CameraSpec:
     def cy(self) -> float:
         return self.height / 2
 
-    def for_planning(self) -> "CameraSpec":
+    def for_planning(self) -> "CameraConfig":
         """This camera with the planning apertures (itself when none are set)."""
         if self.planning_fov is None:
             return self
@@ -103,7 +105,7 @@ def to_camera_frame(points: np.ndarray, centre: np.ndarray, pan, tilt) -> np.nda
     return np.einsum("...nk,...jk->...nj", rel, rot)
 
 
-def project(camera: CameraSpec, points: np.ndarray, centre: np.ndarray, pan, tilt) -> np.ndarray:
+def project(camera: CameraConfig, points: np.ndarray, centre: np.ndarray, pan, tilt) -> np.ndarray:
     """Pixel coordinates (N, 2) of world points (N, 3) seen from optical centre ``centre``.
 
     Vectorised over poses too: with ``centre`` (M, 3) and ``pan``/``tilt`` (M,) the result
@@ -118,7 +120,7 @@ def project(camera: CameraSpec, points: np.ndarray, centre: np.ndarray, pan, til
     return np.stack([u, v], axis=-1)
 
 
-def margins(camera: CameraSpec, uv: np.ndarray, over: np.ndarray | None = None) -> Margins:
+def margins(camera: CameraConfig, uv: np.ndarray, over: np.ndarray | None = None) -> Margins:
     """The paper's pixel distances: left = min u, right = W - max u, top = min v,
     bottom = H - max v, over the points of ``uv`` (..., N, 2). A point behind the camera
     (``BEHIND_PX``) makes all four margins very negative (about -1e6 px).
@@ -145,12 +147,15 @@ def margins(camera: CameraSpec, uv: np.ndarray, over: np.ndarray | None = None) 
     return Margins(*(np.where(some, m, BEHIND_PX) for m in (left, right, top, bottom)))
 
 
-def in_image(camera: CameraSpec, uv: np.ndarray) -> np.ndarray:
+def in_image(camera: CameraConfig, uv: np.ndarray) -> np.ndarray:
     """(..., N) bool: the points of ``uv`` (..., N, 2) that project inside the image."""
     u, v = uv[..., 0], uv[..., 1]
     return (u >= 0) & (u <= camera.width) & (v >= 0) & (v <= camera.height)
 
 
-def visible_fraction(camera: CameraSpec, uv: np.ndarray) -> np.ndarray:
+def visible_fraction(camera: CameraConfig, uv: np.ndarray) -> np.ndarray:
     """Share of the points of ``uv`` (..., N, 2) that lie inside the image."""
     return in_image(camera, uv).mean(axis=-1)
+
+__getattr__ = renamed(__name__, {'CameraSpec': 'CameraConfig'})
+"""The 0.1 names, with a warning (:mod:`fovgym.core.deprecation`)."""

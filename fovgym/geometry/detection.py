@@ -7,7 +7,7 @@ tilt. All of these must hold:
 
 - **one-sided plates, view angle**: c lies in front of the point's marker plane and the
   angle between the marker normal n and the direction from the point to c is at most
-  ``DetectionSpec.max_view_angle`` (``n . (c - p) >= cos(max_view_angle) |c - p|``, and > 0);
+  ``DetectionConfig.max_view_angle`` (``n . (c - p) >= cos(max_view_angle) |c - p|``, and > 0);
 - **occlusion**: the open segment from the point to c enters no occluder: the obstacle
   boxes (footprint rectangle with yaw, z from 0 to ``height``) and the marker plates (the
   square with its quiet zone, ``Marker.plate_box()``, as the PyBullet world builds them).
@@ -18,7 +18,7 @@ tilt. All of these must hold:
   with the angle and the distance of c to the *marker's centre* (a detector sees a
   marker whole, so every point of one marker shares this verdict).
 
-Frames and units: world frame, z up, m and rad; fx in px (:class:`fovgym.geometry.camera.CameraSpec`).
+Frames and units: world frame, z up, m and rad; fx in px (:class:`fovgym.geometry.camera.CameraConfig`).
 The exact ground-plane regions where a point is undetectable are in :mod:`fovgym.geometry.rna.hidden`.
 """
 
@@ -30,6 +30,8 @@ from enum import Enum
 from typing import TYPE_CHECKING
 
 import numpy as np
+
+from fovgym.core.deprecation import renamed
 
 if TYPE_CHECKING:
     from fovgym.geometry.scenario import Scenario
@@ -59,7 +61,7 @@ def parse_model(value: "VisibilityModel | str", name: str = "model") -> Visibili
 
 
 @dataclass(frozen=True)
-class DetectionSpec:
+class DetectionConfig:
     """Detector limits of the camera model (scenario section ``detection:``).
 
     Attributes:
@@ -115,7 +117,7 @@ class DetectionModel:
     marker_sizes: np.ndarray
     boxes: tuple[Box, ...]
     hides: np.ndarray
-    spec: DetectionSpec
+    spec: DetectionConfig
     fx: float
 
     @classmethod
@@ -206,3 +208,6 @@ def detectable(scenario: "Scenario", centres: np.ndarray) -> np.ndarray:
 
     A point is *visible* when it is detectable and projects inside the image."""
     return DetectionModel.from_scenario(scenario).detectable(centres)
+
+__getattr__ = renamed(__name__, {'DetectionSpec': 'DetectionConfig'})
+"""The 0.1 names, with a warning (:mod:`fovgym.core.deprecation`)."""

@@ -19,11 +19,12 @@ from typing import Any, Mapping
 import numpy as np
 import yaml
 
+from fovgym.core.deprecation import renamed
 from fovgym.core.errors import ScenarioError
 from fovgym.core.resources import DataKind, resolve_yaml, shipped_names
 from fovgym.core.schema import Section, check_vector
-from fovgym.geometry.camera import CameraSpec
-from fovgym.geometry.detection import Box, DetectionSpec, VisibilityModel, detectable, parse_model
+from fovgym.geometry.camera import CameraConfig
+from fovgym.geometry.detection import Box, DetectionConfig, VisibilityModel, detectable, parse_model
 from fovgym.geometry.visibility import best_view
 
 POINT_LAYOUTS = (4, 5, 9)
@@ -225,14 +226,14 @@ class Scenario:
     """One layout. ``start`` = (x, y, yaw); ``goal`` = (x, y); ``workspace`` = (xmin, ymin, xmax, ymax)."""
 
     name: str
-    camera: CameraSpec
+    camera: CameraConfig
     markers: tuple[Marker, ...]
     start: tuple[float, float, float]
     goal: tuple[float, float]
     goal_tolerance: float = 0.15
     workspace: tuple[float, float, float, float] = (-5.0, -5.0, 5.0, 5.0)
     obstacles: tuple[Obstacle, ...] = ()
-    detection: DetectionSpec = DetectionSpec()
+    detection: DetectionConfig = DetectionConfig()
     description: str = ""
     source: str = field(default="<dict>", compare=False)  # where it came from, not content
 
@@ -242,12 +243,7 @@ class Scenario:
 
     def to_dict(self) -> dict[str, Any]:
         """A plain dict of the schema (round-trips through :func:`load_scenario`)."""
-        cam = self.camera
-        camera: dict[str, Any] = {
-            "h_fov": cam.h_fov, "v_fov": cam.v_fov, "width": cam.width, "height": cam.height,
-            "mount_height": cam.mount_height, "tilt_limits": list(cam.tilt_limits)}
-        if cam.planning_fov is not None:
-            camera["planning_fov"] = list(cam.planning_fov)
+        camera = camera_to_dict(self.camera)
         markers = []
         for m in self.markers:
             pts = m.points.tolist() if isinstance(m.points, np.ndarray) else m.points
@@ -268,6 +264,15 @@ class Scenario:
         d = self.to_dict()
         blob = json.dumps({k: d[k] for k in keys}, sort_keys=True, default=float)
         return hashlib.sha256(blob.encode()).hexdigest()[:20]
+
+
+def camera_to_dict(cam: CameraConfig) -> dict[str, Any]:
+    """The ``camera`` section of the scenario schema (round-trips through :func:`parse_camera`)."""
+    d: dict[str, Any] = {"h_fov": cam.h_fov, "v_fov": cam.v_fov, "width": cam.width, "height": cam.height,
+                         "mount_height": cam.mount_height, "tilt_limits": list(cam.tilt_limits)}
+    if cam.planning_fov is not None:
+        d["planning_fov"] = list(cam.planning_fov)
+    return d
 
 
 # ---------------------------------------------------------------------------- loading
@@ -346,7 +351,7 @@ def parse_scenario(data: Any, source: str = "<dict>") -> Scenario:
     root = Section(data, source)
     name = root.string("name", Path(source).stem if source != "<dict>" else "custom")
     description = root.string("description", "")
-    camera = _parse_camera(root.section("camera"))
+    camera = parse_camera(root.section("camera"))
     marker_list = root.sequence("markers")
     if not marker_list:
         raise root.fail("markers", "expected at least one marker")
@@ -381,7 +386,8 @@ def _inside(xy: np.ndarray, ws: np.ndarray) -> bool:
     return bool(ws[0] <= xy[0] <= ws[2] and ws[1] <= xy[1] <= ws[3])
 
 
-def _parse_camera(sec: Section) -> CameraSpec:
+def parse_camera(sec: Section) -> CameraConfig:
+    """The camera of a scenario's ``camera`` section (every key checked)."""
     aperture = dict(lo=0.0, hi=math.pi, lo_open=True, hi_open=True)
     h_fov = sec.number("h_fov", **aperture)
     v_fov = sec.number("v_fov", **aperture)
@@ -403,7 +409,7 @@ def _parse_camera(sec: Section) -> CameraSpec:
         sec.raw("planning_fov", None)
     sec.done()
     tilt = np.clip(tilt, -math.pi / 2, math.pi / 2)
-    return CameraSpec(h_fov=h_fov, v_fov=v_fov, width=width, height=height, mount_height=mount_height,
+    return CameraConfig(h_fov=h_fov, v_fov=v_fov, width=width, height=height, mount_height=mount_height,
                       tilt_limits=(float(tilt[0]), float(tilt[1])), planning_fov=planning)
 
 
@@ -483,8 +489,8 @@ def _parse_obstacle(sec: Section) -> Obstacle:
     return Obstacle(center=center, size=size, yaw=yaw, height=height)
 
 
-def _parse_detection(sec: Section) -> DetectionSpec:
-    default = DetectionSpec()
+def _parse_detection(sec: Section) -> DetectionConfig:
+    default = DetectionConfig()
     max_view_angle = sec.number("max_view_angle", default.max_view_angle, lo=0.0, lo_open=True)
     if max_view_angle > math.pi / 2 + 1e-4:       # 1.5708, pi/2 as written, is accepted and clipped
         raise sec.fail("max_view_angle", f"expected a number in (0, pi/2 = 1.5708] rad (a plate is seen "
@@ -492,4 +498,7 @@ def _parse_detection(sec: Section) -> DetectionSpec:
     max_view_angle = min(max_view_angle, math.pi / 2)
     min_marker_px = sec.number("min_marker_px", default.min_marker_px, lo=0.0)
     sec.done()
-    return DetectionSpec(max_view_angle=max_view_angle, min_marker_px=min_marker_px)
+    return DetectionConfig(max_view_angle=max_view_angle, min_marker_px=min_marker_px)
+
+__getattr__ = renamed(__name__, {'CameraSpec': 'CameraConfig', 'DetectionSpec': 'DetectionConfig'})
+"""The 0.1 names, with a warning (:mod:`fovgym.core.deprecation`)."""

@@ -42,7 +42,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.spatial import ConvexHull, QhullError
 
-from fovgym.geometry.camera import CameraSpec, margins, project
+from fovgym.geometry.camera import CameraConfig, margins, project
 from fovgym.geometry.detection import detectable  # noqa: F401  (which points can be seen at all: fovgym.geometry.detection)
 
 VERY_NEGATIVE_PX = -1.0e6
@@ -108,7 +108,7 @@ class _TiltProblem:
     z_i sin tau)``, and the two vertical ones, T_up = cy - fy tan(eta_hi - tau) (rising in
     tau) and T_down = cy - fy tan(tau - eta_lo) (falling)."""
 
-    def __init__(self, cam: CameraSpec, pts: _PointsFromCentres, pan: np.ndarray):
+    def __init__(self, cam: CameraConfig, pts: _PointsFromCentres, pan: np.ndarray):
         cos_p, sin_p = np.cos(pan)[:, None], np.sin(pan)[:, None]
         self.forward = pts.x * cos_p + pts.y * sin_p
         self.height = pts.z
@@ -428,7 +428,7 @@ _CENTRE_BLOCK = 1 << 16          # centres per block of a large best_view call
 _CHUNK_ROWS = 16384             # rows per tilt problem: its arrays stay in cache
 
 
-def _solve_tilts(camera: CameraSpec, pts: _PointsFromCentres, rows: np.ndarray | None, pan: np.ndarray,
+def _solve_tilts(camera: CameraConfig, pts: _PointsFromCentres, rows: np.ndarray | None, pan: np.ndarray,
                  bisections: int = _COLD_BISECTIONS, guess: np.ndarray | None = None,
                  halfwidth: np.ndarray | None = None, fallback: bool = True) -> tuple[np.ndarray, np.ndarray]:
     """Best tilt and margin for centre ``rows[k]`` (k itself if ``rows`` is None) at pan
@@ -445,7 +445,7 @@ def _solve_tilts(camera: CameraSpec, pts: _PointsFromCentres, rows: np.ndarray |
     return tilt, value
 
 
-def _refine(camera: CameraSpec, pts: _PointsFromCentres, rows: np.ndarray, centre: np.ndarray,
+def _refine(camera: CameraConfig, pts: _PointsFromCentres, rows: np.ndarray, centre: np.ndarray,
             samples: tuple[np.ndarray, ...], step: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Best pan within one scan step either side of the scan sample ``centre`` (R,) of
     centre ``rows``: (pan, tilt, margin) of the best pose evaluated.
@@ -500,7 +500,7 @@ def _refine(camera: CameraSpec, pts: _PointsFromCentres, rows: np.ndarray, centr
     return best_pan, best_tilt, best_val
 
 
-def best_view(camera: CameraSpec, points: np.ndarray, centres: np.ndarray) -> BestView:
+def best_view(camera: CameraConfig, points: np.ndarray, centres: np.ndarray) -> BestView:
     """Pan and tilt that maximise the smallest of the four pixel margins.
 
     Args:
@@ -539,7 +539,7 @@ def best_view(camera: CameraSpec, points: np.ndarray, centres: np.ndarray) -> Be
     return _best_view(camera, points, centres)
 
 
-def _best_view(camera: CameraSpec, points: np.ndarray, centres: np.ndarray) -> BestView:
+def _best_view(camera: CameraConfig, points: np.ndarray, centres: np.ndarray) -> BestView:
     """best_view on checked input with at least one centre."""
     m = centres.shape[0]
     pts = _PointsFromCentres(hull_vertices(points), centres)
@@ -597,12 +597,12 @@ def as_float_array(value, name: str, expected: str) -> np.ndarray:
 
 
 def check_camera(camera: object, name: str = "camera") -> None:
-    """Raise ValueError unless ``camera`` is a usable :class:`CameraSpec`.
+    """Raise ValueError unless ``camera`` is a usable :class:`CameraConfig`.
 
-    CameraSpec itself is a plain dataclass (load_scenario validates the YAML); one built
+    CameraConfig itself is a plain dataclass (load_scenario validates the YAML); one built
     by hand with a zero aperture would otherwise fail deep inside the projection."""
-    if not isinstance(camera, CameraSpec):
-        raise ValueError(f"{name}: expected a fovgym.CameraSpec (e.g. load_scenario(...).camera), "
+    if not isinstance(camera, CameraConfig):
+        raise ValueError(f"{name}: expected a fovgym.CameraConfig (e.g. load_scenario(...).camera), "
                          f"got {type(camera).__name__}")
     for key in ("h_fov", "v_fov"):
         fov = getattr(camera, key)
@@ -621,7 +621,7 @@ def check_camera(camera: object, name: str = "camera") -> None:
                          f"got {camera.tilt_limits!r}")
 
 
-def _margin_at(camera: CameraSpec, points: np.ndarray, centres: np.ndarray,
+def _margin_at(camera: CameraConfig, points: np.ndarray, centres: np.ndarray,
                pan: np.ndarray, tilt: np.ndarray) -> np.ndarray:
     """Smallest margin (px) from the projection itself, floored at VERY_NEGATIVE_PX."""
     uv = project(camera, points, centres, pan, tilt)

@@ -6,14 +6,15 @@ The geometric core (no Gymnasium): :func:`plan_path` / :func:`plan` (visibility 
 build on these and turn them into env policies: ``planner.act(obs) -> action``.
 """
 
-from fovgym.control.follower import PurePursuit, PursuitSettings
-from fovgym.control.paths import FreeSpace, NoPathError, PathPlan, PathSettings, path_length, plan, plan_path
+from fovgym.control.follower import PurePursuit, PursuitConfig
+from fovgym.control.paths import FreeSpace, NoPathError, PathConfig, PathPlan, path_length, plan, plan_path
 from fovgym.control.tracking import PanTiltTracker
+from fovgym.core.deprecation import renamed
 from fovgym.planners.env_planners import (
                                     PLANNERS,
                                     EnvPlanner,
                                     RNAPlanner,
-                                    RNAPlannerSettings,
+                                    RNAPlannerConfig,
                                     StraightLinePlanner,
                                     make_planner,
                                     marker_footprint,
@@ -21,7 +22,11 @@ from fovgym.planners.env_planners import (
                                     with_marker_obstacles,
 )
 
-__all__ = ["EnvPlanner", "FreeSpace", "NoPathError", "PLANNERS", "PanTiltTracker", "PathPlan", "PathSettings",
-           "PurePursuit", "PursuitSettings", "RNAPlanner", "RNAPlannerSettings", "StraightLinePlanner",
+__all__ = ["EnvPlanner", "FreeSpace", "NoPathError", "PLANNERS", "PanTiltTracker", "PathPlan", "PathConfig",
+           "PurePursuit", "PursuitConfig", "RNAPlanner", "RNAPlannerConfig", "StraightLinePlanner",
            "make_planner", "marker_footprint", "path_length", "plan", "plan_path", "with_behind_markers",
            "with_marker_obstacles"]
+
+__getattr__ = renamed(__name__, {'RNAPlannerSettings': 'RNAPlannerConfig', 'PursuitSettings': 'PursuitConfig',
+                                 'PathSettings': 'PathConfig'})
+"""The 0.1 names, with a warning (:mod:`fovgym.core.deprecation`)."""

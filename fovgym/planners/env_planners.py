@@ -8,7 +8,7 @@ with every observation setting (``observation.rna: none`` included).
 Actions are the env's normalised ones: ``(v / max_linear_speed, omega / max_yaw_rate)``
 in [-1, 1], the limits taken from the env's world config. When the env's action space
 has shape (4,) (``FovNavPanTilt-v0``: the head is commanded by the agent) the planners
-append ``(pan joint rate / max_pan_speed, tilt rate / max_tilt_speed)`` from a
+append ``(pan joint rate / max_pan_rate, tilt rate / max_tilt_rate)`` from a
 :class:`~fovgym.control.tracking.PanTiltTracker` aimed at the best view.
 
 Episode detection. The planners plan on every new episode without a call from the user:
@@ -30,9 +30,10 @@ from typing import Any, Callable, Mapping
 import numpy as np
 import shapely
 
-from fovgym.control.follower import PurePursuit, PursuitSettings
-from fovgym.control.paths import FreeSpace, NoPathError, PathPlan, PathSettings
+from fovgym.control.follower import PurePursuit, PursuitConfig
+from fovgym.control.paths import FreeSpace, NoPathError, PathConfig, PathPlan
 from fovgym.control.tracking import PanTiltTracker
+from fovgym.core.deprecation import renamed
 from fovgym.core.errors import ConfigError
 from fovgym.core.schema import Section, read_dataclass
 from fovgym.geometry.detection import VisibilityModel, detectable, parse_model
@@ -40,7 +41,7 @@ from fovgym.geometry.rna.region import RNARegion
 from fovgym.geometry.scenario import Marker, Obstacle, Scenario
 from fovgym.geometry.scenario import plate_footprint as marker_footprint
 from fovgym.geometry.visibility import best_view
-from fovgym.sim.motion import MotionParams
+from fovgym.sim.motion import MotionConfig
 from fovgym.sim.world import RobotState
 
 HEAD_ACTION_DIM = 4
@@ -48,7 +49,7 @@ HEAD_ACTION_DIM = 4
 
 
 @dataclass(frozen=True)
-class RNAPlannerSettings:
+class RNAPlannerConfig:
     """Tuning of :class:`RNAPlanner`.
 
     Attributes:
@@ -74,12 +75,12 @@ class RNAPlannerSettings:
     lookahead: float = 0.3
     goal_fraction: float = 0.5
     avoid_behind_markers: bool = True
-    path: PathSettings = field(default_factory=PathSettings)
-    pursuit: PursuitSettings = field(default_factory=PursuitSettings)
+    path: PathConfig = field(default_factory=PathConfig)
+    pursuit: PursuitConfig = field(default_factory=PursuitConfig)
 
     def __post_init__(self) -> None:
         def fail(name: str, problem: str) -> None:
-            raise ConfigError("RNAPlannerSettings", name, problem)
+            raise ConfigError("RNAPlannerConfig", name, problem)
 
         for name in ("safety_margin", "robot_radius", "robot_height"):
             value = getattr(self, name)
@@ -91,7 +92,7 @@ class RNAPlannerSettings:
             fail("goal_fraction", f"expected a value in (0, 1], got {self.goal_fraction!r}")
 
     def with_overrides(self, values: Mapping[str, Any] | None,
-                       source: str = "RNAPlannerSettings") -> "RNAPlannerSettings":
+                       source: str = "RNAPlannerConfig") -> "RNAPlannerConfig":
         """A copy with the keys of ``values`` (a plain dict, e.g. from YAML) read by the one
         config reader (:func:`fovgym.core.schema.read_dataclass`); an unknown key is a
         :class:`~fovgym.core.errors.ConfigError` naming the allowed ones."""
@@ -173,8 +174,8 @@ class EnvPlanner:
         scenario = self.env.scenario
         if self.commands_head and self._tracker_scenario is not scenario:
             limits = self._limits
-            self._tracker = PanTiltTracker.for_scenario(scenario, limits.max_pan_speed, limits.max_tilt_speed,
-                                                        motion=MotionParams.from_world_config(limits))
+            self._tracker = PanTiltTracker.for_scenario(scenario, limits.max_pan_rate, limits.max_tilt_rate,
+                                                        motion=MotionConfig.from_world_config(limits))
             self._tracker_scenario = scenario
         if self._tracker is not None:
             self._tracker.reset()
@@ -185,7 +186,7 @@ class EnvPlanner:
         expected half-way through the next step (the env's auto mode does the same)."""
         limits = self._limits
         pan_rate, tilt_rate = self._tracker.step_rates(state, v, omega, limits.control_dt)
-        return [pan_rate / limits.max_pan_speed, tilt_rate / limits.max_tilt_speed]
+        return [pan_rate / limits.max_pan_rate, tilt_rate / limits.max_tilt_rate]
 
     def _plan(self, state: RobotState) -> None:
         raise NotImplementedError
@@ -205,7 +206,7 @@ class RNAPlanner(EnvPlanner):
 
     Args:
         env: the FovNav env (wrapped or not).
-        settings: see :class:`RNAPlannerSettings`; keyword overrides of its scalar
+        settings: see :class:`RNAPlannerConfig`; keyword overrides of its scalar
             fields (``safety_margin=0.2``) are accepted too.
         region: plan on this region instead of the env's (e.g. the analytic one while
             the env measures the exact one).
@@ -217,10 +218,10 @@ class RNAPlanner(EnvPlanner):
 
     name = "rna_planner"
 
-    def __init__(self, env: Any, settings: RNAPlannerSettings | None = None, *,
+    def __init__(self, env: Any, settings: RNAPlannerConfig | None = None, *,
                  region: RNARegion | None = None, **overrides: float) -> None:
         super().__init__(env)
-        base = settings if settings is not None else RNAPlannerSettings()
+        base = settings if settings is not None else RNAPlannerConfig()
         self.settings = base.with_overrides(overrides) if overrides else base
         self._fixed_region = region
         self._space: FreeSpace | None = None
@@ -250,11 +251,11 @@ class RNAPlanner(EnvPlanner):
         return self._space
 
     @staticmethod
-    def plan_for(scenario: Scenario, region: RNARegion, settings: "RNAPlannerSettings | None" = None) -> PathPlan:
+    def plan_for(scenario: Scenario, region: RNARegion, settings: "RNAPlannerConfig | None" = None) -> PathPlan:
         """The plan this planner makes from ``scenario``'s start to its goal around ``region``
         (no env needed: for figures and layout checks). Raises :class:`NoPathError`."""
         check_goal_in_view(scenario, region.model)
-        return planner_free_space(scenario, region, settings or RNAPlannerSettings()).plan(
+        return planner_free_space(scenario, region, settings or RNAPlannerConfig()).plan(
             scenario.start[:2], scenario.goal)
 
     def _plan(self, state: RobotState) -> None:
@@ -271,7 +272,7 @@ class RNAPlanner(EnvPlanner):
         return self.follower.command(state.x, state.y, state.yaw)
 
 
-def planner_free_space(scenario: Scenario, region: RNARegion, settings: RNAPlannerSettings) -> FreeSpace:
+def planner_free_space(scenario: Scenario, region: RNARegion, settings: RNAPlannerConfig) -> FreeSpace:
     """The free space the RNA planner plans in: ``region`` inflated (plus, for a FOV-model
     region, the half-planes behind the markers), the obstacles and the low marker plates."""
     blocked = with_marker_obstacles(scenario, settings.robot_height)
@@ -344,7 +345,7 @@ def with_behind_markers(region: RNARegion, scenario: Scenario) -> RNARegion:
                      method=f"{region.method}+behind_markers")
 
 
-STRAIGHT_PURSUIT = PursuitSettings(turn_in_place_angle=0.15, resume_angle=0.05)
+STRAIGHT_PURSUIT = PursuitConfig(turn_in_place_angle=0.15, resume_angle=0.05)
 """Follower settings of the straight line: turn in place until facing the goal, then drive."""
 
 
@@ -395,5 +396,8 @@ def make_planner(name: str, env: Any, **kwargs: Any) -> EnvPlanner:
     return factory(env, **kwargs)
 
 
-__all__ = ["EnvPlanner", "NoPathError", "PLANNERS", "RNAPlanner", "RNAPlannerSettings", "StraightLinePlanner",
+__all__ = ["EnvPlanner", "NoPathError", "PLANNERS", "RNAPlanner", "RNAPlannerConfig", "StraightLinePlanner",
            "make_planner"]
+
+__getattr__ = renamed(__name__, {'RNAPlannerSettings': 'RNAPlannerConfig'})
+"""The 0.1 names, with a warning (:mod:`fovgym.core.deprecation`)."""

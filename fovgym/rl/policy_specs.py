@@ -39,7 +39,7 @@ from fovgym.rl.policy import (
 )
 from fovgym.rl.rllib.checkpoints import is_rllib_run
 from fovgym.rl.rllib.policy import RLlibPolicy
-from fovgym.shield import RNAShield, ShieldCounts, ShieldSettings
+from fovgym.shield import RNAShield, ShieldConfig, ShieldCounts
 
 INTERFACE_SECTIONS = ("observation", "action")
 """Env config sections a trained policy brings to its evaluation env: what it observes and
@@ -90,10 +90,10 @@ class ShieldedPolicy(ShieldCounts):
     Args:
         policy: any :class:`Policy` bound to ``env``.
         env: the fovgym PyBullet env it acts in.
-        settings: :class:`fovgym.shield.ShieldSettings` or a mapping of them.
+        settings: :class:`fovgym.shield.ShieldConfig` or a mapping of them.
     """
 
-    def __init__(self, policy: Policy, env: gym.Env, settings: "ShieldSettings | Mapping | None" = None) -> None:
+    def __init__(self, policy: Policy, env: gym.Env, settings: "ShieldConfig | Mapping | None" = None) -> None:
         self.policy = policy
         self.shield = RNAShield(env, settings)
 

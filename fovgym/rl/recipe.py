@@ -1,7 +1,7 @@
 """Training recipes: the dataclasses of a PPO training config and their checked reading
 (no SB3 or Ray import here).
 
-A recipe is a YAML file of :class:`TrainConfig` keys. Shipped recipes live in the
+A recipe is a YAML file of :class:`RecipeConfig` keys. Shipped recipes live in the
 repository's ``configs/`` (installed as ``fovgym.configs``) and are named like scenarios:
 ``load_recipe("ppo")`` reads the shipped ``ppo.yaml``; a path works too. Every key is
 checked by :func:`fovgym.core.schema.read_dataclass`: an unknown key is a
@@ -18,11 +18,12 @@ from typing import Any, Mapping, Sequence
 
 import yaml
 
+from fovgym.core.deprecation import renamed
 from fovgym.core.errors import ConfigError
 from fovgym.core.resources import DataKind, resolve_yaml
 from fovgym.core.schema import Section, option, plain, read_dataclass
 from fovgym.rl.multipliers import MultiplierKind
-from fovgym.shield import ShieldSettings
+from fovgym.shield import ShieldConfig
 
 SOURCE = "PPO config"
 DEFAULT_RECIPE = "ppo"
@@ -53,7 +54,7 @@ class EngineKind(str, Enum):
 
 
 @dataclass(frozen=True)
-class RLlibSettings:
+class RLlibConfig:
     """RLlib settings of ``engine: rllib`` (the PPO hyperparameters come from ``ppo``).
 
     Attributes:
@@ -79,7 +80,7 @@ class RLlibSettings:
 
 
 @dataclass(frozen=True)
-class EnvSettings:
+class RecipeEnvConfig:
     """Which env to train on.
 
     Attributes:
@@ -105,7 +106,7 @@ class EnvSettings:
 
 
 @dataclass(frozen=True)
-class PPOSettings:
+class PPOConfig:
     """PPO hyperparameters (SB3 names; steps are per env unless said otherwise)."""
 
     learning_rate: float = option(3e-4, "Adam step size", lo=0.0, lo_open=True)
@@ -123,7 +124,7 @@ class PPOSettings:
 
 
 @dataclass(frozen=True)
-class NormalizeSettings:
+class NormalizeConfig:
     """VecNormalize settings."""
 
     norm_obs: bool = option(True, "normalise observations")
@@ -133,7 +134,7 @@ class NormalizeSettings:
 
 
 @dataclass(frozen=True)
-class EvalSettings:
+class TrainingEvalConfig:
     """EvalCallback on held-out seeds ``seed, seed + 1, ..., seed + episodes - 1``.
 
     Attributes:
@@ -168,7 +169,7 @@ class ExtractorKind(str, Enum):
 
 
 @dataclass(frozen=True)
-class PIDSettings:
+class PIDConfig:
     """The gains of ``multiplier: pid`` (:class:`fovgym.rl.multipliers.PIDMultiplier`; the
     defaults are OmniSafe's CPPOPID ones)."""
 
@@ -181,7 +182,7 @@ class PIDSettings:
 
 
 @dataclass(frozen=True)
-class LagrangianSettings:
+class LagrangianConfig:
     """PPO-Lagrangian: maximise the return subject to mean episode cost <= ``cost_limit``.
 
     After every rollout the multiplier follows J_c, the mean cost (``info["cost"]`` summed) of
@@ -195,14 +196,14 @@ class LagrangianSettings:
     lambda_lr: float = option(0.035, "step size of the gradient multiplier (OmniSafe's default)", lo=0.0)
     lambda_init: float = option(0.0, "initial multiplier", lo=0.0)
     lambda_max: float = option(100.0, "upper bound of the multiplier", lo=0.0, lo_open=True)
-    pid: PIDSettings = option(factory=PIDSettings, doc="gains of the pid multiplier")
+    pid: PIDConfig = option(factory=PIDConfig, doc="gains of the pid multiplier")
     normalize_cost: bool = option(False, "scale the critic's costs by a running std of the discounted cost return")
     cost_gamma: float = option(0.99, "discount of the cost critic", lo=0.0, hi=1.0)
     cost_gae_lambda: float = option(0.95, "GAE lambda of the cost advantages", lo=0.0, hi=1.0)
 
 
 @dataclass(frozen=True)
-class ExtractorSettings:
+class ExtractorConfig:
     """Features extractor (``raster_cnn``: see :class:`fovgym.rl.extractors.RasterCNN`)."""
 
     kind: ExtractorKind = option(ExtractorKind.FLATTEN, "flatten or raster_cnn")
@@ -212,17 +213,17 @@ class ExtractorSettings:
 
 
 @dataclass(frozen=True)
-class AgentSettings:
+class AgentConfig:
     """The ``agent:`` section of a recipe: the algorithm (PPO or PPO-Lagrangian), the
     features extractor, the training-time shield and which observation keys VecNormalize
     leaves raw (:mod:`fovgym.rl.sb3_model` builds them). The default is plain PPO with SB3's
     flattening extractor, no shield, every key normalised: the shipped recipe unchanged."""
 
     algo: Algorithm = option(Algorithm.PPO, "ppo or ppo_lagrangian")
-    lagrangian: LagrangianSettings = option(factory=LagrangianSettings, doc="PPO-Lagrangian settings")
-    extractor: ExtractorSettings = option(factory=ExtractorSettings, doc="features extractor")
+    lagrangian: LagrangianConfig = option(factory=LagrangianConfig, doc="PPO-Lagrangian settings")
+    extractor: ExtractorConfig = option(factory=ExtractorConfig, doc="features extractor")
     shield_training: bool = option(False, "train with the RNA shield inside the env (and eval with it)")
-    shield: ShieldSettings = option(factory=ShieldSettings, doc="RNA shield settings (penalty: reward per "
+    shield: ShieldConfig = option(factory=ShieldConfig, doc="RNA shield settings (penalty: reward per "
                                     "replaced action in training)")
     raw_obs_keys: str = option("", "comma-separated observation keys VecNormalize leaves raw (e.g. rna)")
 
@@ -234,7 +235,7 @@ class AgentSettings:
 
 # ---------------------------------------------------------------------------- the recipe
 @dataclass(frozen=True)
-class TrainConfig:
+class RecipeConfig:
     """The whole training config (a recipe such as ``configs/ppo.yaml``).
 
     Attributes:
@@ -251,7 +252,7 @@ class TrainConfig:
         engine: which library trains (:class:`EngineKind`); ``rllib`` uses ``rllib`` and
             ``ppo`` and ignores ``n_envs``, ``vec_env``, ``normalize`` and ``eval``.
         agent: PPO-Lagrangian, the CNN extractor, the training-time shield
-            (:class:`AgentSettings`).
+            (:class:`AgentConfig`).
     """
 
     name: str = option("ppo", "run name")
@@ -263,13 +264,13 @@ class TrainConfig:
     torch_threads: int = option(1, "torch intra-op threads (0: torch's default)", lo=0)
     progress_bar: bool = option(True, "show SB3's progress bar")
     vec_env: VecEnvKind = option(VecEnvKind.SUBPROC, "subproc, dummy or native")
-    env: EnvSettings = option(factory=EnvSettings, doc="the env")
-    ppo: PPOSettings = option(factory=PPOSettings, doc="PPO hyperparameters")
-    normalize: NormalizeSettings = option(factory=NormalizeSettings, doc="VecNormalize")
-    eval: EvalSettings = option(factory=EvalSettings, doc="held-out evaluation")
+    env: RecipeEnvConfig = option(factory=RecipeEnvConfig, doc="the env")
+    ppo: PPOConfig = option(factory=PPOConfig, doc="PPO hyperparameters")
+    normalize: NormalizeConfig = option(factory=NormalizeConfig, doc="VecNormalize")
+    eval: TrainingEvalConfig = option(factory=TrainingEvalConfig, doc="held-out evaluation")
     engine: EngineKind = option(EngineKind.SB3, "sb3 or rllib")
-    rllib: RLlibSettings = option(factory=RLlibSettings, doc="RLlib settings (engine: rllib)")
-    agent: AgentSettings = option(factory=AgentSettings, doc="algorithm, features extractor, training shield "
+    rllib: RLlibConfig = option(factory=RLlibConfig, doc="RLlib settings (engine: rllib)")
+    agent: AgentConfig = option(factory=AgentConfig, doc="algorithm, features extractor, training shield "
                                   "(default: plain PPO)")
 
     def __post_init__(self) -> None:
@@ -287,13 +288,13 @@ class TrainConfig:
         return plain(self)
 
 
-def parse_train_config(data: Mapping[str, Any] | None = None, source: str = SOURCE) -> TrainConfig:
-    """A :class:`TrainConfig` from a nested dict; unknown keys and bad values raise
+def parse_train_config(data: Mapping[str, Any] | None = None, source: str = SOURCE) -> RecipeConfig:
+    """A :class:`RecipeConfig` from a nested dict; unknown keys and bad values raise
     :class:`ConfigError` naming the key path."""
-    return read_dataclass(Section({} if data is None else data, source, error=ConfigError), TrainConfig())
+    return read_dataclass(Section({} if data is None else data, source, error=ConfigError), RecipeConfig())
 
 
-def load_recipe(name_or_path: "str | Path | None" = None, overrides: Sequence[str] = ()) -> TrainConfig:
+def load_recipe(name_or_path: "str | Path | None" = None, overrides: Sequence[str] = ()) -> RecipeConfig:
     """Read a recipe (a shipped name such as ``ppo``, or a YAML path; default ``ppo``) and
     apply ``key.path=value`` overrides (values parsed as YAML, e.g.
     ``env.config.observation.rna=none``)."""
@@ -327,3 +328,6 @@ def apply_overrides(data: Mapping[str, Any], overrides: Sequence[str], source: s
                 raise ConfigError(source, key, f"{part!r} is not a section")
         node[parts[-1]] = yaml.safe_load(text)
     return out
+
+__getattr__ = renamed(__name__, {'TrainConfig': 'RecipeConfig'})
+"""The 0.1 names, with a warning (:mod:`fovgym.core.deprecation`)."""

@@ -25,7 +25,7 @@ import yaml
 from fovgym.core.atomic_files import write_json_atomic, write_text_atomic
 
 if TYPE_CHECKING:
-    from fovgym.rl.recipe import TrainConfig
+    from fovgym.rl.recipe import RecipeConfig
 
 CONFIG_FILE = "config.yaml"
 SUMMARY_FILE = "summary.json"
@@ -78,7 +78,7 @@ def read_manifests(run_dir: "str | Path") -> list[tuple[Path, dict]]:
 
 
 # ---------------------------------------------------------------------------- the run
-def open_run_dir(cfg: "TrainConfig", run_dir: "str | Path | None", resume: bool,
+def open_run_dir(cfg: "RecipeConfig", run_dir: "str | Path | None", resume: bool,
                  find_checkpoint: Callable[[Path], CheckpointT | None],
                  kind: str = "") -> tuple[Path, CheckpointT | None]:
     """The run directory (default ``runs/ppo/<name>``) ready for training, with the

@@ -1,7 +1,7 @@
 """A recipe's SB3 model and what wraps its envs: the algorithm class (PPO or
 PPO-Lagrangian), the policy and its keyword arguments (the features extractor, the cost
 critic), the model itself, the training-time shield around the envs and the observation
-keys VecNormalize leaves raw; all read from the recipe (:class:`fovgym.rl.recipe.TrainConfig`,
+keys VecNormalize leaves raw; all read from the recipe (:class:`fovgym.rl.recipe.RecipeConfig`,
 its ``ppo`` and ``agent`` sections). The default ``agent`` section gives exactly the shipped
 PPO recipe's model and envs.
 """
@@ -18,16 +18,16 @@ from fovgym.core.errors import ConfigError
 from fovgym.rl.extractors import RasterCNN
 from fovgym.rl.lagrangian import CostMultiInputPolicy, PPOLagrangian
 from fovgym.rl.multipliers import MULTIPLIERS, Multiplier, MultiplierKind
-from fovgym.rl.recipe import SOURCE, Algorithm, ExtractorKind, LagrangianSettings, TrainConfig
+from fovgym.rl.recipe import SOURCE, Algorithm, ExtractorKind, LagrangianConfig, RecipeConfig
 from fovgym.rl.sb3_shield import VecRNAShield
 
 
-def algorithm_class(cfg: TrainConfig) -> type:
+def algorithm_class(cfg: RecipeConfig) -> type:
     """SB3 ``PPO`` or :class:`fovgym.rl.lagrangian.PPOLagrangian` (for ``load`` and building)."""
     return PPOLagrangian if cfg.agent.algo is Algorithm.PPO_LAGRANGIAN else PPO
 
 
-def build_multiplier(lag: LagrangianSettings) -> Multiplier:
+def build_multiplier(lag: LagrangianConfig) -> Multiplier:
     """The recipe's Lagrange multiplier (``agent.lagrangian.multiplier``, a
     :data:`fovgym.rl.multipliers.MULTIPLIERS` class) with its settings."""
     cls = MULTIPLIERS[lag.multiplier]
@@ -38,7 +38,7 @@ def build_multiplier(lag: LagrangianSettings) -> Multiplier:
     return cls(lag.cost_limit, lr=lag.lambda_lr, value=lag.lambda_init, lambda_max=lag.lambda_max)
 
 
-def policy_and_kwargs(cfg: TrainConfig) -> tuple[Any, dict[str, Any], dict[str, Any]]:
+def policy_and_kwargs(cfg: RecipeConfig) -> tuple[Any, dict[str, Any], dict[str, Any]]:
     """(policy name or class, extra policy_kwargs, extra algorithm kwargs) of the recipe."""
     agent = cfg.agent
     policy_kwargs: dict[str, Any] = {}
@@ -57,7 +57,7 @@ def policy_and_kwargs(cfg: TrainConfig) -> tuple[Any, dict[str, Any], dict[str, 
     return "MultiInputPolicy", policy_kwargs, {}
 
 
-def build_model(cfg: TrainConfig, venv: Any, tensorboard_log: Path) -> Any:
+def build_model(cfg: RecipeConfig, venv: Any, tensorboard_log: Path) -> Any:
     """A new model of the recipe on ``venv`` (the ``ppo`` hyperparameters, seed, device)."""
     p = cfg.ppo
     policy, extra_policy_kwargs, extra_kwargs = policy_and_kwargs(cfg)
@@ -69,7 +69,7 @@ def build_model(cfg: TrainConfig, venv: Any, tensorboard_log: Path) -> Any:
         tensorboard_log=str(tensorboard_log), seed=cfg.seed, device=cfg.device, verbose=0, **extra_kwargs)
 
 
-def norm_obs_keys(cfg: TrainConfig, venv: Any) -> list[str] | None:
+def norm_obs_keys(cfg: RecipeConfig, venv: Any) -> list[str] | None:
     """Keys VecNormalize normalises: all (None) unless ``agent.raw_obs_keys`` names some."""
     raw = set(cfg.agent.raw_keys)
     if not raw:
@@ -82,7 +82,7 @@ def norm_obs_keys(cfg: TrainConfig, venv: Any) -> list[str] | None:
     return [k for k in keys if k not in raw]
 
 
-def wrap_envs(cfg: TrainConfig, venv: Any, eval_env: Any) -> tuple[Any, Any]:
+def wrap_envs(cfg: RecipeConfig, venv: Any, eval_env: Any) -> tuple[Any, Any]:
     """Insert the training-time shield (``agent.shield_training``): above the training envs'
     VecMonitor, and the same into the evaluation env below its VecNormalize (so SB3's
     normalisation sync walks both in step); make the evaluation env normalise the same keys."""

@@ -15,7 +15,7 @@ import numpy as np
 from stable_baselines3.common.vec_env import DummyVecEnv, VecEnv, VecEnvWrapper
 
 from fovgym.rl.sb3_vec import NativeVecEnv
-from fovgym.shield import Shield, ShieldCounts, ShieldSettings, require_fovgym_env
+from fovgym.shield import Shield, ShieldConfig, ShieldCounts, require_fovgym_env
 
 
 def _base(venv: VecEnv) -> VecEnv:
@@ -29,10 +29,10 @@ class VecRNAShield(ShieldCounts, VecEnvWrapper):
 
     Args:
         venv: SB3 vec env whose base is a NativeVecEnv or a DummyVecEnv of fovgym envs.
-        settings: :class:`fovgym.shield.ShieldSettings` or a mapping (``penalty`` used here).
+        settings: :class:`fovgym.shield.ShieldConfig` or a mapping (``penalty`` used here).
     """
 
-    def __init__(self, venv: VecEnv, settings: "ShieldSettings | Mapping | None" = None) -> None:
+    def __init__(self, venv: VecEnv, settings: "ShieldConfig | Mapping | None" = None) -> None:
         super().__init__(venv)
         self.shield = Shield(settings)
         self.settings = self.shield.settings

@@ -50,7 +50,7 @@ from fovgym.rl.checkpoints import (
     save_checkpoint,
     save_model_and_stats,
 )
-from fovgym.rl.recipe import TrainConfig
+from fovgym.rl.recipe import RecipeConfig
 from fovgym.rl.runs import CHECKPOINTS, TrainResult, open_run_dir, write_summary
 from fovgym.rl.sb3_model import algorithm_class, build_model, norm_obs_keys, wrap_envs
 from fovgym.rl.training_envs import make_eval_env, make_vec_env
@@ -62,7 +62,7 @@ def _passed(num_timesteps: int, n_envs: int, freq: int) -> bool:
     return freq > 0 and num_timesteps // freq > (num_timesteps - n_envs) // freq
 
 
-def _callbacks(cfg: TrainConfig, run_dir: Path, eval_env):
+def _callbacks(cfg: RecipeConfig, run_dir: Path, eval_env):
     class AtomicCheckpointCallback(CheckpointCallback):
         """CheckpointCallback that saves model + VecNormalize stats atomically with a manifest,
         each time the total step count passes a multiple of ``checkpoint_freq`` (so a resumed
@@ -117,7 +117,7 @@ def _callbacks(cfg: TrainConfig, run_dir: Path, eval_env):
     return callbacks
 
 
-def prepare_layouts(cfg: TrainConfig, progress: bool | None = None) -> int:
+def prepare_layouts(cfg: RecipeConfig, progress: bool | None = None) -> int:
     """Build the recipe's random-layout pool before training (regions and tracker fields into
     the disk cache, with a progress bar), so that rollouts never stall on a new layout.
     Two worker processes for pools of 64 layouts or more (measured here: 16 layouts take
@@ -129,7 +129,7 @@ def prepare_layouts(cfg: TrainConfig, progress: bool | None = None) -> int:
     return prepare_pool(env_cfg, workers=workers, progress=cfg.progress_bar if progress is None else progress)
 
 
-def train(cfg: TrainConfig, run_dir: str | Path | None = None, resume: bool = False,
+def train(cfg: RecipeConfig, run_dir: str | Path | None = None, resume: bool = False,
           command: str | None = None) -> TrainResult:
     """Train (or, with ``resume``, continue) the run in ``run_dir``; see the module doc.
     ``command`` (the command line, if any) goes into ``summary.json`` (``commands``: one

@@ -14,7 +14,7 @@ from stable_baselines3.common.monitor import Monitor
 from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecMonitor, VecNormalize
 
 import fovgym  # noqa: F401  (registers the env ids, also in a spawned env process)
-from fovgym.rl.recipe import EnvSettings, TrainConfig, VecEnvKind
+from fovgym.rl.recipe import RecipeConfig, RecipeEnvConfig, VecEnvKind
 from fovgym.rl.sb3_vec import NativeVecEnv
 
 
@@ -36,7 +36,7 @@ class SeedCycle(gym.Wrapper):
         return self.env.reset(seed=seed, options=options)
 
 
-def make_env_fn(settings: EnvSettings, rank: int = 0, seeds: Sequence[int] | None = None,
+def make_env_fn(settings: RecipeEnvConfig, rank: int = 0, seeds: Sequence[int] | None = None,
                 monitor: bool = True) -> Callable[[], gym.Env]:
     """A picklable factory of one env (for the vec envs), with SB3's Monitor unless the vec
     env has its own (``monitor=False``: VecMonitor)."""
@@ -48,20 +48,20 @@ def make_env_fn(settings: EnvSettings, rank: int = 0, seeds: Sequence[int] | Non
     return build
 
 
-def _pybullet_vec_env(cfg: TrainConfig, n: int):
+def _pybullet_vec_env(cfg: RecipeConfig, n: int):
     fns = [make_env_fn(cfg.env, i) for i in range(n)]
     subproc = n > 1 and cfg.vec_env is VecEnvKind.SUBPROC
     return SubprocVecEnv(fns, start_method="spawn") if subproc else DummyVecEnv(fns)
 
 
-def _native_vec_env(cfg: TrainConfig, n: int):
+def _native_vec_env(cfg: RecipeConfig, n: int):
     """The batched env (same-step autoreset) as an SB3 VecEnv, with episode statistics."""
     venv = gym.make_vec(cfg.env.id, num_envs=n, vectorization_mode="vector_entry_point",
                         autoreset_mode="SameStep", **cfg.env.make_kwargs())
     return VecMonitor(NativeVecEnv(venv), info_keywords=("is_success",))
 
 
-VEC_ENV_BUILDERS: dict[VecEnvKind, Callable[[TrainConfig, int], object]] = {
+VEC_ENV_BUILDERS: dict[VecEnvKind, Callable[[RecipeConfig, int], object]] = {
     VecEnvKind.SUBPROC: _pybullet_vec_env,
     VecEnvKind.DUMMY: _pybullet_vec_env,
     VecEnvKind.NATIVE: _native_vec_env,
@@ -69,7 +69,7 @@ VEC_ENV_BUILDERS: dict[VecEnvKind, Callable[[TrainConfig, int], object]] = {
 """How each ``vec_env`` kind builds the training envs."""
 
 
-def make_vec_env(cfg: TrainConfig, n_envs: int | None = None):
+def make_vec_env(cfg: RecipeConfig, n_envs: int | None = None):
     """Training vec env of ``cfg.vec_env`` (SubprocVecEnv with spawn, DummyVecEnv, or the
     native batched env; one PyBullet env always runs in a DummyVecEnv); env i is seeded
     with ``cfg.seed + i``."""
@@ -79,7 +79,7 @@ def make_vec_env(cfg: TrainConfig, n_envs: int | None = None):
     return venv
 
 
-def make_eval_env(cfg: TrainConfig):
+def make_eval_env(cfg: RecipeConfig):
     """One PyBullet env cycling through the held-out seeds (also for native training: the
     evaluation is sim-to-sim), wrapped at least as deep as the training env, which SB3's
     normalisation sync walks in step (VecNormalize, VecMonitor, the envs)."""

@@ -13,8 +13,15 @@ from __future__ import annotations
 
 from typing import Any, Mapping
 
-VALIDATION_SEEDS = "20000-20099"
-"""The validation seeds (of ``fovgym pick`` and of the shipped study's validation set)."""
+VALIDATION_FIRST_SEED = 20000
+"""The first validation seed."""
+VALIDATION_EPISODES = 100
+"""Episodes of the validation set: seeds VALIDATION_FIRST_SEED, VALIDATION_FIRST_SEED + 1, ..."""
+VALIDATION_SEEDS = f"{VALIDATION_FIRST_SEED}-{VALIDATION_FIRST_SEED + VALIDATION_EPISODES - 1}"
+"""The validation seeds (of ``fovgym pick``, ``fovgym bench train`` and the studies' validation set)."""
+VALIDATION_LAYOUT = {"pool_seed": 2}
+"""The validation set's layouts, a ``layout`` section: a pool of the random family's default
+size that no run trains on (training pools use pool_seed 0; the test sets' unseen layouts 1)."""
 VALIDATION_SCORE = "success_in_view_rate"
 """The summary-row key ranked first."""
 TIE_BREAK = "in_view_fraction"

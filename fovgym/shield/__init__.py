@@ -4,8 +4,8 @@ any policy, for the tracker head within its speed limits and under either visibi
 Plan. Before each step the shield rolls the robot out in the motion model
 (:mod:`fovgym.shield.rollout`, batched): the candidate action for one step, then the
 *backup* for ``backup_steps`` steps: base commands (0, 0), so the robot brakes to rest,
-while the best-view tracker drives the head at no more than ``max_pan_speed`` /
-``max_tilt_speed``. Every step is the native batched env's own step (motion model, tracker
+while the best-view tracker drives the head at no more than ``max_pan_rate`` /
+``max_tilt_rate``. Every step is the native batched env's own step (motion model, tracker
 on the layout's best-view field, head joint limits), and the view is measured as the env
 measures it: every feature point projected from the predicted pose and, under the camera
 model (v1 ids), detectable on the layout's detectability grid (one-sided plates, view
@@ -63,12 +63,16 @@ every sub-env in one array decision), and in :mod:`fovgym.rl` the SB3 ``VecEnvWr
 of training and the shielded policies of ``fovgym eval shielded:SPEC``.
 """
 
+from fovgym.core.deprecation import renamed
 from fovgym.shield.core import ShieldCore, ShieldResult
 from fovgym.shield.envs import EnvReader, motion_of, require_fovgym_env
 from fovgym.shield.rollout import RobotStates, ViewModel, rollout, steps_to_stop
-from fovgym.shield.settings import LEVEL_BEST_EFFORT, LEVEL_PASSED, LEVEL_REPLACED, ShieldSettings
+from fovgym.shield.settings import LEVEL_BEST_EFFORT, LEVEL_PASSED, LEVEL_REPLACED, ShieldConfig
 from fovgym.shield.wrappers import RNAShield, RNAShieldVector, Shield, ShieldCounts, shield_batch
 
 __all__ = ["LEVEL_BEST_EFFORT", "LEVEL_PASSED", "LEVEL_REPLACED", "EnvReader", "RNAShield", "RNAShieldVector",
-           "RobotStates", "Shield", "ShieldCore", "ShieldCounts", "ShieldResult", "ShieldSettings", "ViewModel",
+           "RobotStates", "Shield", "ShieldCore", "ShieldCounts", "ShieldResult", "ShieldConfig", "ViewModel",
            "motion_of", "require_fovgym_env", "rollout", "shield_batch", "steps_to_stop"]
+
+__getattr__ = renamed(__name__, {'ShieldSettings': 'ShieldConfig'})
+"""The 0.1 names, with a warning (:mod:`fovgym.core.deprecation`)."""

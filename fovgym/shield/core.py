@@ -12,8 +12,8 @@ import numpy as np
 from fovgym.core.errors import ConfigError
 from fovgym.shield.heads import HeadRule
 from fovgym.shield.rollout import RobotStates, ViewModel, rollout, steps_to_stop
-from fovgym.shield.settings import LEVEL_BEST_EFFORT, LEVEL_PASSED, LEVEL_REPLACED, ShieldSettings
-from fovgym.sim.motion import MotionParams
+from fovgym.shield.settings import LEVEL_BEST_EFFORT, LEVEL_PASSED, LEVEL_REPLACED, ShieldConfig
+from fovgym.sim.motion import MotionConfig
 
 _SCALES = (0.75, 0.5, 0.25, 0.0)
 """The policy's v scaled by these are candidates too (its omega kept)."""
@@ -43,18 +43,18 @@ class ShieldCore:
     """Decide the actions of N robots (see the module doc).
 
     Args:
-        motion: the robot's motion model (``MotionParams.from_world_config``).
-        settings: :class:`ShieldSettings` (or a mapping of them).
+        motion: the robot's motion model (``MotionConfig.from_world_config``).
+        settings: :class:`ShieldConfig` (or a mapping of them).
 
     Raises:
         ConfigError: ``backup_steps`` shorter than braking to rest + 1 step for the head.
     """
 
-    def __init__(self, motion: MotionParams, settings: "ShieldSettings | Mapping | None" = None) -> None:
-        if not isinstance(motion, MotionParams):
-            raise ValueError(f"motion: expected a MotionParams, got {type(motion).__name__}")
+    def __init__(self, motion: MotionConfig, settings: "ShieldConfig | Mapping | None" = None) -> None:
+        if not isinstance(motion, MotionConfig):
+            raise ValueError(f"motion: expected a MotionConfig, got {type(motion).__name__}")
         self.motion = motion
-        self.settings = s = ShieldSettings.read(settings)
+        self.settings = s = ShieldConfig.read(settings)
         need = steps_to_stop(motion) + 1
         if s.backup_steps < need:
             raise ConfigError("shield", "backup_steps", f"braking to rest takes {need - 1} control steps in this "

@@ -17,8 +17,8 @@ from fovgym.geometry.detection import VisibilityModel
 from fovgym.geometry.rna.hidden import detectability_grid
 from fovgym.shield.heads import AgentHeadRule, HeadRule, ResidualHeadRule
 from fovgym.shield.rollout import RobotStates, ViewModel
-from fovgym.shield.settings import ShieldSettings
-from fovgym.sim.motion import MotionParams
+from fovgym.shield.settings import ShieldConfig
+from fovgym.sim.motion import MotionConfig
 
 if TYPE_CHECKING:
     from fovgym.sim.config import WorldConfig
@@ -37,9 +37,9 @@ def head_rule(kind: type) -> HeadRule:
                         f"got {kind.__name__}") from None
 
 
-def motion_of(env: Any) -> MotionParams:
+def motion_of(env: Any) -> MotionConfig:
     """The motion model of a fovgym env (PyBullet or batched): from its world config."""
-    return MotionParams.from_world_config(env.unwrapped.config.world_config())
+    return MotionConfig.from_world_config(env.unwrapped.config.world_config())
 
 
 def is_batched(env: Any) -> bool:
@@ -60,12 +60,12 @@ class EnvReader:
     detectability grid the env's tracker and camera model use), rebuilt when the layout
     changes; a batched env's own bank is read directly. The margins come from ``settings``."""
 
-    def __init__(self, env: Any, settings: ShieldSettings) -> None:
+    def __init__(self, env: Any, settings: ShieldConfig) -> None:
         self.env = env
         self.settings = settings
         self._key: tuple | None = None
         self._bank: LayoutBank | None = None
-        self._motion: MotionParams | None = None
+        self._motion: MotionConfig | None = None
         self._robot: tuple[WorldConfig, RobotFootprint] | None = None
         if is_batched(env):
             return
@@ -92,7 +92,7 @@ class EnvReader:
             detect = detectability_grid(scenario, use_cache=pooled) if camera_model else None
             bank = LayoutBank(1, np.zeros((1, 1, 2)), world, points=len(scenario.feature_points()))
             bank.slot_for(scenario, u.region, field, lambda: np.ones(1, dtype=bool), detect)
-            self._bank, self._motion, self._key = bank, MotionParams.from_world_config(world), key
+            self._bank, self._motion, self._key = bank, MotionConfig.from_world_config(world), key
         st = u.world.state()
         states = RobotStates(*(np.array([value], dtype=np.float64) for value in
                                (st.x, st.y, st.yaw, st.v, st.omega, st.pan_joint, st.tilt_joint)),
@@ -100,7 +100,7 @@ class EnvReader:
         return (self._model(self._motion, u.scenario.camera, self._bank, camera_model, world, u._workspace),
                 states, head_rule(type(u._head)))
 
-    def _model(self, motion: MotionParams, camera: Any, bank: LayoutBank, camera_model: bool,
+    def _model(self, motion: MotionConfig, camera: Any, bank: LayoutBank, camera_model: bool,
                world: "WorldConfig", workspace: Any) -> ViewModel:
         """The view model of one env: its tables and the shield's margins; the robot's
         footprint is rebuilt when the world settings change."""

@@ -48,10 +48,10 @@ class AgentHeadRule(HeadRule):
     action_dim = 4
 
     def policy_rates(self, model: ViewModel, states: RobotStates, actions: np.ndarray) -> np.ndarray | None:
-        return actions[:, 2:4] * np.array([model.motion.max_pan_speed, model.motion.max_tilt_speed])
+        return actions[:, 2:4] * np.array([model.motion.max_pan_rate, model.motion.max_tilt_rate])
 
     def replacement_head(self, model: ViewModel, states: RobotStates, base_actions: np.ndarray) -> np.ndarray:
-        limits = np.array([model.motion.max_pan_speed, model.motion.max_tilt_speed])
+        limits = np.array([model.motion.max_pan_rate, model.motion.max_tilt_rate])
         return np.clip(first_step_tracker(model, states, base_actions) / limits, -1.0, 1.0)
 
 
@@ -61,7 +61,7 @@ class ResidualHeadRule(HeadRule):
     action_dim = 4
 
     def policy_rates(self, model: ViewModel, states: RobotStates, actions: np.ndarray) -> np.ndarray | None:
-        limits = np.array([model.motion.max_pan_speed, model.motion.max_tilt_speed])
+        limits = np.array([model.motion.max_pan_rate, model.motion.max_tilt_rate])
         return np.clip(first_step_tracker(model, states, actions[:, :2]) + actions[:, 2:4] * limits, -limits, limits)
 
     def replacement_head(self, model: ViewModel, states: RobotStates, base_actions: np.ndarray) -> np.ndarray:

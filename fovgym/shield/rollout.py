@@ -33,7 +33,7 @@ import numpy as np
 from fovgym.core.angles import wrap_angle
 from fovgym.envs.contact import RobotFootprint, touching
 from fovgym.geometry.camera import margins, project
-from fovgym.sim.motion import MotionParams, step_base, step_head
+from fovgym.sim.motion import MotionConfig, step_base, step_head
 
 if TYPE_CHECKING:
     from fovgym.envs.layout_bank import LayoutBank
@@ -75,7 +75,7 @@ class ViewModel:
     y min, x max, y max), m, and the clearance, m: how far every obstacle is grown and the
     workspace shrunk."""
 
-    motion: MotionParams
+    motion: MotionConfig
     camera: object
     bank: "LayoutBank"
     camera_model: bool
@@ -132,10 +132,10 @@ def tracker_rates(model: ViewModel, states: RobotStates, yaw0: np.ndarray, pan0:
     lo, hi = model.camera.tilt_limits
     pan_rate = (wrap_angle(wrap_angle(target_pan) - pan0) - turn) / dt
     tilt_rate = (np.clip(target_tilt, lo, hi) - states.tilt) / dt
-    reached = (np.abs(pan_rate) <= m.max_pan_speed + SETTLE_ANGLE / dt) & \
-              (np.abs(tilt_rate) <= m.max_tilt_speed + SETTLE_ANGLE / dt)
-    return (np.clip(pan_rate, -m.max_pan_speed, m.max_pan_speed),
-            np.clip(tilt_rate, -m.max_tilt_speed, m.max_tilt_speed), reached)
+    reached = (np.abs(pan_rate) <= m.max_pan_rate + SETTLE_ANGLE / dt) & \
+              (np.abs(tilt_rate) <= m.max_tilt_rate + SETTLE_ANGLE / dt)
+    return (np.clip(pan_rate, -m.max_pan_rate, m.max_pan_rate),
+            np.clip(tilt_rate, -m.max_tilt_rate, m.max_tilt_rate), reached)
 
 
 def view_margin(model: ViewModel, states: RobotStates) -> np.ndarray:
@@ -204,7 +204,7 @@ def rollout(model: ViewModel, start: RobotStates, actions: np.ndarray, backup_st
     return worst, settled
 
 
-def steps_to_stop(motion: MotionParams) -> int:
+def steps_to_stop(motion: MotionConfig) -> int:
     """Control steps braking (commands 0, 0) takes to bring the base to rest (``|v|``, ``|omega|``
     below ``REST_SPEED``) from the worst corner of the speed box."""
     vs = np.array([1.0, 1.0, 1.0, -1.0, -1.0, -1.0, 0.0, 0.0]) * motion.max_linear_speed

@@ -5,6 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any, Mapping
 
+from fovgym.core.deprecation import renamed
 from fovgym.core.errors import ConfigError
 from fovgym.core.schema import Section, option, read_dataclass
 
@@ -15,7 +16,7 @@ start), so the one with the largest worst margin was taken."""
 
 
 @dataclass(frozen=True)
-class ShieldSettings:
+class ShieldConfig:
     """Tuning of the view shield (see :mod:`fovgym.shield`)."""
 
     angle_margin: float = option(0.015, "every point this far inside the image on every predicted step, as an "
@@ -36,10 +37,13 @@ class ShieldSettings:
     penalty: float = option(0.0, "reward subtracted on a step the shield replaced the action (training)", lo=0.0)
 
     @classmethod
-    def read(cls, values: "Mapping[str, Any] | ShieldSettings | None", source: str = "shield") -> "ShieldSettings":
+    def read(cls, values: "Mapping[str, Any] | ShieldConfig | None", source: str = "shield") -> "ShieldConfig":
         """Settings from a mapping (every key checked, :func:`fovgym.core.schema.read_dataclass`)."""
-        if isinstance(values, ShieldSettings):
+        if isinstance(values, ShieldConfig):
             return values
         if values is not None and not isinstance(values, Mapping):
             raise ConfigError(source, "", f"expected a mapping of shield settings, got {type(values).__name__}")
         return read_dataclass(Section(dict(values or {}), source, error=ConfigError), cls())
+
+__getattr__ = renamed(__name__, {'ShieldSettings': 'ShieldConfig'})
+"""The 0.1 names, with a warning (:mod:`fovgym.core.deprecation`)."""

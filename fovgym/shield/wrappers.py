@@ -14,7 +14,7 @@ import numpy as np
 from fovgym.shield.core import ShieldCore, ShieldResult
 from fovgym.shield.envs import EnvReader, is_batched, motion_of
 from fovgym.shield.rollout import rollout
-from fovgym.shield.settings import ShieldSettings
+from fovgym.shield.settings import ShieldConfig
 
 
 class Shield:
@@ -25,11 +25,11 @@ class Shield:
     replaced, else 0.0).
 
     Args:
-        settings: :class:`ShieldSettings` or a mapping of them.
+        settings: :class:`ShieldConfig` or a mapping of them.
     """
 
-    def __init__(self, settings: "ShieldSettings | Mapping | None" = None) -> None:
-        self.settings = ShieldSettings.read(settings)
+    def __init__(self, settings: "ShieldConfig | Mapping | None" = None) -> None:
+        self.settings = ShieldConfig.read(settings)
         self.steps = 0
         """Actions shielded (every robot, all episodes)."""
         self.interventions = 0
@@ -124,10 +124,10 @@ class RNAShield(ShieldCounts, gym.Wrapper):
 
     Args:
         env: a fovgym env (``gym.make("fovgym/FovNav...")``, possibly wrapped).
-        settings: :class:`ShieldSettings` or a mapping of them.
+        settings: :class:`ShieldConfig` or a mapping of them.
     """
 
-    def __init__(self, env: gym.Env, settings: "ShieldSettings | Mapping | None" = None) -> None:
+    def __init__(self, env: gym.Env, settings: "ShieldConfig | Mapping | None" = None) -> None:
         super().__init__(env)
         self.shield = Shield(settings)
         self.settings = self.shield.settings
@@ -165,7 +165,7 @@ class RNAShieldVector(ShieldCounts, gym.vector.VectorWrapper):
     gains ``shield`` (N,) 1.0 where the action was replaced. With ``penalty`` > 0 the rewards
     of replaced steps are lowered by it."""
 
-    def __init__(self, env: gym.vector.VectorEnv, settings: "ShieldSettings | Mapping | None" = None) -> None:
+    def __init__(self, env: gym.vector.VectorEnv, settings: "ShieldConfig | Mapping | None" = None) -> None:
         super().__init__(env)
         if not is_batched(env):
             raise TypeError(f"venv: expected a fovgym batched env (FovNavVectorEnv), got {type(env).__name__}")

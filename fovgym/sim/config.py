@@ -15,8 +15,8 @@ class WorldConfig:
         control_hz: control rate, Hz; one :meth:`World.step` lasts ``1/control_hz`` s.
         max_linear_speed: forward speed limit of the base, m/s (both directions).
         max_yaw_rate: yaw-rate limit of the base, rad/s.
-        max_pan_speed: pan joint speed limit, rad/s.
-        max_tilt_speed: tilt joint speed limit, rad/s.
+        max_pan_rate: pan joint speed limit, rad/s.
+        max_tilt_rate: tilt joint speed limit, rad/s.
         wheel_radius: radius of the driven wheels, m.
         track: distance between the driven wheels' contact points, m.
         wheel_torque: maximum torque of each wheel motor, N m. Each physics step a wheel
@@ -47,8 +47,8 @@ class WorldConfig:
     control_hz: int = 10
     max_linear_speed: float = 1.0
     max_yaw_rate: float = 1.5
-    max_pan_speed: float = 2.0
-    max_tilt_speed: float = 2.0
+    max_pan_rate: float = 2.0
+    max_tilt_rate: float = 2.0
     wheel_radius: float = 0.07
     track: float = 0.42
     wheel_torque: float = 1.2

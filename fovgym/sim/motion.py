@@ -12,10 +12,10 @@ Model (identified against :class:`fovgym.sim.World`, see docs/motion_model.md):
 * In every physics step each wheel motor applies the impulse that reaches its target,
   limited to ``wheel_torque * physics_dt``; the two wheels couple through the base, whose
   wheel-space mass matrix is diagonal in (v, omega) with the effective mass and yaw
-  inertia of :class:`MotionParams`. The bounded impulses are the exact solution of that
+  inertia of :class:`MotionConfig`. The bounded impulses are the exact solution of that
   2-variable box problem (what PyBullet's solver converges to).
 * Before the motors act, the base's centre of mass behind the axle adds the
-  velocity-product terms of the wheels' lateral constraint (see :class:`MotionParams`).
+  velocity-product terms of the wheels' lateral constraint (see :class:`MotionConfig`).
 * Within a physics step (v, omega) is constant. As in PyBullet, the base's centre of mass
   moves along a straight chord and the heading turns by omega * dt (default); or the
   reference point follows the exact arc of curvature omega / v (``integration="arc"``).
@@ -33,6 +33,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from fovgym.core.angles import wrap_angle
+from fovgym.core.deprecation import renamed
 
 if TYPE_CHECKING:
     from fovgym.sim.config import WorldConfig
@@ -43,7 +44,7 @@ _SMALL_TURN = 1e-6   # rad, below |omega * dt| the arc uses its Taylor series
 
 
 @dataclass(frozen=True)
-class MotionParams:
+class MotionConfig:
     """Parameters of the batched motion model.
 
     Attributes:
@@ -51,8 +52,8 @@ class MotionParams:
         control_dt: control step, s (a whole number of physics steps).
         max_linear_speed: ``|v|`` command limit, m/s.
         max_yaw_rate: ``|omega|`` command limit, rad/s.
-        max_pan_speed: ``|pan joint rate|`` limit, rad/s.
-        max_tilt_speed: ``|tilt joint rate|`` limit, rad/s.
+        max_pan_rate: ``|pan joint rate|`` limit, rad/s.
+        max_tilt_rate: ``|tilt joint rate|`` limit, rad/s.
         track: distance between the driven wheels' contact points, m.
         wheel_radius: m.
         wheel_force: largest ground force of one wheel, wheel_torque / wheel_radius, N.
@@ -76,8 +77,8 @@ class MotionParams:
     control_dt: float
     max_linear_speed: float
     max_yaw_rate: float
-    max_pan_speed: float
-    max_tilt_speed: float
+    max_pan_rate: float
+    max_tilt_rate: float
     track: float
     wheel_radius: float
     wheel_force: float
@@ -89,19 +90,19 @@ class MotionParams:
 
     def __post_init__(self) -> None:
         if self.integration not in _INTEGRATIONS:
-            raise ValueError(f"MotionParams.integration: expected one of {_INTEGRATIONS}, got {self.integration!r}")
+            raise ValueError(f"MotionConfig.integration: expected one of {_INTEGRATIONS}, got {self.integration!r}")
         for f in fields(self):
             if f.name == "integration":
                 continue
             value = getattr(self, f.name)
             if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) \
                     or (value <= 0 and f.name != "com_offset"):
-                raise ValueError(f"MotionParams.{f.name}: expected a finite number > 0, got {value!r}")
+                raise ValueError(f"MotionConfig.{f.name}: expected a finite number > 0, got {value!r}")
         if self.base_mass > self.mass:
-            raise ValueError(f"MotionParams.base_mass: expected <= mass={self.mass}, got {self.base_mass}")
+            raise ValueError(f"MotionConfig.base_mass: expected <= mass={self.mass}, got {self.base_mass}")
         n = self.control_dt / self.physics_dt
         if abs(n - round(n)) > 1e-9 * n:
-            raise ValueError(f"MotionParams.control_dt: expected a whole multiple of physics_dt="
+            raise ValueError(f"MotionConfig.control_dt: expected a whole multiple of physics_dt="
                              f"{self.physics_dt}, got {self.control_dt}")
 
     @property
@@ -110,7 +111,7 @@ class MotionParams:
         return int(round(self.control_dt / self.physics_dt))
 
     @classmethod
-    def from_world_config(cls, config: "WorldConfig", integration: str = "pybullet") -> "MotionParams":
+    def from_world_config(cls, config: "WorldConfig", integration: str = "pybullet") -> "MotionConfig":
         """The model of the robot that :class:`fovgym.sim.World` builds with ``config``.
 
         The masses and inertias are those of the URDF (``fovgym.sim.robot`` constants),
@@ -133,7 +134,7 @@ class MotionParams:
                        + 2 * spin * half ** 2)
         return cls(physics_dt=1.0 / config.physics_hz, control_dt=config.control_dt,
                    max_linear_speed=config.max_linear_speed, max_yaw_rate=config.max_yaw_rate,
-                   max_pan_speed=config.max_pan_speed, max_tilt_speed=config.max_tilt_speed,
+                   max_pan_rate=config.max_pan_rate, max_tilt_rate=config.max_tilt_rate,
                    track=config.track, wheel_radius=r, wheel_force=config.wheel_torque / r,
                    mass=mass, yaw_inertia=yaw_inertia, base_mass=rb.BASE_MASS, com_offset=rb.COM_X,
                    integration=integration)
@@ -164,7 +165,7 @@ def _as_batch(name: str, value, n: int | None = None) -> Array:
     return a
 
 
-def _check_dt(params: MotionParams, dt: float | None) -> int:
+def _check_dt(params: MotionConfig, dt: float | None) -> int:
     """Number of physics steps in ``dt`` (default one control step)."""
     if dt is None:
         return params.substeps
@@ -176,7 +177,7 @@ def _check_dt(params: MotionParams, dt: float | None) -> int:
     return int(round(n))
 
 
-def clip_commands(params: MotionParams, v_cmd, omega_cmd) -> tuple[Array, Array]:
+def clip_commands(params: MotionConfig, v_cmd, omega_cmd) -> tuple[Array, Array]:
     """Base commands clipped to the limits as :meth:`World.apply` does: v m/s, omega rad/s."""
     v = _as_batch("v_cmd", v_cmd)
     omega = _as_batch("omega_cmd", omega_cmd, v.shape[0])
@@ -184,14 +185,14 @@ def clip_commands(params: MotionParams, v_cmd, omega_cmd) -> tuple[Array, Array]
             np.clip(omega, -params.max_yaw_rate, params.max_yaw_rate))
 
 
-def wheel_targets(params: MotionParams, v, omega) -> tuple[Array, Array]:
+def wheel_targets(params: MotionConfig, v, omega) -> tuple[Array, Array]:
     """Rim-speed targets (left, right), m/s, of base speed v m/s and yaw rate omega rad/s."""
     turn = np.multiply(omega, params.track / 2)
     return np.subtract(v, turn), np.add(v, turn)
 
 
 # ---------------------------------------------------------------------------------- base
-def _wheel_impulses(params: MotionParams, du_l: Array, du_r: Array) -> tuple[Array, Array]:
+def _wheel_impulses(params: MotionConfig, du_l: Array, du_r: Array) -> tuple[Array, Array]:
     """Per-wheel ground impulses, N s, that change the rim speeds by (du_l, du_r) m/s as far
     as the bound ``|impulse| <= wheel_force * physics_dt`` allows.
 
@@ -263,7 +264,7 @@ def _advance_chord(x: Array, y: Array, yaw: Array, v: Array, omega: Array, dt: f
     y += v * dt * s0 + offset * (s0 - s1 + turn * c0)
 
 
-def step_base(params: MotionParams, x, y, yaw, v, omega, v_cmd, omega_cmd, dt: float | None = None,
+def step_base(params: MotionConfig, x, y, yaw, v, omega, v_cmd, omega_cmd, dt: float | None = None,
               out: tuple[Array, Array, Array, Array, Array] | None = None
               ) -> tuple[Array, Array, Array, Array, Array]:
     """Advance N bases by ``dt`` s (default one control step) under constant commands.
@@ -306,7 +307,7 @@ def step_base(params: MotionParams, x, y, yaw, v, omega, v_cmd, omega_cmd, dt: f
     return ox, oy, oyaw, ov, oom
 
 
-def advance_bases(params: MotionParams, state: tuple[Array, Array, Array, Array, Array], v_cmd: Array,
+def advance_bases(params: MotionConfig, state: tuple[Array, Array, Array, Array, Array], v_cmd: Array,
                   omega_cmd: Array) -> None:
     """:func:`step_base` over one control step, in place and unchecked: for callers that hold
     ``state`` = five float64 (N,) arrays (x, y, yaw, v, omega) and finite (N,) float64
@@ -316,7 +317,7 @@ def advance_bases(params: MotionParams, state: tuple[Array, Array, Array, Array,
               _clip(omega_cmd, -params.max_yaw_rate, params.max_yaw_rate), params.substeps)
 
 
-def _substeps(params: MotionParams, state: tuple[Array, Array, Array, Array, Array], vc: Array, oc: Array,
+def _substeps(params: MotionConfig, state: tuple[Array, Array, Array, Array, Array], vc: Array, oc: Array,
               steps: int) -> None:
     """``steps`` physics steps of the bases ``state`` (in place) under the clipped commands.
 
@@ -365,7 +366,7 @@ def _substeps(params: MotionParams, state: tuple[Array, Array, Array, Array, Arr
     wrap_angle(oyaw, out=oyaw)
 
 
-def _substeps_arc(params: MotionParams, state: tuple[Array, Array, Array, Array, Array], vc: Array, oc: Array,
+def _substeps_arc(params: MotionConfig, state: tuple[Array, Array, Array, Array, Array], vc: Array, oc: Array,
                   steps: int) -> None:
     """:func:`_substeps` with ``integration="arc"``, one substep at a time."""
     ox, oy, oyaw, ov, oom = state
@@ -388,7 +389,7 @@ def _substeps_arc(params: MotionParams, state: tuple[Array, Array, Array, Array,
 
 
 # ---------------------------------------------------------------------------------- head
-def step_head(params: MotionParams, pan_joint, tilt_joint, pan_rate_cmd, tilt_rate_cmd,
+def step_head(params: MotionConfig, pan_joint, tilt_joint, pan_rate_cmd, tilt_rate_cmd,
               tilt_limits: tuple[float, float], dt: float | None = None
               ) -> tuple[Array, Array, Array, Array]:
     """Advance N pan-tilt heads by ``dt`` s (default one control step).
@@ -401,7 +402,7 @@ def step_head(params: MotionParams, pan_joint, tilt_joint, pan_rate_cmd, tilt_ra
 
     Returns:
         (pan_joint, tilt_joint, pan_rate, tilt_rate): the new angles and the rates applied,
-        clipped to +-max_pan_speed / +-max_tilt_speed and, for the tilt, so that ``dt``
+        clipped to +-max_pan_rate / +-max_tilt_rate and, for the tilt, so that ``dt``
         does not pass the limits (as :meth:`fovgym.sim.World.apply` clips them).
     """
     n_dt = _check_dt(params, dt)
@@ -409,7 +410,7 @@ def step_head(params: MotionParams, pan_joint, tilt_joint, pan_rate_cmd, tilt_ra
     pan = _as_batch("pan_joint", pan_joint)
     n = pan.shape[0]
     tilt = _as_batch("tilt_joint", tilt_joint, n)
-    pr = np.clip(_as_batch("pan_rate_cmd", pan_rate_cmd, n), -params.max_pan_speed, params.max_pan_speed)
+    pr = np.clip(_as_batch("pan_rate_cmd", pan_rate_cmd, n), -params.max_pan_rate, params.max_pan_rate)
     tr = _as_batch("tilt_rate_cmd", tilt_rate_cmd, n)
     try:
         lo, hi = (float(t) for t in tilt_limits)
@@ -417,8 +418,8 @@ def step_head(params: MotionParams, pan_joint, tilt_joint, pan_rate_cmd, tilt_ra
         raise ValueError(f"tilt_limits: expected (lo, hi) in rad, got {tilt_limits!r}") from None
     if not (math.isfinite(lo) and math.isfinite(hi) and lo <= hi):
         raise ValueError(f"tilt_limits: expected finite lo <= hi, got {tilt_limits!r}")
-    rate_lo = np.maximum(-params.max_tilt_speed, (lo - tilt) / step)
-    rate_hi = np.minimum(params.max_tilt_speed, (hi - tilt) / step)
+    rate_lo = np.maximum(-params.max_tilt_rate, (lo - tilt) / step)
+    rate_hi = np.minimum(params.max_tilt_rate, (hi - tilt) / step)
     tr = np.clip(tr, np.minimum(rate_lo, 0.0), np.maximum(rate_hi, 0.0))
     return pan + pr * step, tilt + tr * step, pr, tr
 
@@ -446,7 +447,7 @@ def world_pan(yaw, pan_joint) -> Array:
 
 
 # ------------------------------------------------------------------------ one robot, fast
-def _impulses_one(params: MotionParams, du_l: float, du_r: float) -> tuple[float, float]:
+def _impulses_one(params: MotionConfig, du_l: float, du_r: float) -> tuple[float, float]:
     """:func:`_wheel_impulses` for one robot with Python floats (same solution, no arrays)."""
     a = 1.0 / params.mass
     c = (params.track / 2) ** 2 / params.yaw_inertia
@@ -470,7 +471,7 @@ def _impulses_one(params: MotionParams, du_l: float, du_r: float) -> tuple[float
     return best[1], best[2]
 
 
-def predict_one(params: MotionParams, yaw: float, v: float, omega: float, v_cmd: float, omega_cmd: float
+def predict_one(params: MotionConfig, yaw: float, v: float, omega: float, v_cmd: float, omega_cmd: float
                 ) -> tuple[float, float, float]:
     """One robot over the next control step under (v_cmd, omega_cmd), with Python floats
     (~20 us, for per-step use in the PyBullet env): (dx, dy, dyaw), the world displacement of
@@ -507,3 +508,6 @@ def predict_one(params: MotionParams, yaw: float, v: float, omega: float, v_cmd:
             y += v * h * s0 + offset * (s0 - s1 + dth * c0)
         heading += dth
     return x, y, heading - yaw
+
+__getattr__ = renamed(__name__, {'MotionParams': 'MotionConfig'})
+"""The 0.1 names, with a warning (:mod:`fovgym.core.deprecation`)."""

@@ -9,13 +9,13 @@ from __future__ import annotations
 
 from dataclasses import replace
 
-from fovgym.geometry.scenario import CameraSpec
+from fovgym.geometry.scenario import CameraConfig
 
 NEAR = 0.01   # m
 FAR = 100.0   # m
 
 
-def camera_at_resolution(camera: CameraSpec, width: int, height: int | None = None) -> CameraSpec:
+def camera_at_resolution(camera: CameraConfig, width: int, height: int | None = None) -> CameraConfig:
     """``camera`` with the image size (width, height), px; the apertures are unchanged,
     so fx, fy, cx, cy scale with the size. ``height=None`` keeps the aspect ratio."""
     if isinstance(width, bool) or not isinstance(width, int) or width < 1:
@@ -34,7 +34,7 @@ TINY_RENDERER_SHIFT = (-0.5, 0.5)
 measured: without the shift, dots land (+0.5, -0.5) px off the pinhole projection."""
 
 
-def projection_matrix(camera: CameraSpec, near: float = NEAR, far: float = FAR,
+def projection_matrix(camera: CameraConfig, near: float = NEAR, far: float = FAR,
                       shift: tuple[float, float] = TINY_RENDERER_SHIFT) -> tuple[float, ...]:
     """Column-major OpenGL projection with exactly the pinhole intrinsics of ``camera``.
 

@@ -13,7 +13,7 @@ from pathlib import Path
 from string import Template
 
 from fovgym.core.cache import cached_file
-from fovgym.geometry.scenario import CameraSpec
+from fovgym.geometry.scenario import CameraConfig
 from fovgym.sim.config import WorldConfig
 
 TEMPLATE = Path(__file__).resolve().parent / "assets" / "robot.urdf.in"
@@ -69,7 +69,7 @@ def _template() -> Template:
     return Template(TEMPLATE.read_text())
 
 
-def robot_urdf(camera: CameraSpec, config: WorldConfig) -> Path:
+def robot_urdf(camera: CameraConfig, config: WorldConfig) -> Path:
     """Write (once) and return the URDF of the robot for this camera and config.
 
     Raises:
@@ -102,7 +102,7 @@ def robot_urdf(camera: CameraSpec, config: WorldConfig) -> Path:
         "pan_z": geo.pan_z,
         "tilt_lower": camera.tilt_limits[0],
         "tilt_upper": camera.tilt_limits[1],
-        "tilt_speed": config.max_tilt_speed,
+        "tilt_speed": config.max_tilt_rate,
         "head_effort": config.head_torque,
         "base_mass": BASE_MASS,
         "base_ixx": BASE_INERTIA[0],

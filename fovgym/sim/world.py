@@ -17,7 +17,7 @@ import numpy as np
 
 from fovgym.core.angles import wrap_angle
 from fovgym.core.cache import cached_file
-from fovgym.geometry.scenario import CameraSpec, Scenario, load_scenario
+from fovgym.geometry.scenario import CameraConfig, Scenario, load_scenario
 from fovgym.sim import markers as mk
 from fovgym.sim.bullet import p, quietly
 from fovgym.sim.config import WorldConfig
@@ -221,7 +221,7 @@ class World:
 
     # ------------------------------------------------------------------ control loop
     @property
-    def camera(self) -> CameraSpec:
+    def camera(self) -> CameraConfig:
         """The scenario's camera (full resolution)."""
         return self.scenario.camera
 
@@ -289,9 +289,9 @@ class World:
         Args:
             v: forward speed of the base, m/s, clipped to +-``max_linear_speed``.
             omega: yaw rate of the base, rad/s (positive = left), clipped to +-``max_yaw_rate``.
-            pan_rate: pan joint speed relative to the base, rad/s, clipped to +-``max_pan_speed``
+            pan_rate: pan joint speed relative to the base, rad/s, clipped to +-``max_pan_rate``
                 (the world pan rate is ``omega + pan_rate``).
-            tilt_rate: tilt joint speed, rad/s, clipped to +-``max_tilt_speed`` and so that
+            tilt_rate: tilt joint speed, rad/s, clipped to +-``max_tilt_rate`` and so that
                 one control step does not pass ``camera.tilt_limits``.
 
         The wheels get velocity motors from differential-drive inverse kinematics; the
@@ -305,11 +305,11 @@ class World:
                              f"{(v, omega, pan_rate, tilt_rate)!r}")
         v = min(max(v, -cfg.max_linear_speed), cfg.max_linear_speed)
         omega = min(max(omega, -cfg.max_yaw_rate), cfg.max_yaw_rate)
-        pan_rate = min(max(pan_rate, -cfg.max_pan_speed), cfg.max_pan_speed)
+        pan_rate = min(max(pan_rate, -cfg.max_pan_rate), cfg.max_pan_rate)
         tilt = self.state().tilt_joint
         dt = cfg.control_dt
-        lo = max(-cfg.max_tilt_speed, (self._tilt_lo - tilt) / dt)
-        hi = min(cfg.max_tilt_speed, (self._tilt_hi - tilt) / dt)
+        lo = max(-cfg.max_tilt_rate, (self._tilt_lo - tilt) / dt)
+        hi = min(cfg.max_tilt_rate, (self._tilt_hi - tilt) / dt)
         tilt_rate = min(max(tilt_rate, min(lo, 0.0)), max(hi, 0.0))
         r = cfg.wheel_radius
         turn = omega * self._half_track
@@ -439,7 +439,7 @@ class World:
             todo = np.array(again, dtype=np.intp)
         return body, dist
 
-    def camera_at(self, width: int, height: int | None = None) -> CameraSpec:
+    def camera_at(self, width: int, height: int | None = None) -> CameraConfig:
         """The camera model of a :meth:`render_camera` image of that size (for ``fovgym.geometry.camera.project``)."""
         return camera_at_resolution(self.scenario.camera, width, height)
 

@@ -75,7 +75,7 @@ def drive(scenario: Scenario, config: WorldConfig, commands: np.ndarray,
     :func:`random_commands`) and return the largest errors (up to a collision, where the
     drive stops). ``model``: the settings the model is derived from (default ``config``;
     e.g. the envs' 60 Hz, to ask whether a World setting keeps the batched env's motion)."""
-    par = mo.MotionParams.from_world_config(config if model is None else model)
+    par = mo.MotionConfig.from_world_config(config if model is None else model)
     pos = yaw_err = head_err = centre = uni_err = 0.0
     times = []
     hit = None

@@ -12,7 +12,7 @@ from typing import Any, Mapping, Sequence
 import gymnasium as gym
 import numpy as np
 
-from fovgym.shield.settings import ShieldSettings
+from fovgym.shield.settings import ShieldConfig
 from fovgym.shield.wrappers import RNAShieldVector, Shield
 from fovgym.testing.action_streams import STREAMS, Aims, towards_nearest
 
@@ -45,7 +45,7 @@ both, so in the motion model the claim is 0), ``left_safe_set`` (below)."""
 
 def run_batched(env_id: str, streams: "str | Sequence[str]", *, num_envs: int = 32, steps: int = 200, seed: int = 0,
                 scenario: str | None = None, config: Mapping[str, Any] | None = None,
-                shielded: "bool | Sequence[bool]" = True, settings: "ShieldSettings | Mapping | None" = None,
+                shielded: "bool | Sequence[bool]" = True, settings: "ShieldConfig | Mapping | None" = None,
                 max_episode_steps: int | None = None) -> "CheckCounts | dict[tuple[str, bool], CheckCounts]":
     """Drive ``num_envs`` sub-envs of the batched ``env_id`` for ``steps`` steps with the
     named stream (``uniform``, ``forward``, ``at_boundary``, ``at_obstacle``), shielded or not, from a reset

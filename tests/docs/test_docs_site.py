@@ -92,7 +92,7 @@ def test_each_env_page_documents_every_key_of_its_default_config(env_id):
     keys = {key for key, _, _ in rows}
     assert keys == {key for key, _ in pages.flat_config(default_config(env_id))}
     undocumented = [key for key, _, doc in rows if not doc]
-    assert not undocumented, f"{env_id}: no doc for {undocumented} (config_docs() or LayoutSettings' Attributes)"
+    assert not undocumented, f"{env_id}: no doc for {undocumented} (config_docs() or LayoutConfig' Attributes)"
     page = pages.env_page(env_id)
     assert all(f"``{key}``" in page for key in keys)
 

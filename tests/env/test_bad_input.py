@@ -31,9 +31,9 @@ import fovgym.geometry.rna.exact as exact_module
 from fovgym import ScenarioError, load_scenario
 from fovgym.core.errors import ConfigError
 from fovgym.geometry.rna import analytic_rna, exact_rna
-from fovgym.geometry.scenario import CameraSpec, ScenarioWarning
+from fovgym.geometry.scenario import CameraConfig, ScenarioWarning
 from fovgym.geometry.visibility import best_view
-from fovgym.planners import NoPathError, PathSettings, plan, plan_path
+from fovgym.planners import NoPathError, PathConfig, plan, plan_path
 
 PACKAGE = Path(fovgym.__file__).resolve().parent
 
@@ -268,14 +268,14 @@ def region(sc):
     return analytic_rna(sc)
 
 
-GOOD_CAM = CameraSpec(1.0, 0.8, 640, 480, 0.4)
+GOOD_CAM = CameraConfig(1.0, 0.8, 640, 480, 0.4)
 GOOD_PTS = np.array([[0.0, 2.0, 1.0], [0.0, 2.2, 1.0], [0.0, 2.0, 1.2]])
 GOOD_CENTRES = np.array([[2.0, 0.0, 0.4], [3.0, 1.0, 0.4]])
 
 # (id, arguments of best_view, argument named, words saying what is allowed)
 BEST_VIEW_CASES = [
-    ("camera-dict", ({"h_fov": 1.0}, GOOD_PTS, GOOD_CENTRES), "camera", "expected a fovgym.CameraSpec"),
-    ("camera-none", (None, GOOD_PTS, GOOD_CENTRES), "camera", "expected a fovgym.CameraSpec"),
+    ("camera-dict", ({"h_fov": 1.0}, GOOD_PTS, GOOD_CENTRES), "camera", "expected a fovgym.CameraConfig"),
+    ("camera-none", (None, GOOD_PTS, GOOD_CENTRES), "camera", "expected a fovgym.CameraConfig"),
     ("camera-zero-aperture", (replace(GOOD_CAM, h_fov=0.0), GOOD_PTS, GOOD_CENTRES), "camera.h_fov", "(0, pi)"),
     ("camera-pi-aperture", (replace(GOOD_CAM, v_fov=math.pi), GOOD_PTS, GOOD_CENTRES), "camera.v_fov", "(0, pi)"),
     ("camera-nan-aperture", (replace(GOOD_CAM, v_fov=NAN), GOOD_PTS, GOOD_CENTRES), "camera.v_fov", "(0, pi)"),
@@ -404,7 +404,7 @@ PLAN_CASES = [
     ("scenario-dict", dict(scenario={"name": "x"}), "scenario", "expected a fovgym.Scenario"),
     ("region-none", dict(region=None), "region", "expected a fovgym.geometry.rna.RNARegion"),
     ("region-polygon", dict(region=shapely.box(0, 0, 1, 1)), "region", "expected a fovgym.geometry.rna.RNARegion"),
-    ("settings-dict", dict(settings={"quad_segs": 3}), "settings", "expected a PathSettings"),
+    ("settings-dict", dict(settings={"quad_segs": 3}), "settings", "expected a PathConfig"),
     ("margin-nan", dict(safety_margin=NAN), "safety_margin", "finite number >= 0 m"),
     ("margin-negative", dict(safety_margin=-0.1), "safety_margin", "finite number >= 0 m"),
     ("margin-string", dict(safety_margin="0.1"), "safety_margin", "finite number >= 0 m"),
@@ -417,7 +417,7 @@ PLAN_CASES = [
 
 @pytest.mark.parametrize("overrides,name,allowed", [c[1:] for c in PLAN_CASES], ids=[c[0] for c in PLAN_CASES])
 def test_plan_path_bad_arguments(sc, region, overrides, name, allowed):
-    kwargs = dict(scenario=sc, region=region, safety_margin=0.15, robot_radius=0.3, settings=PathSettings())
+    kwargs = dict(scenario=sc, region=region, safety_margin=0.15, robot_radius=0.3, settings=PathConfig())
     kwargs.update(overrides)
     with pytest.raises(ValueError) as info:
         plan_path(**kwargs)
@@ -446,8 +446,8 @@ SETTINGS_CASES = [
 @pytest.mark.parametrize("kwargs,name,allowed", [c[1:] for c in SETTINGS_CASES], ids=[c[0] for c in SETTINGS_CASES])
 def test_path_settings_bad_values(kwargs, name, allowed):
     with pytest.raises(ValueError) as info:
-        PathSettings(**kwargs)
-    assert str(info.value).startswith(f"PathSettings.{name}: ") and allowed in str(info.value), str(info.value)
+        PathConfig(**kwargs)
+    assert str(info.value).startswith(f"PathConfig.{name}: ") and allowed in str(info.value), str(info.value)
     assert_raised_in_fovgym(info)
 
 

@@ -342,8 +342,8 @@ def test_pan_tilt_actions_drive_the_head():
 def test_pan_tilt_action_section_scales_the_head():
     e = make_id(FOVNAV_PANTILT_ID, action={"max_pan_rate": 1.0, "max_tilt_rate": 0.5})
     try:
-        assert e.unwrapped.world.config.max_pan_speed == 1.0
-        assert e.unwrapped.world.config.max_tilt_speed == 0.5
+        assert e.unwrapped.world.config.max_pan_rate == 1.0
+        assert e.unwrapped.world.config.max_tilt_rate == 0.5
     finally:
         e.close()
 

@@ -11,11 +11,11 @@ from hypothesis import strategies as st
 
 import fovgym
 from fovgym.geometry.camera import BEHIND_PX, Margins, camera_axes, margins, project, to_camera_frame, visible_fraction
-from fovgym.geometry.scenario import CameraSpec
+from fovgym.geometry.scenario import CameraConfig
 
-SQUARE = CameraSpec(h_fov=1.13, v_fov=1.13, width=1024, height=1024, mount_height=0.4)
-WIDE = CameraSpec(h_fov=1.4, v_fov=0.7, width=640, height=360, mount_height=0.3)
-TALL = CameraSpec(h_fov=0.6, v_fov=1.9, width=300, height=800, mount_height=1.0)
+SQUARE = CameraConfig(h_fov=1.13, v_fov=1.13, width=1024, height=1024, mount_height=0.4)
+WIDE = CameraConfig(h_fov=1.4, v_fov=0.7, width=640, height=360, mount_height=0.3)
+TALL = CameraConfig(h_fov=0.6, v_fov=1.9, width=300, height=800, mount_height=1.0)
 CAMERAS = [SQUARE, WIDE, TALL]
 CAM_IDS = ["square", "wide", "tall"]
 
@@ -318,7 +318,7 @@ def test_inscribed_angle_through_the_camera(seed):
     rng = np.random.default_rng(seed)
     for _ in range(40):
         length, theta, r, d, a, b, o, t, n = chord_setup(rng)
-        cam = CameraSpec(h_fov=theta, v_fov=1.0, width=800, height=600, mount_height=0.4)
+        cam = CameraConfig(h_fov=theta, v_fov=1.0, width=800, height=600, mount_height=0.4)
         p = on_major_arc(rng, r, d, o, t, n, length)
         centre = np.array([p[0], p[1], cam.mount_height])
         ua, ub = (a - p) / np.linalg.norm(a - p), (b - p) / np.linalg.norm(b - p)
@@ -343,7 +343,7 @@ vec3 = st.tuples(finite, finite, finite)
        h_fov=st.floats(1e-3, math.pi - 1e-3), v_fov=st.floats(1e-3, math.pi - 1e-3),
        width=st.integers(1, 4096), height=st.integers(1, 4096), include_centre=st.booleans())
 def test_project_is_always_finite(points, centre, pan, tilt, h_fov, v_fov, width, height, include_centre):
-    cam = CameraSpec(h_fov=h_fov, v_fov=v_fov, width=width, height=height, mount_height=0.4)
+    cam = CameraConfig(h_fov=h_fov, v_fov=v_fov, width=width, height=height, mount_height=0.4)
     pts = np.array(points + ([centre] if include_centre else []), dtype=float)
     uv = project(cam, pts, np.array(centre), pan, tilt)
     assert uv.shape == (len(pts), 2)

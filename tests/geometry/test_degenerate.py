@@ -33,7 +33,7 @@ from hypothesis import strategies as st
 from fovgym import load_scenario
 from fovgym.geometry.camera import margins, project
 from fovgym.geometry.rna import RNARegion, analytic_rna, exact_rna
-from fovgym.geometry.scenario import CameraSpec, ScenarioWarning
+from fovgym.geometry.scenario import CameraConfig, ScenarioWarning
 from fovgym.geometry.visibility import VERY_NEGATIVE_PX, best_view
 from fovgym.planners import NoPathError, plan, plan_path
 
@@ -53,8 +53,8 @@ tilt_limits = st.one_of(st.just((-math.pi / 2, math.pi / 2)),
 
 
 @st.composite
-def cameras(draw) -> CameraSpec:
-    return CameraSpec(h_fov=draw(apertures), v_fov=draw(apertures), width=draw(st.integers(1, 4096)),
+def cameras(draw) -> CameraConfig:
+    return CameraConfig(h_fov=draw(apertures), v_fov=draw(apertures), width=draw(st.integers(1, 4096)),
                       height=draw(st.integers(1, 4096)), mount_height=H_C, tilt_limits=draw(tilt_limits))
 
 
@@ -103,7 +103,7 @@ def degenerate_points(draw) -> tuple[str, np.ndarray, np.ndarray]:
     return kind, pts, centre
 
 
-def check_best_view(cam: CameraSpec, pts: np.ndarray, centres: np.ndarray):
+def check_best_view(cam: CameraConfig, pts: np.ndarray, centres: np.ndarray):
     bv = best_view(cam, pts, centres)
     m = len(centres)
     for a in (bv.pan, bv.tilt, bv.margin):

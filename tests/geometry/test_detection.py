@@ -11,7 +11,7 @@ import shapely
 from support import random_occluded_scenario
 
 import fovgym
-from fovgym.geometry.detection import DetectionModel, DetectionSpec, VisibilityModel, detectable
+from fovgym.geometry.detection import DetectionConfig, DetectionModel, VisibilityModel, detectable
 from fovgym.geometry.rna import analytic_rna, conservative_rna, exact_rna
 from fovgym.geometry.rna.hidden import hidden_polygons, hidden_region
 from fovgym.geometry.visibility import detectable as contract_detectable
@@ -191,7 +191,7 @@ def test_hidden_region_is_cached_and_keyed_on_obstacles_and_detection():
 
 def test_detection_section_defaults_and_round_trip():
     sc = load(ONE_MARKER)
-    assert sc.detection == DetectionSpec() and sc.detection.max_view_angle == pytest.approx(1.309)
+    assert sc.detection == DetectionConfig() and sc.detection.max_view_angle == pytest.approx(1.309)
     back = fovgym.load_scenario(sc.to_dict(), warn_infeasible=False)
     assert back.detection == sc.detection
     wide = load(ONE_MARKER, detection={"max_view_angle": 1.5708})          # pi/2 as written: clipped

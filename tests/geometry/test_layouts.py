@@ -11,12 +11,12 @@ import pytest
 
 import fovgym
 from fovgym.geometry.rna import analytic_rna
-from fovgym.layouts import LayoutSettings, crosses, draw_markers, random_scenario
+from fovgym.layouts import LayoutConfig, crosses, draw_markers, random_scenario
 
-DEFAULT = LayoutSettings()
+DEFAULT = LayoutConfig()
 
 
-def draw(seed: int, settings: LayoutSettings = DEFAULT, region_fn=analytic_rna):
+def draw(seed: int, settings: LayoutConfig = DEFAULT, region_fn=analytic_rna):
     return random_scenario(np.random.default_rng(seed), settings, region_fn)
 
 
@@ -65,7 +65,7 @@ def test_markers_within_the_requested_ranges():
 
 
 def test_draw_markers_respects_a_narrow_range():
-    s = LayoutSettings(n_markers=(2, 2), marker_size=(0.3, 0.3), inclination=(math.pi / 2, math.pi / 2))
+    s = LayoutConfig(n_markers=(2, 2), marker_size=(0.3, 0.3), inclination=(math.pi / 2, math.pi / 2))
     for seed in range(10):
         markers = draw_markers(np.random.default_rng(seed), s)
         assert len(markers) == 2
@@ -95,7 +95,7 @@ def test_exact_region_at_a_coarse_resolution(cache_folder):
         return sorted(str(p) for p in Path(cache_folder).rglob("*.npz"))
 
     before = len(exact._MEMORY), files()
-    s = LayoutSettings(resolution=0.25)
+    s = LayoutConfig(resolution=0.25)
     sc, region = random_scenario(np.random.default_rng(1), s)
     assert region.method == "exact"
     assert region.workspace == sc.workspace
@@ -103,7 +103,7 @@ def test_exact_region_at_a_coarse_resolution(cache_folder):
     # fresh layouts (no pool) stay out of the region caches, which would grow per episode
     assert (len(exact._MEMORY), files()) == before
     # with a pool the exact region is cached on disk and reused
-    pooled = LayoutSettings(resolution=0.25, pool_size=1, pool_seed=99)
+    pooled = LayoutConfig(resolution=0.25, pool_size=1, pool_seed=99)
     random_scenario(np.random.default_rng(2), pooled)
     assert len(files()) == len(before[1]) + 1
 
@@ -117,13 +117,13 @@ def test_crossing_share_near_the_setting():
 
 @pytest.mark.parametrize("share", [0.0, 1.0])
 def test_crossing_share_zero_and_one(share):
-    s = LayoutSettings(cross_share=share)
+    s = LayoutConfig(cross_share=share)
     for seed in range(20):
         assert crossing(*draw(seed, s)) == bool(share)
 
 
 def test_pool_maps_seeds_onto_at_most_pool_size_layouts():
-    s = LayoutSettings(pool_size=3)
+    s = LayoutConfig(pool_size=3)
     layouts, pairs = set(), set()
     for seed in range(30):
         sc, _ = draw(seed, s)
@@ -140,23 +140,23 @@ def test_pool_maps_seeds_onto_at_most_pool_size_layouts():
         return analytic_rna(sc)
 
     for seed in range(20):
-        draw(seed, LayoutSettings(pool_size=2, pool_seed=5), counting)
+        draw(seed, LayoutConfig(pool_size=2, pool_seed=5), counting)
     assert len(calls) <= 2
     # another pool seed gives other layouts
-    other = {str(draw(seed, LayoutSettings(pool_size=3, pool_seed=1))[0].to_dict()["markers"])
+    other = {str(draw(seed, LayoutConfig(pool_size=3, pool_seed=1))[0].to_dict()["markers"])
              for seed in range(10)}
     assert other.isdisjoint(layouts)
 
 
 def test_impossible_settings_raise_instead_of_hanging():
     with pytest.raises(fovgym.ScenarioError, match="min_start_goal_distance"):
-        LayoutSettings(min_start_goal_distance=20.0)
+        LayoutConfig(min_start_goal_distance=20.0)
     # valid on its face, but no point of the workspace is 20 m from RNA
-    s = LayoutSettings(clearance=20.0, max_layout_tries=5)
+    s = LayoutConfig(clearance=20.0, max_layout_tries=5)
     with pytest.raises(RuntimeError, match="clearance=20.0"):
         draw(0, s)
     # a crossing is asked for, but the markers are too small to make any RNA worth crossing
-    tiny = LayoutSettings(cross_share=1.0, n_markers=(1, 1), marker_size=(0.01, 0.01),
+    tiny = LayoutConfig(cross_share=1.0, n_markers=(1, 1), marker_size=(0.01, 0.01),
                           marker_height=(0.4, 0.4), inclination=(math.pi / 2, math.pi / 2),
                           max_layout_tries=5)
     with pytest.raises(RuntimeError, match="cross_share=1.0"):
@@ -164,23 +164,23 @@ def test_impossible_settings_raise_instead_of_hanging():
 
 
 def test_from_dict_reads_values_and_rejects_unknown_keys():
-    s = LayoutSettings.from_dict({"n_markers": [2, 3], "cross_share": 0.25, "pool_size": 4,
+    s = LayoutConfig.from_dict({"n_markers": [2, 3], "cross_share": 0.25, "pool_size": 4,
                                   "camera": {"width": 320, "height": 240}}, "cfg.yaml")
     assert s.n_markers == (2, 3) and s.cross_share == 0.25 and s.pool_size == 4
     assert s.camera.width == 320 and s.camera.mount_height == DEFAULT.camera.mount_height
-    assert LayoutSettings.from_dict(None) == DEFAULT
-    assert LayoutSettings.from_dict(DEFAULT.to_dict()) == DEFAULT
+    assert LayoutConfig.from_dict(None) == DEFAULT
+    assert LayoutConfig.from_dict(DEFAULT.to_dict()) == DEFAULT
     with pytest.raises(fovgym.ScenarioError, match="cross_shar") as info:
-        LayoutSettings.from_dict({"cross_shar": 0.5}, "cfg.yaml", "layout")
+        LayoutConfig.from_dict({"cross_shar": 0.5}, "cfg.yaml", "layout")
     assert info.value.key == "layout.cross_shar" and info.value.source == "cfg.yaml"
     with pytest.raises(fovgym.ScenarioError, match="camera.fov"):
-        LayoutSettings.from_dict({"camera": {"fov": 1.0}})
+        LayoutConfig.from_dict({"camera": {"fov": 1.0}})
     with pytest.raises(fovgym.ScenarioError, match="cross_share"):
-        LayoutSettings.from_dict({"cross_share": 1.5})
+        LayoutConfig.from_dict({"cross_share": 1.5})
     with pytest.raises(fovgym.ScenarioError, match="n_markers"):
-        LayoutSettings.from_dict({"n_markers": [1, 4]})
+        LayoutConfig.from_dict({"n_markers": [1, 4]})
     with pytest.raises(fovgym.ScenarioError, match="sides"):
-        LayoutSettings.from_dict({"sides": "left"})
+        LayoutConfig.from_dict({"sides": "left"})
 
 
 def test_markers_inside_the_workspace_keep_start_and_goal_clear_of_their_plates():
@@ -191,7 +191,7 @@ def test_markers_inside_the_workspace_keep_start_and_goal_clear_of_their_plates(
 
     from fovgym.geometry.scenario import plate_footprint
 
-    s = LayoutSettings(boundary_offset=(-1.0, 0.3), plate_clearance=0.45)
+    s = LayoutConfig(boundary_offset=(-1.0, 0.3), plate_clearance=0.45)
     xmin, ymin, xmax, ymax = s.workspace
     inside = 0
     for seed in range(30):
@@ -204,6 +204,6 @@ def test_markers_inside_the_workspace_keep_start_and_goal_clear_of_their_plates(
                 assert plate.distance(shapely.Point(point)) >= s.plate_clearance - 1e-9
     assert inside >= 10
     with pytest.raises(fovgym.ScenarioError, match=r"plate_clearance.*got 0\.0;"):
-        LayoutSettings(boundary_offset=(-1.0, 0.3))
+        LayoutConfig(boundary_offset=(-1.0, 0.3))
     with pytest.raises(fovgym.ScenarioError, match="plate_clearance"):
-        LayoutSettings(plate_clearance=-0.1)
+        LayoutConfig(plate_clearance=-0.1)

@@ -17,11 +17,11 @@ from fovgym.geometry.rna.conservative import aimed_view, certified, conservative
 from fovgym.geometry.rna.fidelity import fidelity
 from fovgym.geometry.scenario import load_scenario, shipped_scenarios
 from fovgym.geometry.visibility import best_view
-from fovgym.layouts import LayoutSettings, layout_scenario, pool_layout, random_scenario
+from fovgym.layouts import LayoutConfig, layout_scenario, pool_layout, random_scenario
 from fovgym.planners import RNAPlanner
 
 SEEDED_LAYOUTS = range(8)
-"""Pool layouts (default LayoutSettings, pool seed 0) checked here; the study covers 200+."""
+"""Pool layouts (default LayoutConfig, pool seed 0) checked here; the study covers 200+."""
 
 
 @pytest.fixture(scope="module", params=shipped_scenarios())
@@ -32,7 +32,7 @@ def shipped(request):
 
 @pytest.fixture(scope="module", params=list(SEEDED_LAYOUTS), ids=lambda i: f"pool{i}")
 def seeded(request):
-    settings = LayoutSettings()
+    settings = LayoutConfig()
     sc = layout_scenario(settings, pool_layout(settings, request.param), f"pool-{request.param}")
     return sc, exact_rna(sc, resolution=0.1), conservative_rna(sc)
 
@@ -180,7 +180,7 @@ def test_planner_with_conservative_region_where_the_exact_one_keeps_points_in_vi
     the exact region keeps every point in view, the planner on the conservative one does
     too. From the second step on: on the first the camera still slews from the start
     view, whatever the region (the study found 4 such first-step losses in 93 episodes)."""
-    sc, _ = random_scenario(np.random.default_rng(seed), LayoutSettings(cross_share=1.0))
+    sc, _ = random_scenario(np.random.default_rng(seed), LayoutConfig(cross_share=1.0))
     results = {}
     for method in ("exact", "conservative"):
         env = gym.make("fovgym/FovNav-v0", scenario=sc.to_dict(),

@@ -193,10 +193,10 @@ def test_two_processes_racing_on_one_key_leave_a_valid_entry(tmp_path, monkeypat
 def test_infeasibility_proof_never_contradicts_best_view():
     # exact_rna skips best_view where _certainly_infeasible proves a node infeasible:
     # best_view must then find no view in either camera of each region
-    from fovgym.layouts import LayoutSettings, draw_layout, layout_scenario
+    from fovgym.layouts import LayoutConfig, draw_layout, layout_scenario
 
     rng = np.random.default_rng(11)
-    settings = LayoutSettings()
+    settings = LayoutConfig()
     scenarios = [fovgym.load_scenario("paper_sim"), single_marker()]
     scenarios += [layout_scenario(settings, draw_layout(rng, settings)) for _ in range(2)]
     proven = 0

@@ -8,11 +8,11 @@ import numpy as np
 import pytest
 
 from fovgym.geometry.camera import margins, project
-from fovgym.geometry.scenario import CameraSpec
+from fovgym.geometry.scenario import CameraConfig
 from fovgym.geometry.visibility import VERY_NEGATIVE_PX, best_view
 
 
-def brute_force_margin(cam: CameraSpec, points: np.ndarray, centre: np.ndarray) -> float:
+def brute_force_margin(cam: CameraConfig, points: np.ndarray, centre: np.ndarray) -> float:
     """Best smallest margin by a dense pan/tilt grid, then repeated local zooms."""
 
     def evaluate(pan: np.ndarray, tilt: np.ndarray) -> np.ndarray:
@@ -38,7 +38,7 @@ def brute_force_margin(cam: CameraSpec, points: np.ndarray, centre: np.ndarray) 
     return best
 
 
-def random_case(rng: np.random.Generator) -> tuple[CameraSpec, np.ndarray, np.ndarray]:
+def random_case(rng: np.random.Generator) -> tuple[CameraConfig, np.ndarray, np.ndarray]:
     kind = rng.integers(3)
     if kind == 0:
         limits = (-math.pi / 2, math.pi / 2)
@@ -48,7 +48,7 @@ def random_case(rng: np.random.Generator) -> tuple[CameraSpec, np.ndarray, np.nd
     else:
         half = rng.uniform(0.2, 1.4)
         limits = (-half, half)
-    cam = CameraSpec(h_fov=rng.uniform(0.4, 2.4), v_fov=rng.uniform(0.4, 2.4),
+    cam = CameraConfig(h_fov=rng.uniform(0.4, 2.4), v_fov=rng.uniform(0.4, 2.4),
                      width=int(rng.integers(64, 2048)), height=int(rng.integers(64, 2048)),
                      mount_height=0.4, tilt_limits=limits)
     centre = np.array([0.0, 0.0, 0.4])
@@ -102,7 +102,7 @@ def test_best_view_margin_is_achieved_at_the_returned_pose(random_results):
 
 
 def test_vectorised_over_centres_equals_one_by_one():
-    cam = CameraSpec(1.13, 1.13, 1024, 1024, 0.4)
+    cam = CameraConfig(1.13, 1.13, 1024, 1024, 0.4)
     points = np.array([[0.0, 2.0, 1.0], [0.0, 2.25, 1.25], [0.0, 1.75, 0.75], [0.0, -0.5, 1.0]])
     rng = np.random.default_rng(1)
     centres = np.c_[rng.uniform(0.5, 5, 30), rng.uniform(-3, 5, 30), np.full(30, 0.4)]
@@ -114,7 +114,7 @@ def test_vectorised_over_centres_equals_one_by_one():
 
 
 def test_symmetric_target_straight_ahead_is_centred():
-    cam = CameraSpec(1.0, 0.8, 640, 480, 0.5)
+    cam = CameraConfig(1.0, 0.8, 640, 480, 0.5)
     points = np.array([[3.0, -0.2, 0.3], [3.0, 0.2, 0.3], [3.0, -0.2, 0.7], [3.0, 0.2, 0.7]])
     bv = best_view(cam, points, np.array([0.0, 0.0, 0.5]))
     assert bv.pan[0] == pytest.approx(0.0, abs=1e-4)
@@ -123,28 +123,28 @@ def test_symmetric_target_straight_ahead_is_centred():
 
 
 def test_target_too_wide_is_infeasible():
-    cam = CameraSpec(0.5, 0.5, 640, 480, 0.5)
+    cam = CameraConfig(0.5, 0.5, 640, 480, 0.5)
     points = np.array([[1.0, -2.0, 0.5], [1.0, 2.0, 0.5]])
     bv = best_view(cam, points, np.array([0.0, 0.0, 0.5]))
     assert not bv.feasible[0] and bv.margin[0] < 0
 
 
 def test_points_around_the_camera_give_a_very_negative_finite_margin():
-    cam = CameraSpec(1.0, 1.0, 100, 100, 0.5)
+    cam = CameraConfig(1.0, 1.0, 100, 100, 0.5)
     points = np.array([[1.0, 0, 0.5], [-1.0, 0, 0.5], [0, 1.0, 0.5], [0, -1.0, 0.5]])
     bv = best_view(cam, points, np.array([0.0, 0.0, 0.5]))
     assert np.isfinite(bv.margin[0]) and bv.margin[0] <= -1e5
 
 
 def test_point_straight_above_needs_the_tilt():
-    cam = CameraSpec(1.0, 1.0, 100, 100, 0.5)
+    cam = CameraConfig(1.0, 1.0, 100, 100, 0.5)
     bv = best_view(cam, np.array([[0.0, 0.0, 2.0]]), np.array([0.0, 0.0, 0.5]))
     assert bv.tilt[0] == pytest.approx(math.pi / 2, abs=1e-4)
     assert bv.margin[0] == pytest.approx(50.0, abs=0.5)
 
 
 def test_bad_input_is_rejected_with_the_argument_name():
-    cam = CameraSpec(1.0, 1.0, 100, 100, 0.5)
+    cam = CameraConfig(1.0, 1.0, 100, 100, 0.5)
     with pytest.raises(ValueError, match="points"):
         best_view(cam, np.zeros((0, 3)), np.zeros(3))
     with pytest.raises(ValueError, match="finite"):
@@ -154,7 +154,7 @@ def test_bad_input_is_rejected_with_the_argument_name():
 def test_two_close_optima_in_one_scan_bracket():
     # A point almost straight above the camera makes the best margin over the pan
     # two-peaked within one scan step (found by review); the smaller peak is 0.7 px lower.
-    cam = CameraSpec(h_fov=1.0484032861064194, v_fov=1.5565196580308305, width=412, height=3044,
+    cam = CameraConfig(h_fov=1.0484032861064194, v_fov=1.5565196580308305, width=412, height=3044,
                      mount_height=0.4)
     centre = np.array([-1.9006653676979224, 1.8696074856100253, 0.4])
     grid = np.array([[x, y, z] for z in (0.566, 1.045, 1.523) for x, y in

@@ -15,7 +15,7 @@ from fovgym.geometry.rna import RNARegion
 from fovgym.planners import (
     NoPathError,
     RNAPlanner,
-    RNAPlannerSettings,
+    RNAPlannerConfig,
     StraightLinePlanner,
     make_planner,
     marker_footprint,
@@ -129,9 +129,9 @@ def test_actions_are_normalised_and_settings_checked(exact_env):
     with pytest.raises(ValueError, match="unknown planner"):
         make_planner("nope", exact_env.unwrapped)
     with pytest.raises(ValueError, match="unknown key"):
-        RNAPlannerSettings().with_overrides({"safty_margin": 0.1})
+        RNAPlannerConfig().with_overrides({"safty_margin": 0.1})
     with pytest.raises(ValueError, match="safety_margin"):
-        RNAPlannerSettings(safety_margin=-1.0)
+        RNAPlannerConfig(safety_margin=-1.0)
 
 
 PAN_TILT_ID = "fovgym/FovNavPanTilt-v0"

@@ -36,16 +36,16 @@ def test_v1_plans_skip_the_behind_marker_half_planes_and_v0_plans_keep_them():
     import shapely
 
     from fovgym.geometry.rna import exact_rna
-    from fovgym.planners.env_planners import RNAPlannerSettings, planner_free_space
+    from fovgym.planners.env_planners import RNAPlannerConfig, planner_free_space
 
     sc = fovgym.load_scenario("paper_sim")
     behind = shapely.Point(-0.5, -2.0)                # behind the markers' plane x = 0, far from them
     fov, camera = exact_rna(sc, resolution=0.1), exact_rna(sc, resolution=0.1, model="camera")
     assert not fov.contains(np.array([[-0.5, -2.0]]))[0] and camera.contains(np.array([[-0.5, -2.0]]))[0]
     for region in (fov, camera):                      # blocked in both: half-plane (v0) or hidden (v1)
-        assert not planner_free_space(sc, region, RNAPlannerSettings()).free.covers(behind)
+        assert not planner_free_space(sc, region, RNAPlannerConfig()).free.covers(behind)
     # with the half-planes switched off, the FOV region leaves it free: the camera model does not
-    off = RNAPlannerSettings(avoid_behind_markers=False)
+    off = RNAPlannerConfig(avoid_behind_markers=False)
     assert planner_free_space(sc, fov, off).free.covers(behind)
     assert not planner_free_space(sc, camera, off).free.covers(behind)
 

@@ -16,7 +16,7 @@ from fovgym.planners import (
     FreeSpace,
     NoPathError,
     PanTiltTracker,
-    PathSettings,
+    PathConfig,
     PurePursuit,
     path_length,
     plan,
@@ -146,7 +146,7 @@ def test_goal_inside_rna_policy():
     path = plan_path(sc, _synthetic_region(blob))
     assert np.allclose(path[-1], sc.goal)
     with pytest.raises(NoPathError, match="inside RNA"):
-        plan_path(sc, _synthetic_region(blob), settings=PathSettings(allow_endpoints_in_rna=False))
+        plan_path(sc, _synthetic_region(blob), settings=PathConfig(allow_endpoints_in_rna=False))
 
 
 def test_obstacles_are_avoided_with_the_robot_radius():
@@ -165,12 +165,12 @@ def test_no_free_space_at_all():
     sc = load_scenario("paper_sim")
     everything = shapely.box(-2, -4, 6, 6)
     with pytest.raises(NoPathError):
-        plan_path(sc, _synthetic_region(everything), settings=PathSettings(allow_endpoints_in_rna=False))
+        plan_path(sc, _synthetic_region(everything), settings=PathConfig(allow_endpoints_in_rna=False))
 
 
 def test_free_space_is_reusable_and_vertex_bounded(paper_sim):
     region = exact_rna(paper_sim, resolution=0.1)
-    space = FreeSpace.build(paper_sim, region, MARGIN, RADIUS, PathSettings(max_vertices=24))
+    space = FreeSpace.build(paper_sim, region, MARGIN, RADIUS, PathConfig(max_vertices=24))
     assert space.inflated_rna_vertices <= 24
     a = space.plan(paper_sim.start[:2], paper_sim.goal)
     b = space.plan((4.0, 4.0), (4.0, -2.0))
@@ -228,7 +228,7 @@ def test_tracker_converges_to_best_view_within_rate_limits(paper_sim):
     cam, pts = paper_sim.camera, paper_sim.feature_points()
     centre = np.array([2.2, -1.8, cam.mount_height])
     best = best_view(cam, pts, centre)
-    tracker = PanTiltTracker(cam, pts, max_pan_speed=2.0, max_tilt_speed=2.0)
+    tracker = PanTiltTracker(cam, pts, max_pan_rate=2.0, max_tilt_rate=2.0)
     assert tracker.target(centre) == pytest.approx((best.pan[0], best.tilt[0]), abs=1e-9)
     pan, tilt, dt = best.pan[0] + math.pi - 0.2, -1.0, 0.1     # far off, across the wrap
     for _ in range(30):

@@ -4,7 +4,7 @@ import json
 
 import pytest
 
-from fovgym.bench.train import QualityBar, TrainBenchSettings, summarise_runs
+from fovgym.bench.train import QualityBar, TrainBenchConfig, summarise_runs
 from fovgym.cli import main as fovgym_main
 from fovgym.core.errors import ConfigError
 
@@ -61,7 +61,7 @@ def test_a_run_that_never_meets_the_bar_is_not_reached(tmp_path):
 
 
 def test_summary_medians_need_every_seed():
-    settings = TrainBenchSettings(seeds={"ppo": (0, 1), "recipe_r2": (0,)})
+    settings = TrainBenchConfig(seeds={"ppo": (0, 1), "recipe_r2": (0,)})
     runs = [{"recipe": "ppo", "seed": 0, "reached": True, "time_to_quality_s": 60.0},
             {"recipe": "ppo", "seed": 1, "reached": False},
             {"recipe": "recipe_r2", "seed": 0, "reached": True, "time_to_quality_s": 300.0}]
@@ -75,4 +75,4 @@ def test_summary_medians_need_every_seed():
 def test_the_bar_and_unknown_recipes():
     assert QualityBar().met(0.95, 0.99) and not QualityBar().met(0.94, 1.0) and not QualityBar().met(1.0, 0.98)
     with pytest.raises(ConfigError, match="recipe_r2"):
-        TrainBenchSettings(seeds={"nosuch": (0,)}).jobs()
+        TrainBenchConfig(seeds={"nosuch": (0,)}).jobs()

@@ -20,7 +20,7 @@ import fovgym  # noqa: F401
 from fovgym.core.errors import ConfigError
 from fovgym.envs.contact import obstacle_rectangles
 from fovgym.planners import StraightLinePlanner
-from fovgym.shield import LEVEL_PASSED, RNAShield, ShieldCore, ShieldSettings, motion_of, shield_batch
+from fovgym.shield import LEVEL_PASSED, RNAShield, ShieldConfig, ShieldCore, motion_of, shield_batch
 from fovgym.testing.action_streams import Aims, at_obstacle, towards_nearest
 
 SHIPPED = ("paper_sim", "paper_experiment", "tilted_acute", "tilted_obtuse", "three_markers", "occluded_corridor")
@@ -162,9 +162,9 @@ def test_a_safe_action_passes_unchanged():
 
 def test_bad_input_names_the_argument():
     with pytest.raises(ConfigError, match="angle_marign"):
-        ShieldSettings.read({"angle_marign": 0.1})
+        ShieldConfig.read({"angle_marign": 0.1})
     with pytest.raises(ConfigError, match="angle_margin"):
-        ShieldSettings.read({"angle_margin": -1.0})
+        ShieldConfig.read({"angle_margin": -1.0})
     env = RNAShield(gym.make("fovgym/FovNav-v0", scenario="paper_sim"))
     env.reset(seed=0)
     with pytest.raises(ValueError, match="action"):
@@ -190,7 +190,7 @@ def test_every_wrapper_shields_counts_and_penalises_alike():
     from fovgym.rl.policy_specs import ShieldedPolicy
     from fovgym.rl.sb3_shield import VecRNAShield
 
-    settings = ShieldSettings(penalty=0.5)
+    settings = ShieldConfig(penalty=0.5)
 
     def make():
         return gym.make("fovgym/FovNav-v0", scenario="paper_sim", max_episode_steps=MAX_STEPS)

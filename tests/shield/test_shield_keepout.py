@@ -11,7 +11,7 @@ import numpy as np
 
 import fovgym  # noqa: F401
 from fovgym.envs.contact import touching
-from fovgym.shield import EnvReader, RobotStates, ShieldSettings, rollout
+from fovgym.shield import EnvReader, RobotStates, ShieldConfig, rollout
 
 FAR = (-1e3, -1e3, 1e3, 1e3)
 
@@ -20,7 +20,7 @@ def _reader():
     env = gym.make_vec("fovgym/FovNavRandom-v1", num_envs=1, vectorization_mode="vector_entry_point",
                        config={"layout": {"pool_size": 8}})
     env.reset(seed=3)
-    return env, EnvReader(env, ShieldSettings())
+    return env, EnvReader(env, ShieldConfig())
 
 
 def _states(model, x, y, yaw, v) -> RobotStates:
@@ -59,7 +59,7 @@ def test_a_plan_that_touches_an_obstacle_is_unsafe():
     env = gym.make_vec("fovgym/FovNav-v0", num_envs=1, vectorization_mode="vector_entry_point",
                        scenario="occluded_corridor")
     env.reset(seed=0)
-    model, _, _ = EnvReader(env, ShieldSettings()).read()
+    model, _, _ = EnvReader(env, ShieldConfig()).read()
     bank = model.bank
     rects = bank.rects[0][bank.rect_valid[0]]
     assert len(rects) > 0, "the scenario has no obstacle"

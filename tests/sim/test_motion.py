@@ -35,8 +35,8 @@ def _private_cache(tmp_path_factory):
         yield
 
 
-def _params(**world) -> mo.MotionParams:
-    return mo.MotionParams.from_world_config(WorldConfig(**world))
+def _params(**world) -> mo.MotionConfig:
+    return mo.MotionConfig.from_world_config(WorldConfig(**world))
 
 
 def _zeros(n: int):
@@ -47,7 +47,7 @@ def _zeros(n: int):
 def test_parameters_match_the_pybullet_robot():
     """The effective mass, yaw inertia and centre-of-mass offset are those PyBullet uses."""
     cfg = WorldConfig(physics_hz=ENV_PHYSICS_HZ)
-    par = mo.MotionParams.from_world_config(cfg)
+    par = mo.MotionConfig.from_world_config(cfg)
     with World("paper_sim", cfg) as w:
         w.reset(0.0, 0.0, 0.0, 0.0, 0.0)               # reference point at the origin, heading +x
         cid, rid = w.client, w.robot_id
@@ -70,7 +70,7 @@ def test_parameters_match_the_pybullet_robot():
 
 @pytest.mark.parametrize("integration", ["pybullet", "arc"])
 def test_straight_line_ramps_at_the_torque_limit(integration):
-    par = mo.MotionParams.from_world_config(WorldConfig(physics_hz=ENV_PHYSICS_HZ), integration)
+    par = mo.MotionConfig.from_world_config(WorldConfig(physics_hz=ENV_PHYSICS_HZ), integration)
     yaw0 = 0.7
     x, y, yaw, v, om = mo.step_base(par, [1.0], [2.0], [yaw0], [0.0], [0.0], 0.5, 0.0, dt=1.0)
     h, a = par.physics_dt, par.max_acceleration
@@ -87,7 +87,7 @@ def test_straight_line_ramps_at_the_torque_limit(integration):
 
 @pytest.mark.parametrize("integration", ["pybullet", "arc"])
 def test_pure_turn_ramps_and_stays_on_the_spot(integration):
-    par = mo.MotionParams.from_world_config(WorldConfig(physics_hz=ENV_PHYSICS_HZ), integration)
+    par = mo.MotionConfig.from_world_config(WorldConfig(physics_hz=ENV_PHYSICS_HZ), integration)
     omega = -1.2
     x, y, yaw, v, om = mo.step_base(par, [0.0], [0.0], [0.0], [0.0], [0.0], 0.0, omega, dt=0.5)
     h, alpha = par.physics_dt, par.max_yaw_acceleration
@@ -170,7 +170,7 @@ def test_batch_equals_one_robot_at_a_time_and_out_arrays():
 
 
 def test_head_rates_are_clipped_to_the_speed_and_tilt_limits():
-    par = _params(physics_hz=ENV_PHYSICS_HZ, max_pan_speed=2.0, max_tilt_speed=1.5)
+    par = _params(physics_hz=ENV_PHYSICS_HZ, max_pan_rate=2.0, max_tilt_rate=1.5)
     lo, hi = -0.5, 0.8
     pan, tilt, pr, tr = mo.step_head(par, [0.0, 1.0, 3.0], [0.0, 0.7, -0.45], [5.0, -0.3, -5.0],
                                      [0.4, 5.0, -5.0], (lo, hi))
@@ -196,13 +196,13 @@ def test_bad_input_raises_value_errors_naming_the_argument():
     par = _params(physics_hz=ENV_PHYSICS_HZ)
     z = np.zeros(3)
     with pytest.raises(ValueError, match="config"):
-        mo.MotionParams.from_world_config({"physics_hz": 60})
+        mo.MotionConfig.from_world_config({"physics_hz": 60})
     with pytest.raises(ValueError, match="integration"):
-        mo.MotionParams.from_world_config(WorldConfig(), "euler")
+        mo.MotionConfig.from_world_config(WorldConfig(), "euler")
     with pytest.raises(ValueError, match="yaw_inertia"):
-        mo.MotionParams(**{**par.__dict__, "yaw_inertia": -1.0})
+        mo.MotionConfig(**{**par.__dict__, "yaw_inertia": -1.0})
     with pytest.raises(ValueError, match="control_dt"):
-        mo.MotionParams(**{**par.__dict__, "control_dt": 0.105})
+        mo.MotionConfig(**{**par.__dict__, "control_dt": 0.105})
     with pytest.raises(ValueError, match="omega"):
         mo.step_base(par, z, z, z, z, np.zeros(2), 0.0, 0.0)
     with pytest.raises(ValueError, match="v_cmd"):
@@ -269,7 +269,7 @@ def test_turn_on_the_spot_matches_pybullet_to_the_micrometre(hz):
             w.apply(0.0, -1.2)
             w.step()
         s = w.state()
-    x, y, yaw, _, om = mo.step_base(mo.MotionParams.from_world_config(cfg), [1.0], [0.0], [0.0], [0.0], [0.0],
+    x, y, yaw, _, om = mo.step_base(mo.MotionConfig.from_world_config(cfg), [1.0], [0.0], [0.0], [0.0], [0.0],
                                     0.0, -1.2, dt=0.5)
     assert math.hypot(s.x - 1.0, s.y) > 5e-5                      # there is a creep to match
     assert math.hypot(s.x - x[0], s.y - y[0]) < 5e-6
@@ -289,7 +289,7 @@ def test_the_model_loads_without_pybullet():
     import subprocess
     import sys
     code = ("import sys, fovgym.sim.motion as mo; from fovgym.sim import WorldConfig; "
-            "mo.MotionParams.from_world_config(WorldConfig()); "
+            "mo.MotionConfig.from_world_config(WorldConfig()); "
             "print('pybullet' in sys.modules)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "False"
@@ -299,7 +299,7 @@ def test_predict_one_is_step_base_for_one_robot():
     """The float fast path the PyBullet env's tracker uses per step equals the batched model."""
     from fovgym.sim.motion import predict_one
 
-    params = mo.MotionParams.from_world_config(WorldConfig(physics_hz=60, control_hz=10))
+    params = mo.MotionConfig.from_world_config(WorldConfig(physics_hz=60, control_hz=10))
     rng = np.random.default_rng(0)
     for _ in range(200):
         yaw, v, om, vc, oc = rng.uniform(-3, 3), rng.uniform(-1, 1), rng.uniform(-1.5, 1.5), \

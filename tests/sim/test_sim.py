@@ -209,12 +209,12 @@ def test_pan_tilt_respect_speed_and_tilt_limits(world):
         world.step()
         s = world.state()
         dpan, dtilt = s.pan_joint - prev.pan_joint, s.tilt_joint - prev.tilt_joint
-        assert -1e-6 <= dpan <= cfg.max_pan_speed * dt * (1 + 1e-3) + 1e-6
-        assert -1e-6 <= dtilt <= cfg.max_tilt_speed * dt * (1 + 1e-3) + 1e-6
+        assert -1e-6 <= dpan <= cfg.max_pan_rate * dt * (1 + 1e-3) + 1e-6
+        assert -1e-6 <= dtilt <= cfg.max_tilt_rate * dt * (1 + 1e-3) + 1e-6
         assert s.tilt_joint <= hi + 1e-3
         reached |= s.tilt_joint > hi - 1e-3
         prev = s
-    assert prev.pan_joint == pytest.approx(15 * cfg.max_pan_speed * dt, rel=0.02)
+    assert prev.pan_joint == pytest.approx(15 * cfg.max_pan_rate * dt, rel=0.02)
     assert reached, "the tilt should reach its upper limit"
     assert prev.pan == pytest.approx(math.remainder(0.3 + prev.pan_joint, 2 * math.pi), abs=1e-3)
     for _ in range(20):

@@ -74,7 +74,7 @@ from fovgym.geometry.rna.analytic import analytic_rna
 from fovgym.geometry.rna.contours import filled_polygons
 from fovgym.geometry.rna.hidden import with_camera_model
 from fovgym.geometry.rna.region import RNARegion, clean_area
-from fovgym.geometry.scenario import CameraSpec, Scenario, check_scenario
+from fovgym.geometry.scenario import CameraConfig, Scenario, check_scenario
 from fovgym.geometry.visibility import hull_vertices
 
 MIN_CELL = 0.025
@@ -90,7 +90,7 @@ HOPELESS_FACTOR = 1.0
 not split further (a speed heuristic, see :func:`conservative_rna`)."""
 
 
-def lipschitz_px_per_rad(camera: CameraSpec) -> float:
+def lipschitz_px_per_rad(camera: CameraConfig) -> float:
     """L (px/rad): the largest rate at which a point's pixel margin can fall per radian
     its direction turns while it is in the image, max(fx, fy) (1 + tan^2(theta/2) +
     tan^2(phi/2)) (the per-point L_i of the module notes never exceeds it there). Used
@@ -99,7 +99,7 @@ def lipschitz_px_per_rad(camera: CameraSpec) -> float:
     return max(camera.fx, camera.fy) * (1.0 + t2)
 
 
-def _aim(camera: CameraSpec, points: np.ndarray, centres: np.ndarray, iterations: int,
+def _aim(camera: CameraConfig, points: np.ndarray, centres: np.ndarray, iterations: int,
          start: tuple[np.ndarray, np.ndarray] | None = None):
     """pan (M,), tilt (M,), pixel u, v (M, N) and in-front mask (M, N) of the aimed view,
     re-centred ``iterations`` times from ``start`` (pan, tilt) or from the first aim."""
@@ -139,7 +139,7 @@ def _aim(camera: CameraSpec, points: np.ndarray, centres: np.ndarray, iterations
     return pan, tilt, u, v, front
 
 
-def aimed_view(camera: CameraSpec, points: np.ndarray, centres: np.ndarray,
+def aimed_view(camera: CameraConfig, points: np.ndarray, centres: np.ndarray,
                iterations: int = AIM_ITERATIONS) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """One pan/tilt per optical centre that keeps the points near the image centre.
 
@@ -173,7 +173,7 @@ class Certificate(NamedTuple):
     tilt: np.ndarray
 
 
-def certified(camera: CameraSpec, points: np.ndarray, centres_xy: np.ndarray,
+def certified(camera: CameraConfig, points: np.ndarray, centres_xy: np.ndarray,
               half_diagonal: float, start: tuple[np.ndarray, np.ndarray] | None = None,
               iterations: int | None = None) -> Certificate:
     """Which cells (centres (M, 2) at the camera height, half diagonal m) are proven to

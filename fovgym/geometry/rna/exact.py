@@ -44,7 +44,7 @@ from fovgym.geometry.detection import VisibilityModel, parse_model
 from fovgym.geometry.rna.contours import filled_polygons
 from fovgym.geometry.rna.hidden import with_camera_model
 from fovgym.geometry.rna.region import RNARegion
-from fovgym.geometry.scenario import CameraSpec, Scenario, check_scenario
+from fovgym.geometry.scenario import CameraConfig, Scenario, check_scenario
 from fovgym.geometry.visibility import BEST_VIEW_VERSION, best_view, hull_vertices
 
 COARSE = 4
@@ -73,7 +73,7 @@ class MarginField:
     """The fine nodes inside refined cells (exact or sign-proven)."""
 
 
-def constraint_cameras(camera: CameraSpec) -> dict[str, CameraSpec]:
+def constraint_cameras(camera: CameraConfig) -> dict[str, CameraConfig]:
     """The camera for each region: both constraints, horizontal only, vertical only."""
     return {
         "rna": camera,
@@ -90,14 +90,14 @@ def grid_axes(workspace: tuple[float, float, float, float], resolution: float) -
     return xmin + resolution * np.arange(nx), ymin + resolution * np.arange(ny)
 
 
-def _views_at(camera: CameraSpec, points: np.ndarray, xs: np.ndarray, ys: np.ndarray):
+def _views_at(camera: CameraConfig, points: np.ndarray, xs: np.ndarray, ys: np.ndarray):
     gx, gy = np.meshgrid(xs, ys)
     centres = np.column_stack([gx.ravel(), gy.ravel(), np.full(gx.size, camera.mount_height)])
     bv = best_view(camera, points, centres)
     return bv.margin.reshape(gx.shape), bv.pan.reshape(gx.shape), bv.tilt.reshape(gx.shape)
 
 
-def _lower_bounds(camera: CameraSpec, points: np.ndarray, centres: np.ndarray,
+def _lower_bounds(camera: CameraConfig, points: np.ndarray, centres: np.ndarray,
                   poses: list[tuple[np.ndarray, np.ndarray]]) -> np.ndarray:
     """Largest margin (px) at ``centres`` over the given (pan, tilt) poses: a lower bound
     on the best-view margin there (it is the margin of an actual view).
@@ -122,7 +122,7 @@ def _lower_bounds(camera: CameraSpec, points: np.ndarray, centres: np.ndarray,
     return best
 
 
-def _certainly_infeasible(camera: CameraSpec, points: np.ndarray, centres: np.ndarray) -> np.ndarray:
+def _certainly_infeasible(camera: CameraConfig, points: np.ndarray, centres: np.ndarray) -> np.ndarray:
     """True where no pan/tilt can keep every point in view (a proof, not a guess).
 
     Two relaxations of the margin, each an upper bound on it:
@@ -159,7 +159,7 @@ def _certainly_infeasible(camera: CameraSpec, points: np.ndarray, centres: np.nd
     return infeasible
 
 
-def margin_field(camera: CameraSpec, points: np.ndarray, xs: np.ndarray, ys: np.ndarray,
+def margin_field(camera: CameraConfig, points: np.ndarray, xs: np.ndarray, ys: np.ndarray,
                  inside: MarginField | None = None) -> MarginField:
     """Best-view margin on the fine grid, exact wherever the sign could change.
 
@@ -171,21 +171,42 @@ def margin_field(camera: CameraSpec, points: np.ndarray, xs: np.ndarray, ys: np.
     clip = float(max(camera.width, camera.height))
     ci = np.unique(np.r_[np.arange(0, len(xs), COARSE), len(xs) - 1])
     cj = np.unique(np.r_[np.arange(0, len(ys), COARSE), len(ys) - 1])
-    if inside is None:
-        coarse, coarse_pan, coarse_tilt = _views_at(camera, points, xs[ci], ys[cj])
-    else:
-        gx, gy = np.meshgrid(xs[ci], ys[cj])
-        centres = np.column_stack([gx.ravel(), gy.ravel(), np.full(gx.size, camera.mount_height)])
-        coarse_pan, coarse_tilt = inside.coarse_pan.copy(), inside.coarse_tilt.copy()
-        coarse = _lower_bounds(camera, points, centres, [(coarse_pan.ravel(), coarse_tilt.ravel())])
-        coarse = coarse.reshape(gx.shape)
-        unsure = np.nonzero(coarse.ravel() < 0.0)[0]
-        if unsure.size:
-            bv = best_view(camera, points, centres[unsure])
-            for grid, new in ((coarse, bv.margin), (coarse_pan, bv.pan), (coarse_tilt, bv.tilt)):
-                grid.ravel()[unsure] = new
+    coarse, coarse_pan, coarse_tilt = _coarse_views(camera, points, xs[ci], ys[cj], inside)
     coarse = np.clip(coarse, -clip, clip)
+    flagged = _flagged_cells(camera, coarse, inside, ci, cj, len(xs), len(ys))
 
+    interp = RegularGridInterpolator((ys[cj], xs[ci]), coarse)
+    gy, gx = np.meshgrid(ys, xs, indexing="ij")
+    value = interp(np.column_stack([gy.ravel(), gx.ravel()])).reshape(gy.shape)
+    refine, cell_i, cell_j = _nodes_to_refine(flagged, ci, cj, len(xs), len(ys))
+    exact = _certify_refined(camera, points, xs, ys, value, refine, cell_i, cell_j, coarse_pan, coarse_tilt, clip)
+    return MarginField(xs=xs, ys=ys, value=value, exact=exact, coarse_pan=coarse_pan, coarse_tilt=coarse_tilt,
+                       refined=refine)
+
+
+def _coarse_views(camera: CameraConfig, points: np.ndarray, cx: np.ndarray, cy: np.ndarray,
+                  inside: MarginField | None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(margin px, pan rad, tilt rad) of the best views at the coarse nodes ``cx`` x ``cy``:
+    from best_view, or from ``inside``'s views where they already prove the margin >= 0."""
+    if inside is None:
+        return _views_at(camera, points, cx, cy)
+    gx, gy = np.meshgrid(cx, cy)
+    centres = np.column_stack([gx.ravel(), gy.ravel(), np.full(gx.size, camera.mount_height)])
+    coarse_pan, coarse_tilt = inside.coarse_pan.copy(), inside.coarse_tilt.copy()
+    coarse = _lower_bounds(camera, points, centres, [(coarse_pan.ravel(), coarse_tilt.ravel())])
+    coarse = coarse.reshape(gx.shape)
+    unsure = np.nonzero(coarse.ravel() < 0.0)[0]
+    if unsure.size:
+        bv = best_view(camera, points, centres[unsure])
+        for grid, new in ((coarse, bv.margin), (coarse_pan, bv.pan), (coarse_tilt, bv.tilt)):
+            grid.ravel()[unsure] = new
+    return coarse, coarse_pan, coarse_tilt
+
+
+def _flagged_cells(camera: CameraConfig, coarse: np.ndarray, inside: MarginField | None, ci: np.ndarray,
+                   cj: np.ndarray, nx: int, ny: int) -> np.ndarray:
+    """Coarse cells whose fine nodes need more than interpolation: a sign change or a small
+    or steep margin among their corners, ``inside``'s negative nodes, and their neighbours."""
     corners = np.stack([coarse[:-1, :-1], coarse[1:, :-1], coarse[:-1, 1:], coarse[1:, 1:]])
     mixed = (corners.min(axis=0) < 0) & (corners.max(axis=0) >= 0)
     smallest = np.abs(corners).min(axis=0)
@@ -197,64 +218,68 @@ def margin_field(camera: CameraSpec, points: np.ndarray, xs: np.ndarray, ys: np.
     if inside is not None:
         negative = inside.value < 0
         cells = np.zeros_like(flagged)
-        jj = np.clip(np.searchsorted(cj, np.arange(len(ys)), side="right") - 1, 0, len(cj) - 2)
-        ii = np.clip(np.searchsorted(ci, np.arange(len(xs)), side="right") - 1, 0, len(ci) - 2)
+        jj = np.clip(np.searchsorted(cj, np.arange(ny), side="right") - 1, 0, len(cj) - 2)
+        ii = np.clip(np.searchsorted(ci, np.arange(nx), side="right") - 1, 0, len(ci) - 2)
         rows_n, cols_n = np.nonzero(negative)
         cells[jj[rows_n], ii[cols_n]] = True
         flagged |= cells
-    flagged = ndimage.binary_dilation(flagged, structure=np.ones((3, 3), bool))
+    return ndimage.binary_dilation(flagged, structure=np.ones((3, 3), bool))
 
-    interp = RegularGridInterpolator((ys[cj], xs[ci]), coarse)
-    gy, gx = np.meshgrid(ys, xs, indexing="ij")
-    value = interp(np.column_stack([gy.ravel(), gx.ravel()])).reshape(gy.shape)
 
-    # Map each fine node to the coarse cells around it; refine if any is flagged.
-    cell_i = np.clip(np.searchsorted(ci, np.arange(len(xs)), side="right") - 1, 0, len(ci) - 2)
-    cell_j = np.clip(np.searchsorted(cj, np.arange(len(ys)), side="right") - 1, 0, len(cj) - 2)
+def _nodes_to_refine(flagged: np.ndarray, ci: np.ndarray, cj: np.ndarray, nx: int,
+                     ny: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(fine nodes touching a flagged coarse cell, each fine column's cell, each fine row's cell)."""
+    cell_i = np.clip(np.searchsorted(ci, np.arange(nx), side="right") - 1, 0, len(ci) - 2)
+    cell_j = np.clip(np.searchsorted(cj, np.arange(ny), side="right") - 1, 0, len(cj) - 2)
     refine = flagged[cell_j][:, cell_i]
     # nodes on a coarse line also touch the neighbouring cell
-    on_x = np.isin(np.arange(len(xs)), ci)
-    on_y = np.isin(np.arange(len(ys)), cj)
+    on_x = np.isin(np.arange(nx), ci)
+    on_y = np.isin(np.arange(ny), cj)
     left_i = np.clip(cell_i - 1, 0, len(ci) - 2)
     low_j = np.clip(cell_j - 1, 0, len(cj) - 2)
     refine |= on_x[None, :] & flagged[cell_j][:, left_i]
     refine |= on_y[:, None] & flagged[low_j][:, cell_i]
     refine |= on_x[None, :] & on_y[:, None] & flagged[low_j][:, left_i]
+    return refine, cell_i, cell_j
 
-    # Certified signs first. The best views of the four coarse corners of a node's cell,
-    # projected from the node, bound its margin from below: >= 0 proves it feasible.
-    # _certainly_infeasible proves the opposite. Only the values of nodes next to a sign
-    # change (8-neighbourhood) place the zero contour, so best_view runs on the refined
-    # nodes whose sign is unproven or that have a neighbour not proven of the same sign.
+
+def _certify_refined(camera: CameraConfig, points: np.ndarray, xs: np.ndarray, ys: np.ndarray, value: np.ndarray,
+                     refine: np.ndarray, cell_i: np.ndarray, cell_j: np.ndarray, coarse_pan: np.ndarray,
+                     coarse_tilt: np.ndarray, clip: float) -> np.ndarray:
+    """Fix ``value`` (px, in place) at the refined nodes; returns where it is exact.
+
+    Certified signs first. The best views of the four coarse corners of a node's cell,
+    projected from the node, bound its margin from below: >= 0 proves it feasible.
+    _certainly_infeasible proves the opposite. Only the values of nodes next to a sign
+    change (8-neighbourhood) place the zero contour, so best_view runs on the refined
+    nodes whose sign is unproven or that have a neighbour not proven of the same sign."""
     rows, cols = np.nonzero(refine)
-    exact = np.zeros_like(refine)
-    if rows.size:
-        centres = np.column_stack([xs[cols], ys[rows], np.full(rows.size, camera.mount_height)])
-        cr, cc = cell_j[rows], cell_i[cols]
-        poses = [(coarse_pan[cr + dj, cc + di], coarse_tilt[cr + dj, cc + di]) for dj in (0, 1) for di in (0, 1)]
-        bound = _lower_bounds(camera, points, centres, poses)
-        positive = bound >= 0.0
-        negative = np.zeros(rows.size, dtype=bool)
-        negative[~positive] = _certainly_infeasible(camera, points, centres[~positive])
-        feasible = ~refine & (value >= 0.0)          # outside the refined cells: interpolated
-        infeasible = ~refine & (value < 0.0)
-        feasible[rows, cols] = positive
-        infeasible[rows, cols] = negative
-        block = np.ones((3, 3), bool)
-        near_change = (~(feasible | infeasible)
-                       | (feasible & ndimage.binary_dilation(~feasible, structure=block))
-                       | (infeasible & ndimage.binary_dilation(~infeasible, structure=block)))
-        need = refine & near_change
-        value[rows, cols] = np.where(positive, np.maximum(value[rows, cols], bound),
-                                     np.where(negative, np.minimum(value[rows, cols], -1.0), value[rows, cols]))
-        value[rows, cols] = np.clip(value[rows, cols], -clip, clip)
-        er, ec = np.nonzero(need)
-        if er.size:
-            centres = np.column_stack([xs[ec], ys[er], np.full(er.size, camera.mount_height)])
-            value[er, ec] = np.clip(best_view(camera, points, centres).margin, -clip, clip)
-        exact = need
-    return MarginField(xs=xs, ys=ys, value=value, exact=exact, coarse_pan=coarse_pan, coarse_tilt=coarse_tilt,
-                       refined=refine)
+    if not rows.size:
+        return np.zeros_like(refine)
+    centres = np.column_stack([xs[cols], ys[rows], np.full(rows.size, camera.mount_height)])
+    cr, cc = cell_j[rows], cell_i[cols]
+    poses = [(coarse_pan[cr + dj, cc + di], coarse_tilt[cr + dj, cc + di]) for dj in (0, 1) for di in (0, 1)]
+    bound = _lower_bounds(camera, points, centres, poses)
+    positive = bound >= 0.0
+    negative = np.zeros(rows.size, dtype=bool)
+    negative[~positive] = _certainly_infeasible(camera, points, centres[~positive])
+    feasible = ~refine & (value >= 0.0)          # outside the refined cells: interpolated
+    infeasible = ~refine & (value < 0.0)
+    feasible[rows, cols] = positive
+    infeasible[rows, cols] = negative
+    block = np.ones((3, 3), bool)
+    near_change = (~(feasible | infeasible)
+                   | (feasible & ndimage.binary_dilation(~feasible, structure=block))
+                   | (infeasible & ndimage.binary_dilation(~infeasible, structure=block)))
+    need = refine & near_change
+    value[rows, cols] = np.where(positive, np.maximum(value[rows, cols], bound),
+                                 np.where(negative, np.minimum(value[rows, cols], -1.0), value[rows, cols]))
+    value[rows, cols] = np.clip(value[rows, cols], -clip, clip)
+    er, ec = np.nonzero(need)
+    if er.size:
+        centres = np.column_stack([xs[ec], ys[er], np.full(er.size, camera.mount_height)])
+        value[er, ec] = np.clip(best_view(camera, points, centres).margin, -clip, clip)
+    return need
 
 
 def negative_region(field: MarginField) -> shapely.Geometry:

@@ -34,7 +34,7 @@ from pathlib import Path
 from typing import Any, Callable
 
 from fovgym.rl.ray_session import ray_session, require_ray
-from fovgym.rl.recipe import EngineKind, TrainConfig
+from fovgym.rl.recipe import EngineKind, RecipeConfig
 from fovgym.rl.rllib.checkpoints import latest_rllib_checkpoint, save_rllib_checkpoint
 from fovgym.rl.runs import TrainResult, open_run_dir, write_summary
 
@@ -51,7 +51,7 @@ def _env_to_module(normalize: bool) -> Callable:
     return build
 
 
-def algorithm_config(cfg: TrainConfig):
+def algorithm_config(cfg: RecipeConfig):
     """The RLlib ``PPOConfig`` of a recipe (see the module doc)."""
     from ray.rllib.algorithms.ppo import PPOConfig
     from ray.rllib.core.rl_module.default_model_config import DefaultModelConfig
@@ -86,7 +86,7 @@ def _restarts(algo) -> int:
     return int(algo.env_runner_group.num_remote_worker_restarts())
 
 
-def train_rllib(cfg: TrainConfig, run_dir: "str | Path | None" = None, resume: bool = False,
+def train_rllib(cfg: RecipeConfig, run_dir: "str | Path | None" = None, resume: bool = False,
                 command: str | None = None, address: str | None = None,
                 on_iteration: IterationCallback | None = None) -> TrainResult:
     """Train (or, with ``resume``, continue) an RLlib PPO run in ``run_dir``; see the module

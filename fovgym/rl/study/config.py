@@ -13,9 +13,9 @@ from typing import Any, Mapping, Sequence
 
 from fovgym.core.errors import ConfigError
 from fovgym.core.schema import Section, option, plain, read_dataclass
-from fovgym.rl.recipe import TrainConfig, load_recipe, read_config_yaml
+from fovgym.rl.recipe import RecipeConfig, load_recipe, read_config_yaml
 from fovgym.rl.seeds import parse_seeds
-from fovgym.rl.validation import VALIDATION_SEEDS
+from fovgym.rl.validation import VALIDATION_LAYOUT, VALIDATION_SEEDS
 
 SOURCE = "study config"
 DEFAULT_STUDY = "study"
@@ -115,7 +115,7 @@ def _read_seeds(sec: Section, key: str, default: Any) -> tuple[int, ...]:
 
 
 @dataclass(frozen=True)
-class EvaluationSettings:
+class StudyEvaluationConfig:
     """How each trial's final model is evaluated.
 
     Attributes:
@@ -124,14 +124,14 @@ class EvaluationSettings:
         baselines: planners evaluated once per set beside the trials.
     """
 
-    validation: EvalSet = option(EvalSet("random", VALIDATION_SEEDS, {"layout": {"pool_seed": 2}}),
+    validation: EvalSet = option(EvalSet("random", VALIDATION_SEEDS, {"layout": dict(VALIDATION_LAYOUT)}),
                                  "validation set (shipped-seed pick)", reader=_read_eval_set)
     sets: dict = option(factory=lambda: {"test": EvalSet()}, doc="reported sets by name", reader=_read_sets)
     baselines: tuple[str, ...] = option(BASELINES, "planners evaluated beside the trials", reader=_read_strings)
 
 
 @dataclass(frozen=True)
-class ReportSettings:
+class ReportConfig:
     """What ``fovgym report`` computes.
 
     Attributes:
@@ -160,8 +160,8 @@ class StudyConfig:
         cpus_per_trial: CPUs Ray reserves per trial.
         max_failures: retries of a failed trial.
         max_concurrent: trials at once (0: as many as the CPUs allow).
-        evaluation: see :class:`EvaluationSettings`.
-        report: see :class:`ReportSettings`.
+        evaluation: see :class:`StudyEvaluationConfig`.
+        report: see :class:`ReportConfig`.
     """
 
     name: str = option("study", "study name")
@@ -172,8 +172,8 @@ class StudyConfig:
     cpus_per_trial: float = option(1.0, "CPUs reserved per trial", lo=0.0, lo_open=True)
     max_failures: int = option(2, "retries of a failed trial", lo=0)
     max_concurrent: int = option(0, "trials at once (0: as the CPUs allow)", lo=0)
-    evaluation: EvaluationSettings = option(factory=EvaluationSettings, doc="per-trial evaluation")
-    report: ReportSettings = option(factory=ReportSettings, doc="fovgym report settings")
+    evaluation: StudyEvaluationConfig = option(factory=StudyEvaluationConfig, doc="per-trial evaluation")
+    report: ReportConfig = option(factory=ReportConfig, doc="fovgym report settings")
 
     def __post_init__(self) -> None:
         for i, (a, b) in enumerate(self.report.comparisons):
@@ -197,8 +197,8 @@ def load_study(name_or_path: "str | Path | None" = None, overrides: Sequence[str
     return parse_study_config(data, source=source)
 
 
-def variant_recipe(study: StudyConfig, variant: str, seed: int | None = None) -> TrainConfig:
-    """The :class:`~fovgym.rl.recipe.TrainConfig` of ``variant`` (with ``seed`` if given):
+def variant_recipe(study: StudyConfig, variant: str, seed: int | None = None) -> RecipeConfig:
+    """The :class:`~fovgym.rl.recipe.RecipeConfig` of ``variant`` (with ``seed`` if given):
     the base recipe, then the study's overrides, then the variant's."""
     extra = [f"name={variant}" if seed is None else f"name={variant}_seed{seed}", "progress_bar=false"]
     if seed is not None:
