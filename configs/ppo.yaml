@@ -1,5 +1,5 @@
 # PPO on random layouts (fovgym/FovNavRandom-v0) on the native batched env: fovgym train
-# --config ppo (or python agents/train_ppo.py --config ppo); with
+# --config ppo; with
 # --set env.config.observation.rna=none, its ablation. The shipped policies
 # (fovgym/policies/*.yaml) are the median-validation seeds of the study (configs/study.yaml)
 # of this recipe's previous version (commit 3a624bc: 32 envs x 128 steps, 10 epochs, lr 3e-4,

@@ -1,4 +1,4 @@
-# PPO trained with the view shield inside the env (fovgym.shield; the eval env is shielded too)
+# PPO trained with the RNA shield inside the env (fovgym.shield; the eval env is shielded too)
 # and a penalty of 0.2 on every step whose action the shield replaced (so the policy learns
 # not to lean on it); otherwise configs/ppo_native.yaml.
 #   fovgym train --config ppo_shielded

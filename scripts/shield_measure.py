@@ -1,4 +1,4 @@
-"""Measure the view shield (fovgym.shield): steps out of view, interventions and slowdown,
+"""Measure the RNA shield (fovgym.shield): steps out of view, interventions and slowdown,
 in the motion model (the native batched env) and in PyBullet, on v0 and v1, on plate
 layouts, random v1 layouts with obstacles and every shipped scenario, under four action
 streams (uniform random, forward-biased random, full speed at the nearest region boundary,

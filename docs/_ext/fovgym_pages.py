@@ -262,8 +262,8 @@ def _first_line(module: str) -> str:
 
 
 def layers_table() -> str:
-    """The layers as a Markdown table, bottom first, with each module's first docstring line."""
-    rows = ["| layer | module | what it is |", "|---|---|---|"]
+    """The layers as a Markdown table, bottom first, with each package's first docstring line."""
+    rows = ["| layer | package | what it holds |", "|---|---|---|"]
     for index, modules in enumerate(layers()):
         for module in modules:
             rows.append(f"| {index} | `{module}` | {_first_line(module)} |")

@@ -1,7 +1,7 @@
 """Time to quality (``fovgym bench train``): the wall time a training recipe needs, on this
 machine, to reach validation success >= 95% with >= 99% of steps in view on unseen layouts.
 
-Each (recipe, seed) trains in a fresh process (``python -m fovgym.bench.train JOB RECIPE SEED``)
+Each (recipe, seed) trains in a fresh process (``fovgym bench train JOB RECIPE SEED``)
 from a warm disk cache: the parent builds every layout pool first (training pools and the
 validation pool), so pool building is not timed. The clock starts in the child before the
 envs and the model are built and runs during training only: validation checks stop it.

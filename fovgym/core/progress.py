@@ -157,7 +157,7 @@ def task(description: str, total: int | None = None, unit: str = "", show: bool 
     """Report the progress of the work in the ``with`` block (see the module doc).
 
     Args:
-        description: what is being computed, shown after ``fovgym: ``.
+        description: what is being computed, shown after the prefix ``fovgym:``.
         total: items of work (a bar and ``done/total``), or None (a spinner).
         unit: the items' name in the end line, e.g. ``"layouts"``.
         show: False to show nothing (a caller's own switch, e.g. ``--no-progress``).

@@ -61,6 +61,35 @@ class CameraConfig:
         return replace(self, h_fov=self.planning_fov[0], v_fov=self.planning_fov[1], planning_fov=None)
 
 
+@dataclass(frozen=True)
+class CameraBatch:
+    """The intrinsics of M cameras, one per pose of a batched projection: each attribute (M,)
+    (px). :func:`project`, :func:`margins` and :func:`in_image` take it where they take a
+    :class:`CameraConfig`, with poses (M, ...) (the batched env of a camera family)."""
+
+    fx: np.ndarray
+    fy: np.ndarray
+    cx: np.ndarray
+    cy: np.ndarray
+    width: np.ndarray
+    height: np.ndarray
+
+    @classmethod
+    def of(cls, cameras: "list[CameraConfig] | tuple[CameraConfig, ...]") -> "CameraBatch":
+        return cls(*(np.array([getattr(c, k) for c in cameras], dtype=np.float64)
+                     for k in ("fx", "fy", "cx", "cy", "width", "height")))
+
+    def take(self, index: np.ndarray) -> "CameraBatch":
+        """The cameras at ``index`` (an integer array)."""
+        return CameraBatch(*(getattr(self, k)[index] for k in ("fx", "fy", "cx", "cy", "width", "height")))
+
+
+def _per_pose(value: "float | np.ndarray") -> "float | np.ndarray":
+    """A camera's value as it broadcasts over the points of each pose: a scalar as it is,
+    a batch's (M,) as (M, 1)."""
+    return value[:, None] if isinstance(value, np.ndarray) else value
+
+
 BEHIND_PX = -1.0e6
 """Pixel coordinate given to points behind (or on) the camera plane: margins become
 very negative instead of NaN or inf."""
@@ -105,22 +134,24 @@ def to_camera_frame(points: np.ndarray, centre: np.ndarray, pan, tilt) -> np.nda
     return np.einsum("...nk,...jk->...nj", rel, rot)
 
 
-def project(camera: CameraConfig, points: np.ndarray, centre: np.ndarray, pan, tilt) -> np.ndarray:
+def project(camera: "CameraConfig | CameraBatch", points: np.ndarray, centre: np.ndarray, pan, tilt) -> np.ndarray:
     """Pixel coordinates (N, 2) of world points (N, 3) seen from optical centre ``centre``.
 
     Vectorised over poses too: with ``centre`` (M, 3) and ``pan``/``tilt`` (M,) the result
-    is (M, N, 2). Points with depth Z <= 0 get ``BEHIND_PX`` in both coordinates.
+    is (M, N, 2) (points (M, N, 3) give each pose its own; a :class:`CameraBatch` each pose
+    its own camera). Points with depth Z <= 0 get ``BEHIND_PX`` in both coordinates.
     """
     cam = to_camera_frame(points, centre, pan, tilt)
     depth = cam[..., 2]
     front = depth > _MIN_DEPTH
     safe = np.where(front, depth, 1.0)
-    u = np.where(front, camera.cx + camera.fx * cam[..., 0] / safe, BEHIND_PX)
-    v = np.where(front, camera.cy + camera.fy * cam[..., 1] / safe, BEHIND_PX)
+    fx, fy, cx, cy = (_per_pose(getattr(camera, k)) for k in ("fx", "fy", "cx", "cy"))
+    u = np.where(front, cx + fx * cam[..., 0] / safe, BEHIND_PX)
+    v = np.where(front, cy + fy * cam[..., 1] / safe, BEHIND_PX)
     return np.stack([u, v], axis=-1)
 
 
-def margins(camera: CameraConfig, uv: np.ndarray, over: np.ndarray | None = None) -> Margins:
+def margins(camera: "CameraConfig | CameraBatch", uv: np.ndarray, over: np.ndarray | None = None) -> Margins:
     """The paper's pixel distances: left = min u, right = W - max u, top = min v,
     bottom = H - max v, over the points of ``uv`` (..., N, 2). A point behind the camera
     (``BEHIND_PX``) makes all four margins very negative (about -1e6 px).
@@ -147,10 +178,10 @@ def margins(camera: CameraConfig, uv: np.ndarray, over: np.ndarray | None = None
     return Margins(*(np.where(some, m, BEHIND_PX) for m in (left, right, top, bottom)))
 
 
-def in_image(camera: CameraConfig, uv: np.ndarray) -> np.ndarray:
+def in_image(camera: "CameraConfig | CameraBatch", uv: np.ndarray) -> np.ndarray:
     """(..., N) bool: the points of ``uv`` (..., N, 2) that project inside the image."""
     u, v = uv[..., 0], uv[..., 1]
-    return (u >= 0) & (u <= camera.width) & (v >= 0) & (v <= camera.height)
+    return (u >= 0) & (u <= _per_pose(camera.width)) & (v >= 0) & (v <= _per_pose(camera.height))
 
 
 def visible_fraction(camera: CameraConfig, uv: np.ndarray) -> np.ndarray:

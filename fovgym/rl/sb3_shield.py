@@ -1,4 +1,4 @@
-"""The view shield (:mod:`fovgym.shield`) inside SB3 training: :class:`VecRNAShield`, an SB3
+"""The RNA shield (:mod:`fovgym.shield`) inside SB3 training: :class:`VecRNAShield`, an SB3
 ``VecEnvWrapper`` that shields the actions of the training envs (the native batched env
 through :class:`fovgym.rl.sb3_vec.NativeVecEnv`, or a DummyVecEnv of PyBullet envs),
 subtracts ``penalty`` from the reward of a step whose action it replaced, and adds

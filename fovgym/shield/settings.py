@@ -1,4 +1,4 @@
-"""Settings of the view shield and how its decisions are labelled."""
+"""Settings of the RNA shield and how its decisions are labelled."""
 
 from __future__ import annotations
 
@@ -17,7 +17,7 @@ start), so the one with the largest worst margin was taken."""
 
 @dataclass(frozen=True)
 class ShieldConfig:
-    """Tuning of the view shield (see :mod:`fovgym.shield`)."""
+    """Tuning of the RNA shield (see :mod:`fovgym.shield`)."""
 
     angle_margin: float = option(0.015, "every point this far inside the image on every predicted step, as an "
                                  "angle, rad (px: times the focal length and the edge stretch, "

@@ -1,4 +1,4 @@
-"""The view shield around the steps of fovgym envs: :class:`Shield` (decide, count,
+"""The RNA shield around the steps of fovgym envs: :class:`Shield` (decide, count,
 penalise, flag) and its Gymnasium wrappers :class:`RNAShield` (one PyBullet env) and
 :class:`RNAShieldVector` (the native batched env). :mod:`fovgym.rl.sb3_shield` and
 :class:`fovgym.rl.policy_specs.ShieldedPolicy` adapt the same :class:`Shield` to SB3 and
@@ -18,7 +18,7 @@ from fovgym.shield.settings import ShieldConfig
 
 
 class Shield:
-    """The view shield around the steps of N robots, as every shield wrapper uses it: before
+    """The RNA shield around the steps of N robots, as every shield wrapper uses it: before
     a step :meth:`before_step` shields the policy's actions (:class:`ShieldCore`) and counts
     the actions and the replaced ones; after it :meth:`after_step` lowers the reward of each
     step whose action was replaced by ``settings.penalty`` and gives ``info["shield"]`` (1.0
@@ -114,7 +114,7 @@ class ShieldCounts:
 
 
 class RNAShield(ShieldCounts, gym.Wrapper):
-    """Wrap any fovgym PyBullet env: each action goes through the view shield (see
+    """Wrap any fovgym PyBullet env: each action goes through the RNA shield (see
     :mod:`fovgym.shield`) before the env applies it. ``RNAShield(env).unwrapped`` is the env
     (planners still see it).
 
@@ -160,7 +160,7 @@ class RNAShield(ShieldCounts, gym.Wrapper):
 
 
 class RNAShieldVector(ShieldCounts, gym.vector.VectorWrapper):
-    """The view shield around a native batched env (``gym.make_vec(...,
+    """The RNA shield around a native batched env (``gym.make_vec(...,
     vectorization_mode="vector_entry_point")``), all sub-envs in one array decision: info
     gains ``shield`` (N,) 1.0 where the action was replaced. With ``penalty`` > 0 the rewards
     of replaced steps are lowered by it."""

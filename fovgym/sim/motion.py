@@ -28,7 +28,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, fields
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -398,7 +398,8 @@ def step_head(params: MotionConfig, pan_joint, tilt_joint, pan_rate_cmd, tilt_ra
         pan_joint: pan joint angles (world pan = yaw + pan_joint), rad, unwrapped; (N,).
         tilt_joint: tilt joint angles (elevation of the optical axis), rad; (N,).
         pan_rate_cmd, tilt_rate_cmd: joint rates, rad/s, (N,) or scalars.
-        tilt_limits: (lo, hi) tilt joint limits, rad (``camera.tilt_limits``).
+        tilt_limits: (lo, hi) tilt joint limits, rad (``camera.tilt_limits``), or two (N,)
+            arrays (a camera per sub-env).
 
     Returns:
         (pan_joint, tilt_joint, pan_rate, tilt_rate): the new angles and the rates applied,
@@ -412,16 +413,31 @@ def step_head(params: MotionConfig, pan_joint, tilt_joint, pan_rate_cmd, tilt_ra
     tilt = _as_batch("tilt_joint", tilt_joint, n)
     pr = np.clip(_as_batch("pan_rate_cmd", pan_rate_cmd, n), -params.max_pan_rate, params.max_pan_rate)
     tr = _as_batch("tilt_rate_cmd", tilt_rate_cmd, n)
-    try:
-        lo, hi = (float(t) for t in tilt_limits)
-    except (TypeError, ValueError):
-        raise ValueError(f"tilt_limits: expected (lo, hi) in rad, got {tilt_limits!r}") from None
-    if not (math.isfinite(lo) and math.isfinite(hi) and lo <= hi):
-        raise ValueError(f"tilt_limits: expected finite lo <= hi, got {tilt_limits!r}")
+    lo, hi = _tilt_limits(tilt_limits, n)
     rate_lo = np.maximum(-params.max_tilt_rate, (lo - tilt) / step)
     rate_hi = np.minimum(params.max_tilt_rate, (hi - tilt) / step)
     tr = np.clip(tr, np.minimum(rate_lo, 0.0), np.maximum(rate_hi, 0.0))
     return pan + pr * step, tilt + tr * step, pr, tr
+
+
+def _tilt_limits(tilt_limits: Any, n: int) -> tuple["float | Array", "float | Array"]:
+    """(lo, hi) rad: two numbers, or two (N,) arrays (a camera per sub-env)."""
+    try:
+        lo_raw, hi_raw = tilt_limits
+    except (TypeError, ValueError):
+        raise ValueError(f"tilt_limits: expected (lo, hi) in rad, got {tilt_limits!r}") from None
+    if isinstance(lo_raw, np.ndarray) or isinstance(hi_raw, np.ndarray):
+        lo, hi = _as_batch("tilt_limits[0]", lo_raw, n), _as_batch("tilt_limits[1]", hi_raw, n)
+        if not (np.all(np.isfinite(lo)) and np.all(np.isfinite(hi)) and np.all(lo <= hi)):
+            raise ValueError("tilt_limits: expected finite lo <= hi for every sub-env")
+        return lo, hi
+    try:
+        lo, hi = float(lo_raw), float(hi_raw)
+    except (TypeError, ValueError):
+        raise ValueError(f"tilt_limits: expected (lo, hi) in rad, got {tilt_limits!r}") from None
+    if not (math.isfinite(lo) and math.isfinite(hi) and lo <= hi):
+        raise ValueError(f"tilt_limits: expected finite lo <= hi, got {tilt_limits!r}")
+    return lo, hi
 
 
 def optical_centre(x, y, mount_height: float, out: Array | None = None) -> Array:

@@ -406,7 +406,7 @@ def test_section_for_another_env_id_is_named(env_id, config, key):
 
 @pytest.mark.parametrize("config, path", [
     ({"layout": {"pool_sise": 3}}, "layout.pool_sise"),
-    ({"layout": {"n_markers": [0, 2]}}, "layout.n_markers"),
+    ({"layout": {"n_markers": [0, 2]}}, "layout.n_markers[0]"),      # the element at fault
     ({"layout": {"camera": {"h_fov": -1}}}, "layout.camera.h_fov"),
     ({"observation": {"image_width": 4}}, "observation.image_width"),
 ])

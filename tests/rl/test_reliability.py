@@ -1,7 +1,7 @@
 """Reliability (issue 6): long runs, killed workers, crash safety, determinism.
 
 * a 20,000-step run in one process keeps its RSS flat and leaks no PyBullet client
-  (the 1,000,000-step version is ``scripts/long_run.py``, see docs/reliability.md);
+  (the 1,000,000-step version is ``fovgym bench long-run``, see docs/reliability.md);
 * an ``AsyncVectorEnv`` whose worker is SIGKILLed raises at the next ``step`` instead of
   hanging; a stopped (hung) worker is caught by ``step_wait(timeout=...)``;
 * ``fovgym train`` SIGKILLed after a checkpoint resumes with ``--resume`` from the newest

@@ -1,4 +1,4 @@
-"""The view shield (fovgym.shield) around PyBullet envs, tested so that it can fail.
+"""The RNA shield (fovgym.shield) around PyBullet envs, tested so that it can fail.
 
 A shielded policy keeps every feature point in view on every step from a start in the safe
 set: the shielded straight line on every shipped scenario (v0 and v1) and a shielded random

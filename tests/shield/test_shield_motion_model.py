@@ -1,4 +1,4 @@
-"""The view shield's claim in the motion model it predicts with (the native batched env):
+"""The RNA shield's claim in the motion model it predicts with (the native batched env):
 from a start in the safe set, no action stream makes a step with a point out of view or
 ends its episode in a collision, and no step leaves the safe set (the induction itself).
 Streams: uniform random, forward-biased random (v in [0.3, 1]), full speed at the nearest
