@@ -15,6 +15,12 @@ Versions (Gymnasium's convention: a change that alters results gets a new versio
   i.e. seen from the front of its plate within the detector's view angle and not hidden
   by an obstacle or another plate. The RNA channel, cost, reward and termination follow
   it; FovNavRandom-v1 draws 0-3 box obstacles and plates that stand inside the workspace.
+- ``v2``: v1 plus what a policy needs to transfer: a range scan of the boxes, plates and
+  workspace edge (``obs["scan"]``, :mod:`fovgym.geometry.ranging`) and the camera's
+  apertures, mount height and tilt limits (``obs["camera"]``); FovNavRandom-v2 draws a
+  camera per layout, 1-3 markers of 4, 5 or 9 points at the edge and inside, and 0-6
+  obstacles (boxes of every height, walls with a gap, pillars) with a start and goal the
+  RNA planner joins. The default of every command.
 
 Each id also has a native batched env (:mod:`fovgym.envs.vector`, no PyBullet):
 ``gym.make_vec(id, num_envs=N, vectorization_mode="vector_entry_point")``.
@@ -34,6 +40,13 @@ FOVNAV_RANDOM_ID = "fovgym/FovNavRandom-v0"
 FOVNAV_V1_ID = "fovgym/FovNav-v1"
 FOVNAV_PANTILT_V1_ID = "fovgym/FovNavPanTilt-v1"
 FOVNAV_RANDOM_V1_ID = "fovgym/FovNavRandom-v1"
+FOVNAV_V2_ID = "fovgym/FovNav-v2"
+FOVNAV_PANTILT_V2_ID = "fovgym/FovNavPanTilt-v2"
+FOVNAV_RANDOM_V2_ID = "fovgym/FovNavRandom-v2"
+DEFAULT_ENV_ID = FOVNAV_V2_ID
+"""The id every command uses by default (``fovgym demo``, ``fovgym eval``)."""
+DEFAULT_RANDOM_ENV_ID = FOVNAV_RANDOM_V2_ID
+"""The random-layout id the default recipe trains on."""
 MAX_EPISODE_STEPS = 600
 """Time limit of every id: 600 steps = 60 s at the default 10 Hz control rate."""
 
@@ -44,6 +57,9 @@ ENV_IDS: dict[str, str] = {
     FOVNAV_V1_ID: "fovgym.envs.fovnav:FovNavV1Env",
     FOVNAV_PANTILT_V1_ID: "fovgym.envs.fovnav:FovNavPanTiltV1Env",
     FOVNAV_RANDOM_V1_ID: "fovgym.envs.fovnav:FovNavRandomV1Env",
+    FOVNAV_V2_ID: "fovgym.envs.fovnav:FovNavV2Env",
+    FOVNAV_PANTILT_V2_ID: "fovgym.envs.fovnav:FovNavPanTiltV2Env",
+    FOVNAV_RANDOM_V2_ID: "fovgym.envs.fovnav:FovNavRandomV2Env",
 }
 """Registered ids and their entry points."""
 VECTOR_ENTRY_POINTS: dict[str, str] = {
@@ -53,6 +69,9 @@ VECTOR_ENTRY_POINTS: dict[str, str] = {
     FOVNAV_V1_ID: "fovgym.envs.vector:FovNavV1VectorEnv",
     FOVNAV_PANTILT_V1_ID: "fovgym.envs.vector:FovNavPanTiltV1VectorEnv",
     FOVNAV_RANDOM_V1_ID: "fovgym.envs.vector:FovNavRandomV1VectorEnv",
+    FOVNAV_V2_ID: "fovgym.envs.vector:FovNavV2VectorEnv",
+    FOVNAV_PANTILT_V2_ID: "fovgym.envs.vector:FovNavPanTiltV2VectorEnv",
+    FOVNAV_RANDOM_V2_ID: "fovgym.envs.vector:FovNavRandomV2VectorEnv",
 }
 """The native batched env of each id (``gym.make_vec(..., vectorization_mode="vector_entry_point")``)."""
 
@@ -71,7 +90,7 @@ def register_envs() -> None:
 
 
 _LAZY = ("FovNavEnv", "FovNavPanTiltEnv", "FovNavRandomEnv", "FovNavV1Env", "FovNavPanTiltV1Env",
-         "FovNavRandomV1Env")
+         "FovNavRandomV1Env", "FovNavV2Env", "FovNavPanTiltV2Env", "FovNavRandomV2Env")
 
 
 def __getattr__(name: str) -> Any:
@@ -81,5 +100,7 @@ def __getattr__(name: str) -> Any:
     raise AttributeError(f"module 'fovgym.envs' has no attribute {name!r}")
 
 
-__all__ = ["ENV_IDS", "VECTOR_ENTRY_POINTS", "FOVNAV_ID", "FOVNAV_PANTILT_ID", "FOVNAV_RANDOM_ID", "FOVNAV_V1_ID",
-           "FOVNAV_PANTILT_V1_ID", "FOVNAV_RANDOM_V1_ID", "MAX_EPISODE_STEPS", "env_version", "register_envs", *_LAZY]
+__all__ = ["DEFAULT_ENV_ID", "DEFAULT_RANDOM_ENV_ID", "ENV_IDS", "VECTOR_ENTRY_POINTS", "FOVNAV_ID",
+           "FOVNAV_PANTILT_ID", "FOVNAV_RANDOM_ID", "FOVNAV_V1_ID", "FOVNAV_PANTILT_V1_ID", "FOVNAV_RANDOM_V1_ID",
+           "FOVNAV_V2_ID", "FOVNAV_PANTILT_V2_ID", "FOVNAV_RANDOM_V2_ID", "MAX_EPISODE_STEPS", "env_version",
+           "register_envs", *_LAZY]

@@ -61,7 +61,26 @@ def observation_space(config: FovNavConfig, workspace: tuple[float, float, float
                                       np.array([FAR, 1, 1], np.float32), dtype=np.float32)
     if obs.image:
         parts["image"] = spaces.Box(0, 255, shape=(obs.image_height, obs.image_width, 3), dtype=np.uint8)
+    if obs.scan is not None:
+        parts["scan"] = spaces.Box(0.0, obs.scan.max_range, shape=(obs.scan.beams,), dtype=np.float32)
+    if obs.camera:
+        parts["camera"] = spaces.Box(np.array(CAMERA_LOW, np.float32), np.array(CAMERA_HIGH, np.float32),
+                                     dtype=np.float32)
     return spaces.Dict(parts)
+
+
+CAMERA_CHANNEL = ("h_fov", "v_fov", "mount_height", "tilt_lo", "tilt_hi")
+"""The entries of ``obs["camera"]``: the apertures theta and phi (rad), the optical centre's
+height (m) and the tilt limits (rad) of the layout's camera."""
+CAMERA_LOW = (0.0, 0.0, 0.0, -math.pi / 2, -math.pi / 2)
+CAMERA_HIGH = (math.pi, math.pi, 3.0, math.pi / 2, math.pi / 2)
+
+
+def camera_channel(h_fov: np.ndarray, v_fov: np.ndarray, mount_height: np.ndarray, tilt_lo: np.ndarray,
+                   tilt_hi: np.ndarray) -> np.ndarray:
+    """``obs["camera"]``, (N, 5) float32 (:data:`CAMERA_CHANNEL`), clipped into its bounds."""
+    values = np.stack([h_fov, v_fov, mount_height, tilt_lo, tilt_hi], axis=1).astype(np.float32)
+    return np.clip(values, np.array(CAMERA_LOW, np.float32), np.array(CAMERA_HIGH, np.float32), out=values)
 
 
 def reward_terms(w: RewardConfig, progress_m: Any, visible_fraction: Any, min_margin_px: Any, in_rna: Any,

@@ -65,6 +65,7 @@ a fixed scenario) raises :class:`fovgym.ScenarioError` naming the key and the en
 
 from __future__ import annotations
 
+import math
 from dataclasses import MISSING, asdict, dataclass, field, fields, replace
 from enum import Enum
 from typing import Any, Mapping
@@ -72,7 +73,7 @@ from typing import Any, Mapping
 from fovgym.core.errors import ScenarioError
 from fovgym.core.schema import Section, option, read_dataclass
 from fovgym.geometry.detection import VisibilityModel
-from fovgym.layouts import LayoutConfig
+from fovgym.layouts import CameraRangesConfig, LayoutConfig
 from fovgym.sim.config import WorldConfig
 
 SOURCE = "FovNav config"
@@ -93,6 +94,19 @@ and boxes). Under the camera model everything behind a plate and in a box's shad
 region: with markers up to 1 m inside and boxes up to 1.2 m (the v0 plate recipe's depth)
 the region covered a median 45% of the workspace, up to 95%, and 2 of 32 pool layouts left
 no start-goal pair at all; these settings give a median 35% and at most 68%."""
+
+
+RANDOM_LAYOUT_V2_DEFAULTS = {
+    "pool_size": 64, "resolution": 0.1, "cameras": CameraRangesConfig(), "marker_points": (4, 5, 9),
+    "inclination": (math.radians(45.0), math.radians(135.0)), "boundary_offset": (-0.8, 0.3),
+    "plate_clearance": 0.45, "n_obstacles": (0, 6), "obstacle_kinds": ("box", "wall", "pillar"),
+    "obstacle_size": (0.2, 0.8), "obstacle_height": (0.15, 2.0), "check_path": True,
+}
+"""FovNavRandom-v2's layouts: a camera each (h_fov 0.6-1.3 rad, three aspects, three image
+widths, mount heights 0.3-0.6 m, tilt limits; :class:`fovgym.layouts.CameraRangesConfig`),
+1-3 markers of 4, 5 or 9 points on one side, leaning 45-135 degrees, from 0.8 m inside the
+workspace to 0.3 m outside, 0-6 obstacles (boxes 0.15-2 m high, walls with a gap, pillars),
+and a start and goal the RNA planner joins (``check_path``); a pool of 64 layouts."""
 
 
 class RnaObservation(str, Enum):
@@ -121,6 +135,34 @@ class RegionMethod(str, Enum):
 
 
 @dataclass(frozen=True)
+class ScanConfig:
+    """The planar range scan ``obs["scan"]`` (:mod:`fovgym.geometry.ranging`): ``beams``
+    rays from the robot's reference point, beam k at yaw + 2 pi k / beams, at ``height``
+    above the ground, distances to the first box, plate or workspace edge capped at
+    ``max_range``."""
+
+    beams: int = option(32, "rays, beam k at yaw + 2 pi k / beams (0 ahead, counter-clockwise)", lo=4, hi=720)
+    max_range: float = option(3.0, "m, the range of a beam that hits nothing nearer", lo=0.1, hi=50.0)
+    height: float = option(0.1, "m, above the ground: below every box the chassis can touch (the chassis "
+                           "spans 0.04-0.16 m)", lo=0.01, lo_open=False, hi=1.0)
+
+
+def _read_scan(sec: Section, key: str, default: "ScanConfig | None") -> "ScanConfig | None":
+    """``scan``: false or null (no scan), true (the defaults), or a mapping of its keys."""
+    raw = sec.raw(key, default)
+    if raw is None or raw is False:
+        return None
+    if raw is True:
+        return ScanConfig()
+    if isinstance(raw, ScanConfig):
+        return raw
+    if not isinstance(raw, Mapping):
+        raise sec.fail(key, f"expected false, true or a mapping of beams, max_range, height, got {raw!r}")
+    base = default if isinstance(default, ScanConfig) else ScanConfig()
+    return read_dataclass(Section(raw, sec.source, sec.key_path(key), sec.error), base)
+
+
+@dataclass(frozen=True)
 class ObservationConfig:
     """Observation channels (fixed at construction: they define the observation space)."""
 
@@ -130,6 +172,9 @@ class ObservationConfig:
     image: bool = option(False, "add the camera image obs['image'], uint8 (H, W, 3)")
     image_width: int = option(64, "px, width of the image observation", lo=8, hi=1024)
     image_height: int = option(64, "px, height of the image observation", lo=8, hi=1024)
+    scan: ScanConfig | None = option(None, "the range scan obs['scan']: false, true or {beams, max_range, "
+                                     "height}", reader=_read_scan)
+    camera: bool = option(False, "add obs['camera']: the camera's apertures, mount height and tilt limits")
 
 
 @dataclass(frozen=True)
@@ -282,6 +327,9 @@ VARIANTS: dict[str, EnvVariant] = {
     "fovgym/FovNav-v1": EnvVariant("fovgym/FovNav-v1", version=1),
     "fovgym/FovNavPanTilt-v1": EnvVariant("fovgym/FovNavPanTilt-v1", head_actions=True, version=1),
     "fovgym/FovNavRandom-v1": EnvVariant("fovgym/FovNavRandom-v1", random_layout=True, version=1),
+    "fovgym/FovNav-v2": EnvVariant("fovgym/FovNav-v2", version=2),
+    "fovgym/FovNavPanTilt-v2": EnvVariant("fovgym/FovNavPanTilt-v2", head_actions=True, version=2),
+    "fovgym/FovNavRandom-v2": EnvVariant("fovgym/FovNavRandom-v2", random_layout=True, version=2),
 }
 """The config variant of each registered env id."""
 
@@ -307,18 +355,35 @@ def config_for(env_id: str, scenario: Any = None, overrides: Mapping[str, Any] |
     return parse_config(overrides, variant=replace(base, random_layout=random_layout))
 
 
+@dataclass(frozen=True)
+class VersionDefaults:
+    """What an env version sets beyond the common defaults: the visibility model, the
+    observation channels and the random family's layout section."""
+
+    visibility: VisibilityConfig
+    observation: ObservationConfig
+    layout: Mapping[str, Any]
+
+
+VERSIONS: dict[int, VersionDefaults] = {
+    0: VersionDefaults(VisibilityConfig(), ObservationConfig(), RANDOM_LAYOUT_DEFAULTS),
+    1: VersionDefaults(VisibilityConfig(model=VisibilityModel.CAMERA), ObservationConfig(), RANDOM_LAYOUT_V1_DEFAULTS),
+    2: VersionDefaults(VisibilityConfig(model=VisibilityModel.CAMERA),
+                       ObservationConfig(scan=ScanConfig(), camera=True), RANDOM_LAYOUT_V2_DEFAULTS),
+}
+"""The defaults of each env version (the ids' Version History says what each changed)."""
+
+
 def base_config(variant: "str | EnvVariant" = EnvVariant()) -> FovNavConfig:
     """The documented defaults of an env id (or of a variant)."""
     variant = variant_of(variant)
-    config = FovNavConfig()
-    if variant.version >= 1:
-        config = replace(config, visibility=VisibilityConfig(model=VisibilityModel.CAMERA))
+    version = VERSIONS[variant.version]
+    config = FovNavConfig(observation=version.observation, visibility=version.visibility)
     if variant.head_actions:
         config = replace(config, action=ActionConfig())
     if variant.random_layout:
-        defaults = RANDOM_LAYOUT_V1_DEFAULTS if variant.version >= 1 else RANDOM_LAYOUT_DEFAULTS
-        config = replace(config, layout=LayoutConfig(**defaults),
-                         rna=replace(config.rna, resolution=defaults["resolution"]))
+        config = replace(config, layout=LayoutConfig(**version.layout),
+                         rna=replace(config.rna, resolution=version.layout["resolution"]))
     return config
 
 

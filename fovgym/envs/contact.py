@@ -41,6 +41,11 @@ class RobotFootprint:
     centres: np.ndarray
     halves: np.ndarray
 
+    @property
+    def reach(self) -> float:
+        """The farthest any part reaches from the reference point, m (a bounding circle)."""
+        return float(np.max(np.hypot(*self.centres.T) + np.hypot(*self.halves.T)))
+
     @classmethod
     def of(cls, config: WorldConfig) -> "RobotFootprint":
         r, half_track = config.wheel_radius, config.track / 2
@@ -88,27 +93,38 @@ def touching(x: np.ndarray, y: np.ndarray, yaw: np.ndarray, robot: RobotFootprin
         rects: (N, K, 5) obstacle rectangles per robot (its layout's), padded.
         parts: (N, K) 0 (meets every robot part) or 1 (meets the mast only).
         valid: (N, K) bool, False for padding.
+
+    Only the (robot, obstacle) pairs whose bounding circles meet are tested (separating
+    axes); the others cannot touch.
     """
+    out = np.zeros(x.shape, dtype=bool)
     if rects.shape[1] == 0:
-        return np.zeros(x.shape, dtype=bool)
-    # all robot parts (P) and all four separating axes (A) at once: arrays (N, K, P, A)
-    c, s = np.cos(yaw)[:, None, None], np.sin(yaw)[:, None, None]           # (N, 1, 1)
-    ox, oy, ohx, ohy, oyaw = (rects[..., k, None] for k in range(5))         # (N, K, 1)
+        return out
+    dx, dy = rects[..., 0] - x[:, None], rects[..., 1] - y[:, None]
+    bound = robot.reach + np.hypot(rects[..., 2], rects[..., 3])
+    rows, cols = np.nonzero(valid & (dx * dx + dy * dy <= bound * bound))
+    if rows.size == 0:
+        return out
+    # all robot parts (P) and all four separating axes (A) of each pair (M) at once
+    c, s = np.cos(yaw)[rows][:, None], np.sin(yaw)[rows][:, None]           # (M, 1)
+    pair = rects[rows, cols]
+    ox, oy, ohx, ohy, oyaw = (pair[:, k, None] for k in range(5))            # (M, 1)
     oc, os_ = np.cos(oyaw), np.sin(oyaw)
     rc, rs = np.broadcast_to(c, oc.shape), np.broadcast_to(s, oc.shape)
     # axes: the robot's (c, s), (-s, c) and the obstacle's (oc, os), (-os, oc)
-    ax = np.concatenate((rc, -rs, oc, -os_), axis=-1)                       # (N, K, A)
+    ax = np.concatenate((rc, -rs, oc, -os_), axis=-1)                       # (M, A)
     ay = np.concatenate((rs, rc, os_, oc), axis=-1)
-    robot_along = np.abs(c * ax + s * ay)[:, :, None, :]                    # (N, K, 1, A)
-    robot_across = np.abs(-s * ax + c * ay)[:, :, None, :]
-    obstacle_reach = (ohx * np.abs(oc * ax + os_ * ay) + ohy * np.abs(-os_ * ax + oc * ay))[:, :, None, :]
+    robot_along = np.abs(c * ax + s * ay)[:, None, :]                       # (M, 1, A)
+    robot_across = np.abs(-s * ax + c * ay)[:, None, :]
+    obstacle_reach = (ohx * np.abs(oc * ax + os_ * ay) + ohy * np.abs(-os_ * ax + oc * ay))[:, None, :]
     cx, cy = robot.centres[:, 0], robot.centres[:, 1]                       # (P,)
-    rx = (x[:, None] + c[:, 0] * cx - s[:, 0] * cy)[:, None, :, None]       # (N, 1, P, 1)
-    ry = (y[:, None] + s[:, 0] * cx + c[:, 0] * cy)[:, None, :, None]
-    tx, ty = ox[..., None] - rx, oy[..., None] - ry                         # (N, K, P, 1)
-    projection = np.abs(tx * ax[:, :, None, :] + ty * ay[:, :, None, :])
+    rx = (x[rows][:, None] + c * cx - s * cy)[:, :, None]                    # (M, P, 1)
+    ry = (y[rows][:, None] + s * cx + c * cy)[:, :, None]
+    tx, ty = ox[:, None, :] - rx, oy[:, None, :] - ry
+    projection = np.abs(tx * ax[:, None, :] + ty * ay[:, None, :])
     robot_reach = (robot.halves[:, 0, None] * robot_along + robot.halves[:, 1, None] * robot_across)
-    separated = (projection > robot_reach + obstacle_reach).any(axis=-1)    # (N, K, P)
+    separated = (projection > robot_reach + obstacle_reach).any(axis=-1)    # (M, P)
     low = np.array([k in CHASSIS_PARTS for k in range(len(robot.centres))])
-    meets = valid[..., None] & ((parts == 0)[..., None] | ~low)               # (N, K, P)
-    return (meets & ~separated).any(axis=(1, 2))
+    meets = (parts[rows, cols] == 0)[:, None] | ~low[None, :]               # (M, P)
+    out[rows[(meets & ~separated).any(axis=1)]] = True
+    return out

@@ -29,9 +29,12 @@ from fovgym.envs import (
     FOVNAV_ID,
     FOVNAV_PANTILT_ID,
     FOVNAV_PANTILT_V1_ID,
+    FOVNAV_PANTILT_V2_ID,
     FOVNAV_RANDOM_ID,
     FOVNAV_RANDOM_V1_ID,
+    FOVNAV_RANDOM_V2_ID,
     FOVNAV_V1_ID,
+    FOVNAV_V2_ID,
     common,
 )
 from fovgym.envs.common import REWARD_TERMS
@@ -42,6 +45,7 @@ from fovgym.envs.raster import EgoRaster
 from fovgym.envs.topdown_map import MapPainter
 from fovgym.envs.view import ViewProbe
 from fovgym.geometry.detection import VisibilityModel
+from fovgym.geometry.ranging import beam_directions, boundary_ranges
 from fovgym.geometry.rna import RNARegion, raster_offsets
 from fovgym.geometry.rna.hidden import detectability_grid
 from fovgym.geometry.scenario import CameraConfig, Scenario
@@ -118,6 +122,14 @@ class FovNavEnv(gym.Env):
         ``image``    (64, 64, 3) uint8   the camera image (ER_TINY_RENDERER, the scenario's
                                          apertures, row 0 at the top); only with
                                          ``observation.image: true``
+        ``scan``     (32,) float32       the range scan (v2 ids; ``observation.scan``): beam k from the
+                                         robot's reference point at yaw + 2 pi k / 32 (beam 0 straight
+                                         ahead, counter-clockwise), 0.1 m above the ground, the distance
+                                         in m to the first obstacle box, marker plate or workspace edge,
+                                         capped at 3 m; ``beams``, ``max_range`` and ``height`` set it,
+                                         ``scan: false`` drops it
+        ``camera``   (5,) float32        the layout's camera (v2 ids; ``observation.camera``): h_fov and
+                                         v_fov (rad), mount height (m), lowest and highest tilt (rad)
         ===========  ==================  ==============================================================
 
         ``observation.rna`` chooses the RNA channels (``raster``, ``sdf``, ``both`` or
@@ -190,6 +202,18 @@ class FovNavEnv(gym.Env):
             observation settings, the layout's workspace and camera, the ``action`` section).
 
     Version History:
+        - v2: what a policy needs to transfer across scenes and cameras. ``obs["scan"]``: a
+          planar range scan (``observation.scan``: 32 beams from the robot's reference point,
+          beam k at yaw + 2 pi k / 32, distances in m to the first box, plate or workspace
+          edge, capped at 3 m, at 0.1 m above the ground, below every box the chassis can
+          touch; PyBullet's ``rayTestBatch`` here, the exact ray-segment solution in the
+          batched env, :mod:`fovgym.geometry.ranging`). ``obs["camera"]``: the camera's
+          apertures, mount height and tilt limits (``observation.camera``). FovNavRandom-v2
+          draws a camera per layout (h_fov 0.6-1.3 rad, three aspects and image widths, mount
+          heights 0.3-0.6 m, tilt limits), 1-3 markers of 4, 5 or 9 points leaning 45-135
+          degrees at the edge and inside, 0-6 obstacles (boxes 0.15-2 m high, walls with a
+          gap, pillars), and only start-goal pairs the RNA planner joins. The camera model as
+          in v1. The default of every ``fovgym`` command.
         - v1: the camera model (``visibility.model: camera``). A feature point is in view
           only when it is also detectable (:mod:`fovgym.geometry.detection`): in front of its plate
           within ``detection.max_view_angle`` (a scenario key, 75 degrees by default), not
@@ -200,9 +224,9 @@ class FovNavEnv(gym.Env):
           inside the workspace.
         - v0: the paper's visibility model (``visibility.model: fov``): a feature point is in
           view when it projects inside the image, even through a wall or from behind its
-          plate. Gymnasium warns when a v0 id is made (``The environment fovgym/FovNav-v0 is
-          out of date. You should consider upgrading to version `v1`.``); the v0 ids stay
-          for the results made with them.
+          plate. Gymnasium warns when a v0 or v1 id is made (``The environment
+          fovgym/FovNav-v0 is out of date. You should consider upgrading to version `v2`.``);
+          they stay for the results made with them.
     """
 
     metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 10}
@@ -236,13 +260,14 @@ class FovNavEnv(gym.Env):
         self._region: RNARegion | None = None
         self._layout_key: str | None = None
         self._workspace = np.array(self._layouts.workspace, dtype=np.float64)
-        self._camera: CameraConfig = self._layouts.camera
+        self._camera: CameraConfig = self._layouts.camera      # the layout's, from its first reset on
         self._max_points = self._layouts.max_points
         self._limits = parts.limits
         self._dt = parts.world.control_dt
         self._offsets = raster_offsets(cfg.observation.raster_cells, cfg.observation.raster_cell_size)
         self.action_space = parts.action_space
         self.observation_space = parts.observation_space
+        self._beams = beam_directions(cfg.observation.scan.beams) if cfg.observation.scan is not None else None
         self._trail: deque[tuple[float, float]] = deque(maxlen=TRAIL_LENGTH)
         self._painter: MapPainter | None = None
         self._distance = 0.0
@@ -276,6 +301,7 @@ class FovNavEnv(gym.Env):
         connection = "gui" if self.render_mode == "human" else "direct"
         self._world = World(scenario, world_cfg, connection=connection)
         self._layout_key = key
+        self._camera = scenario.camera
         self._probe = ViewProbe(scenario.camera, scenario.feature_points())
         self._detect = (detectability_grid(scenario, use_cache=self._layouts.pooled)
                         if self.config.visibility.model is VisibilityModel.CAMERA else None)
@@ -450,9 +476,26 @@ class FovNavEnv(gym.Env):
             obs["rna_sdf"] = common.rna_sdf_channel(np.array([sdf]), np.array([dfx]), np.array([dfy]), yaw)[0]
         if obs_cfg.image:
             obs["image"] = self._world.render_camera(obs_cfg.image_width, obs_cfg.image_height)
+        if obs_cfg.scan is not None:
+            obs["scan"] = self._scan(state)
+        if obs_cfg.camera:
+            cam = self._camera
+            obs["camera"] = common.camera_channel(*(np.array([v]) for v in (
+                cam.h_fov, cam.v_fov, cam.mount_height, *cam.tilt_limits)))[0]
         view = {"margins": margins, "visible_fraction": visible, "visible": in_view, "in_rna": np.array([inside]),
                 "distance": distance, "cost": cost}
         return obs, view
+
+    def _scan(self, state: RobotState) -> np.ndarray:
+        """``obs["scan"]``: PyBullet's rays (:meth:`fovgym.sim.World.scan`) against the boxes and
+        plates, and the workspace edge in closed form (it is no body), (beams,) float32 m."""
+        scan = self.config.observation.scan
+        c, s = math.cos(state.yaw), math.sin(state.yaw)
+        beams = self._beams
+        world_dirs = np.stack([c * beams[:, 0] - s * beams[:, 1], s * beams[:, 0] + c * beams[:, 1]], axis=1)
+        hits = self.world.scan((state.x, state.y), world_dirs, scan.height, scan.max_range)
+        edge = boundary_ranges(np.array([state.x]), np.array([state.y]), world_dirs[None], self._workspace)[0]
+        return np.minimum(hits, edge).astype(np.float32)
 
     def _info(self, state: RobotState, view: Mapping[str, Any], rewards: Mapping[str, np.ndarray],
               outcome: common.Outcome) -> dict[str, Any]:
@@ -554,3 +597,50 @@ class FovNavRandomV1Env(FovNavRandomEnv):
     """
 
     variant = EnvVariant(FOVNAV_RANDOM_V1_ID, random_layout=True, version=1)
+
+
+class FovNavV2Env(FovNavEnv):
+    """``fovgym/FovNav-v2``: FovNav under the camera model, with a range scan and the camera's
+    parameters in the observation (the default env of every command).
+
+    Changes from v0:
+        The camera model as in v1, plus ``obs["scan"]`` (a range scan of the boxes, plates
+        and workspace edge: 32 beams, 3 m, 0.1 m above the ground; ``observation.scan``)
+        and ``obs["camera"]`` (the camera's apertures theta and phi, mount height and tilt
+        limits; ``observation.camera``). See the Observation Space and Version History.
+    """
+
+    variant = EnvVariant(FOVNAV_V2_ID, version=2)
+
+
+class FovNavPanTiltV2Env(FovNavPanTiltEnv):
+    """``fovgym/FovNavPanTilt-v2``: FovNavPanTilt under the camera model, with the range scan
+    and the camera's parameters in the observation.
+
+    Changes from v0:
+        The camera model as in v1, plus ``obs["scan"]`` and ``obs["camera"]`` (see
+        FovNav-v2): the agent drives the head and sees what it can hit.
+    """
+
+    variant = EnvVariant(FOVNAV_PANTILT_V2_ID, head_actions=True, version=2)
+
+
+class FovNavRandomV2Env(FovNavRandomEnv):
+    """``fovgym/FovNavRandom-v2``: layouts as varied as real scenes, a camera each, with the
+    range scan and the camera's parameters in the observation.
+
+    Changes from v0:
+        The camera model, ``obs["scan"]`` and ``obs["camera"]`` (see FovNav-v2), and the
+        generator draws a camera per layout (``layout.cameras``: h_fov 0.6-1.3 rad, aspects
+        4:3, 16:9 and 1:1, image widths 320, 640 and 1280 px, mount heights 0.3-0.6 m, the
+        lowest tilt in [-1.3, -0.6] rad and the highest in [0.6, 1.3] rad), 1-3 markers of 4,
+        5 or 9 points (``layout.marker_points``) on one side of the workspace, leaning 45-135 degrees, their
+        centres from 0.8 m inside the workspace to 0.3 m outside, 0-6 obstacles
+        (``layout.obstacle_kinds``: boxes 0.2-0.8 m wide and 0.15-2 m high, walls 2-3.5 m
+        long with a 0.8-1.2 m gap, pillars 0.15-0.3 m wide and 1-2.5 m high) and only start
+        and goal pairs that the RNA planner joins around the camera-model region and every
+        box and plate (``layout.check_path``). The observation bounds come from the family's
+        widest camera.
+    """
+
+    variant = EnvVariant(FOVNAV_RANDOM_V2_ID, random_layout=True, version=2)

@@ -21,11 +21,16 @@ import numpy as np
 from fovgym.control.tracking import BestViewField
 from fovgym.envs.contact import obstacle_rectangles
 from fovgym.envs.raster import HEADING_BINS, offset_table
+from fovgym.geometry.camera import CameraBatch
+from fovgym.geometry.ranging import scan_segments
 from fovgym.geometry.rna import RNARegion
 from fovgym.geometry.rna.hidden import DetectabilityGrid
 from fovgym.geometry.rna.region import FAR
 from fovgym.geometry.scenario import Scenario
 from fovgym.sim.config import WorldConfig
+
+CAMERA_FIELDS = ("fx", "fy", "cx", "cy", "width", "height", "h_fov", "v_fov", "mount_height", "tilt_lo", "tilt_hi")
+"""The columns of :attr:`LayoutBank.camera` (px, rad, m)."""
 
 
 class LayoutBank:
@@ -39,8 +44,10 @@ class LayoutBank:
             a layout with more widens every slot.
     """
 
-    def __init__(self, capacity: int, offsets: np.ndarray, world: WorldConfig, points: int = 1) -> None:
+    def __init__(self, capacity: int, offsets: np.ndarray, world: WorldConfig, points: int = 1,
+                 scan_height: float | None = None) -> None:
         self.capacity = int(capacity)
+        self.scan_height = scan_height
         self.offsets = offsets
         self.world = world
         self._keys: OrderedDict[str, int] = OrderedDict()
@@ -53,6 +60,10 @@ class LayoutBank:
         self.rect_parts = np.zeros((self.capacity, 0), dtype=np.int64)
         self.rect_valid = np.zeros((self.capacity, 0), dtype=bool)
         self.detect_bits: np.ndarray | None = None
+        self.camera = np.zeros((self.capacity, len(CAMERA_FIELDS)))
+        """(capacity, 11) each slot's camera: :data:`CAMERA_FIELDS`."""
+        self.segments = np.zeros((self.capacity, 0, 4))
+        self.segment_valid = np.zeros((self.capacity, 0), dtype=bool)
 
     # ------------------------------------------------------------------ slots
     def slot_for(self, scenario: Scenario, region: RNARegion, field: BestViewField,
@@ -97,6 +108,10 @@ class LayoutBank:
         self._set_points(slot, scenario.feature_points())
         rects, parts = obstacle_rectangles(scenario, self.world)
         self._set_rects(slot, rects, parts)
+        cam = scenario.camera
+        self.camera[slot] = [getattr(cam, k) for k in CAMERA_FIELDS[:-2]] + list(cam.tilt_limits)
+        if self.scan_height is not None:
+            self._set_segments(slot, scan_segments(scenario, self.scan_height))
         if detect is not None:
             self._set_detect(slot, detect)
 
@@ -169,6 +184,21 @@ class LayoutBank:
         self.rect_parts[slot] = 0
         self.rect_parts[slot, :k] = parts
         self.rect_valid[slot] = np.arange(self.rects.shape[1]) < k
+
+    def _set_segments(self, slot: int, segments: np.ndarray) -> None:
+        k = len(segments)
+        if k > self.segments.shape[1]:
+            grow = k - self.segments.shape[1]
+            self.segments = np.concatenate([self.segments, np.zeros((self.capacity, grow, 4))], axis=1)
+            self.segment_valid = np.concatenate([self.segment_valid, np.zeros((self.capacity, grow), bool)], axis=1)
+        self.segments[slot] = 0.0
+        self.segments[slot, :k] = segments
+        self.segment_valid[slot] = np.arange(self.segments.shape[1]) < k
+
+    def cameras(self, slots: np.ndarray) -> CameraBatch:
+        """The cameras of the layouts in ``slots`` (intrinsics, px)."""
+        c = self.camera[slots]
+        return CameraBatch(fx=c[:, 0], fy=c[:, 1], cx=c[:, 2], cy=c[:, 3], width=c[:, 4], height=c[:, 5])
 
     # ------------------------------------------------------------------ batched look-ups
     def best_view(self, slots: np.ndarray, x: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

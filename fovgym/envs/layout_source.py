@@ -160,7 +160,8 @@ class RandomLayouts(LayoutSource):
 
     @property
     def camera(self) -> CameraConfig:
-        return self._layout.camera
+        """The family's camera, or its widest one when each layout has its own (it bounds the spaces)."""
+        return self._layout.space_camera
 
     @property
     def pooled(self) -> bool:

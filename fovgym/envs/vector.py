@@ -41,9 +41,12 @@ from fovgym.envs import (
     FOVNAV_ID,
     FOVNAV_PANTILT_ID,
     FOVNAV_PANTILT_V1_ID,
+    FOVNAV_PANTILT_V2_ID,
     FOVNAV_RANDOM_ID,
     FOVNAV_RANDOM_V1_ID,
+    FOVNAV_RANDOM_V2_ID,
     FOVNAV_V1_ID,
+    FOVNAV_V2_ID,
     MAX_EPISODE_STEPS,
     common,
 )
@@ -51,11 +54,12 @@ from fovgym.envs.common import REWARD_TERMS
 from fovgym.envs.config import EnvVariant
 from fovgym.envs.contact import RobotFootprint, touching
 from fovgym.envs.head import AgentHead, HeadControl, TrackerHead, layout_field
-from fovgym.envs.layout_bank import LayoutBank
+from fovgym.envs.layout_bank import CAMERA_FIELDS, LayoutBank
 from fovgym.envs.layout_source import RANDOM, LayoutSource, draw_start
 from fovgym.geometry.camera import in_image, project
 from fovgym.geometry.camera import margins as camera_margins
 from fovgym.geometry.detection import VisibilityModel
+from fovgym.geometry.ranging import beam_directions, scan
 from fovgym.geometry.rna import raster_offsets
 from fovgym.geometry.rna.hidden import detectability_grid
 from fovgym.geometry.scenario import Scenario
@@ -132,7 +136,12 @@ class FovNavVectorEnv(VectorEnv):
         pool = cfg.layout.pool_size if cfg.layout is not None else None
         capacity = 1 if not random_layout else (min(pool, 2 * n + 8) if pool is not None else 2 * n + 8)
         self._offsets = raster_offsets(cfg.observation.raster_cells, cfg.observation.raster_cell_size)
-        self._bank = LayoutBank(capacity, self._offsets, self._world_cfg, points=self._layouts.max_points)
+        scan = cfg.observation.scan
+        self._beams = beam_directions(scan.beams) if scan is not None else None
+        self._bank = LayoutBank(capacity, self._offsets, self._world_cfg, points=self._layouts.max_points,
+                                scan_height=scan.height if scan is not None else None)
+        self._cameras_vary = random_layout and cfg.layout.cameras is not None
+        """A camera per layout (FovNavRandom-v2): intrinsics, mount heights and tilt limits per sub-env."""
         self._rngs: list[np.random.Generator | None] = [None] * n
         self.scenarios: list[Scenario | None] = [None] * n
         """The current layout (start and goal included) of each sub-env."""
@@ -204,7 +213,7 @@ class FovNavVectorEnv(VectorEnv):
         v_cmd, omega_cmd = a[:, 0] * self._limits[0], a[:, 1] * self._limits[1]
         pan_rate, tilt_rate = self._move_base(a, v_cmd, omega_cmd)
         self._pan_joint, self._tilt, _, _ = step_head(self._motion, self._pan_joint, self._tilt, pan_rate,
-                                                      tilt_rate, self.camera.tilt_limits)
+                                                      tilt_rate, self._tilt_limits())
         self._elapsed += 1
         for i in np.flatnonzero(restart):               # NEXT_STEP: this step starts their new episode
             self._reset_one(int(i))
@@ -320,7 +329,7 @@ class FovNavVectorEnv(VectorEnv):
         advance_bases(self._motion, state, v_cmd, omega_cmd)
         target_pan, target_tilt = self._bank.best_view(self._slot, self._x, self._y)   # at the step's end
         turn = wrap_angle(self._yaw - yaw0)
-        lo, hi = self.camera.tilt_limits
+        lo, hi = self._tilt_limits()
         pan_rate = (wrap_angle(wrap_angle(target_pan) - pan0) - turn) / self._dt
         tilt_rate = (np.clip(target_tilt, lo, hi) - self._tilt) / self._dt
         pan_rate = np.clip(pan_rate, -self._limits[2], self._limits[2])
@@ -330,12 +339,23 @@ class FovNavVectorEnv(VectorEnv):
             tilt_rate = np.clip(tilt_rate + a[:, 3] * self._limits[3], -self._limits[3], self._limits[3])
         return pan_rate, tilt_rate
 
+    def _tilt_limits(self) -> "tuple[float | np.ndarray, float | np.ndarray]":
+        """(lo, hi) tilt limits, rad: the one camera's, or each sub-env's layout's (N,)."""
+        if not self._cameras_vary:
+            return self.camera.tilt_limits
+        cams = self._bank.camera[self._slot]
+        return cams[:, CAMERA_FIELDS.index("tilt_lo")], cams[:, CAMERA_FIELDS.index("tilt_hi")]
+
     def _observe(self) -> tuple[dict[str, np.ndarray], dict[str, np.ndarray]]:
         """The batched observation and the per-step quantities behind it (as FovNavEnv._observe)."""
-        cam = self.camera
         n = self.num_envs
+        if self._cameras_vary:
+            cam = self._bank.cameras(self._slot)
+            mount = self._bank.camera[self._slot, CAMERA_FIELDS.index("mount_height")]
+        else:
+            cam, mount = self.camera, np.full(n, self.camera.mount_height)
         pan = wrap_angle(self._yaw + self._pan_joint)
-        centre = np.stack([self._x, self._y, np.full(n, cam.mount_height)], axis=1)
+        centre = np.stack([self._x, self._y, mount], axis=1)
         uv = project(cam, self._bank.points[self._slot], centre, pan, self._tilt)      # (N, P, 2)
         if self._camera_model:                                  # margins over the detectable points
             seen = self._bank.detectable(self._slot, self._x, self._y)
@@ -356,6 +376,14 @@ class FovNavVectorEnv(VectorEnv):
                                            np.empty((n, self._offsets.shape[0] * self._offsets.shape[1]), np.float32))
         if rna_obs.sdf:
             obs["rna_sdf"] = common.rna_sdf_channel(sdf, ddx, ddy, self._yaw)
+        obs_cfg = self.config.observation
+        if obs_cfg.scan is not None:
+            obs["scan"] = scan(self._x, self._y, self._yaw, self._bank.segments[self._slot],
+                               self._bank.segment_valid[self._slot], self._workspace, self._beams,
+                               obs_cfg.scan.max_range)
+        if obs_cfg.camera:
+            columns = [CAMERA_FIELDS.index(k) for k in common.CAMERA_CHANNEL]
+            obs["camera"] = common.camera_channel(*self._bank.camera[self._slot][:, columns].T)
         view = {"margins": margins, "visible_fraction": visible, "visible": in_view, "in_rna": inside,
                 "distance": distance, "cost": cost, "pan": pan, "centre": centre}
         return obs, view
@@ -409,3 +437,21 @@ class FovNavRandomV1VectorEnv(FovNavRandomVectorEnv):
     """Batched ``fovgym/FovNavRandom-v1`` (the camera model, boxes and plates inside the workspace)."""
 
     variant = EnvVariant(FOVNAV_RANDOM_V1_ID, random_layout=True, version=1)
+
+
+class FovNavV2VectorEnv(FovNavVectorEnv):
+    """Batched ``fovgym/FovNav-v2`` (the camera model, the range scan computed exactly)."""
+
+    variant = EnvVariant(FOVNAV_V2_ID, version=2)
+
+
+class FovNavPanTiltV2VectorEnv(FovNavPanTiltVectorEnv):
+    """Batched ``fovgym/FovNavPanTilt-v2``."""
+
+    variant = EnvVariant(FOVNAV_PANTILT_V2_ID, head_actions=True, version=2)
+
+
+class FovNavRandomV2VectorEnv(FovNavRandomVectorEnv):
+    """Batched ``fovgym/FovNavRandom-v2`` (a camera per layout: each sub-env projects with its own)."""
+
+    variant = EnvVariant(FOVNAV_RANDOM_V2_ID, random_layout=True, version=2)

@@ -98,40 +98,59 @@ def segment_ranges(x: np.ndarray, y: np.ndarray, yaw: np.ndarray, segments: np.n
 
     Args:
         x, y, yaw: (N,) robot poses, world m and rad.
-        segments: (N, S, 4) each robot's segments (x1, y1, x2, y2), world m, padded.
+        segments: (N, S, 4) each robot's segments (x1, y1, x2, y2), world m, padded; the
+            edges of counter-clockwise polygons (:func:`scan_segments`).
         valid: (N, S) bool, False for padding.
-        beams: (B, 2) unit beam directions in the robot frame (:func:`beam_directions`).
+        beams: (B, 2) unit beam directions in the robot frame, beam k at 2 pi k / B
+            (:func:`beam_directions`).
         max_range: m.
 
-    Only the (robot, segment) pairs within ``max_range`` are solved (ray against segment,
-    in the robot frame), then reduced per robot: no loop over robots.
+    Exact and without a loop over robots: in each robot's frame, only the edges that face
+    it (the first hit on a convex polygon is on one) and come within ``max_range`` are kept;
+    each is solved (ray against segment) for the beams inside the angle it subtends only, and
+    the hits are reduced per (robot, beam).
     """
     n, b = len(x), len(beams)
-    out = np.full((n, b), float(max_range))
+    out = np.full(n * b, float(max_range))
     if segments.shape[1] == 0:
-        return out
-    c, s = np.cos(yaw)[:, None], np.sin(yaw)[:, None]
-    rx1, ry1 = segments[..., 0] - x[:, None], segments[..., 1] - y[:, None]
-    rx2, ry2 = segments[..., 2] - x[:, None], segments[..., 3] - y[:, None]
-    ax, ay = c * rx1 + s * ry1, -s * rx1 + c * ry1                       # robot frame (N, S)
-    ex, ey = c * (rx2 - rx1) + s * (ry2 - ry1), -s * (rx2 - rx1) + c * (ry2 - ry1)
-    length2 = ex * ex + ey * ey
-    along = np.clip(-(ax * ex + ay * ey) / np.maximum(length2, _EPS), 0.0, 1.0)
-    near = valid & (np.hypot(ax + along * ex, ay + along * ey) < max_range)
-    rows, cols = np.nonzero(near)
+        return out.reshape(n, b)
+    # which edges face the robot and come within range: rotation-free tests, world frame (N, S)
+    sx, sy = segments[..., 0], segments[..., 1]
+    wx, wy = segments[..., 2] - sx, segments[..., 3] - sy
+    rx, ry = sx - x[:, None], sy - y[:, None]
+    along = np.clip(-(rx * wx + ry * wy) / np.maximum(wx * wx + wy * wy, _EPS), 0.0, 1.0)
+    gx, gy = rx + along * wx, ry + along * wy
+    keep = valid & (rx * wy - ry * wx < 0.0) & (gx * gx + gy * gy < max_range * max_range)
+    rows, cols = np.nonzero(keep)
     if rows.size == 0:
-        return out
-    ax, ay, ex, ey = ax[rows, cols, None], ay[rows, cols, None], ex[rows, cols, None], ey[rows, cols, None]
-    ux, uy = beams[None, :, 0], beams[None, :, 1]
-    denom = ux * ey - uy * ex                                             # (M, B)
+        return out.reshape(n, b)
+    # the kept edges in their robot's frame (M,)
+    c, s = np.cos(yaw)[rows], np.sin(yaw)[rows]
+    rx, ry, wx, wy = rx[rows, cols], ry[rows, cols], wx[rows, cols], wy[rows, cols]
+    ax, ay = c * rx + s * ry, -s * rx + c * ry
+    ex, ey = c * wx + s * wy, -s * wx + c * wy
+    # the beams inside the angle the edge subtends (an edge of a counter-clockwise polygon
+    # that faces the robot runs clockwise around it: the angle opens at its end), with a
+    # hair of slack for a beam through an endpoint
+    step = 2.0 * math.pi / b
+    first = np.arctan2(ay + ey, ax + ex)
+    span = np.mod(np.arctan2(ay, ax) - first, 2.0 * math.pi)
+    k0 = np.ceil(first / step - 1e-9).astype(np.int64)
+    count = np.maximum(np.floor((first + span) / step + 1e-9).astype(np.int64) - k0 + 1, 0)
+    total = int(count.sum())
+    if total == 0:
+        return out.reshape(n, b)
+    pair = np.repeat(np.arange(rows.size), count)
+    k = np.mod(k0[pair] + np.arange(total) - np.repeat(np.cumsum(count) - count, count), b)
+    ux, uy = beams[k, 0], beams[k, 1]
+    ax, ay, ex, ey = ax[pair], ay[pair], ex[pair], ey[pair]
+    denom = ux * ey - uy * ex
     with np.errstate(divide="ignore", invalid="ignore"):
         t = (ax * ey - ay * ex) / denom
         u = (ax * uy - ay * ux) / denom
-    hit = (np.abs(denom) > _EPS) & (t >= 0.0) & (u >= 0.0) & (u <= 1.0)
-    t = np.where(hit, t, np.inf)
-    starts = np.flatnonzero(np.r_[True, rows[1:] != rows[:-1]])          # pairs come grouped by robot
-    out[rows[starts]] = np.minimum(out[rows[starts]], np.minimum.reduceat(t, starts, axis=0))
-    return out
+    hit = (np.abs(denom) > _EPS) & (t >= 0.0) & (u >= -1e-9) & (u <= 1.0 + 1e-9)
+    np.minimum.at(out, rows[pair[hit]] * b + k[hit], t[hit])
+    return out.reshape(n, b)
 
 
 def scan(x: np.ndarray, y: np.ndarray, yaw: np.ndarray, segments: np.ndarray, valid: np.ndarray,

@@ -10,12 +10,13 @@ from __future__ import annotations
 import math
 from collections import OrderedDict
 from dataclasses import dataclass, replace
+from functools import partial
 from typing import Any, Callable
 
 import numpy as np
 import shapely
 
-from fovgym.control.paths import NoPathError, plan_path
+from fovgym.control.paths import FreeSpace, NoPathError
 from fovgym.geometry.rna import RNARegion, exact_rna
 from fovgym.geometry.scenario import Obstacle, Scenario, camera_to_dict, load_scenario, plate_footprint
 from fovgym.layouts.config import LayoutConfig
@@ -72,15 +73,18 @@ class _Failures:
 
 def distance_to_boxes(points: np.ndarray, boxes: "list[Obstacle] | tuple[Obstacle, ...]") -> np.ndarray:
     """(K, 2) world points, m -> (K,) distance to the nearest box footprint, m (0 inside;
-    +inf with no boxes)."""
-    out = np.full(len(points), np.inf)
-    for box in boxes:
-        c, s = math.cos(box.yaw), math.sin(box.yaw)
-        d = points - box.center
-        local = np.abs(np.stack([c * d[:, 0] + s * d[:, 1], -s * d[:, 0] + c * d[:, 1]], axis=1))
-        gap = np.maximum(local - np.asarray(box.size) / 2, 0.0)
-        np.minimum(out, np.hypot(gap[:, 0], gap[:, 1]), out=out)
-    return out
+    +inf with no boxes). All boxes at once; each box's numbers as for it alone."""
+    if not boxes:
+        return np.full(len(points), np.inf)
+    cs = np.array([[math.cos(b.yaw), math.sin(b.yaw)] for b in boxes])           # (B, 2)
+    centres = np.array([b.center for b in boxes], dtype=np.float64)              # (B, 2)
+    halves = np.array([np.asarray(b.size) / 2 for b in boxes], dtype=np.float64)  # (B, 2)
+    dx = points[:, None, 0] - centres[None, :, 0]
+    dy = points[:, None, 1] - centres[None, :, 1]
+    c, s = cs[None, :, 0], cs[None, :, 1]
+    gap_x = np.maximum(np.abs(c * dx + s * dy) - halves[None, :, 0], 0.0)
+    gap_y = np.maximum(np.abs(-s * dx + c * dy) - halves[None, :, 1], 0.0)
+    return np.hypot(gap_x, gap_y).min(axis=1)
 
 
 def draw_start_goal(rng: np.random.Generator, settings: LayoutConfig, region: RNARegion, cross: bool,
@@ -101,7 +105,7 @@ def draw_start_goal(rng: np.random.Generator, settings: LayoutConfig, region: RN
     stage = 0      # how far the best batch got: 0 no free point, 1 none far apart, 2 wrong kind
     for _ in range(_PAIR_ROUNDS):
         pts = rng.uniform(lo, hi, size=(_PAIR_BATCH, 2))
-        free = pts[region.signed_distance(pts) > settings.clearance]
+        free = pts[region.clear_of(pts, settings.clearance)]
         if keep_out:
             free = free[distance_to_boxes(free, keep_out) >= settings.plate_clearance]
         k = len(free) // 2
@@ -162,13 +166,34 @@ def _layout(rng: np.random.Generator, settings: LayoutConfig,
 def path_exists(scenario: Scenario, region: RNARegion) -> bool:
     """Whether the RNA planner's graph (:func:`fovgym.control.paths.plan_path`, default settings)
     finds a path from the scenario's start to its goal around ``region``, its boxes and
-    its marker plates (their footprints count as boxes here)."""
-    plates = tuple(plate_footprint(m) for m in scenario.markers)
+    its marker plates (their footprints count as boxes here). The graph of a layout is built
+    once and kept with its region (:meth:`RNARegion.memo`)."""
+    key = ("free space", scenario.content_hash(("camera", "markers", "workspace", "obstacles")))
+
+    def build() -> FreeSpace | NoPathError:
+        plates = tuple(plate_footprint(m) for m in scenario.markers)
+        try:
+            return FreeSpace.build(replace(scenario, obstacles=tuple(scenario.obstacles) + plates), region)
+        except NoPathError as exc:
+            return exc
+
+    space = region.memo(key, build)             # one graph per layout; each start and goal is a query
+    if isinstance(space, NoPathError):
+        return False
     try:
-        plan_path(replace(scenario, obstacles=tuple(scenario.obstacles) + plates), region)
+        space.plan(scenario.start[:2], scenario.goal)
     except NoPathError:
         return False
     return True
+
+
+def _placed(settings: LayoutConfig, layout: Layout, name: str) -> tuple[Scenario, tuple[Obstacle, ...]]:
+    """The layout's scenario (checked once) and what start and goal keep ``plate_clearance``
+    from: its plates' footprints and its boxes (nothing with a clearance of 0)."""
+    placed = layout_scenario(settings, layout, name)
+    if settings.plate_clearance <= 0:
+        return placed, ()
+    return placed, tuple(plate_footprint(m) for m in placed.markers) + tuple(placed.obstacles)
 
 
 def random_scenario(rng: np.random.Generator, settings: LayoutConfig | None = None,
@@ -196,15 +221,14 @@ def random_scenario(rng: np.random.Generator, settings: LayoutConfig | None = No
     failures = _Failures()
     for _ in range(settings.max_layout_tries):
         layout, region, name = _layout(rng, settings, region_fn)
-        keep_out: tuple[Obstacle, ...] = ()
-        if settings.plate_clearance > 0:
-            placed = layout_scenario(settings, layout, name)
-            keep_out = tuple(plate_footprint(m) for m in placed.markers) + tuple(placed.obstacles)
+        # the layout checked once (load_scenario), kept with its region; a start and goal
+        # drawn inside the workspace and clear of every box give a valid scenario as it is
+        placed, keep_out = region.memo(("placed", settings, name), partial(_placed, settings, layout, name))
         pair = draw_start_goal(rng, settings, region, cross, failures, keep_out)
         if pair is not None:
             start, goal = pair
             # start and goal were drawn outside RNA by a clearance: no need to check them again
-            scenario = load_scenario(_scenario_dict(settings, layout, start, goal, name), warn_infeasible=False)
+            scenario = replace(placed, start=tuple(float(v) for v in start), goal=(float(goal[0]), float(goal[1])))
             if (layout.obstacles or settings.check_path) and not path_exists(scenario, region):
                 failures.no_path += 1
                 continue

@@ -25,6 +25,9 @@ from fovgym.sim.render import camera_at_resolution, projection_matrix, view_matr
 from fovgym.sim.robot import JOINTS, robot_urdf
 
 GROUND_MARGIN = 4.0   # m, floor drawn beyond the workspace on every side
+STATIC_FILTER = 2
+"""Bullet's collision filter group of static bodies (btBroadphaseProxy::StaticFilter): every
+body of the world but the robot, which is dynamic (group 1)."""
 
 
 class Connection(str, Enum):
@@ -438,6 +441,23 @@ class World:
                     body[k], dist[k] = hit[0], float(np.linalg.norm(np.asarray(hit[3]) - start))
             todo = np.array(again, dtype=np.intp)
         return body, dist
+
+    def scan(self, origin: tuple[float, float], directions: np.ndarray, height: float,
+             max_range: float) -> np.ndarray:
+        """(B,) distances, m, along horizontal rays from (x, y, ``height``) in the world
+        directions (B, 2) (unit) to the first box or marker plate, ``max_range`` where none is
+        nearer (one ``rayTestBatch``). The rays test static bodies only (Bullet's static
+        collision filter group: the boxes, the plates and the floor), so the robot's own
+        links, which the rays start inside, are never hit; the floor is not met by a ray
+        above it."""
+        cid = self._cid()
+        dirs = np.asarray(directions, dtype=np.float64).reshape(-1, 2)
+        start = np.array([origin[0], origin[1], height], dtype=np.float64)
+        ends = np.column_stack([start[0] + dirs[:, 0] * max_range, start[1] + dirs[:, 1] * max_range,
+                                np.full(len(dirs), height)])
+        hits = p.rayTestBatch([start.tolist()] * len(dirs), ends.tolist(), collisionFilterMask=STATIC_FILTER,
+                              physicsClientId=cid)
+        return np.array([h[2] * max_range if h[0] >= 0 else max_range for h in hits], dtype=np.float64)
 
     def camera_at(self, width: int, height: int | None = None) -> CameraConfig:
         """The camera model of a :meth:`render_camera` image of that size (for ``fovgym.geometry.camera.project``)."""

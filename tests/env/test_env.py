@@ -284,13 +284,13 @@ def test_registered_time_limit_truncates(env):
     assert truncated
 
 
-@pytest.mark.parametrize("env_id", ["fovgym/FovNav-v1", FOVNAV_ID])
+@pytest.mark.parametrize("env_id", ["fovgym/FovNav-v2", "fovgym/FovNav-v1", FOVNAV_ID])
 def test_wrapped_env_runs_without_warnings(env_id):
-    # v0 gets Gymnasium's one "out of date" notice (a newer version is registered), nothing else
+    # v0 and v1 get Gymnasium's one "out of date" notice (a newer version is registered), nothing else
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        if env_id == FOVNAV_ID:
-            warnings.filterwarnings("ignore", message=r".*fovgym/FovNav-v0 is out of date.*upgrading to version `v1`",
+        if not env_id.endswith("-v2"):
+            warnings.filterwarnings("ignore", message=rf".*{env_id} is out of date.*upgrading to version `v2`",
                                     category=DeprecationWarning)
         e = gym.make(env_id, scenario="paper_sim", render_mode="rgb_array")
         try:

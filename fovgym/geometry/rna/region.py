@@ -8,6 +8,7 @@ occupancy grid and signed-distance transform instead: a few array look-ups, no s
 from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
+from typing import Any, Callable, Hashable
 
 import numpy as np
 import shapely
@@ -20,6 +21,11 @@ GRID_PADDING = 3.0
 """How far the grid reaches beyond the workspace, m (the egocentric raster looks out)."""
 FAR = 10.0
 """Signed distance reported far from any region (and everywhere when RNA is empty), m."""
+GRID_DECIDES = 0.1
+"""m: :meth:`RNARegion.clear_of` trusts the grid's signed distance this far from the
+threshold. The grid's own error is half a cell (its distance transform) plus up to a cell's
+diagonal between a point and its cell's centre, under 0.06 m at the 0.025 m grid; the rest
+is margin."""
 MIN_AREA = 1e-12
 """Area below which a region counts as empty, m^2."""
 
@@ -118,6 +124,32 @@ class RNARegion:
             return np.full(len(xy), FAR)
         d = shapely.distance(self.rna.boundary, shapely.points(xy))
         return np.where(self.contains(xy), -d, d)
+
+    def clear_of(self, xy: np.ndarray, clearance: float) -> np.ndarray:
+        """(K, 2) world points -> (K,) bool: ``signed_distance(xy) > clearance``, decided on
+        the distance grid where it is far from the threshold (its error is within a cell,
+        :data:`GRID_DECIDES`) and exactly (shapely) only for the points near it: the same
+        answer as the exact test, at a fraction of its cost."""
+        xy = as_points_2d(xy)
+        if self.rna.is_empty:
+            return np.full(len(xy), FAR > clearance)
+        g = self.grid
+        rows, cols, valid = g.cell_index(xy)
+        coarse = np.where(valid, g.sdf[rows, cols], np.nan)
+        sure = valid & (np.abs(coarse - clearance) > GRID_DECIDES)
+        out = np.where(sure, coarse > clearance, False)
+        unsure = np.flatnonzero(~sure)
+        if unsure.size:
+            out[unsure] = self.signed_distance(xy[unsure]) > clearance
+        return out
+
+    def memo(self, key: Hashable, make: Callable[[], Any]) -> Any:
+        """A value computed once per region (shared by its copies), e.g. a planner's free
+        space: ``make()`` the first time ``key`` is asked for."""
+        store = self._shared.setdefault("memo", {})
+        if key not in store:
+            store[key] = make()
+        return store[key]
 
     # ------------------------------------------------------------------ fast grid queries
     @property
