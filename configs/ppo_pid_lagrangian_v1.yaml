@@ -1,4 +1,4 @@
-# PID-Lagrangian PPO on the camera-model random layouts: configs/ppo_pid_lagrangian.yaml's
+# PID-Lagrangian PPO on the camera-model random layouts: configs/ppo_pid_lagrangian_v0.yaml's
 # constrained agent (view terms of the reward removed, mean episode cost <= 1 step out of
 # view, OmniSafe CPPOPID's gains, cost normalisation, 800k steps) on configs/ppo_v1.yaml's env
 # and PPO settings (fovgym/FovNavRandom-v1, 256-layout pool, 128 envs x 32 steps, 8 epochs).

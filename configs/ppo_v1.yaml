@@ -4,8 +4,8 @@
 # The shipped v1 policies (fovgym/policies/ppo_random_v1*.yaml) are the median-validation seeds
 # of the study of this recipe (configs/study_v1.yaml, docs/results.md "FovNav-v1").
 # The training settings are the first fast recipe of issue 21 (128 envs x 32 steps, 8 epochs,
-# lr 5e-4; configs/ppo.yaml at commit 61bf76e: 114 s to 99% validation success on v0);
-# configs/ppo.yaml has since moved to 256 envs, lr 1e-3. The layout section is the v1
+# lr 5e-4; configs/ppo_v0.yaml at commit 61bf76e: 114 s to 99% validation success on v0);
+# configs/ppo_v0.yaml has since moved to 256 envs, lr 1e-3. The layout section is the v1
 # family's own defaults (fovgym/envs/config.py, RANDOM_LAYOUT_V1_DEFAULTS) with a 256-layout
 # pool. 1M steps took 859-1,779 s beside 5-7 other jobs on the 2-core machine (1,169 steps/s).
 # Every key is checked; command-line overrides: --set key.path=value.

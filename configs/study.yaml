@@ -1,49 +1,42 @@
-# The learned-vs-planned study of docs/results.md (fovgym study --config study): the shipped recipe
-# (configs/ppo.yaml) and its ablation without the RNA channel, each trained with seeds 0-4
-# as Ray Tune trials (one CPU each), every final model evaluated on the validation set (the
-# shipped-seed pick: median, not best), the test seeds, unseen layouts and paper_sim; the
-# planners beside them. Then fovgym report runs/study/fovnav_study.
-# The shipped policies and docs/results.md come from the recipe of commit 3a624bc (1.5M steps,
-# 32 envs; recipe_r2 in fovgym/bench/train.py), before configs/ppo.yaml became the faster one.
-# Cost then: 10 runs x 1.5M steps. Measured on the 2-core project machine (native env, two trials at
-# a time): 5.6-6.6 min of training per run plus ~1 min of evaluation (4 x 20-100 PyBullet
-# episodes), 40 min for the whole grid including a Ctrl-C stop and a SIGKILL, each resumed with
-# --resume; on a cluster with 10 free cores it is one run's time. A tiny end-to-end check (minutes):
-#   fovgym study --config study --study-dir runs/study/tiny --set seeds=[0,1] \
-#     --set 'overrides=[total_timesteps=2048, checkpoint_freq=1024, eval.freq=0, n_envs=2,
-#            ppo.n_steps=256, env.config.layout.pool_size=4]' \
-#     --set evaluation.validation.seeds=20000-20001 --set evaluation.sets.test.seeds=10000-10001 ...
-# Every key is checked (an unknown key is an error naming its path).
-name: fovnav_study
-recipe: ppo                 # base recipe: shipped name or YAML path
-overrides: []               # key.path=value applied to every variant before its own
-variants:                   # name -> overrides of the recipe
-  ppo_random: []
-  ppo_random_no_rna: [env.config.observation.rna=none]
-seeds: [0, 1, 2, 3, 4]      # training seeds (the recipe's seed key)
-cpus_per_trial: 1           # Ray CPUs per trial (the recipe's envs run in one process)
-max_failures: 2             # retries of a failed trial (each continues from its checkpoint)
+# The v2 study (fovgym study --config study): the v2 recipe (configs/ppo.yaml: FovNavRandom-v2,
+# the RNA channel, the range scan and the camera's parameters) and its two ablations, without
+# the RNA channel and without the scan, seeds 0-4 as Ray Tune trials; every final model
+# evaluated on the validation set (the shipped seed: median, not best), the test seeds,
+# unseen layouts and the held-out scenes, with the planners beside them. Then
+# fovgym report runs/study/fovnav_study_v2. Every key is checked.
+name: fovnav_study_v2
+recipe: ppo
+overrides: []
+variants:
+  ppo_random_v2: []
+  ppo_random_v2_no_rna: [env.config.observation.rna=none]
+  ppo_random_v2_no_scan: [env.config.observation.scan=false]
+seeds: [0, 1, 2, 3, 4]
+cpus_per_trial: 1
+max_failures: 2
 max_concurrent: 0           # 0: as many trials as the CPUs allow
-evaluation:                 # each trial's final model; seeds like 10000-10099 or 1,2,3
-  validation:               # picks the shipped seed only (32 layouts no run trains on)
+evaluation:
+  validation:               # 100 episodes on the 64 layouts of pool_seed 2: no run trains on them
     scenario: random
     seeds: 20000-20099
     env_config: {layout: {pool_seed: 2}}
-  sets:                     # the reported sets
-    test:                   # new starts and goals on the recipe's 256 trained layouts
+  sets:
+    test:                   # new starts and goals on the recipe's 1,024 trained layouts
       scenario: random
       seeds: 10000-10099
-      env_config: {layout: {pool_size: 256, boundary_offset: [-1.0, 0.3], plate_clearance: 0.45}}
-    unseen:                 # the env's default layout family (markers outside the workspace,
-                            # never trained on): 32 layouts no run trained or validated on
+      env_config: {layout: {pool_size: 1024}}
+    unseen:                 # 64 v2 layouts no run trained or validated on
       scenario: random
       seeds: 10000-10099
       env_config: {layout: {pool_seed: 1}}
-    paper_sim:              # the paper's layout, never trained on
+    paper_sim:
       scenario: paper_sim
       seeds: 10000-10019
-  baselines: [rna_planner, straight]   # evaluated once per set
+    occluded_corridor:
+      scenario: occluded_corridor
+      seeds: 10000-10019
+  baselines: [rna_planner, straight]
 report:
-  comparisons: [[ppo_random, ppo_random_no_rna]]   # P(variant > other) per metric
+  comparisons: [[ppo_random_v2, ppo_random_v2_no_rna], [ppo_random_v2, ppo_random_v2_no_scan]]
   confidence: 0.95
   resamples: 2000

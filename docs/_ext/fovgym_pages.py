@@ -124,10 +124,17 @@ def key_docs() -> dict[str, str]:
     _, sections = docstring_sections(LayoutConfig.__doc__)
     for key, text in google_items(sections.get("Attributes", "")):
         docs[f"layout.{key}"] = text
+    from fovgym.core.schema import config_docs as field_docs
+    from fovgym.envs.config import ScanConfig
     from fovgym.geometry.camera import CameraConfig
+    from fovgym.layouts import CameraRangesConfig
     _, camera = docstring_sections(CameraConfig.__doc__)
     for key, text in google_items(camera.get("Attributes", "")):
         docs[f"layout.camera.{key}"] = text
+    _, ranges = docstring_sections(CameraRangesConfig.__doc__)
+    for key, text in google_items(ranges.get("Attributes", "")):
+        docs[f"layout.cameras.{key}"] = text
+    docs.update({f"observation.scan.{key}": text for key, text in field_docs(ScanConfig).items()})
     return docs
 
 

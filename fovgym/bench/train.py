@@ -44,7 +44,14 @@ import yaml
 
 from fovgym.core.atomic_files import write_json_atomic
 from fovgym.core.errors import ConfigError
-from fovgym.rl.validation import VALIDATION_EPISODES, VALIDATION_FIRST_SEED, VALIDATION_LAYOUT
+from fovgym.rl.validation import (
+    VALIDATION_EPISODES,
+    VALIDATION_FIRST_SEED,
+    VALIDATION_LAYOUT,
+    BatchedValidation,
+    act,
+    validation_config,
+)
 
 if TYPE_CHECKING:
     from fovgym.rl.recipe import RecipeConfig
@@ -80,11 +87,13 @@ RECIPE_R2_OVERRIDES = (
     "ppo.max_grad_norm=0.5", "ppo.net_arch=[64, 64]", "ppo.log_std_init=-0.5",
     "normalize.norm_obs=true", "normalize.norm_reward=true", "normalize.clip_obs=10.0", "normalize.clip_reward=10.0",
 )
-"""Every training key of ``configs/ppo.yaml`` at commit 3a624bc (its env section is the shipped one's)."""
+"""Every training key of ``configs/ppo.yaml`` at commit 3a624bc, now ``configs/ppo_v0.yaml`` (its env
+section is that recipe's)."""
 
 RECIPES: dict[str, BenchRecipe] = {
-    "ppo": BenchRecipe("ppo", "ppo", (), "the shipped recipe (configs/ppo.yaml)"),
-    "recipe_r2": BenchRecipe("recipe_r2", "ppo", RECIPE_R2_OVERRIDES,
+    "ppo": BenchRecipe("ppo", "ppo", (), "the default recipe (configs/ppo.yaml, FovNavRandom-v2)"),
+    "ppo_v0": BenchRecipe("ppo_v0", "ppo_v0", (), "the v0 recipe (configs/ppo_v0.yaml, FovNavRandom-v0)"),
+    "recipe_r2": BenchRecipe("recipe_r2", "ppo_v0", RECIPE_R2_OVERRIDES,
                              "the recipe of commit 3a624bc: 32 envs x 128 steps, 10 epochs, lr 3e-4"),
 }
 """The recipes ``fovgym bench train`` can time, by name."""
@@ -106,7 +115,7 @@ class TrainBenchConfig:
         out: output folder.
     """
 
-    seeds: dict[str, tuple[int, ...]] = field(default_factory=lambda: {"ppo": (0, 1, 2), "recipe_r2": (0, 1, 2)})
+    seeds: dict[str, tuple[int, ...]] = field(default_factory=lambda: {"ppo": (0, 1, 2, 3, 4)})
     max_steps: int = 2_000_000
     check_seconds: float = 10.0
     episodes: int = VALIDATION_EPISODES
@@ -151,53 +160,6 @@ class TrainBenchConfig:
                    validation_layout=dict(data["validation_layout"]), out=Path(data["out"]))
 
 
-def validation_config(cfg: "RecipeConfig", layout: dict[str, Any]) -> dict[str, Any]:
-    """Env config of the validation episodes: the recipe's observation, the validation layouts."""
-    config: dict[str, Any] = {"layout": dict(layout)}
-    if "observation" in cfg.env.config:
-        config["observation"] = cfg.env.config["observation"]
-    return config
-
-
-# ---------------------------------------------------------------------------- validation
-def _act(model: Any, stats: Any, obs: Any) -> np.ndarray:
-    """The deterministic action of ``model`` on raw ``obs`` normalised with ``stats``."""
-    action, _ = model.predict(stats.normalize_obs(obs) if stats is not None else obs, deterministic=True)
-    return np.asarray(action, dtype=np.float32)
-
-
-class NativeValidation:
-    """The validation episodes in the native batched env, one sub-env per episode, all at once
-    (sub-env i is reset with seed ``first_seed + i``, the start of the PyBullet env's episode
-    with that seed); the screen before :class:`PyBulletValidation`."""
-
-    def __init__(self, env_id: str, config: dict[str, Any], episodes: int, first_seed: int = VALIDATION_FIRST_SEED):
-        import gymnasium as gym
-        self.first_seed = first_seed
-        self.venv = gym.make_vec(env_id, num_envs=episodes, vectorization_mode="vector_entry_point",
-                                 autoreset_mode="Disabled", scenario="random", config=config)
-
-    def run(self, model: Any, stats: Any) -> tuple[float, float]:
-        """(success rate, fraction of steps with every point in view) over the episodes."""
-        obs, _ = self.venv.reset(seed=self.first_seed)
-        n = self.venv.num_envs
-        active = np.ones(n, dtype=bool)
-        steps = np.zeros(n, dtype=np.int64)
-        out_of_view = np.zeros(n, dtype=np.int64)
-        success = np.zeros(n, dtype=bool)
-        while active.any():
-            obs, _, terminated, truncated, info = self.venv.step(_act(model, stats, obs))
-            steps += active
-            out_of_view += active & (np.asarray(info["cost"]) > 0)
-            ended = active & (terminated | truncated)
-            success[ended] = np.asarray(info["is_success"])[ended]
-            active &= ~ended
-        return float(success.mean()), 1.0 - float(out_of_view.sum()) / float(max(steps.sum(), 1))
-
-    def close(self) -> None:
-        self.venv.close()
-
-
 class PyBulletValidation:
     """The validation episodes in the PyBullet env, one after another (as ``fovgym eval`` runs
     them: :func:`fovgym.rl.episode.run_episode`, :func:`fovgym.rl.summary.summarise`)."""
@@ -217,7 +179,7 @@ class PyBulletValidation:
                 pass
 
             def act(self, obs: Any) -> np.ndarray:
-                return _act(model, stats, obs)
+                return act(model, stats, obs)
 
         episodes = [run_episode(self.env, Live(), seed, "policy", "random", math.nan) for seed in self.seeds]
         row = summarise(episodes)[0]
@@ -255,7 +217,7 @@ def run_one(settings: TrainBenchConfig, name: str, seed: int, path: Path) -> dic
     model.tensorboard_log = None                     # no TensorBoard files: not part of what is timed
     record["setup_s"] = round(time.perf_counter() - clock0, 2)
     val_config = validation_config(cfg, settings.validation_layout)
-    screen = NativeValidation(cfg.env.id, val_config, settings.episodes)
+    screen = BatchedValidation(cfg.env.id, val_config, settings.episodes)
     clock = TrainingClock(clock0)
     check = quality_check(settings, cfg.env.id, val_config, screen, record, path, clock)
     try:
@@ -281,7 +243,7 @@ class TrainingClock:
         return time.perf_counter() - self.start - self.paused
 
 
-def quality_check(settings: TrainBenchConfig, env_id: str, val_config: dict[str, Any], screen: NativeValidation,
+def quality_check(settings: TrainBenchConfig, env_id: str, val_config: dict[str, Any], screen: BatchedValidation,
                   record: dict[str, Any], path: Path, clock: TrainingClock) -> Any:
     """The SB3 callback that validates every ``check_seconds`` of training, at the end of a
     rollout: the native screen, then (once it passes) the PyBullet episodes; the first
@@ -364,7 +326,8 @@ def _read(path: Path) -> dict[str, Any] | None:
 
 def summarise_runs(runs: Sequence[dict[str, Any]], settings: TrainBenchConfig) -> dict[str, Any]:
     """Per recipe: seconds to quality per seed, the median (None if any seed did not reach),
-    steps/s; and the ratio of the medians (recipe_r2 over ppo) when both exist."""
+    steps/s; and the ratio of the medians (recipe_r2 over ppo_v0, the old and the new v0
+    recipe) when both exist."""
     recipes: dict[str, Any] = {}
     for name in settings.seeds:
         mine = [r for r in runs if r["recipe"] == name]
@@ -375,8 +338,8 @@ def summarise_runs(runs: Sequence[dict[str, Any]], settings: TrainBenchConfig) -
             "median_s": statistics.median(times) if times and None not in times else None,
             "steps_per_s": [r.get("steps_per_s") for r in mine],
         }
-    old, new = recipes.get("recipe_r2", {}).get("median_s"), recipes.get("ppo", {}).get("median_s")
-    return {"recipes": recipes, "ratio_recipe_r2_over_ppo": round(old / new, 2) if old and new else None}
+    old, new = recipes.get("recipe_r2", {}).get("median_s"), recipes.get("ppo_v0", {}).get("median_s")
+    return {"recipes": recipes, "ratio_recipe_r2_over_ppo_v0": round(old / new, 2) if old and new else None}
 
 
 def run_bench(settings: TrainBenchConfig, verbose: bool = True) -> dict[str, Any]:
@@ -429,8 +392,9 @@ def result_rows(results: dict[str, Any]) -> list[tuple[str, str]]:
         med = rec["median_s"]
         rows.append((f"{name}: median time to quality over {len(rec['seeds'])} seeds",
                      f"{med:.0f} s" if med is not None else "not reached by every seed"))
-    ratio = summary["ratio_recipe_r2_over_ppo"]
-    rows.append(("recipe_r2 / ppo median time to quality (target >= 4x)", f"{ratio:.1f}x" if ratio else "n/a"))
+    ratio = summary["ratio_recipe_r2_over_ppo_v0"]
+    if ratio is not None:
+        rows.append(("recipe_r2 / ppo_v0 median time to quality (target >= 4x)", f"{ratio:.1f}x"))
     return rows
 
 
@@ -445,8 +409,8 @@ def time_to_quality_figure(results: dict[str, Any], path: Path) -> Path:
     from fovgym.core.atomic_files import atomic_write
 
     bar = results["settings"]["bar"]
-    colours = {"recipe_r2": "tab:grey", "ppo": "tab:blue"}
-    names = {"recipe_r2": "old recipe (recipe_r2)", "ppo": "new recipe (ppo)"}
+    colours = {"recipe_r2": "tab:grey", "ppo_v0": "tab:blue", "ppo": "tab:green"}
+    names = {"recipe_r2": "old v0 recipe (recipe_r2)", "ppo_v0": "v0 recipe (ppo_v0)", "ppo": "v2 recipe (ppo)"}
     styles = ["-", "--", ":", "-."]
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.4), layout="constrained")
     keys = (("success", "validation success rate", bar["success"]), ("in_view", "fraction of steps all in view",
@@ -474,7 +438,8 @@ def time_to_quality_figure(results: dict[str, Any], path: Path) -> Path:
         ax.grid(alpha=0.3)
     axes[0].legend(fontsize=7, loc="lower right")
     last = VALIDATION_FIRST_SEED + results["settings"]["episodes"] - 1
-    fig.suptitle(f"Time to quality on FovNavRandom-v0: validation (seeds {VALIDATION_FIRST_SEED}-{last}, "
+    env_ids = ", ".join(sorted({run["config"]["env"]["id"].removeprefix("fovgym/") for run in results["runs"]}))
+    fig.suptitle(f"Time to quality on {env_ids}: validation (seeds {VALIDATION_FIRST_SEED}-{last}, "
                  "unseen layouts) against training time\nlines: native-env screen; circles: PyBullet checks "
                  "(the first PyBullet pass of both bars ends a run)", fontsize=10)
     atomic_write(path, lambda fh: fig.savefig(fh, format="png", dpi=110))
@@ -497,7 +462,7 @@ def _seeds(items: Sequence[str]) -> dict[str, tuple[int, ...]]:
 def add_arguments(group: "argparse._ArgumentGroup") -> None:
     """The options of ``fovgym bench train``."""
     group.add_argument("--seeds", nargs="+", metavar="RECIPE=SEEDS",
-                       help=f"train: recipes ({', '.join(RECIPES)}) and their seeds (default: ppo=0-2 recipe_r2=0-2)")
+                       help=f"train: recipes ({', '.join(RECIPES)}) and their seeds (default: ppo=0-4)")
     group.add_argument("--max-steps", type=int, default=TrainBenchConfig.max_steps, help="train: step cap per run")
     group.add_argument("--check-seconds", type=float, default=TrainBenchConfig.check_seconds,
                        help="train: training seconds between validation checks")

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import statistics
 import time
 from typing import TYPE_CHECKING
 
@@ -98,8 +99,25 @@ def _prepare_training_pool() -> None:
     """Build (or read from the cache) the training env's layout pool before any timing."""
     from fovgym.envs.config import config_for
     from fovgym.envs.layout_source import prepare_pool
-    for env_id in (TRAIN_ENV_ID, TRAIN_ENV_ID.replace("-v0", "-v1")):
+    for env_id in (TRAIN_ENV_ID, TRAIN_ENV_ID.replace("-v0", "-v1"), TRAIN_ENV_ID.replace("-v0", "-v2")):
         prepare_pool(config_for(env_id, "random", TRAIN_CONFIG), progress=False)
+
+
+def _random_versions(n: int, v0_rate: float) -> list[tuple[str, str]]:
+    """FovNavRandom-v1 and -v2 beside -v0 (raw, same-step autoreset, the training config),
+    each measured in turns of :data:`BENCH_STEPS` steps, twice, medians: v2 adds the scan, a
+    camera per layout and up to 6 obstacles (target: v2 >= 80% of v1)."""
+    ids = [TRAIN_ENV_ID.replace("-v0", f"-v{k}") for k in (1, 2)]
+    rates = {i: [] for i in ids}
+    for _ in range(2):
+        for env_id in ids:
+            rates[env_id].append(native_steps_per_second(env_id, n, BENCH_STEPS, config=TRAIN_CONFIG,
+                                                         autoreset="SameStep"))
+    v1, v2 = (statistics.median(rates[i]) for i in ids)
+    return [(f"{ids[0]} raw batched env, {n} sub-envs", f"{v1:,.0f} steps/s"),
+            (f"batched FovNavRandom-v1 / v0 at {n} (target >= 0.80)", f"{v1 / v0_rate:.2f}"),
+            (f"{ids[1]} raw batched env, {n} sub-envs", f"{v2:,.0f} steps/s"),
+            (f"batched FovNavRandom-v2 / v1 at {n} (target >= 0.80)", f"{v2 / v1:.2f}")]
 
 
 def run(args: "argparse.Namespace | None" = None) -> list[tuple[str, str]]:
@@ -143,10 +161,7 @@ def run(args: "argparse.Namespace | None" = None) -> list[tuple[str, str]]:
             ppo = _ppo_steps_per_second(n, **kw)
             rows.append((f"  plain SB3 PPO, {n} envs x {PPO_ROLLOUT // n} steps, {label} (ratio to raw; "
                          "target >= 0.40)", f"{ppo:,.0f} steps/s ({ppo / raw[n]:.2f})"))
-    random_v1 = native_steps_per_second(v1_id[TRAIN_ENV_ID], big, BENCH_STEPS, config=TRAIN_CONFIG,
-                                        autoreset="SameStep")
-    rows.append((f"{v1_id[TRAIN_ENV_ID]} raw batched env, {big} sub-envs", f"{random_v1:,.0f} steps/s"))
-    rows.append((f"batched FovNavRandom-v1 / v0 at {big} (target >= 0.80)", f"{random_v1 / raw[big]:.2f}"))
+    rows += _random_versions(big, raw[big])
     rows.append(("memory per native sub-env (allocations held, 16 -> 256)", f"{_native_kb_per_sub_env():.1f} KB"))
     return rows
 

@@ -42,17 +42,20 @@ def cmd_demo(args: argparse.Namespace, prog: str = "fovgym") -> None:
 
 
 def _demo_policies(args: argparse.Namespace) -> None:
+    from fovgym.envs import DEFAULT_ENV_ID
     from fovgym.rl.evaluate import evaluate
-    from fovgym.rl.policy import shipped_policies
+    from fovgym.rl.policy_specs import default_policies
     from fovgym.rl.seeds import parse_seeds
     from fovgym.rl.summary import markdown_table
 
-    policies = ["straight", "rna_planner"] + [f"shipped:{n}" for n in shipped_policies(version=0)]
+    policies = default_policies(DEFAULT_ENV_ID)
     if len(policies) == 2:
-        print("no shipped PPO policy in fovgym/policies/: comparing the planners only")
-    print(f"\npolicies on {args.scenario}, seeds {args.seeds} (env rna.resolution {args.resolution} m):")
+        print(f"no shipped {DEFAULT_ENV_ID} policy in fovgym/policies/: comparing the planners only")
+    print(f"\npolicies on {args.scenario} in {DEFAULT_ENV_ID}, seeds {args.seeds} (env rna.resolution "
+          f"{args.resolution} m):", flush=True)
     result = evaluate(policies, scenarios=[args.scenario], seeds=parse_seeds(args.seeds), out=args.out,
-                      env_config={"rna": {"resolution": args.resolution}}, resolution=args.resolution)
+                      env_id=DEFAULT_ENV_ID, env_config={"rna": {"resolution": args.resolution}},
+                      resolution=args.resolution)
     print(markdown_table(result.rows), end="")
     print(f"wrote {', '.join(str(p) for p in result.outputs.values())} ({result.wall_time_s:.1f} s)")
 

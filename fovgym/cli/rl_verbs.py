@@ -15,6 +15,7 @@ from pathlib import Path
 
 from fovgym.cli.parsing import Command, command_line, parse_env_config
 from fovgym.core.errors import ConfigError
+from fovgym.envs import DEFAULT_ENV_ID
 from fovgym.rl.policy import SHIPPED
 from fovgym.rl.runs import CONFIG_FILE
 from fovgym.rl.seeds import parse_seeds
@@ -41,6 +42,9 @@ def add_train_arguments(parser: argparse.ArgumentParser) -> None:
                         help="training library (default: the recipe's engine, sb3); rllib needs the [ray] extra")
     parser.add_argument("--address", default=None,
                         help="engine rllib: Ray cluster address (HEAD:6379 or auto; default a local Ray instance)")
+    parser.add_argument("--no-eval", action="store_true",
+                        help="skip the quality check that ends a run (success and steps in view of the final model "
+                             "on 20 validation episodes in the batched env)")
 
 
 def run_train(args: argparse.Namespace, prog: str = "fovgym"):
@@ -67,12 +71,24 @@ def run_train(args: argparse.Namespace, prog: str = "fovgym"):
         from fovgym.rl.rllib.trainer import train_rllib
         result = train_rllib(cfg, run_dir, resume=resume, command=command, address=getattr(args, "address", None))
     else:
-        from fovgym.rl.train import train  # SB3 and torch
-        result = train(cfg, run_dir, resume=resume, command=command)
+        from fovgym.rl.train import QUALITY_EPISODES, train  # SB3 and torch
+        result = train(cfg, run_dir, resume=resume, command=command,
+                       quality_episodes=0 if getattr(args, "no_eval", False) else QUALITY_EPISODES)
     print(f"{result.run_dir}: {result.num_timesteps} steps ({result.steps_this_run} in this run, "
           f"{result.wall_time_s:.1f} s, {result.steps_per_s:.0f} steps/s)"
           + (f", resumed from {result.resumed_from}" if result.resumed_from is not None else ""))
+    print(_quality_line(result.quality, getattr(args, "no_eval", False), result.run_dir))
     return result
+
+
+def _quality_line(quality: dict | None, skipped: bool, run_dir: Path) -> str:
+    """The run's last line: its quality on a few validation episodes, or how to measure it."""
+    if quality:
+        return (f"quality: {quality['success_rate']:.0%} success, {quality['in_view_fraction']:.1%} of steps with "
+                f"every point in view on {quality['episodes']} validation episodes (seeds {quality['seeds']}, "
+                f"batched env); fovgym eval {run_dir} --scenario random measures it in PyBullet")
+    why = "skipped (--no-eval)" if skipped else "not run (a fixed scenario or the RLlib engine)"
+    return f"quality check {why}: fovgym eval {run_dir} measures the run"
 
 
 # ---------------------------------------------------------------------------- eval
@@ -84,7 +100,7 @@ def add_eval_arguments(parser: argparse.ArgumentParser) -> None:
                         help="scenario name, YAML path or 'random' (repeatable; default paper_sim)")
     parser.add_argument("--seeds", default="10000-10019",
                         help="episode seeds, e.g. 0-9 or 1,2,3 (10000-10099: the held-out evaluation seeds)")
-    parser.add_argument("--env", default="fovgym/FovNav-v0", help="env id")
+    parser.add_argument("--env", default=DEFAULT_ENV_ID, help="env id")
     parser.add_argument("--env-config", default=None, help="env config overrides as YAML/JSON text")
     parser.add_argument("--safety-margin", type=float, default=None,
                         help="RNA planner safety margin, m (default: the planner's)")

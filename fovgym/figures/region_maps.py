@@ -28,6 +28,10 @@ FIELD_CMAP = "RdBu"
 """Colour map of the best-view margin field: red where no view keeps every point (negative
 margin), blue where one does, white at 0; drawn pale so that what lies on it stands out."""
 FIELD_ALPHA = 0.55
+PLATE_STYLE = dict(color="navy", lw=3, solid_capstyle="butt")
+BOX_STYLE = dict(color="#4A6FA5", alpha=0.9)
+WORKSPACE_STYLE = dict(color="0.3", lw=0.8, ls=":")
+"""The workspace edge: the robot must stay inside it."""
 START_STYLE = dict(marker="o", mfc="#3CB371", mec="black", mew=1.4, ms=10, ls="")
 GOAL_STYLE = dict(marker="*", mfc="gold", mec="black", mew=1.0, ms=17, ls="")
 POINT_STYLE = dict(marker="o", mfc="yellow", mec="black", mew=0.6, ms=4.5, ls="")
@@ -112,7 +116,7 @@ def _frame(ax, scenario: Scenario, fontsize: float | None = None) -> None:
     ax.set_ylim(ymin, ymax)
     ax.set_aspect("equal")
     wx0, wy0, wx1, wy1 = scenario.workspace
-    ax.plot([wx0, wx1, wx1, wx0, wx0], [wy0, wy0, wy1, wy1, wy0], color="0.3", lw=0.8, ls=":")
+    ax.plot([wx0, wx1, wx1, wx0, wx0], [wy0, wy0, wy1, wy1, wy0], **WORKSPACE_STYLE, label="workspace edge")
     ax.set_xlabel("x (m)", fontsize=fontsize)
     ax.set_ylabel("y (m)", fontsize=fontsize)
 
@@ -130,13 +134,13 @@ def draw_scene(ax, scenario: Scenario) -> None:
     and goal (:data:`START_STYLE`, :data:`GOAL_STYLE`), on top of everything else."""
     for k, marker in enumerate(scenario.markers):
         corners = marker.corners()
-        ax.plot(corners[[0, 1, 2, 3, 0], 0], corners[[0, 1, 2, 3, 0], 1], color="navy", lw=3, zorder=5,
-                solid_capstyle="butt", label="markers" if k == 0 else None)
+        ax.plot(corners[[0, 1, 2, 3, 0], 0], corners[[0, 1, 2, 3, 0], 1], **PLATE_STYLE, zorder=5,
+                label="marker plates (top view)" if k == 0 else None)
     pts = scenario.feature_points()
     ax.plot(pts[:, 0], pts[:, 1], **POINT_STYLE, zorder=6, label="feature points")
     for k, obstacle in enumerate(scenario.obstacles):
         fp = obstacle.footprint()
-        ax.fill(fp[:, 0], fp[:, 1], color="#4A6FA5", alpha=0.9, zorder=4, label="obstacles" if k == 0 else None)
+        ax.fill(fp[:, 0], fp[:, 1], **BOX_STYLE, zorder=4, label="obstacle boxes" if k == 0 else None)
     ax.plot(*scenario.start[:2], **START_STYLE, zorder=7, label="start")
     ax.plot(*scenario.goal, **GOAL_STYLE, zorder=7, label="goal")
 
@@ -184,6 +188,31 @@ def rna_map(scenario: Scenario, exact: RNARegion, analytic: RNARegion | None, pa
     ax.set_title(title or f"{scenario.name}: exact (solid) and analytic (dashed) {kinds}\n"
                           f"on the plane z = {scenario.camera.mount_height:g} m (optical centre height)", fontsize=10)
     ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.08), ncol=3, fontsize=7, frameon=False)
+    fig.tight_layout()
+    return save_figure(fig, path)
+
+
+MODEL_RNA_STYLE = dict(facecolor="0.72", edgecolor="black", lw=1.2, alpha=0.85)
+"""The region of the env's visibility model on a trajectory map (the camera model's for v1 and v2)."""
+
+
+def model_map(scenario: Scenario, region: RNARegion, fov: RNARegion, path: Path, title: str,
+              paths: Mapping[str, Sequence[np.ndarray]] | None = None, names: Mapping[str, str] | None = None,
+              region_label: str = "camera-model RNA (the env's)") -> Path:
+    """Top view of the region an env measures with (``region``, filled), the FOV-only RNA of
+    the paper's model outlined dashed for comparison (``fov``), markers, obstacles, the
+    workspace edge, start, goal and optional trajectories {label: [(K, 2) world xy, m]}."""
+    paths = dict(paths or {})
+    fig, ax = plt.subplots(figsize=(7.5, 8.4), dpi=110)
+    _fill(ax, region.rna, MODEL_RNA_STYLE, region_label, zorder=1)
+    for k, ring in enumerate(_rings(fov.rna)):
+        ax.plot(ring[:, 0], ring[:, 1], color="#B22222", lw=1.3, ls="--", zorder=2,
+                label="FOV-only RNA (the paper's model)" if k == 0 else None)
+    _draw_paths(ax, paths, path_styles(list(paths)), names or {})
+    draw_scene(ax, scenario)
+    _frame(ax, scenario)
+    ax.set_title(title, fontsize=10)
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.08), ncol=2, fontsize=7, frameon=False)
     fig.tight_layout()
     return save_figure(fig, path)
 
@@ -240,11 +269,13 @@ def camera_model_map(scenario: Scenario, fov: RNARegion, camera: RNARegion, path
 
 
 def layouts_figure(panels: Sequence[tuple[Scenario, RNARegion, Mapping[str, np.ndarray], str]], path: Path,
-                   title: str = "", columns: int = 3, names: Mapping[str, str] | None = None) -> Path:
-    """Small multiples, one panel per layout: its RNA (grey), markers, start, goal and each
-    policy's trajectory {label: (K, 2) world xy, m} in :func:`path_styles` (the same style
-    per label across panels), under the panel's own title (its seed). A panel where two
-    policies drove the same path says so."""
+                   title: str = "", columns: int = 3, names: Mapping[str, str] | None = None,
+                   region_label: str = "RNA") -> Path:
+    """Small multiples, one panel per layout: its RNA (grey, ``region_label`` in the legend),
+    obstacle boxes, marker plates, the workspace edge, start, goal and each policy's
+    trajectory {label: (K, 2) world xy, m} in :func:`path_styles` (the same style per label
+    across panels), under the panel's own title (its seed). A panel where two policies drove
+    the same path says so."""
     if not panels:
         raise ValueError("panels: expected at least one (scenario, region, paths, title) panel")
     names = names or {}
@@ -270,9 +301,11 @@ def layouts_figure(panels: Sequence[tuple[Scenario, RNARegion, Mapping[str, np.n
                     transform=ax.transAxes, fontsize=6, va="bottom",
                     bbox=dict(boxstyle="round,pad=0.2", fc="white", ec="0.6", alpha=0.85), zorder=8)
     handles = [plt.Line2D([], [], **{k: v for k, v in styles[label].items() if k != "zorder"}) for label in labels]
-    handles += [plt.Rectangle((0, 0), 1, 1, color="0.78"), plt.Line2D([], [], **START_STYLE),
-                plt.Line2D([], [], **GOAL_STYLE), plt.Line2D([], [], **POINT_STYLE)]
-    texts = [names.get(label, label) for label in labels] + ["RNA", "start", "goal", "feature points"]
+    handles += [plt.Rectangle((0, 0), 1, 1, color="0.78"), plt.Rectangle((0, 0), 1, 1, **BOX_STYLE),
+                plt.Line2D([], [], **PLATE_STYLE), plt.Line2D([], [], **WORKSPACE_STYLE),
+                plt.Line2D([], [], **START_STYLE), plt.Line2D([], [], **GOAL_STYLE), plt.Line2D([], [], **POINT_STYLE)]
+    texts = [names.get(label, label) for label in labels] + [region_label, "obstacle boxes", "marker plates",
+                                                             "workspace edge", "start", "goal", "feature points"]
     fig.legend(handles, texts, loc="outside lower center", ncol=min(len(handles), 4), fontsize=8, frameon=False)
     if title:
         fig.suptitle(title, fontsize=10)

@@ -44,7 +44,16 @@ import gymnasium as gym
 import fovgym  # noqa: F401  (registers the envs)
 from fovgym.core import progress
 from fovgym.core.errors import ConfigError
-from fovgym.envs import FOVNAV_ID, FOVNAV_RANDOM_ID, FOVNAV_RANDOM_V1_ID, FOVNAV_V1_ID, env_version
+from fovgym.envs import (
+    DEFAULT_ENV_ID,
+    FOVNAV_ID,
+    FOVNAV_RANDOM_ID,
+    FOVNAV_RANDOM_V1_ID,
+    FOVNAV_RANDOM_V2_ID,
+    FOVNAV_V1_ID,
+    FOVNAV_V2_ID,
+    env_version,
+)
 from fovgym.figures.video import write_gif
 from fovgym.planners import RNAPlanner
 from fovgym.rl.episode import Episode, reference_lengths, run_episode
@@ -53,7 +62,7 @@ from fovgym.rl.policy_specs import PolicySpec, parse_policy
 from fovgym.rl.result_figures import layouts_trajectory_figure, margins_figure, trajectory_figure
 from fovgym.rl.summary import summarise, write_outputs
 
-DEFAULT_ENV = FOVNAV_ID
+DEFAULT_ENV = DEFAULT_ENV_ID
 RANDOM_SCENARIO = "random"
 """The scenario name of random layouts (``fovgym/FovNavRandom-v0``): a new layout per seed."""
 
@@ -71,7 +80,7 @@ def _file_part(text: str) -> str:
     return "".join(c if c.isalnum() or c in "-_" else "_" for c in Path(text).name)
 
 
-FIXED_LAYOUT_IDS = {FOVNAV_RANDOM_ID: FOVNAV_ID, FOVNAV_RANDOM_V1_ID: FOVNAV_V1_ID}
+FIXED_LAYOUT_IDS = {FOVNAV_RANDOM_ID: FOVNAV_ID, FOVNAV_RANDOM_V1_ID: FOVNAV_V1_ID, FOVNAV_RANDOM_V2_ID: FOVNAV_V2_ID}
 """The id that runs one fixed scenario with the same model as each random-layout id."""
 
 
@@ -163,8 +172,8 @@ def evaluate(policies: Sequence[str | PolicySpec], scenarios: Sequence[str] = ("
             elif figures:
                 sc = ref_env.unwrapped.scenario
                 name = sc.name
-                outputs[f"trajectories_{name}"] = trajectory_figure(sc, scenario_eps, out / f"trajectories_{name}.png",
-                                                                    resolution, names)
+                outputs[f"trajectories_{name}"] = trajectory_figure(ref_env, scenario_eps,
+                                                                    out / f"trajectories_{name}.png", resolution, names)
                 outputs[f"margins_{name}"] = margins_figure(scenario_eps, out / f"margins_{name}.png",
                                                             sc.camera.width, sc.camera.height, names)
     rows = summarise(episodes, names)

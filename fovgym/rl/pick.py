@@ -16,7 +16,8 @@ from typing import Any, Mapping, Sequence
 import yaml
 
 from fovgym.core.atomic_files import write_json_atomic
-from fovgym.envs import FOVNAV_ID, FOVNAV_RANDOM_ID
+from fovgym.envs import DEFAULT_ENV_ID
+from fovgym.envs.config import variant_of
 from fovgym.rl.checkpoints import complete_checkpoints
 from fovgym.rl.evaluate import RANDOM_SCENARIO, evaluate
 from fovgym.rl.runs import CONFIG_FILE
@@ -50,8 +51,8 @@ def pick(run_dir: str | Path, seeds: Sequence[int] = DEFAULT_SEEDS,
         raise FileNotFoundError(f"{run_dir}: no complete checkpoint")
     steps = [c.num_timesteps for c in checkpoints]
     specs = [f"step:{c.num_timesteps}={c.model}" for c in checkpoints]
-    env_id = env.get("id", FOVNAV_ID)
-    scenario = env.get("scenario") or (RANDOM_SCENARIO if env_id == FOVNAV_RANDOM_ID else "paper_sim")
+    env_id = env.get("id", DEFAULT_ENV_ID)
+    scenario = env.get("scenario") or (RANDOM_SCENARIO if variant_of(env_id).random_layout else "paper_sim")
     out = run_dir / "pick"
     result = evaluate(specs, scenarios=[scenario], seeds=seeds, out=out, env_id=env_id,
                       env_config=env_config, figures=False, verbose=verbose)

@@ -26,7 +26,7 @@ import gymnasium as gym
 import numpy as np
 
 from fovgym.core.errors import ConfigError
-from fovgym.envs import env_version
+from fovgym.envs import DEFAULT_ENV_ID, env_version
 from fovgym.planners import PLANNERS, RNAPlanner
 from fovgym.rl.policy import (
     SHIPPED,
@@ -146,7 +146,7 @@ def parse_policy(text: str, planner_kwargs: Mapping[str, Any] | None = None) -> 
                         "a PPO run directory or a model .zip (optionally label=spec)")
 
 
-def default_policies(env_id: str = "fovgym/FovNav-v0") -> list[str]:
+def default_policies(env_id: str = DEFAULT_ENV_ID) -> list[str]:
     """The planners and every shipped policy made for ``env_id``'s version (``fovgym eval``
     without policies)."""
     return [*PLANNERS, *(f"shipped:{n}" for n in shipped_policies(env_version(env_id)))]

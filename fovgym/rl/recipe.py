@@ -22,12 +22,13 @@ from fovgym.core.deprecation import renamed
 from fovgym.core.errors import ConfigError
 from fovgym.core.resources import DataKind, resolve_yaml
 from fovgym.core.schema import Section, option, plain, read_dataclass
+from fovgym.envs import DEFAULT_ENV_ID
 from fovgym.rl.multipliers import MultiplierKind
 from fovgym.shield import ShieldConfig
 
 SOURCE = "PPO config"
 DEFAULT_RECIPE = "ppo"
-"""The shipped recipe ``fovgym train`` uses by default (``configs/ppo.yaml``)."""
+"""The shipped recipe ``fovgym train`` uses by default (``configs/ppo.yaml``, FovNavRandom-v2)."""
 
 
 class VecEnvKind(str, Enum):
@@ -90,7 +91,7 @@ class RecipeEnvConfig:
         max_episode_steps: time limit override, steps (None: the registered one).
     """
 
-    id: str = option("fovgym/FovNav-v0", "Gymnasium id")
+    id: str = option(DEFAULT_ENV_ID, "Gymnasium id")
     scenario: str | None = option("paper_sim", "scenario name or YAML path (null: the env's default)")
     config: dict = option(factory=dict, doc="env config overrides (fovgym.envs.config)")
     max_episode_steps: int | None = option(None, "time limit override, steps (null: registered)", lo=1)

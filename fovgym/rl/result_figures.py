@@ -9,6 +9,7 @@ from typing import Mapping, Sequence
 import gymnasium as gym
 import numpy as np
 
+from fovgym.geometry.detection import VisibilityModel
 from fovgym.rl.episode import Episode
 from fovgym.rl.summary import policy_cell
 
@@ -31,22 +32,40 @@ def _name(label: str, names: Mapping[str, str] | None) -> str:
     return policy_cell(label, (names or {}).get(label))
 
 
-def trajectory_figure(scenario, episodes: Sequence[Episode], path: Path, resolution: float = 0.05,
+def model_words(env: gym.Env) -> str:
+    """What a figure of ``env``'s evaluation shows as RNA: ``"<env id>, camera-model RNA"``
+    (v1, v2) or ``"<env id>, FOV-only RNA (the paper's model)"`` (v0)."""
+    env_id = env.spec.id if env.spec is not None else type(env.unwrapped).variant.env_id
+    camera = env.unwrapped.config.visibility.model is VisibilityModel.CAMERA
+    region = "camera-model RNA" if camera else "FOV-only RNA (the paper's model)"
+    return f"{env_id}, {region}"
+
+
+def trajectory_figure(env: gym.Env, episodes: Sequence[Episode], path: Path, resolution: float = 0.05,
                       names: Mapping[str, str] | None = None) -> Path:
-    """Every policy's trajectories (all seeds, one style per policy) over the RNA map;
+    """Every policy's trajectories (all seeds, one style per policy) over the region of the
+    visibility model ``env`` measured them with: under the camera model (v1, v2) the env's
+    own region filled and the paper's FOV-only RNA dashed; under v0's FOV model the exact
+    RNA solid and the paper's analytic one dashed. The title names the env id and the region;
     ``names`` {label: display name} for the legend."""
-    from fovgym.figures.region_maps import rna_map
+    from fovgym.figures.region_maps import model_map, rna_map
     from fovgym.geometry.rna import analytic_rna, exact_rna
+    scenario = env.unwrapped.scenario
     paths: dict[str, list[np.ndarray]] = {}
     for e in episodes:
         if len(e.trajectory):
             paths.setdefault(e.policy, []).append(e.trajectory)
     seeds = list(dict.fromkeys(e.seed for e in episodes))
-    title = (f"{scenario.name}: trajectories of {len(paths)} policies, "
-             f"{len(seeds)} seed{'s' if len(seeds) != 1 else ''}"
-             f" each (seeds {seed_text(seeds)}),\nover the exact (solid) and analytic (dashed) RNA")
+    head = (f"{scenario.name}: trajectories of {len(paths)} policies, {len(seeds)} seed{'s' if len(seeds) != 1 else ''}"
+            f" each (seeds {seed_text(seeds)})")
+    legend = {label: _name(label, names) for label in paths}
+    if env.unwrapped.config.visibility.model is VisibilityModel.CAMERA:
+        title = f"{head},\nover the {model_words(env)} (filled) and the FOV-only RNA (dashed)"
+        return model_map(scenario, env.unwrapped.region, exact_rna(scenario, resolution=resolution), path, title,
+                         paths=paths, names=legend)
+    title = f"{head},\nover the {model_words(env)}: exact (solid) and analytic (dashed)"
     return rna_map(scenario, exact_rna(scenario, resolution=resolution), analytic_rna(scenario), path, paths=paths,
-                   title=title, regions=("rna",), names={label: _name(label, names) for label in paths})
+                   title=title, regions=("rna",), names=legend)
 
 
 LAYOUT_PANELS = 6
@@ -79,8 +98,9 @@ def layouts_trajectory_figure(env: gym.Env, episodes: Sequence[Episode], seeds: 
         kinds.append(f"{len(chosen) - n_cross} where it stays clear of RNA (too few crossing seeds)")
     labels = dict.fromkeys(label for _, _, paths, _ in panels for label in paths)
     return layouts_figure(panels, path, names={label: _name(label, names) for label in labels},
-                          title=f"Trajectories on {len(chosen)} of the random layouts of seeds {seed_text(seeds)}:\n"
-                                f"{' and '.join(kinds)}")
+                          title=f"Trajectories on {len(chosen)} of the random layouts of seeds {seed_text(seeds)} "
+                                f"({model_words(env)}):\n{' and '.join(kinds)}",
+                          region_label=model_words(env).split(", ", 1)[1])
 
 
 def margins_figure(episodes: Sequence[Episode], path: Path, width: int, height: int,

@@ -123,6 +123,8 @@ class TrainResult:
     resumed_from: int | None
     iterations: list[dict] = field(default_factory=list)
     env_runner_restarts: int = 0
+    quality: dict | None = None
+    """The quality check that ended the run (:func:`fovgym.rl.train.quality_check`), or None."""
 
     @property
     def steps_per_s(self) -> float:
@@ -132,7 +134,7 @@ class TrainResult:
         """The entries of ``summary.json`` both engines write (rounded for reading)."""
         return {"num_timesteps": self.num_timesteps, "steps_this_run": self.steps_this_run,
                 "wall_time_s": round(self.wall_time_s, 2), "steps_per_s": round(self.steps_per_s, 1),
-                "resumed_from": self.resumed_from}
+                "resumed_from": self.resumed_from, **({"quality": self.quality} if self.quality else {})}
 
 
 def write_summary(run_dir: Path, summary: dict, wall_s: float, command: str | None) -> None:

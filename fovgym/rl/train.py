@@ -1,5 +1,5 @@
-"""PPO training with Stable-Baselines3: ``fovgym train --config ppo`` (or
-``python agents/train_ppo.py --config ppo``).
+"""PPO training with Stable-Baselines3: ``fovgym train --config ppo`` (the default recipe,
+FovNavRandom-v2; ``agents/ppo_sb3.py`` is a readable copy of the core of it).
 
 Stable-Baselines3 PPO with ``MultiInputPolicy`` on the env's Dict observation, inside
 ``VecNormalize`` (observations and rewards), with ``n_envs`` envs (:mod:`fovgym.rl.training_envs`);
@@ -36,6 +36,7 @@ from stable_baselines3.common.callbacks import BaseCallback, CheckpointCallback,
 from stable_baselines3.common.vec_env import VecNormalize
 
 import fovgym  # noqa: F401  (registers the envs)
+from fovgym.core import progress
 from fovgym.envs.config import config_for
 from fovgym.envs.layout_source import prepare_pool
 from fovgym.rl.checkpoints import (
@@ -54,6 +55,7 @@ from fovgym.rl.recipe import RecipeConfig
 from fovgym.rl.runs import CHECKPOINTS, TrainResult, open_run_dir, write_summary
 from fovgym.rl.sb3_model import algorithm_class, build_model, norm_obs_keys, wrap_envs
 from fovgym.rl.training_envs import make_eval_env, make_vec_env
+from fovgym.rl.validation import VALIDATION_FIRST_SEED, VALIDATION_LAYOUT, BatchedValidation, validation_config
 
 
 def _passed(num_timesteps: int, n_envs: int, freq: int) -> bool:
@@ -129,11 +131,30 @@ def prepare_layouts(cfg: RecipeConfig, progress: bool | None = None) -> int:
     return prepare_pool(env_cfg, workers=workers, progress=cfg.progress_bar if progress is None else progress)
 
 
+QUALITY_EPISODES = 20
+"""Validation episodes of the quality check that ends a training run (``--no-eval``: none)."""
+
+
+def quality_check(cfg: RecipeConfig, model, stats, episodes: int = QUALITY_EPISODES) -> dict:
+    """Success and steps in view of the final model on the first ``episodes`` validation
+    episodes (seeds 20000.., the validation layouts, :mod:`fovgym.rl.validation`), in the
+    batched env: a few seconds, an indication only (``fovgym eval`` measures in PyBullet)."""
+    screen = BatchedValidation(cfg.env.id, validation_config(cfg), episodes)
+    try:
+        success, in_view = screen.run(model, stats)
+    finally:
+        screen.close()
+    return {"episodes": episodes, "seeds": f"{VALIDATION_FIRST_SEED}-{VALIDATION_FIRST_SEED + episodes - 1}",
+            "layout": dict(VALIDATION_LAYOUT), "env": "batched", "success_rate": success,
+            "in_view_fraction": in_view}
+
+
 def train(cfg: RecipeConfig, run_dir: str | Path | None = None, resume: bool = False,
-          command: str | None = None) -> TrainResult:
+          command: str | None = None, quality_episodes: int = QUALITY_EPISODES) -> TrainResult:
     """Train (or, with ``resume``, continue) the run in ``run_dir``; see the module doc.
     ``command`` (the command line, if any) goes into ``summary.json`` (``commands``: one
-    entry per run or resume) as the run's provenance.
+    entry per run or resume) as the run's provenance. With ``quality_episodes`` > 0 the run
+    ends with :func:`quality_check` (``summary.json``'s ``quality``; ``TrainResult.quality``).
 
     Raises:
         FileExistsError: a fresh run into a directory that already holds a run.
@@ -167,8 +188,13 @@ def train(cfg: RecipeConfig, run_dir: str | Path | None = None, resume: bool = F
         wall = time.perf_counter() - t0
         save_checkpoint(run_dir, model, venv)
         save_model_and_stats(model, venv, run_dir / MODEL_FILE, run_dir / STATS_FILE)
+        quality = None
+        if quality_episodes > 0 and cfg.env.scenario == "random":
+            with progress.task(f"quality check: {quality_episodes} validation episodes (batched env)"):
+                venv.training = False
+                quality = quality_check(cfg, model, venv, quality_episodes)
         result = TrainResult(run_dir, int(model.num_timesteps), int(model.num_timesteps) - start_steps, wall,
-                             start_steps if checkpoint is not None else None)
+                             start_steps if checkpoint is not None else None, quality=quality)
         summary = {**result.summary(), "n_envs": cfg.n_envs, "seed": cfg.seed}
         ev = read_eval_log(run_dir / EVAL_LOG)
         if ev is not None and len(ev["timesteps"]):

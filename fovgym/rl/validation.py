@@ -11,7 +11,12 @@ the best, so the shipped policy is typical of the recipe).
 
 from __future__ import annotations
 
-from typing import Any, Mapping
+from typing import TYPE_CHECKING, Any, Mapping
+
+import numpy as np
+
+if TYPE_CHECKING:
+    from fovgym.rl.recipe import RecipeConfig
 
 VALIDATION_FIRST_SEED = 20000
 """The first validation seed."""
@@ -48,3 +53,52 @@ def median_seed(scores: Mapping[int, float]) -> int:
         raise ValueError("median_seed: no scores")
     ordered = sorted(scores.items(), key=lambda kv: (kv[1], kv[0]))
     return ordered[(len(ordered) - 1) // 2][0]
+
+
+# ---------------------------------------------------------------------------- the validation episodes
+def validation_config(cfg: "RecipeConfig", layout: Mapping[str, Any] = VALIDATION_LAYOUT) -> dict[str, Any]:
+    """Env config of the validation episodes: the recipe's observation, the validation layouts."""
+    config: dict[str, Any] = {"layout": dict(layout)}
+    if "observation" in cfg.env.config:
+        config["observation"] = cfg.env.config["observation"]
+    return config
+
+
+# ---------------------------------------------------------------------------- validation
+def act(model: Any, stats: Any, obs: Any) -> np.ndarray:
+    """The deterministic action of ``model`` on raw ``obs`` normalised with ``stats``."""
+    action, _ = model.predict(stats.normalize_obs(obs) if stats is not None else obs, deterministic=True)
+    return np.asarray(action, dtype=np.float32)
+
+
+class BatchedValidation:
+    """The validation episodes in the native batched env, one sub-env per episode, all at once
+    (sub-env i is reset with seed ``first_seed + i``, the start of the PyBullet env's episode
+    with that seed): the screen before ``fovgym bench train``'s PyBullet check, and the quality
+    line at the end of ``fovgym train``."""
+
+    def __init__(self, env_id: str, config: dict[str, Any], episodes: int, first_seed: int = VALIDATION_FIRST_SEED):
+        import gymnasium as gym
+        self.first_seed = first_seed
+        self.venv = gym.make_vec(env_id, num_envs=episodes, vectorization_mode="vector_entry_point",
+                                 autoreset_mode="Disabled", scenario="random", config=config)
+
+    def run(self, model: Any, stats: Any) -> tuple[float, float]:
+        """(success rate, fraction of steps with every point in view) over the episodes."""
+        obs, _ = self.venv.reset(seed=self.first_seed)
+        n = self.venv.num_envs
+        active = np.ones(n, dtype=bool)
+        steps = np.zeros(n, dtype=np.int64)
+        out_of_view = np.zeros(n, dtype=np.int64)
+        success = np.zeros(n, dtype=bool)
+        while active.any():
+            obs, _, terminated, truncated, info = self.venv.step(act(model, stats, obs))
+            steps += active
+            out_of_view += active & (np.asarray(info["cost"]) > 0)
+            ended = active & (terminated | truncated)
+            success[ended] = np.asarray(info["is_success"])[ended]
+            active &= ~ended
+        return float(success.mean()), 1.0 - float(out_of_view.sum()) / float(max(steps.sum(), 1))
+
+    def close(self) -> None:
+        self.venv.close()

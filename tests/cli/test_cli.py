@@ -52,7 +52,7 @@ def test_version_is_the_package_version(capsys):
 
 
 @pytest.mark.parametrize("env_id, says", [
-    ("fovgym/FovNav-v9", "doesn't exist. It provides versioned environments: [ `v0`, `v1` ]"),
+    ("fovgym/FovNav-v9", "doesn't exist. It provides versioned environments: [ `v0`, `v1`, `v2` ]"),
     ("fovgym/FovNv-v0", "Did you mean: `FovNav`?"),
     ("fovgm/FovNav-v0", "Did you mean: `fovgym`?"),
 ])

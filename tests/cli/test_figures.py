@@ -97,26 +97,34 @@ def test_region_map_says_what_it_shows_and_its_markers_stand_out(tmp_path, drawn
 
 
 def test_demo_figures_name_their_seeds_and_keep_every_curve_visible(tmp_path, drawn):
+    from fovgym.envs import DEFAULT_ENV_ID
+    from fovgym.rl.policy import shipped_display_name
+    from fovgym.rl.policy_specs import default_policies
+    from fovgym.rl.summary import policy_cell
+
     assert main(["demo", "--out", str(tmp_path), "--resolution", "0.1", "--seeds", "10000-10001"]) == 0
+    policies = default_policies(DEFAULT_ENV_ID)           # the planners and the shipped v2 policies
+    labels = [p.removeprefix("shipped:") for p in policies]
+    shown = [policy_cell(label, shipped_display_name(label)) for label in labels]
     paths = drawn["trajectories_paper_sim.png"]
     (title,) = paths.titles()
-    assert "paper_sim: trajectories of 4 policies, 2 seeds each (seeds 10000, 10001)" in title
-    assert "RNA on the plane" not in title
+    assert f"paper_sim: trajectories of {len(policies)} policies, 2 seeds each (seeds 10000, 10001)" in title
+    assert "fovgym/FovNav-v2, camera-model RNA" in title             # the model the demo measured with
     paths.assert_labelled("x (m)", "y (m)")
     paths.assert_legends_outside()
-    assert "PPO, RNA channel (ppo_random)" in paths.legend_texts
+    assert set(shown) <= set(paths.legend_texts)
+    assert {"obstacle boxes", "marker plates (top view)", "workspace edge"} & set(paths.legend_texts)
     # overlapping paths: each policy thinner than the one drawn before it, on top of it
     widths = {}
     for line in paths.axes[0].get_lines():
-        if line.get_label() in ("straight", "rna_planner", "PPO, RNA channel (ppo_random)",
-                                "PPO, no RNA channel (ppo_random_no_rna)"):
+        if line.get_label() in shown:
             widths[line.get_label()] = (line.get_zorder(), line.get_linewidth())
     ordered = sorted(widths.values())
-    assert len(ordered) == 4 and all(a[1] > b[1] for a, b in zip(ordered, ordered[1:]))
+    assert len(ordered) == len(policies) and all(a[1] > b[1] for a, b in zip(ordered, ordered[1:]))
 
     margins = drawn["margins_paper_sim.png"]
     assert "pixel margins over time, first seed of each policy (10000)" in margins.suptitle
-    assert len(margins.axes) == 4
+    assert len(margins.axes) == len(policies)
     for ax, title in zip(margins.axes, margins.titles()):
         assert re.findall(r"seed \d+", title) == ["seed 10000"], title
         assert ax.get_xlim() == margins.axes[0].get_xlim() and ax.get_ylim() == margins.axes[0].get_ylim()

@@ -35,7 +35,7 @@ def test_readme_commands_match_ci():
     assert 'pip install -e ".[dev]"' in ci and "python -m pytest -q" in ci    # the second line, as CI runs it
 
 
-def test_readme_quick_start_shows_the_v1_ids():
+def test_readme_quick_start_shows_the_v2_ids():
     env_blocks = [b for b in python_blocks() if "gym.make(" in b]
-    assert env_blocks and '"fovgym/FovNav-v1"' in env_blocks[0]
-    assert 'info["visible"]' in env_blocks[0]
+    assert env_blocks and '"fovgym/FovNav-v2"' in env_blocks[0]
+    assert 'info["visible"]' in env_blocks[0] and 'obs["scan"]' in env_blocks[0]

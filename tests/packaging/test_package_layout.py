@@ -26,7 +26,8 @@ def test_shipped_scenarios_and_recipes_are_found_by_name():
     assert {"paper_sim", "three_markers"} <= set(fovgym.shipped_scenarios())
     assert "ppo" in shipped_names(DataKind.RECIPE)
     assert resolve_yaml("ppo", DataKind.RECIPE).name == "ppo.yaml"
-    assert load_recipe("ppo").env.id == "fovgym/FovNavRandom-v0"
+    assert load_recipe("ppo").env.id == "fovgym/FovNavRandom-v2"            # the default recipe is v2's
+    assert load_recipe("ppo_v0").env.id == "fovgym/FovNavRandom-v0"
     assert load_recipe(REPO / "configs" / "ppo.yaml") == load_recipe()
 
 

@@ -127,12 +127,12 @@ def test_training_shield_and_shielded_spec(tmp_path):
 
 
 def test_image_recipe_trains_on_pybullet_and_evaluates_channel_first_policy(tmp_path):
-    """configs/ppo_image.yaml in miniature: SB3 trains the 64x64 image channel-first (its
+    """configs/ppo_image_v0.yaml in miniature: SB3 trains the 64x64 image channel-first (its
     VecTransposeImage), VecNormalize leaves it raw, and fovgym eval accepts the (C, H, W)
     policy on the env's (H, W, C) image."""
-    shipped = recipe.load_recipe("ppo_image")
+    shipped = recipe.load_recipe("ppo_image_v0")
     assert shipped.env.config["observation"]["image"] is True and shipped.agent.raw_keys == ["image"]
-    cfg = recipe.load_recipe("ppo_image", ["total_timesteps=128", "n_envs=1", "vec_env=dummy", "ppo.n_steps=64",
+    cfg = recipe.load_recipe("ppo_image_v0", ["total_timesteps=128", "n_envs=1", "vec_env=dummy", "ppo.n_steps=64",
                                            "ppo.batch_size=64", "ppo.n_epochs=1", "checkpoint_freq=128",
                                            "progress_bar=false", "env.config.layout.pool_size=2",
                                            "env.max_episode_steps=40"])

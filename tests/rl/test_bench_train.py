@@ -24,10 +24,10 @@ def test_bench_train_runs_end_to_end_and_resumes(tmp_path, capsys):
     out = tmp_path / "bench"
     figure = tmp_path / "fig.png"
     # bar 0/0: the first check passes the native screen and the PyBullet check, so the run stops there
-    argv = TINY + ["--seeds", "ppo=0", "recipe_r2=0", "--bar", "0", "0", "--out", str(out), "--figure", str(figure)]
+    argv = TINY + ["--seeds", "ppo_v0=0", "recipe_r2=0", "--bar", "0", "0", "--out", str(out), "--figure", str(figure)]
     assert main(argv) == 0
     results = json.loads((out / "results.json").read_text())
-    assert [(r["recipe"], r["seed"]) for r in results["runs"]] == [("ppo", 0), ("recipe_r2", 0)]
+    assert [(r["recipe"], r["seed"]) for r in results["runs"]] == [("ppo_v0", 0), ("recipe_r2", 0)]
     for run in results["runs"]:
         assert run["done"] and run["reached"]
         first = run["checks"][0]
@@ -38,14 +38,14 @@ def test_bench_train_runs_end_to_end_and_resumes(tmp_path, capsys):
     assert results["runs"][1]["config"]["n_envs"] == 4           # the bench's overrides come after the recipe's
     assert results["runs"][1]["config"]["ppo"]["n_epochs"] == 10  # recipe_r2 keeps the old recipe's keys
     summary = results["summary"]
-    assert summary["ratio_recipe_r2_over_ppo"] == pytest.approx(
-        summary["recipes"]["recipe_r2"]["median_s"] / summary["recipes"]["ppo"]["median_s"], abs=0.01)
+    assert summary["ratio_recipe_r2_over_ppo_v0"] == pytest.approx(
+        summary["recipes"]["recipe_r2"]["median_s"] / summary["recipes"]["ppo_v0"]["median_s"], abs=0.01)
     assert figure.stat().st_size > 10_000
     printed = capsys.readouterr().out
-    assert "recipe_r2 / ppo median time to quality" in printed
+    assert "recipe_r2 / ppo_v0 median time to quality" in printed
 
     # a second call finds both runs done and trains nothing
-    run_file = out / "runs" / "ppo_s0.json"
+    run_file = out / "runs" / "ppo_v0_s0.json"
     before = run_file.stat().st_mtime_ns
     assert main(argv) == 0
     assert run_file.stat().st_mtime_ns == before
@@ -61,15 +61,15 @@ def test_a_run_that_never_meets_the_bar_is_not_reached(tmp_path):
 
 
 def test_summary_medians_need_every_seed():
-    settings = TrainBenchConfig(seeds={"ppo": (0, 1), "recipe_r2": (0,)})
-    runs = [{"recipe": "ppo", "seed": 0, "reached": True, "time_to_quality_s": 60.0},
-            {"recipe": "ppo", "seed": 1, "reached": False},
+    settings = TrainBenchConfig(seeds={"ppo_v0": (0, 1), "recipe_r2": (0,)})
+    runs = [{"recipe": "ppo_v0", "seed": 0, "reached": True, "time_to_quality_s": 60.0},
+            {"recipe": "ppo_v0", "seed": 1, "reached": False},
             {"recipe": "recipe_r2", "seed": 0, "reached": True, "time_to_quality_s": 300.0}]
     summary = summarise_runs(runs, settings)
-    assert summary["recipes"]["ppo"]["time_to_quality_s"] == [60.0, None]
-    assert summary["recipes"]["ppo"]["median_s"] is None and summary["ratio_recipe_r2_over_ppo"] is None
+    assert summary["recipes"]["ppo_v0"]["time_to_quality_s"] == [60.0, None]
+    assert summary["recipes"]["ppo_v0"]["median_s"] is None and summary["ratio_recipe_r2_over_ppo_v0"] is None
     runs[1].update(reached=True, time_to_quality_s=80.0)
-    assert summarise_runs(runs, settings)["ratio_recipe_r2_over_ppo"] == pytest.approx(300 / 70, abs=0.01)
+    assert summarise_runs(runs, settings)["ratio_recipe_r2_over_ppo_v0"] == pytest.approx(300 / 70, abs=0.01)
 
 
 def test_the_bar_and_unknown_recipes():

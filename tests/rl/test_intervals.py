@@ -201,13 +201,14 @@ def test_report_loads_neither_pybullet_nor_torch_nor_ray(tmp_path):
 
 def test_study_config_is_checked():
     shipped = load_study(REPO / "configs" / "study.yaml")
-    assert set(shipped.variants) == {"ppo_random", "ppo_random_no_rna"} and shipped.seeds == (0, 1, 2, 3, 4)
-    assert shipped.variants["ppo_random_no_rna"] == ("env.config.observation.rna=none",)
+    assert set(shipped.variants) == {"ppo_random_v2", "ppo_random_v2_no_rna", "ppo_random_v2_no_scan"}
+    assert shipped.seeds == (0, 1, 2, 3, 4)
+    assert shipped.variants["ppo_random_v2_no_rna"] == ("env.config.observation.rna=none",)
     assert shipped.evaluation.sets["unseen"].env_config == {"layout": {"pool_seed": 1}}
     assert len(shipped.evaluation.sets["test"].seed_list()) == 100
     for bad, key in ((["seedz=[1]"], "seedz"), (["evaluation.sets.test.seedz=1"], "evaluation.sets.test.seedz"),
                      (["seeds=[1, 1]"], "seeds"), (["variants.x=[nope]"], "variants.x"),
-                     (["report.comparisons=[[ppo_random, other]]"], "report.comparisons[0]"),
+                     (["report.comparisons=[[ppo_random_v2, other]]"], "report.comparisons[0]"),
                      (["evaluation.sets.test.seeds=ten"], "evaluation.sets.test.seeds")):
         with pytest.raises(ConfigError) as info:
             load_study(REPO / "configs" / "study.yaml", bad)

@@ -49,18 +49,18 @@ def test_gradient_ascent_matches_a_hand_computation():
 
 def test_the_recipe_picks_the_multiplier_by_name():
     from fovgym.rl.sb3_model import build_multiplier
-    cfg = recipe.load_recipe(CONFIGS / "ppo_pid_lagrangian.yaml")
+    cfg = recipe.load_recipe(CONFIGS / "ppo_pid_lagrangian_v0.yaml")
     lag = cfg.agent.lagrangian
     assert lag.multiplier is MultiplierKind.PID and lag.normalize_cost
     m = build_multiplier(lag)
     assert isinstance(m, MULTIPLIERS[MultiplierKind.PID])
     assert (m.kp, m.ki, m.kd, m.cost_limit) == (lag.pid.kp, lag.pid.ki, lag.pid.kd, lag.cost_limit)
-    plain = recipe.load_recipe(CONFIGS / "ppo_lagrangian.yaml")
+    plain = recipe.load_recipe(CONFIGS / "ppo_lagrangian_v0.yaml")
     assert isinstance(build_multiplier(plain.agent.lagrangian), GradientAscent)
     with pytest.raises(ConfigError, match="multiplier"):
-        recipe.load_recipe(CONFIGS / "ppo_pid_lagrangian.yaml", ["agent.lagrangian.multiplier=adam"])
+        recipe.load_recipe(CONFIGS / "ppo_pid_lagrangian_v0.yaml", ["agent.lagrangian.multiplier=adam"])
     with pytest.raises(ConfigError, match="d_ema"):
-        recipe.load_recipe(CONFIGS / "ppo_pid_lagrangian.yaml", ["agent.lagrangian.pid.d_ema=1.0"])
+        recipe.load_recipe(CONFIGS / "ppo_pid_lagrangian_v0.yaml", ["agent.lagrangian.pid.d_ema=1.0"])
 
 
 def test_bad_gains_name_the_setting():
@@ -110,7 +110,7 @@ def test_cost_normalisation_divides_by_the_std_of_the_discounted_cost_return():
 
 def test_the_study_config_trains_the_pid_recipe_over_five_seeds():
     from fovgym.rl.study.config import load_study
-    study = load_study(CONFIGS / "study_pid_lagrangian.yaml")
+    study = load_study(CONFIGS / "study_pid_lagrangian_v0.yaml")
     assert (CONFIGS / f"{study.recipe}.yaml").is_file()         # a shipped recipe of this repository
     assert study.seeds == (0, 1, 2, 3, 4) and list(study.variants) == ["ppo_pid_lagrangian"]
     assert study.evaluation.sets["test"].seeds == "10000-10099"

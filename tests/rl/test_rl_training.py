@@ -52,7 +52,7 @@ def test_ppo_trains_checkpoints_resumes_and_evaluates(tmp_path):
         assert list(log["timesteps"]) == [128, 256]          # the eval log survived the resume
 
     result = evaluate.evaluate([f"ppo={run}", "rna_planner"], seeds=[0], out=tmp_path / "eval",
-                               env_config=FAST_ENV, figures=False, verbose=False)
+                               env_id=TINY["env"]["id"], env_config=FAST_ENV, figures=False, verbose=False)
     labels = [r["policy"] for r in result.rows]
     assert labels == ["ppo", "rna_planner"]
     assert (tmp_path / "eval" / "summary.md").read_text().count("\n") == 4
@@ -99,7 +99,7 @@ def test_config_errors_name_the_key():
     with pytest.raises(ConfigError, match=r"vec_env.*'subproc', 'dummy'.*'threads'"):
         recipe.parse_train_config({"vec_env": "threads"})
     shipped = recipe.load_recipe()                  # configs/ppo.yaml parses
-    assert shipped.env.id == "fovgym/FovNavRandom-v0" and shipped.vec_env == "native"
+    assert shipped.env.id == "fovgym/FovNavRandom-v2" and shipped.vec_env == "native"
 
 
 def test_pick_prefers_all_in_view_successes_then_steps_in_view_then_fewer_steps():

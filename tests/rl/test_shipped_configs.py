@@ -44,7 +44,7 @@ def test_v1_recipes_train_on_v1_ids() -> None:
 
 def test_pid_lagrangian_v1_is_the_v0_agent_on_the_v1_env() -> None:
     """Only the env (and its layouts) differ from the v0 constrained baseline's agent."""
-    v0, v1 = load_recipe("ppo_pid_lagrangian"), load_recipe("ppo_pid_lagrangian_v1")
+    v0, v1 = load_recipe("ppo_pid_lagrangian_v0"), load_recipe("ppo_pid_lagrangian_v1")
     assert v1.agent == v0.agent and v1.total_timesteps == v0.total_timesteps
     assert v1.env.config["layout"] == load_recipe("ppo_v1").env.config["layout"]
     assert all(v1.env.config["reward"][k] == 0.0 for k in ("out_of_view", "low_margin", "in_rna"))

@@ -157,7 +157,9 @@ def test_killed_driver_resumes_where_it_stopped(tmp_path):
 
 def test_shipped_study_config_builds_every_variant():
     study = load_study(REPO / "configs" / "study.yaml")
-    with_rna = variant_recipe(study, "ppo_random", 3)
-    ablation = variant_recipe(study, "ppo_random_no_rna", 3)
+    with_rna = variant_recipe(study, "ppo_random_v2", 3)
+    ablation = variant_recipe(study, "ppo_random_v2_no_rna", 3)
+    no_scan = variant_recipe(study, "ppo_random_v2_no_scan", 3)
     assert with_rna.seed == ablation.seed == 3 and with_rna.total_timesteps == load_recipe("ppo").total_timesteps
     assert with_rna.env.config["observation"]["rna"] == "sdf" and ablation.env.config["observation"]["rna"] == "none"
+    assert no_scan.env.config["observation"]["scan"] is False and with_rna.env.id == "fovgym/FovNavRandom-v2"

@@ -19,7 +19,7 @@ from fovgym.rl.validation import VALIDATION_LAYOUT, VALIDATION_SEEDS
 
 SOURCE = "study config"
 DEFAULT_STUDY = "study"
-"""The shipped study ``fovgym study`` uses by default (``configs/study.yaml``)."""
+"""The shipped study ``fovgym study`` uses by default (``configs/study.yaml``, FovNav-v2)."""
 VALIDATION = "validation"
 """Name of the validation set (the shipped-seed pick uses it, the report does not)."""
 BASELINES = ("rna_planner", "straight")

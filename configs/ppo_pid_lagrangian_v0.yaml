@@ -1,11 +1,11 @@
 # PID-Lagrangian PPO (fovgym.rl.lagrangian with fovgym.rl.multipliers.PIDMultiplier) on random
-# layouts (the env config of configs/ppo.yaml): the view terms of the reward are removed
+# layouts (the env config of configs/ppo_v0.yaml): the view terms of the reward are removed
 # (out_of_view, low_margin, in_rna all 0), so only the constraint keeps the view: mean episode
 # cost (steps with a point out of view, info["cost"]) <= cost_limit. The costs the cost critic
 # sees are scaled by a running std of the discounted cost return (normalize_cost).
 # PPO settings: the fast recipe of issue 21 (128 envs x 32 steps, 8 epochs, lr 5e-4).
-#   fovgym train --config ppo_pid_lagrangian
-# Over 5 seeds: fovgym study --config study_pid_lagrangian (docs/agents.md).
+#   fovgym train --config ppo_pid_lagrangian_v0
+# Over 5 seeds: fovgym study --config study_pid_lagrangian_v0 (docs/agents.md).
 name: ppo_pid_lagrangian
 seed: 0
 total_timesteps: 800000

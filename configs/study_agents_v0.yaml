@@ -1,12 +1,12 @@
-# The agents of docs/agents.md over 3 training seeds each (fovgym study --config study_agents):
-# the reward-shaped baseline (configs/ppo_native.yaml, 1M steps, the env's default layout
-# family) and, as overrides of it, the recipes configs/ppo_lagrangian.yaml (view terms removed,
-# PPO-Lagrangian on the cost), configs/ppo_shielded.yaml (the RNA shield inside the training env
-# with a 0.2 penalty per replaced action) and configs/ppo_pantilt.yaml (the agent drives the
+# The agents of docs/agents.md over 3 training seeds each (fovgym study --config study_agents_v0):
+# the reward-shaped baseline (configs/ppo_native_v0.yaml, 1M steps, the env's default layout
+# family) and, as overrides of it, the recipes configs/ppo_lagrangian_v0.yaml (view terms removed,
+# PPO-Lagrangian on the cost), configs/ppo_shielded_v0.yaml (the RNA shield inside the training env
+# with a 0.2 penalty per replaced action) and configs/ppo_pantilt_v0.yaml (the agent drives the
 # head). Then fovgym report runs/study/agents.
 # Cost: 12 runs x 1M steps; measured on the 2-core project machine: docs/agents.md.
 name: agents
-recipe: ppo_native
+recipe: ppo_native_v0
 overrides: []
 variants:
   ppo_shaped: []

@@ -1,8 +1,8 @@
-# PPO with the 32x32 RNA raster (observation rna: raster, no sdf) as a (1, 32, 32) image to a
-# small CNN features extractor (fovgym.rl.extractors.RasterCNN; the raster is not normalised);
-# otherwise configs/ppo_native.yaml. Compare with rna: sdf (ppo_native) and rna: none.
-#   fovgym train --config ppo_cnn
-name: ppo_cnn
+# PPO trained with the RNA shield inside the env (fovgym.shield; the eval env is shielded too)
+# and a penalty of 0.2 on every step whose action the shield replaced (so the policy learns
+# not to lean on it); otherwise configs/ppo_native_v0.yaml.
+#   fovgym train --config ppo_shielded_v0
+name: ppo_shielded
 seed: 0
 total_timesteps: 1000000
 n_envs: 32
@@ -17,7 +17,7 @@ env:
   max_episode_steps: null
   config:
     observation:
-      rna: raster
+      rna: sdf
     reward:
       out_of_view: 3.0
       low_margin: 0.5
@@ -49,12 +49,6 @@ eval:
   episodes: 20
   seed: 20000
 agent:
-  extractor:
-    kind: raster_cnn
-    raster_key: rna
-    channels:
-    - 16
-    - 32
-    - 32
-    raster_features: 64
-  raw_obs_keys: rna
+  shield_training: true
+  shield:
+    penalty: 0.2

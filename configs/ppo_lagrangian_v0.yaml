@@ -1,8 +1,9 @@
-# PPO trained with the RNA shield inside the env (fovgym.shield; the eval env is shielded too)
-# and a penalty of 0.2 on every step whose action the shield replaced (so the policy learns
-# not to lean on it); otherwise configs/ppo_native.yaml.
-#   fovgym train --config ppo_shielded
-name: ppo_shielded
+# PPO-Lagrangian (fovgym.rl.lagrangian) on random layouts: the view terms of the reward are
+# removed (out_of_view, low_margin, in_rna all 0), so only the constraint keeps the view:
+# mean episode cost (steps with a point out of view, info["cost"]) <= cost_limit.
+# Otherwise the native baseline configs/ppo_native_v0.yaml, at equal steps.
+#   fovgym train --config ppo_lagrangian_v0
+name: ppo_lagrangian
 seed: 0
 total_timesteps: 1000000
 n_envs: 32
@@ -19,9 +20,9 @@ env:
     observation:
       rna: sdf
     reward:
-      out_of_view: 3.0
-      low_margin: 0.5
-      in_rna: 2.0
+      out_of_view: 0.0
+      low_margin: 0.0
+      in_rna: 0.0
     layout:
       pool_size: 256
 ppo:
@@ -49,6 +50,11 @@ eval:
   episodes: 20
   seed: 20000
 agent:
-  shield_training: true
-  shield:
-    penalty: 0.2
+  algo: ppo_lagrangian
+  lagrangian:
+    cost_limit: 1.0
+    lambda_lr: 0.035
+    lambda_init: 0.0
+    lambda_max: 100.0
+    cost_gamma: 0.99
+    cost_gae_lambda: 0.95

@@ -1,11 +1,11 @@
-# PID-Lagrangian PPO (configs/ppo_pid_lagrangian.yaml) over 5 training seeds on random layouts
-# (fovgym study --config study_pid_lagrangian; then fovgym report runs/study/pid_lagrangian),
+# PID-Lagrangian PPO (configs/ppo_pid_lagrangian_v0.yaml) over 5 training seeds on random layouts
+# (fovgym study --config study_pid_lagrangian_v0; then fovgym report runs/study/pid_lagrangian),
 # each final model evaluated in PyBullet on the test seeds 10000-10099 of the trained layout
 # family and on unseen layouts, beside the reward-shaped PPO (shipped:ppo_random), the same
 # with the RNA shield (shielded:shipped:ppo_random) and the RNA planner.
 # Cost and the measured numbers: docs/agents.md ("PID-Lagrangian").
 name: pid_lagrangian
-recipe: ppo_pid_lagrangian  # shipped name (configs/ppo_pid_lagrangian.yaml)
+recipe: ppo_pid_lagrangian_v0  # shipped name (configs/ppo_pid_lagrangian_v0.yaml)
 overrides: []
 variants:
   ppo_pid_lagrangian: []

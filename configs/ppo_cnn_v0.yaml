@@ -1,7 +1,8 @@
-# PPO on fovgym/FovNavPanTilt-v0 over random layouts: the agent drives pan and tilt itself
-# (actions v, omega, pan rate, tilt rate); reward and layouts as configs/ppo_native.yaml.
-#   fovgym train --config ppo_pantilt
-name: ppo_pantilt
+# PPO with the 32x32 RNA raster (observation rna: raster, no sdf) as a (1, 32, 32) image to a
+# small CNN features extractor (fovgym.rl.extractors.RasterCNN; the raster is not normalised);
+# otherwise configs/ppo_native_v0.yaml. Compare with rna: sdf (ppo_native) and rna: none.
+#   fovgym train --config ppo_cnn_v0
+name: ppo_cnn
 seed: 0
 total_timesteps: 1000000
 n_envs: 32
@@ -11,12 +12,12 @@ device: cpu
 torch_threads: 1
 progress_bar: true
 env:
-  id: fovgym/FovNavPanTilt-v0
+  id: fovgym/FovNavRandom-v0
   scenario: random
   max_episode_steps: null
   config:
     observation:
-      rna: sdf
+      rna: raster
     reward:
       out_of_view: 3.0
       low_margin: 0.5
@@ -47,3 +48,13 @@ eval:
   freq: 100000
   episodes: 20
   seed: 20000
+agent:
+  extractor:
+    kind: raster_cnn
+    raster_key: rna
+    channels:
+    - 16
+    - 32
+    - 32
+    raster_features: 64
+  raw_obs_keys: rna

@@ -4,7 +4,7 @@
 # state through a flatten; VecNormalize leaves the image raw (SB3 scales uint8 images to
 # [0, 1] itself). Rendering makes every step cost a TinyRenderer frame, so this trains at a
 # few hundred steps/s: reported at the steps it reached in its budget, not at equal steps.
-#   fovgym train --config ppo_image
+#   fovgym train --config ppo_image_v0
 name: ppo_image
 seed: 0
 total_timesteps: 300000

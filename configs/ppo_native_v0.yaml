@@ -1,8 +1,8 @@
 # The baseline the agent recipes of docs/agents.md compare with at equal steps (1M): the shipped
 # recipe's reward-shaped view terms, rna: sdf and 256 layouts on the native batched env, on the
-# env's default layout family (markers outside the workspace). configs/ppo.yaml has since moved
+# env's default layout family (markers outside the workspace). configs/ppo_v0.yaml has since moved
 # to layouts with plates inside the workspace and 1.5M steps; these agents were trained before.
-#   fovgym train --config ppo_native
+#   fovgym train --config ppo_native_v0
 name: ppo_native
 seed: 0
 total_timesteps: 1000000
