@@ -135,6 +135,10 @@ def key_docs() -> dict[str, str]:
     for key, text in google_items(ranges.get("Attributes", "")):
         docs[f"layout.cameras.{key}"] = text
     docs.update({f"observation.scan.{key}": text for key, text in field_docs(ScanConfig).items()})
+    from fovgym.geometry.detection import DetectionConfig
+    _, detection = docstring_sections(DetectionConfig.__doc__)
+    for key, text in google_items(detection.get("Attributes", "")):
+        docs[f"layout.detection.{key}"] = text
     return docs
 
 

@@ -72,7 +72,7 @@ from typing import Any, Mapping
 
 from fovgym.core.errors import ScenarioError
 from fovgym.core.schema import Section, option, read_dataclass
-from fovgym.geometry.detection import VisibilityModel
+from fovgym.geometry.detection import V2_DETECTION, VisibilityModel
 from fovgym.layouts import CameraRangesConfig, LayoutConfig
 from fovgym.sim.config import WorldConfig
 
@@ -100,7 +100,7 @@ RANDOM_LAYOUT_V2_DEFAULTS = {
     "pool_size": 64, "resolution": 0.1, "cameras": CameraRangesConfig(), "marker_points": (4, 5, 9),
     "inclination": (math.radians(45.0), math.radians(135.0)), "boundary_offset": (-0.8, 0.3),
     "plate_clearance": 0.45, "n_obstacles": (0, 6), "obstacle_kinds": ("box", "wall", "pillar"),
-    "obstacle_size": (0.2, 0.8), "obstacle_height": (0.15, 2.0), "check_path": True,
+    "obstacle_size": (0.2, 0.8), "obstacle_height": (0.15, 2.0), "check_path": True, "detection": V2_DETECTION,
 }
 """FovNavRandom-v2's layouts: a camera each (h_fov 0.6-1.3 rad, three aspects, three image
 widths, mount heights 0.3-0.6 m, tilt limits; :class:`fovgym.layouts.CameraRangesConfig`),
@@ -179,7 +179,9 @@ class ObservationConfig:
 
 @dataclass(frozen=True)
 class VisibilityConfig:
-    """What "in view" means (the v0 ids default to the paper's model, the v1 ids to the camera)."""
+    """What "in view" means (the v0 ids default to the paper's model, the v1 and v2 ids to the
+    camera model, whose detector limits are each scenario's ``detection:`` section, and on
+    random layouts ``layout.detection``)."""
 
     model: VisibilityModel = option(VisibilityModel.FOV, "fov (in the image) or camera (also detectable)")
 

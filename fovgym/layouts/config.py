@@ -11,6 +11,7 @@ from typing import Any, Mapping
 
 from fovgym.core.deprecation import renamed
 from fovgym.core.schema import Rule, Section, check_fields, option, read_dataclass
+from fovgym.geometry.detection import DetectionConfig
 from fovgym.geometry.scenario import CameraConfig, camera_to_dict, parse_camera
 
 SIDES = ("same", "any")
@@ -139,6 +140,9 @@ class LayoutConfig:
         pool_size: number of distinct marker layouts, or None for a fresh layout per call.
         pool_seed: which pool (the layouts are drawn from seeds (pool_seed, index)).
         max_layout_tries: layouts drawn per call before giving up with a RuntimeError.
+        detection: the detector limits of the layouts' scenarios (their ``detection:``
+            section), None for the camera model's defaults (FovNavRandom-v2: the limits
+            calibrated against OpenCV's AprilTag detector, ``V2_DETECTION``).
     """
 
     workspace: tuple[float, float, float, float] = (-3.0, -3.0, 3.0, 3.0)
@@ -179,6 +183,8 @@ class LayoutConfig:
     pool_size: int | None = option(None, "distinct layouts, or null for a fresh one per call", lo=1)
     pool_seed: int = option(0, "which pool", lo=0)
     max_layout_tries: int = option(50, "layouts drawn per call before giving up", lo=1)
+    detection: DetectionConfig | None = option(None, "the detector limits of the layouts' scenarios, {max_view_angle "
+                                               "rad, min_marker_px px} (null: the camera model's defaults)")
 
     def __post_init__(self) -> None:
         # lists (from code or YAML) become tuples, so settings stay hashable (pool cache key)
@@ -225,6 +231,8 @@ class LayoutConfig:
         if self.cameras is not None:
             out["cameras"] = {f.name: list(getattr(self.cameras, f.name)) for f in fields(self.cameras)}
         out["marker_points"] = self.marker_points[0] if len(self.marker_points) == 1 else list(self.marker_points)
+        if self.detection is not None:
+            out["detection"] = {f.name: getattr(self.detection, f.name) for f in fields(self.detection)}
         return {k: (list(v) if isinstance(v, tuple) else v) for k, v in out.items()}
 
 

@@ -36,7 +36,9 @@ def _scenario_dict(settings: LayoutConfig, layout: Layout, start: Any, goal: Any
             "camera": dict(camera), "markers": list(layout.markers),
             "obstacles": list(layout.obstacles),
             "start": [float(v) for v in start], "goal": [float(v) for v in goal],
-            "goal_tolerance": settings.goal_tolerance, "workspace": list(settings.workspace)}
+            "goal_tolerance": settings.goal_tolerance, "workspace": list(settings.workspace),
+            **({"detection": {"max_view_angle": settings.detection.max_view_angle,
+                              "min_marker_px": settings.detection.min_marker_px}} if settings.detection else {})}
 
 
 def layout_scenario(settings: LayoutConfig, layout: Layout, name: str = "random") -> Scenario:
