@@ -75,6 +75,11 @@ class DetectionConfig:
     min_marker_px: float = 0.0
 
 
+V2_DETECTION = DetectionConfig()
+"""The detector limits of the v2 ids (env config ``visibility.detection``): to be calibrated
+against OpenCV's AprilTag detector (issue 32); until then the camera model's defaults."""
+
+
 @dataclass(frozen=True)
 class Box:
     """An oriented box: ``centre`` (3,) m, ``axes`` (3, 3) whose rows are its unit axes in
