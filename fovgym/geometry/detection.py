@@ -76,8 +76,8 @@ class DetectionConfig:
 
 
 V2_DETECTION = DetectionConfig()
-"""The detector limits of the v2 ids (env config ``visibility.detection``): to be calibrated
-against OpenCV's AprilTag detector (issue 32); until then the camera model's defaults."""
+"""The detector limits of the v2 random family (``layout.detection`` of FovNavRandom-v2): to be
+calibrated against OpenCV's AprilTag detector (issue 32); until then the camera model's defaults."""
 
 
 @dataclass(frozen=True)
