@@ -32,6 +32,8 @@ PLATE_QUIET_ZONE = 0.15
 """White border around a marker's square on its plate, per side, in units of the marker size."""
 PLATE_THICKNESS = 0.01
 """m: a marker plate reaches this far behind the marker plane."""
+TAG_FAMILY_SIZE = 587
+"""Number of tags in the AprilTag 36h11 family: ``markers[i].tag_id`` lies in [0, 586]."""
 
 
 class _YamlLoader(yaml.SafeLoader):
@@ -88,17 +90,21 @@ class Marker:
         size: side length, m.
         points: 4 (corners), 5 (centre + corners), 9 (3x3 grid), or an explicit
             (K, 3) array of world points.
+        tag_id: the AprilTag 36h11 id the square carries in the v2 ids' images, in
+            [0, ``TAG_FAMILY_SIZE``); None (the default) means the marker's index in its
+            scenario (:meth:`Scenario.tag_ids`).
     """
 
     center: np.ndarray
     normal: np.ndarray
     size: float
     points: int | np.ndarray = 5
+    tag_id: int | None = None
 
     # The fields hold arrays, so the generated __eq__/__hash__ would raise; compare values.
     def _key(self) -> tuple:
         return (tuple(self.center.tolist()), tuple(self.normal.tolist()), self.size,
-                _points_key(self.points))
+                _points_key(self.points), self.tag_id)
 
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, Marker):
@@ -237,6 +243,19 @@ class Scenario:
     description: str = ""
     source: str = field(default="<dict>", compare=False)  # where it came from, not content
 
+    def __post_init__(self) -> None:
+        seen: dict[int, int] = {}
+        for i, tag in enumerate(self.tag_ids()):
+            if tag in seen:
+                raise ScenarioError(self.source, f"markers[{i}].tag_id",
+                                    f"tag id {tag} is already used by markers[{seen[tag]}] (a marker without "
+                                    "tag_id carries its index); expected distinct tag ids within a scenario")
+            seen[tag] = i
+
+    def tag_ids(self) -> tuple[int, ...]:
+        """The AprilTag 36h11 id of each marker: its ``tag_id``, else its index."""
+        return tuple(i if m.tag_id is None else int(m.tag_id) for i, m in enumerate(self.markers))
+
     def feature_points(self) -> np.ndarray:
         """(N, 3) float64: the feature points of every marker, world frame."""
         return np.concatenate([m.feature_points() for m in self.markers], axis=0)
@@ -249,6 +268,8 @@ class Scenario:
             pts = m.points.tolist() if isinstance(m.points, np.ndarray) else m.points
             markers.append({"center": m.center.tolist(), "normal": m.normal.tolist(),
                             "size": m.size, "points": pts})
+            if m.tag_id is not None:       # written only when set, so older layouts keep their hashes
+                markers[-1]["tag_id"] = int(m.tag_id)
         return {
             "name": self.name, "description": self.description, "camera": camera, "markers": markers,
             "start": list(self.start), "goal": list(self.goal), "goal_tolerance": self.goal_tolerance,
@@ -434,8 +455,10 @@ def _parse_marker(sec: Section) -> Marker:
             raise sec.fail("points", "expected at least one [x, y, z] point")
         points = np.stack([check_vector(p, 3, sec.source, f"{sec.key_path('points')}[{i}]")
                            for i, p in enumerate(points_raw)])
+    tag_id = None if sec.raw("tag_id", None) is None else sec.integer("tag_id", lo=0, hi=TAG_FAMILY_SIZE - 1)
     sec.done()
-    marker = Marker(center=center, normal=normal, size=size, points=points)
+    marker = Marker(center=center, normal=normal, size=size, points=points,
+                    tag_id=None if tag_id is None else int(tag_id))
     low = marker.feature_points()[:, 2].min()
     if low < 0.0:
         raise sec.fail("center", f"the marker reaches below the ground (lowest feature point z = {low:.3f} m); "

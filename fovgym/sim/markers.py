@@ -1,11 +1,26 @@
-"""Marker and ground visuals: fiducial-like textures with coloured feature-point dots.
+"""Marker and ground visuals: fiducial textures with coloured feature-point dots.
 
 A marker is a thin plate whose front face lies in the marker plane (through
-``Marker.center``, facing ``Marker.normal``). The square of side ``Marker.size`` carries
-a black-bordered 7x7 bit pattern (ArUco-like); around it a white quiet zone of
-``QUIET_ZONE * size`` per side, so that dots on the corners are whole discs. Every
-feature point on the plate is painted as a saturated red disc of radius
-``DOT_RADIUS * size``; feature points off the plate get a small red sphere instead.
+``Marker.center``, facing ``Marker.normal``). Around the square of side ``Marker.size`` lies
+a white quiet zone of ``QUIET_ZONE * size`` per side. The square carries one of two
+drawings (:class:`MarkerStyle`, chosen by the env version and passed to
+:class:`fovgym.sim.World`):
+
+- ``pattern`` (the v0 and v1 ids, unchanged since fovgym 0.1): a black-bordered 7x7 bit
+  pattern that no detector decodes; every feature point on the plate is painted as a
+  saturated red disc of radius ``DOT_RADIUS * size``, whole on the corners thanks to the
+  quiet zone.
+- ``apriltag`` (the v2 ids): the AprilTag 36h11 tag ``Scenario.tag_ids()[i]``
+  (:mod:`fovgym.sim.tags`, OpenCV's bits), its outer corners the square's corners, so the
+  ``points: 4/5/9`` feature points stay where they are. A red disc of radius
+  ``DOT_RADIUS * size`` marks each feature point, but only over the tag's black texels:
+  the white bits and the quiet zone stay white, so the tag's light/dark pattern (what a
+  detector thresholds) is the tag's own. The corner discs are quarter discs inside the black
+  border, the edge midpoints' (``points: 9``) half discs, the centre point's the parts that
+  fall on black cells. ``tests/sim/test_tags.py`` checks that OpenCV decodes the tags and finds
+  their corners within 1 px of the projection.
+
+Feature points off the plate get a small red sphere instead.
 """
 
 from __future__ import annotations
@@ -14,10 +29,12 @@ import math
 import struct
 import zlib
 from dataclasses import dataclass
+from enum import Enum
 
 import numpy as np
 
 from fovgym.geometry.scenario import PLATE_QUIET_ZONE, PLATE_THICKNESS, Marker
+from fovgym.sim.tags import TAG_CELLS, TAG_FAMILY, tag_cells
 
 QUIET_ZONE = PLATE_QUIET_ZONE   # quiet-zone width per side, in units of the marker size
 DOT_RADIUS = 0.05        # feature-point disc radius, in units of the marker size
@@ -29,6 +46,24 @@ _WHITE_UV = (0.5 / TEXTURE_PX, 0.5 / TEXTURE_PX)   # a quiet-zone texel for the 
 
 
 TEXTURE_VERSION = 1     # bump when the texture drawing changes (cache key)
+TAG_TEXTURE_VERSION = 1  # the same for the AprilTag drawing (its own key, so v0/v1 textures stay)
+TAG_WHITE = 255          # grey level of the tags' white cells and quiet zone (paper white; the pattern's is 235)
+
+
+class MarkerStyle(str, Enum):
+    """What a marker square shows: ``pattern`` (v0, v1: a made-up bit pattern) or
+    ``apriltag`` (v2: an AprilTag 36h11 tag that OpenCV decodes)."""
+
+    PATTERN = "pattern"
+    APRILTAG = "apriltag"
+
+    @classmethod
+    def parse(cls, value: "str | MarkerStyle", name: str = "marker_style") -> "MarkerStyle":
+        try:
+            return cls(value)
+        except ValueError:
+            allowed = ", ".join(repr(c.value) for c in cls)
+            raise ValueError(f"{name}: expected one of {allowed}, got {value!r}") from None
 
 
 @dataclass(frozen=True)
@@ -42,7 +77,9 @@ class MarkerVisual:
             on the front face (u, w from :meth:`Marker.axes`).
         off_plate: (J, 3) feature points not on the front face, world frame, m.
         orientation: (x, y, z, w) quaternion of the plate frame (x = u, y = w, z = n).
-        seed: picks the bit pattern.
+        seed: picks the bit pattern (``pattern`` style).
+        style: the drawing of the square (:class:`MarkerStyle`).
+        tag_id: the AprilTag 36h11 id (``apriltag`` style).
     """
 
     size: float
@@ -51,22 +88,35 @@ class MarkerVisual:
     off_plate: np.ndarray
     orientation: tuple[float, float, float, float]
     seed: int
+    style: MarkerStyle = MarkerStyle.PATTERN
+    tag_id: int = 0
 
     def texture_key(self) -> str:
         """A string that determines :meth:`texture` completely (for the file cache)."""
         dots = ",".join(f"{a:.6f}:{b:.6f}" for a, b in self.dots)
+        if self.style is MarkerStyle.APRILTAG:
+            return (f"marker-texture-apriltag{TAG_FAMILY} v{TAG_TEXTURE_VERSION} px={TEXTURE_PX} "
+                    f"size={self.size!r} half={self.half_side!r} dot={DOT_RADIUS} rgb={DOT_RGB} "
+                    f"white={TAG_WHITE} tag={self.tag_id} dots={dots}")
         return (f"marker-texture v{TEXTURE_VERSION} px={TEXTURE_PX} size={self.size!r} "
                 f"half={self.half_side!r} dot={DOT_RADIUS} rgb={DOT_RGB} seed={self.seed} dots={dots}")
 
     def texture(self) -> np.ndarray:
         """(TEXTURE_PX, TEXTURE_PX, 3) uint8; row 0 is the plate's +w edge, column 0 its -u edge."""
+        if self.style is MarkerStyle.APRILTAG:
+            tex = _tag_texture(self.size, self.half_side, self.tag_id)
+            black = tex[:, :, 0] < 128
+            _paint_dots(tex, self.half_side, self.dots, DOT_RADIUS * self.size, where=black)
+            return tex
         tex = _fiducial_texture(self.size, self.half_side, self.seed)
         _paint_dots(tex, self.half_side, self.dots, DOT_RADIUS * self.size)
         return tex
 
 
-def marker_visual(marker: Marker, pattern_seed: int) -> MarkerVisual:
-    """Plate size, dots and orientation of ``marker``; ``pattern_seed`` picks the bits."""
+def marker_visual(marker: Marker, pattern_seed: int, style: "MarkerStyle | str" = MarkerStyle.PATTERN,
+                  tag_id: int = 0) -> MarkerVisual:
+    """Plate size, dots and orientation of ``marker``; ``pattern_seed`` picks the bits of the
+    ``pattern`` style, ``tag_id`` the AprilTag 36h11 tag of the ``apriltag`` style."""
     u, w = marker.axes()
     n = marker.normal
     half = marker.plate_half_side
@@ -76,7 +126,7 @@ def marker_visual(marker: Marker, pattern_seed: int) -> MarkerVisual:
     on = (np.abs(depth) < 2e-3) & (np.abs(a) <= half) & (np.abs(b) <= half)
     return MarkerVisual(size=float(marker.size), half_side=float(half), dots=np.column_stack([a[on], b[on]]),
                         off_plate=pts[~on], orientation=quaternion_from_matrix(np.column_stack([u, w, n])),
-                        seed=int(pattern_seed))
+                        seed=int(pattern_seed), style=MarkerStyle.parse(style), tag_id=int(tag_id))
 
 
 def _texel_coords(half: float) -> tuple[np.ndarray, np.ndarray]:
@@ -100,10 +150,29 @@ def _fiducial_texture(size: float, half: float, seed: int) -> np.ndarray:
     return np.repeat(tex[:, :, None], 3, axis=2)
 
 
-def _paint_dots(tex: np.ndarray, half: float, dots: np.ndarray, radius: float) -> None:
+def _tag_texture(size: float, half: float, tag_id: int) -> np.ndarray:
+    """The AprilTag ``tag_id`` on the square of side ``size`` (its outer corners the square's),
+    white quiet zone around it; row 0 the +w edge, so the tag's top edge is the plate's +w side
+    and its left edge the -u side (seen from the front, u points right and w up)."""
+    a, b = _texel_coords(half)
+    cell = size / TAG_CELLS
+    col = np.floor((a + size / 2) / cell).astype(int)
+    row = np.floor((size / 2 - b) / cell).astype(int)
+    inside = (row >= 0) & (row < TAG_CELLS) & (col >= 0) & (col < TAG_CELLS)
+    cells = tag_cells(tag_id)
+    white = ~inside | cells[np.clip(row, 0, TAG_CELLS - 1), np.clip(col, 0, TAG_CELLS - 1)]
+    tex = np.where(white, TAG_WHITE, 20).astype(np.uint8)
+    return np.repeat(tex[:, :, None], 3, axis=2)
+
+
+def _paint_dots(tex: np.ndarray, half: float, dots: np.ndarray, radius: float,
+                where: np.ndarray | None = None) -> None:
+    """Paint a DOT_RGB disc of ``radius`` m at each plate point ``dots`` (K, 2) m; with
+    ``where`` ((N, N) bool) only over those texels."""
     ta, tb = _texel_coords(half)
     for a, b in dots:
-        tex[(ta - a) ** 2 + (tb - b) ** 2 <= radius**2] = DOT_RGB
+        disc = (ta - a) ** 2 + (tb - b) ** 2 <= radius**2
+        tex[disc if where is None else disc & where] = DOT_RGB
 
 
 def plate_mesh(half: float) -> tuple[list, list, list, list]:

@@ -82,14 +82,19 @@ class World:
         scenario: a :class:`Scenario`, or anything :func:`fovgym.load_scenario` accepts.
         config: frequencies and robot limits (defaults: :class:`WorldConfig`).
         connection: ``"direct"`` (headless, default) or ``"gui"``.
+        marker_style: what the marker squares show (:class:`fovgym.sim.markers.MarkerStyle`):
+            ``"pattern"`` (default; the v0 and v1 ids' images, unchanged) or ``"apriltag"``
+            (the v2 ids: AprilTag 36h11 tags, ``scenario.tag_ids()``, that OpenCV decodes).
 
     Use: ``reset(x, y, yaw, pan, tilt)``, then per control step ``apply(...)``,
     ``step()``, ``state()``; ``render_camera(w, h)`` for the camera image; ``close()``.
     """
 
     def __init__(self, scenario: "Scenario | str | Mapping", config: WorldConfig | None = None,
-                 connection: "str | Connection" = "direct") -> None:
+                 connection: "str | Connection" = "direct",
+                 marker_style: "str | mk.MarkerStyle" = mk.MarkerStyle.PATTERN) -> None:
         self._client: int | None = None
+        self.marker_style = mk.MarkerStyle.parse(marker_style)
         self.scenario = load_scenario(scenario)
         self.config = config if config is not None else WorldConfig()
         if not isinstance(self.config, WorldConfig):
@@ -138,7 +143,8 @@ class World:
         if abs(abs(com_orn[3]) - 1.0) > 1e-9:
             raise RuntimeError("robot URDF: the base inertia must be given in principal axes (no rpy)")
         self._com = tuple(float(c) for c in com_pos)
-        self.marker_ids = tuple(self._build_marker(m, i) for i, m in enumerate(self.scenario.markers))
+        tags = self.scenario.tag_ids()
+        self.marker_ids = tuple(self._build_marker(m, i, tags[i]) for i, m in enumerate(self.scenario.markers))
         self.obstacle_ids = tuple(self._build_obstacle(o) for o in self.scenario.obstacles)
         self._colliders = frozenset(self.obstacle_ids + self.marker_ids)
         # PyBullet turns a motor's force into the impulse bound force * fixedTimeStep when the
@@ -189,9 +195,9 @@ class World:
         for j in self._joints[2:]:
             p.changeDynamics(rid, j, jointDamping=0.0, physicsClientId=cid)
 
-    def _build_marker(self, marker, index: int) -> int:
+    def _build_marker(self, marker, index: int, tag_id: int) -> int:
         cid = self._client
-        vis_info = mk.marker_visual(marker, pattern_seed=index)
+        vis_info = mk.marker_visual(marker, pattern_seed=index, style=self.marker_style, tag_id=tag_id)
         half = vis_info.half_side
         mesh = cached_file("meshes", "plate", "obj",
                            f"plate-mesh v1 half={half!r} grid={mk.FACE_GRID} thickness={mk.THICKNESS!r}",
@@ -389,14 +395,27 @@ class World:
         _, seg = self._camera_image(width, height, segmentation=True)
         return seg
 
+    def camera_pose(self) -> tuple[np.ndarray, np.ndarray]:
+        """The pose :meth:`render_camera` renders from: the optical centre (3,), world m, and
+        the (3, 3) rotation whose rows are the camera axes X right, Y down, Z forward in the
+        world frame (the camera frame of :mod:`fovgym.geometry.camera` and of OpenCV), read from
+        the camera link. A camera-frame point is ``rotation @ (world_point - centre)``."""
+        position, rot = self._camera_link_pose()
+        m = np.asarray(rot, dtype=np.float64).reshape(3, 3)        # columns: forward, left, up
+        return np.asarray(position, dtype=np.float64), np.stack([-m[:, 1], -m[:, 2], m[:, 0]])
+
+    def _camera_link_pose(self) -> tuple[tuple, tuple]:
+        cid = self._cid()
+        link = p.getLinkState(self.robot_id, self._camera_link, computeForwardKinematics=True,
+                              physicsClientId=cid)
+        return link[4], p.getMatrixFromQuaternion(link[5], physicsClientId=cid)
+
     def _camera_image(self, width: int, height: int | None, segmentation: bool) -> tuple[np.ndarray, np.ndarray | None]:
         cid = self._cid()
         cam = camera_at_resolution(self.scenario.camera, width, height)
-        link = p.getLinkState(self.robot_id, self._camera_link, computeForwardKinematics=True,
-                              physicsClientId=cid)
-        rot = p.getMatrixFromQuaternion(link[5], physicsClientId=cid)
+        position, rot = self._camera_link_pose()
         _, _, rgba, _, seg = p.getCameraImage(
-            cam.width, cam.height, viewMatrix=view_matrix(link[4], rot), projectionMatrix=projection_matrix(cam),
+            cam.width, cam.height, viewMatrix=view_matrix(position, rot), projectionMatrix=projection_matrix(cam),
             renderer=p.ER_TINY_RENDERER, flags=0 if segmentation else p.ER_NO_SEGMENTATION_MASK, shadow=0,
             lightDirection=[0.4, -0.3, 1.0], lightAmbientCoeff=0.6, lightDiffuseCoeff=0.4,
             lightSpecularCoeff=0.0, physicsClientId=cid)
