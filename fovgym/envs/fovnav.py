@@ -190,6 +190,12 @@ class FovNavEnv(gym.Env):
         optical axis orange). ``render_mode="human"``: the PyBullet GUI, where a display
         exists (headless, making the env raises an error that says so).
 
+        ``env.unwrapped.camera_image(width=None, height=None)`` returns the camera's RGB image
+        at the scenario camera's resolution (or the size given), whatever the render mode. In
+        the v2 ids the marker squares are AprilTag 36h11 tags (``markers[i].tag_id``, default
+        i) that OpenCV decodes (:mod:`fovgym.sim.detector`, the ``[vision]`` extra); v0 and v1
+        keep the plain bit pattern their results were made with.
+
     Args:
         scenario: a shipped scenario name, a YAML path, a dict of the schema, a Scenario,
             or ``"random"`` for a random layout each reset.
@@ -299,7 +305,7 @@ class FovNavEnv(gym.Env):
         self._close_world()
         world_cfg = self.config.world_config()
         connection = "gui" if self.render_mode == "human" else "direct"
-        self._world = World(scenario, world_cfg, connection=connection)
+        self._world = World(scenario, world_cfg, connection=connection, marker_style=self.marker_style)
         self._layout_key = key
         self._camera = scenario.camera
         self._probe = ViewProbe(scenario.camera, scenario.feature_points())
@@ -365,6 +371,27 @@ class FovNavEnv(gym.Env):
         self._distance = view["distance"]
         info = self._info(state, view, rewards, outcome)
         return obs, float(sum(rewards.values())[0]), bool(outcome.terminated[0]), False, info
+
+    @property
+    def marker_style(self) -> str:
+        """What the marker squares show in the images: ``"apriltag"`` (AprilTag 36h11, the v2
+        ids) or ``"pattern"`` (v0, v1; :class:`fovgym.sim.markers.MarkerStyle`)."""
+        return "apriltag" if self._variant.version >= 2 else "pattern"
+
+    def camera_image(self, width: int | None = None, height: int | None = None) -> np.ndarray:
+        """The pan-tilt camera's RGB image now, (height, width, 3) uint8, row 0 at the top.
+
+        ``width=None`` is the scenario camera's resolution (``scenario.camera.width`` x
+        ``.height``, the image the margins are measured in); a width alone keeps the aspect
+        ratio. Rendered by PyBullet's ER_TINY_RENDERER from the camera link's pose with the
+        scenario's pinhole intrinsics scaled to the size (:meth:`fovgym.sim.World.render_camera`;
+        ``world.camera_at(width, height)`` is its camera model). ``obs["image"]`` stays the
+        small observation. Raises RuntimeError before the first reset or once closed.
+        """
+        world = self._world_or_fail()
+        if width is None:
+            width, height = world.camera.width, (world.camera.height if height is None else height)
+        return world.render_camera(width, height)
 
     def render(self) -> np.ndarray | None:
         """``rgb_array``: the camera view (240 px wide) beside a top-down map of the same
