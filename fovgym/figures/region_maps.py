@@ -260,7 +260,7 @@ def camera_model_map(scenario: Scenario, fov: RNARegion, camera: RNARegion, path
     _draw_paths(ax, paths, path_styles(list(paths)), names or {})
     draw_scene(ax, scenario)
     _frame(ax, scenario)
-    ax.set_title(f"{scenario.name}: RNA under the camera model (FovNav-v1) on the plane z = "
+    ax.set_title(f"{scenario.name}: RNA under the camera model (FovNav-v1, v2) on the plane z = "
                  f"{scenario.camera.mount_height:g} m\nFOV-only RNA {fov.rna.area:.2f} m², camera-model RNA "
                  f"{camera.rna.area:.2f} m² (workspace {shapely.box(*scenario.workspace).area:.0f} m²)", fontsize=10)
     ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.08), ncol=2, fontsize=7, frameon=False)
