@@ -12,12 +12,12 @@ from fovgym import _moved
 
 _moved.install()
 
-from fovgym.core.errors import ScenarioError  # noqa: E402
+from fovgym.core.errors import EnvConfigError, ScenarioError  # noqa: E402
 from fovgym.geometry.scenario import CameraConfig, Marker, Obstacle, Scenario, load_scenario, shipped_scenarios  # noqa: E402
 
 __version__ = "0.2.0"
 
-__all__ = ["CameraConfig", "Marker", "Obstacle", "Scenario", "ScenarioError", "load_scenario",
+__all__ = ["CameraConfig", "EnvConfigError", "Marker", "Obstacle", "Scenario", "ScenarioError", "load_scenario",
            "shipped_scenarios", "__version__"]
 
 from fovgym.envs import register_envs  # noqa: E402  (registers the fovgym/FovNav* ids with Gymnasium)

@@ -17,7 +17,8 @@ def cache_folder() -> str:
 @pytest.fixture
 def display() -> str:
     """A display for a GUI test: the session's own, else a virtual one (Xvfb, which .ci/run
-    installs) started for this test only. Fails, not skips, when neither exists."""
+    installs) started for this test only. Where neither exists the test skips with the
+    reason, unless ``FOVGYM_REQUIRE_GUI=1`` (CI sets it), where it fails: CI must run it."""
     import shutil
     import subprocess
     import time
@@ -27,7 +28,10 @@ def display() -> str:
         return
     xvfb = shutil.which("Xvfb")
     if xvfb is None:
-        pytest.fail("no DISPLAY and no Xvfb: install xvfb (apt-get install xvfb) to test the GUI")
+        reason = "no DISPLAY and no Xvfb: install xvfb (apt-get install xvfb) to test the GUI"
+        if os.environ.get("FOVGYM_REQUIRE_GUI") == "1":
+            pytest.fail(reason + " (FOVGYM_REQUIRE_GUI=1)")
+        pytest.skip(reason)
     for number in range(90, 110):
         if not os.path.exists(f"/tmp/.X11-unix/X{number}") and not os.path.exists(f"/tmp/.X{number}-lock"):
             break

@@ -25,4 +25,10 @@ class ConfigError(ValueError):
 
 
 class ScenarioError(ConfigError):
-    """A scenario or env config is invalid (kept as the name users catch; a ConfigError)."""
+    """A scenario (a YAML file, a dict of the schema) is invalid."""
+
+
+class EnvConfigError(ScenarioError):
+    """An env config (``gym.make(..., config=...)``, ``reset(options=...)``) is invalid: the
+    message names the env id's config and the key. A subclass of :class:`ScenarioError` for
+    one release, for code that caught that for config mistakes too (fovgym 0.1 raised it)."""

@@ -3,7 +3,7 @@
 The config is one nested dict; every key has a default (see :func:`default_config`).
 ``gym.make("fovgym/FovNav-v0", config={...})`` and ``reset(options={"config": {...}})``
 override parts of it. Reading goes through :class:`fovgym.core.schema.Section`, so an unknown
-or misspelled key raises :class:`fovgym.ScenarioError` naming its key path and the
+or misspelled key raises :class:`fovgym.core.errors.EnvConfigError` (a ScenarioError) naming its key path and the
 allowed keys, and a wrong type or out-of-range value names what is allowed.
 
 Default config (units in brackets)::
@@ -70,7 +70,7 @@ from dataclasses import MISSING, asdict, dataclass, field, fields, replace
 from enum import Enum
 from typing import Any, Mapping
 
-from fovgym.core.errors import ScenarioError
+from fovgym.core.errors import EnvConfigError
 from fovgym.core.schema import Section, option, read_dataclass
 from fovgym.geometry.detection import V2_DETECTION, VisibilityModel
 from fovgym.layouts import CameraRangesConfig, LayoutConfig
@@ -345,7 +345,7 @@ def variant_of(env: "str | EnvVariant") -> EnvVariant:
     if isinstance(env, EnvVariant):
         return env
     if env not in VARIANTS:
-        raise ScenarioError(SOURCE, "env_id", f"expected one of {', '.join(VARIANTS)}, got {env!r}")
+        raise EnvConfigError(SOURCE, "env_id", f"expected one of {', '.join(VARIANTS)}, got {env!r}")
     return VARIANTS[env]
 
 
@@ -409,7 +409,7 @@ def _read_layout(root: Section, base: LayoutConfig) -> LayoutConfig:
             merged["camera"] = {**merged["camera"], **value}
         else:
             merged[key] = value
-    return LayoutConfig.from_dict(merged, root.source, "layout")
+    return LayoutConfig.from_dict(merged, root.source, "layout", error=root.error)
 
 
 def parse_config(overrides: Mapping[str, Any] | None = None, base: FovNavConfig | None = None,
@@ -430,10 +430,10 @@ def parse_config(overrides: Mapping[str, Any] | None = None, base: FovNavConfig 
     """
     source = source if source is not None else variant.source
     base = base if base is not None else base_config(variant)
-    root = Section({} if overrides is None else overrides, source)
+    root = Section({} if overrides is None else overrides, source, error=EnvConfigError)
     for key, owner in _SECTION_OWNERS.items():
         if key in root.data and getattr(base, key) is None:
-            raise ScenarioError(source, key, f"not a setting of {variant.env_id}"
+            raise EnvConfigError(source, key, f"not a setting of {variant.env_id}"
                                 f"{' with a fixed scenario' if key == 'layout' else ''}; "
                                 f"the {key!r} section is for {owner}")
     parts: dict[str, Any] = {}
@@ -450,7 +450,7 @@ def parse_config(overrides: Mapping[str, Any] | None = None, base: FovNavConfig 
     try:
         config.world_config()
     except ValueError as err:
-        raise ScenarioError(source, "world", str(err).replace("WorldConfig.", "world.")) from None
+        raise EnvConfigError(source, "world", str(err).replace("WorldConfig.", "world.")) from None
     return config
 
 

@@ -23,7 +23,7 @@ import numpy as np
 
 from fovgym.control.tracking import PanTiltTracker
 from fovgym.core import progress
-from fovgym.core.errors import ScenarioError
+from fovgym.core.errors import EnvConfigError
 from fovgym.core.schema import Section
 from fovgym.envs import (
     FOVNAV_ID,
@@ -347,9 +347,10 @@ class FovNavEnv(gym.Env):
         best-view tracker."""
         world = self._world_or_fail()
         n = self.action_space.shape[0]
-        a = np.asarray(action, dtype=np.float64).reshape(-1).tolist()
-        if len(a) != n:
-            raise ValueError(f"action: expected {n} numbers in [-1, 1], got shape {np.shape(action)}")
+        if np.shape(action) != (n,):
+            raise ValueError(f"action: expected shape ({n},), {n} numbers in [-1, 1], got shape {np.shape(action)} "
+                             "(a batch of actions goes to the batched env, gym.make_vec)")
+        a = np.asarray(action, dtype=np.float64).tolist()
         if not all(math.isfinite(x) for x in a):
             raise ValueError(f"action: expected finite numbers in [-1, 1], got {a}")
         a = [min(max(x, -1.0), 1.0) for x in a]
@@ -451,14 +452,14 @@ class FovNavEnv(gym.Env):
         new = parse_config(overrides, base=self.config, variant=self._variant)
         source = self._variant.source
         if new.observation != self.config.observation:
-            raise ScenarioError(source, "observation", "fixed at construction (it sets the observation "
+            raise EnvConfigError(source, "observation", "fixed at construction (it sets the observation "
                                 "space); pass it to gym.make(..., config=...) instead")
         if new.layout is not None and (new.layout.workspace != self.config.layout.workspace
                                        or new.layout.camera != self.config.layout.camera):
-            raise ScenarioError(source, "layout", "workspace and camera are fixed at construction (they set "
+            raise EnvConfigError(source, "layout", "workspace and camera are fixed at construction (they set "
                                 "the observation space); pass them to gym.make(..., config=...) instead")
         if new.action != self.config.action:
-            raise ScenarioError(source, "action", "fixed at construction (it sets the head speed limits); "
+            raise EnvConfigError(source, "action", "fixed at construction (it sets the head speed limits); "
                                 "pass it to gym.make(..., config=...) instead")
         old, self.config = self.config, new
         if new.world != old.world:

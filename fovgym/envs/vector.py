@@ -36,7 +36,7 @@ from gymnasium.vector.utils import batch_space
 
 from fovgym.core import progress
 from fovgym.core.angles import wrap_angle
-from fovgym.core.errors import ScenarioError
+from fovgym.core.errors import EnvConfigError
 from fovgym.envs import (
     FOVNAV_ID,
     FOVNAV_PANTILT_ID,
@@ -105,7 +105,7 @@ class FovNavVectorEnv(VectorEnv):
         parts = common.build_parts(type(self).variant, type(self).head_control, scenario, config)
         self._variant, self.config = parts.variant, parts.config
         if self.config.observation.image:
-            raise ScenarioError(self._variant.source, "observation.image",
+            raise EnvConfigError(self._variant.source, "observation.image",
                                 "camera images are not available in the batched env (it has no renderer); use "
                                 f"the PyBullet env: gym.make({env_id!r}, config=...) or gym.make_vec(..., "
                                 "vectorization_mode='sync')")

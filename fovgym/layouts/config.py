@@ -10,6 +10,7 @@ from dataclasses import dataclass, fields
 from typing import Any, Mapping
 
 from fovgym.core.deprecation import renamed
+from fovgym.core.errors import ConfigError, ScenarioError
 from fovgym.core.schema import Rule, Section, check_fields, option, read_dataclass
 from fovgym.geometry.detection import DetectionConfig
 from fovgym.geometry.scenario import CameraConfig, camera_to_dict, parse_camera
@@ -210,7 +211,8 @@ class LayoutConfig:
 
     # ------------------------------------------------------------------ reading configs
     @classmethod
-    def from_dict(cls, d: Mapping[str, Any] | None, source: str = "<dict>", path: str = "") -> "LayoutConfig":
+    def from_dict(cls, d: Mapping[str, Any] | None, source: str = "<dict>", path: str = "",
+                  error: type[ConfigError] = ScenarioError) -> "LayoutConfig":
         """Settings from a config dict whose keys are the field names (all optional), read
         by the one config reader (:func:`fovgym.core.schema.read_dataclass`).
 
@@ -219,10 +221,10 @@ class LayoutConfig:
         of ``d`` inside a larger document, used in error messages.
 
         Raises:
-            ScenarioError: for an unknown key, a wrong type or an inconsistent value,
-                naming ``source`` and the key path.
+            ScenarioError (or ``error``): for an unknown key, a wrong type or an inconsistent
+                value, naming ``source`` and the key path.
         """
-        return read_dataclass(Section({} if d is None else d, source, path), cls())
+        return read_dataclass(Section({} if d is None else d, source, path, error), cls())
 
     def to_dict(self) -> dict[str, Any]:
         """Plain dict that :meth:`from_dict` reads back to equal settings."""

@@ -24,13 +24,15 @@ if TYPE_CHECKING:
 EVAL_SUMMARY = "summary.json"
 """The evaluation's rows, meta and episodes, in its output folder."""
 SUMMARY_COLUMNS = ("policy", "display_name", "episodes", "success_rate", "success_in_view_rate", "collision_rate",
-                   "mean_path_length_m", "spl", "in_view_fraction", "min_margin_px", "behind_camera_steps", "mean_cost",
-                   "mean_time_to_goal_s", "mean_return", "time_limit_rate", "replaced_share")
+                   "mean_path_length_m", "spl", "spl_in_view", "in_view_fraction", "min_margin_px",
+                   "behind_camera_steps", "mean_cost", "mean_time_to_goal_s", "mean_return", "time_limit_rate",
+                   "replaced_share")
 """The keys of a summary row (``summary.csv``'s columns, ``summary.json``'s rows)."""
 HEADINGS: dict[str, str] = {
     "policy": "policy", "episodes": "episodes", "success_rate": "success",
     "success_in_view_rate": "success, all in view", "collision_rate": "collision", "mean_path_length_m": "path m",
-    "spl": "SPL", "in_view_fraction": "steps all in view", "min_margin_px": "min margin px", "mean_cost": "cost/ep",
+    "spl": "SPL", "spl_in_view": "SPL, all in view", "in_view_fraction": "steps all in view",
+    "min_margin_px": "min margin px", "mean_cost": "cost/ep",
     "mean_time_to_goal_s": "time to goal s", "mean_return": "return", "time_limit_rate": "time limit",
     "replaced_share": "actions replaced",
 }
@@ -59,6 +61,8 @@ def summarise(episodes: Sequence[Episode], display_names: Mapping[str, str] | No
             "mean_path_length_m": _mean([e.path_length for e in eps]),
             "spl": _mean([e.spl if math.isfinite(e.spl) else 0.0 for e in eps]
                          if any(math.isfinite(e.reference_length) for e in eps) else []),
+            "spl_in_view": _mean([e.spl if math.isfinite(e.spl) and e.cost == 0 else 0.0 for e in eps]
+                                 if any(math.isfinite(e.reference_length) for e in eps) else []),
             "in_view_fraction": in_view,
             "min_margin_px": min((e.min_margin for e in eps if math.isfinite(e.min_margin)), default=math.nan),
             "behind_camera_steps": sum(e.behind_camera_steps for e in eps),
@@ -107,7 +111,8 @@ def markdown_table(rows: Sequence[Mapping[str, Any]]) -> str:
         lines.append(f"| {name} | {r['episodes']} | {f('success_rate', '.0%')} "
                      f"| {f('success_in_view_rate', '.0%')} "
                      f"| {f('collision_rate', '.0%')} "
-                     f"| {f('mean_path_length_m', '.2f')} | {f('spl', '.2f')} | {f('in_view_fraction', '.1%')} "
+                     f"| {f('mean_path_length_m', '.2f')} | {f('spl', '.2f')} | {f('spl_in_view', '.2f')} "
+                     f"| {f('in_view_fraction', '.1%')} "
                      f"| {margin_cell(r)} | {f('mean_cost', '.1f')} | {f('mean_time_to_goal_s', '.1f')} "
                      f"| {f('mean_return', '.1f')} | {f('time_limit_rate', '.0%')} "
                      f"| {f('replaced_share', '.1%')} |")

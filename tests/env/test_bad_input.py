@@ -21,6 +21,7 @@ import warnings
 from dataclasses import replace
 from pathlib import Path
 
+import gymnasium as gym
 import numpy as np
 import pytest
 import shapely
@@ -34,6 +35,9 @@ from fovgym.geometry.rna import analytic_rna, exact_rna
 from fovgym.geometry.scenario import CameraConfig, ScenarioWarning
 from fovgym.geometry.visibility import best_view
 from fovgym.planners import NoPathError, PathConfig, plan, plan_path
+
+# these tests build scenarios with a start or goal inside RNA on purpose: their ScenarioWarning is expected
+pytestmark = pytest.mark.filterwarnings("ignore::fovgym.geometry.scenario.ScenarioWarning")
 
 PACKAGE = Path(fovgym.__file__).resolve().parent
 
@@ -487,3 +491,19 @@ def count_inputs() -> int:
 def test_case_count():
     assert count_inputs() >= 40
     assert len(DICT_CASES) + len(YAML_CASES) >= 40
+
+
+def test_a_batch_of_one_action_is_refused_by_the_single_env():
+    env = gym.make("fovgym/FovNav-v2")
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match=r"action: expected shape \(2,\).*got shape \(1, 2\).*gym.make_vec"):
+        env.step(np.zeros((1, 2), np.float32))
+    env.close()
+
+
+def test_a_config_mistake_is_an_env_config_error_not_a_scenario_error_by_name():
+    from fovgym.core.errors import EnvConfigError
+
+    with pytest.raises(EnvConfigError, match="FovNav-v2 config: rewrd: unknown key") as info:
+        gym.make("fovgym/FovNav-v2", config={"rewrd": {}})
+    assert isinstance(info.value, fovgym.ScenarioError)          # still caught as before, for one release

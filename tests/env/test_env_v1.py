@@ -25,6 +25,9 @@ from fovgym.envs.config import default_config
 from fovgym.geometry.detection import DetectionModel, detectable
 from fovgym.geometry.rna.hidden import detectability_grid, hidden_polygons
 
+# these tests build scenarios with a start or goal inside RNA on purpose: their ScenarioWarning is expected
+pytestmark = pytest.mark.filterwarnings("ignore::fovgym.geometry.scenario.ScenarioWarning")
+
 ONE_MARKER = {"camera": {"h_fov": 1.1, "v_fov": 0.85, "width": 640, "height": 480, "mount_height": 0.4,
                          "tilt_limits": [-1.2, 1.2]},
               "markers": [{"center": [0.0, 0.0, 0.5], "normal": [1, 0, 0], "size": 0.4, "points": 5}],

@@ -23,6 +23,9 @@ from fovgym.geometry.rna.analytic import (
     sv_profile,
 )
 
+# these tests build scenarios with a start or goal inside RNA on purpose: their ScenarioWarning is expected
+pytestmark = pytest.mark.filterwarnings("ignore::fovgym.geometry.scenario.ScenarioWarning")
+
 H_C = 0.4
 THETA = 1.13
 

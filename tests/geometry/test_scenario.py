@@ -14,6 +14,9 @@ from support import BASE_YAML, base, delete, setv
 import fovgym
 from fovgym import Marker, Obstacle, Scenario, ScenarioError, load_scenario
 
+# these tests build scenarios with a start or goal inside RNA on purpose: their ScenarioWarning is expected
+pytestmark = pytest.mark.filterwarnings("ignore::fovgym.geometry.scenario.ScenarioWarning")
+
 
 def write(tmp_path: Path, text: str, name: str = "layout.yaml") -> Path:
     path = tmp_path / name
