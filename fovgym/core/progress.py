@@ -136,13 +136,24 @@ if hasattr(os, "register_at_fork"):
     os.register_at_fork(after_in_child=_after_fork)
 
 
+BAR_WIDTH = 16
+"""Characters of the bar; the description takes what the terminal leaves and is cut first."""
+
+
 def _live_progress(console: Any, bar: bool) -> Any:
+    """The live line: spinner, description, bar, done/total, elapsed time. The description is
+    the one column that shrinks (cut with an ellipsis), so the bar, the count and the time
+    fit down to 60 columns."""
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
-    columns = [SpinnerColumn(), TextColumn("{task.description}")]
+    from rich.table import Column
+
+    text = TextColumn("{task.description}", table_column=Column(no_wrap=True, overflow="ellipsis", ratio=1))
+    columns = [SpinnerColumn(), text]
     if bar:
-        columns += [BarColumn(), MofNCompleteColumn()]
-    columns.append(TimeElapsedColumn())
-    return Progress(*columns, console=console, transient=False, redirect_stdout=False, redirect_stderr=False)
+        columns += [BarColumn(bar_width=BAR_WIDTH), MofNCompleteColumn(table_column=Column(no_wrap=True))]
+    columns.append(TimeElapsedColumn(table_column=Column(no_wrap=True)))
+    return Progress(*columns, console=console, transient=False, redirect_stdout=False, redirect_stderr=False,
+                    expand=True)
 
 
 def _line(text: str) -> None:

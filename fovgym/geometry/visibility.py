@@ -40,7 +40,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.spatial import ConvexHull, QhullError
 
 from fovgym.geometry.camera import CameraConfig, margins, project
 from fovgym.geometry.detection import detectable  # noqa: F401  (which points can be seen at all: fovgym.geometry.detection)
@@ -417,6 +416,8 @@ def _hull_vertices(points: np.ndarray) -> np.ndarray:
     if rank <= 1:
         along = centred @ vt[0]
         return points[[int(np.argmin(along)), int(np.argmax(along))]]
+    from scipy.spatial import ConvexHull, QhullError  # here: scipy.spatial costs ~0.4 s to import
+
     try:
         hull = ConvexHull(centred @ vt[:rank].T)
     except QhullError:

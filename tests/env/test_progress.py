@@ -126,3 +126,23 @@ def test_the_readme_make_vec_example_shows_progress_on_a_cold_cache(tmp_path):
     quiet = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                            env={**env, "FOVGYM_CACHE": str(tmp_path / "cold2"), progress.SWITCH: "0"}, timeout=300)
     assert quiet.returncode == 0 and quiet.stderr == ""
+
+
+@pytest.mark.parametrize("width", [60, 80])
+def test_the_live_line_keeps_bar_count_and_time_on_a_narrow_terminal(width):
+    import io
+
+    from rich.console import Console
+
+    from fovgym.core.progress import _live_progress
+
+    buf = io.StringIO()
+    console = Console(file=buf, width=width, force_terminal=True, color_system=None)
+    live = _live_progress(console, bar=True)
+    live.add_task("fovgym: layout pool of 256 layouts (RNA regions and view fields into the disk cache)",
+                  total=256, completed=37)
+    console.print(live.get_renderable())
+    line = buf.getvalue().splitlines()[0]
+    assert len(line) <= width
+    assert "━" in line and "37/256" in line and line.rstrip().endswith("0:00:00"), line
+    assert "fovgym: layout pool" in line and "…" in line                # the description is what shrinks
