@@ -62,7 +62,8 @@ class RLlibConfig:
         num_env_runners: Ray actors that sample (0: sample in the driver).
         num_envs_per_env_runner: envs stepped in turn inside each env runner.
         cpus_per_env_runner: CPUs Ray reserves per env runner.
-        train_batch_size: env steps per training iteration (over all env runners).
+        train_batch_size: env steps per training iteration (over all env runners); None: the
+            recipe's SB3 rollout, ``ppo.n_steps * n_envs`` (:meth:`RecipeConfig.rllib_batch`).
         normalize_obs: a running mean/std filter after the flattening (like SB3's VecNormalize
             on observations; rewards are not normalised).
         restart_failed_env_runners: restart an env runner that crashed and go on sampling.
@@ -73,7 +74,8 @@ class RLlibConfig:
     num_env_runners: int = option(2, "env runner actors (0: sample in the driver)", lo=0)
     num_envs_per_env_runner: int = option(1, "envs per env runner", lo=1)
     cpus_per_env_runner: float = option(1.0, "CPUs per env runner", lo=0.0)
-    train_batch_size: int = option(2048, "env steps per training iteration", lo=1)
+    train_batch_size: int | None = option(None, "env steps per training iteration (null: ppo.n_steps x n_envs, "
+                                                "the SB3 rollout)", lo=1)
     normalize_obs: bool = option(True, "running mean/std filter on the flattened observation")
     restart_failed_env_runners: bool = option(True, "restart crashed env runners")
     max_num_env_runner_restarts: int = option(1000, "restarts allowed over the run", lo=0)
@@ -276,12 +278,18 @@ class RecipeConfig:
 
     def __post_init__(self) -> None:
         if self.engine is EngineKind.RLLIB:
-            if self.ppo.batch_size > self.rllib.train_batch_size:
+            if self.ppo.batch_size > self.rllib_batch:
                 raise ConfigError(SOURCE, "ppo.batch_size", f"expected at most rllib.train_batch_size = "
-                                  f"{self.rllib.train_batch_size}, got {self.ppo.batch_size}")
+                                  f"{self.rllib_batch}, got {self.ppo.batch_size}")
         elif self.ppo.batch_size > self.ppo.n_steps * self.n_envs:
             raise ConfigError(SOURCE, "ppo.batch_size", f"expected at most n_steps * n_envs = "
                               f"{self.ppo.n_steps * self.n_envs}, got {self.ppo.batch_size}")
+
+    @property
+    def rllib_batch(self) -> int:
+        """Env steps per RLlib training iteration: ``rllib.train_batch_size``, or the SB3
+        rollout ``ppo.n_steps * n_envs`` when that is None."""
+        return self.rllib.train_batch_size or self.ppo.n_steps * self.n_envs
 
     def to_dict(self) -> dict[str, Any]:
         """Plain nested dict (enums as strings, tuples as lists); :func:`parse_train_config`

@@ -33,6 +33,29 @@ def test_shipped_config_reads(path: Path) -> None:
         assert cfg.env.id in gym.registry, f"{path.name}: unknown env id {cfg.env.id}"
 
 
+ENGINES = {"sb3": "plain PPO, the default", "rllib": "RLlib PPO (fovgym train --engine rllib)"}
+"""The engines every PPO recipe claims; the Lagrangian agents and the shield are SB3's only."""
+
+
+def _engines(path: Path) -> list[str]:
+    """The engines a recipe can train with: SB3 always; RLlib for plain PPO with the flattening
+    extractor and no training shield (the Lagrangian agents and the shield are SB3 code)."""
+    agent = load_recipe(path).agent
+    plain = agent.algo.value == "ppo" and not agent.shield_training and agent.extractor.kind.value == "flatten"
+    return ["sb3", "rllib"] if plain else ["sb3"]
+
+
+RECIPE_ENGINES = [(p, e) for p in FILES if not _is_study(p) for e in _engines(p)]
+
+
+@pytest.mark.parametrize("path, engine", RECIPE_ENGINES, ids=[f"{p.stem}-{e}" for p, e in RECIPE_ENGINES])
+def test_every_recipe_reads_for_every_engine_it_claims(path: Path, engine: str) -> None:
+    cfg = load_recipe(path, [f"engine={engine}"])     # the batch-size checks of that engine
+    assert cfg.engine.value == engine
+    if engine == "rllib":
+        assert cfg.ppo.batch_size <= cfg.rllib_batch
+
+
 def test_v1_recipes_train_on_v1_ids() -> None:
     for name in ("ppo_v1", "ppo_pantilt_v1", "ppo_pid_lagrangian_v1"):
         assert load_recipe(name).env.id.endswith("-v1")

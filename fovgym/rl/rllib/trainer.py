@@ -65,7 +65,7 @@ def algorithm_config(cfg: RecipeConfig):
             .training(lr=p.learning_rate, gamma=p.gamma, lambda_=p.gae_lambda, clip_param=p.clip_range,
                       entropy_coeff=p.ent_coef, vf_loss_coeff=p.vf_coef, grad_clip=p.max_grad_norm,
                       num_epochs=p.n_epochs, minibatch_size=p.batch_size,
-                      train_batch_size_per_learner=r.train_batch_size)
+                      train_batch_size_per_learner=cfg.rllib_batch)
             .rl_module(model_config=DefaultModelConfig(fcnet_hiddens=list(p.net_arch)))
             .fault_tolerance(restart_failed_env_runners=r.restart_failed_env_runners,
                              max_num_env_runner_restarts=r.max_num_env_runner_restarts)
