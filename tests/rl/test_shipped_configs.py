@@ -33,10 +33,6 @@ def test_shipped_config_reads(path: Path) -> None:
         assert cfg.env.id in gym.registry, f"{path.name}: unknown env id {cfg.env.id}"
 
 
-ENGINES = {"sb3": "plain PPO, the default", "rllib": "RLlib PPO (fovgym train --engine rllib)"}
-"""The engines every PPO recipe claims; the Lagrangian agents and the shield are SB3's only."""
-
-
 def _engines(path: Path) -> list[str]:
     """The engines a recipe can train with: SB3 always; RLlib for plain PPO with the flattening
     extractor and no training shield (the Lagrangian agents and the shield are SB3 code)."""
