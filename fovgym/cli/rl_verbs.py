@@ -108,6 +108,9 @@ def add_eval_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--no-figures", action="store_true", help="skip the figures")
     parser.add_argument("--gif", action="store_true",
                         help="also write camera_<scenario>_<policy>.gif (camera view and map, first seed)")
+    parser.add_argument("--visibility", choices=("env", "detector"), default="env",
+                        help="what counts as in view: the env's model (default) or 'detector', a marker OpenCV "
+                             "decodes in the camera image (v2 ids; needs the [vision] extra)")
 
 
 def run_eval(args: argparse.Namespace, prog: str = "fovgym"):
@@ -124,7 +127,7 @@ def run_eval(args: argparse.Namespace, prog: str = "fovgym"):
     result = evaluate(args.policies or default_policies(args.env), scenarios=args.scenario or ["paper_sim"],
                       seeds=parse_seeds(args.seeds), out=args.out, env_id=args.env,
                       env_config=parse_env_config(args.env_config), planner_kwargs=planner_kwargs,
-                      figures=not args.no_figures, gif=args.gif)
+                      figures=not args.no_figures, gif=args.gif, visibility=args.visibility)
     print(markdown_table(result.rows), end="")
     print(f"wrote {', '.join(str(p) for p in result.outputs.values())} ({result.wall_time_s:.1f} s)")
     return result

@@ -56,6 +56,7 @@ from fovgym.envs import (
 )
 from fovgym.figures.video import write_gif
 from fovgym.planners import RNAPlanner
+from fovgym.rl.detector_view import DetectorView, check_visibility
 from fovgym.rl.episode import Episode, reference_lengths, run_episode
 from fovgym.rl.policy import shipped_policies
 from fovgym.rl.policy_specs import PolicySpec, parse_policy
@@ -116,11 +117,15 @@ def evaluate(policies: Sequence[str | PolicySpec], scenarios: Sequence[str] = ("
              seeds: Sequence[int] = tuple(range(10)), out: str | Path = "runs/eval",
              env_id: str = DEFAULT_ENV, env_config: Mapping[str, Any] | None = None,
              planner_kwargs: Mapping[str, Any] | None = None, figures: bool = True,
-             resolution: float = 0.05, verbose: bool = True, gif: bool = False) -> EvalResult:
+             resolution: float = 0.05, verbose: bool = True, gif: bool = False,
+             visibility: str = "env") -> EvalResult:
     """Run every policy on every (scenario, seed) and write the outputs (see the module doc);
     with ``gif``, also ``camera_<scenario>_<policy>.gif`` (the camera view beside the map,
-    first seed, every second step)."""
+    first seed, every second step). ``visibility="detector"`` (v2 ids, the ``[vision]``
+    extra) scores "in view" by OpenCV's detection of the AprilTags in the camera image
+    instead of the env's model (:class:`fovgym.rl.detector_view.DetectorView`)."""
     t0 = time.perf_counter()
+    check_visibility(visibility, env_id)
     out = Path(out)
     specs = [p if isinstance(p, PolicySpec) else parse_policy(p, planner_kwargs) for p in policies]
     check_versions(specs, env_id)
@@ -146,6 +151,8 @@ def evaluate(policies: Sequence[str | PolicySpec], scenarios: Sequence[str] = ("
             key = _env_key(eid, scenario, config)
             if key not in envs:
                 envs[key] = gym.make(eid, scenario=scenario, config=config, render_mode="rgb_array")
+                if visibility == "detector":
+                    envs[key] = DetectorView(envs[key])
             return envs[key]
 
         for scenario in scenarios:
@@ -179,6 +186,7 @@ def evaluate(policies: Sequence[str | PolicySpec], scenarios: Sequence[str] = ("
     rows = summarise(episodes, names)
     meta = {"policies": [{"label": s.label, "spec": s.spec, "display_name": s.display_name} for s in specs],
             "scenarios": list(scenarios), "seeds": list(seeds), "env_id": env_id, "env_config": base,
+            "visibility": visibility,
             "wall_time_s": round(time.perf_counter() - t0, 2)}
     outputs.update(write_outputs(out, rows, episodes, meta))
     return EvalResult(rows, episodes, outputs, time.perf_counter() - t0)

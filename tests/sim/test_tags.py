@@ -195,9 +195,9 @@ def test_fully_occluded_marker_is_not_detected_and_the_env_agrees():
 @needs_cv2
 @pytest.mark.parametrize("name", shipped_scenarios())
 def test_tags_decode_from_the_start_of_every_shipped_scenario(name):
-    """``camera_image()`` of FovNav-v2 at the start pose: OpenCV decodes every marker of the
-    scenario there (each faces the start and is in the image), so every one the env has in view."""
-    from fovgym.sim.detector import detect_markers
+    """``camera_image()`` of FovNav-v2 at the start pose: OpenCV decodes every marker the env
+    has in view there, with its own tag id, and no other tag."""
+    from fovgym.sim.detector import detect_markers, detect_tags
 
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
@@ -212,8 +212,8 @@ def test_tags_decode_from_the_start_of_every_shipped_scenario(name):
         counts = [len(m.feature_points()) for m in unwrapped.scenario.markers]
         bounds = np.cumsum([0] + counts)
         in_view = [bool(info["visible"][a:b].all()) for a, b in zip(bounds[:-1], bounds[1:])]
-        assert sorted(found) == list(range(len(counts)))
-        assert set(found) >= {i for i, v in enumerate(in_view) if v}
+        assert any(in_view) and set(found) >= {i for i, v in enumerate(in_view) if v}
+        assert len(detect_tags(image)) == len(found)
         for i, detection in found.items():
             assert detection.tag_id == unwrapped.scenario.tag_ids()[i]
     finally:
