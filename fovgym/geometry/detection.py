@@ -75,9 +75,18 @@ class DetectionConfig:
     min_marker_px: float = 0.0
 
 
-V2_DETECTION = DetectionConfig()
-"""The detector limits of the v2 random family (``layout.detection`` of FovNavRandom-v2): to be
-calibrated against OpenCV's AprilTag detector (issue 32); until then the camera model's defaults."""
+V2_DETECTION = DetectionConfig(max_view_angle=1.5533, min_marker_px=18.0)
+"""The detector limits of the v2 random family (``layout.detection`` of FovNavRandom-v2),
+calibrated against OpenCV's AprilTag 36h11 detector on PyBullet renders
+(``nice -n 10 python scripts/calibrate_detection.py``; docs/detection.md and
+docs/detection_calibration.md): of the pairs (max_view_angle 50-89 deg, min_marker_px 0-60
+px), the one agreeing best with OpenCV on 600 (frame, marker) pairs of random v2 views among
+those under which OpenCV decodes at least 97% of the markers the model calls detectable.
+89 deg (1.5533 rad) and 18 px: the size limit, whose apparent size already carries the
+cos(angle), does the work; the sweep alone picks 86 deg and 20 px. On held-out views the model
+agrees with OpenCV on 93.4% of the pairs (random v2 layouts; 96.3% on the shipped scenarios)
+and OpenCV decodes 95.6% (97.2%) of what it calls detectable; the rest is the 320 px cameras'
+10-20 px tags and quiet zones cut by the image edge (docs/detection.md)."""
 
 
 @dataclass(frozen=True)
