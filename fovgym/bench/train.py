@@ -28,7 +28,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import os
 import statistics
 import subprocess
@@ -39,7 +38,6 @@ from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Sequence
 
-import numpy as np
 import yaml
 
 from fovgym.core.atomic_files import write_json_atomic
@@ -49,7 +47,8 @@ from fovgym.rl.validation import (
     VALIDATION_FIRST_SEED,
     VALIDATION_LAYOUT,
     BatchedValidation,
-    act,
+    PyBulletValidation,
+    SB3Actor,
     validation_config,
 )
 
@@ -160,35 +159,6 @@ class TrainBenchConfig:
                    validation_layout=dict(data["validation_layout"]), out=Path(data["out"]))
 
 
-class PyBulletValidation:
-    """The validation episodes in the PyBullet env, one after another (as ``fovgym eval`` runs
-    them: :func:`fovgym.rl.episode.run_episode`, :func:`fovgym.rl.summary.summarise`)."""
-
-    def __init__(self, env_id: str, config: dict[str, Any], episodes: int, first_seed: int = VALIDATION_FIRST_SEED):
-        import gymnasium as gym
-        self.seeds = range(first_seed, first_seed + episodes)
-        self.env = gym.make(env_id, scenario="random", config=config)
-
-    def run(self, model: Any, stats: Any) -> tuple[float, float]:
-        """(success rate, fraction of steps with every point in view) over the episodes."""
-        from fovgym.rl.episode import run_episode
-        from fovgym.rl.summary import summarise
-
-        class Live:
-            def reset(self) -> None:
-                pass
-
-            def act(self, obs: Any) -> np.ndarray:
-                return act(model, stats, obs)
-
-        episodes = [run_episode(self.env, Live(), seed, "policy", "random", math.nan) for seed in self.seeds]
-        row = summarise(episodes)[0]
-        return float(row["success_rate"]), float(row["in_view_fraction"])
-
-    def close(self) -> None:
-        self.env.close()
-
-
 # ---------------------------------------------------------------------------- one run (child process)
 def run_one(settings: TrainBenchConfig, name: str, seed: int, path: Path) -> dict[str, Any]:
     """Train recipe ``name`` with ``seed`` until the bar is met (a PyBullet pass) or
@@ -219,7 +189,7 @@ def run_one(settings: TrainBenchConfig, name: str, seed: int, path: Path) -> dic
     val_config = validation_config(cfg, settings.validation_layout)
     screen = BatchedValidation(cfg.env.id, val_config, settings.episodes)
     clock = TrainingClock(clock0)
-    check = quality_check(settings, cfg.env.id, val_config, screen, record, path, clock)
+    check = quality_callback(settings, cfg.env.id, val_config, screen, record, path, clock)
     try:
         model.learn(settings.max_steps, callback=check, progress_bar=False)
         record.update(done=True, steps=int(model.num_timesteps), training_s=round(clock.training_seconds(), 2),
@@ -243,7 +213,7 @@ class TrainingClock:
         return time.perf_counter() - self.start - self.paused
 
 
-def quality_check(settings: TrainBenchConfig, env_id: str, val_config: dict[str, Any], screen: BatchedValidation,
+def quality_callback(settings: TrainBenchConfig, env_id: str, val_config: dict[str, Any], screen: BatchedValidation,
                   record: dict[str, Any], path: Path, clock: TrainingClock) -> Any:
     """The SB3 callback that validates every ``check_seconds`` of training, at the end of a
     rollout: the native screen, then (once it passes) the PyBullet episodes; the first
@@ -270,13 +240,14 @@ def quality_check(settings: TrainBenchConfig, env_id: str, val_config: dict[str,
             self.next_check = t + settings.check_seconds
             check_start = time.perf_counter()
             stats = self.model.get_vec_normalize_env()
-            s, v = screen.run(self.model, stats)
+            actor = SB3Actor(self.model, stats)
+            s, v = screen.run(actor)
             entry: dict[str, Any] = {"training_s": round(t, 2), "steps": int(self.model.num_timesteps),
                                      "native_success": s, "native_in_view": v}
             if bar.met(s, v):
                 if not self.full:
                     self.full.append(PyBulletValidation(env_id, val_config, settings.episodes))
-                ps, pv = self.full[0].run(self.model, stats)
+                ps, pv = self.full[0].run(actor)
                 entry.update(pybullet_success=ps, pybullet_in_view=pv)
                 if bar.met(ps, pv):
                     self.stop = True

@@ -20,7 +20,7 @@ from fovgym.rl.policy import SHIPPED
 from fovgym.rl.runs import CONFIG_FILE
 from fovgym.rl.seeds import parse_seeds
 from fovgym.rl.summary import markdown_table
-from fovgym.rl.validation import VALIDATION_SEEDS
+from fovgym.rl.validation import QUALITY_EPISODES, VALIDATION_SEEDS
 
 
 # ---------------------------------------------------------------------------- train
@@ -67,13 +67,14 @@ def run_train(args: argparse.Namespace, prog: str = "fovgym"):
         cfg, run_dir, resume = load_recipe(run_dir / CONFIG_FILE, overrides), run_dir, True
     else:
         cfg, run_dir, resume = load_recipe(args.config, overrides), args.run_dir, False
+    quality_episodes = 0 if getattr(args, "no_eval", False) else QUALITY_EPISODES
     if cfg.engine is EngineKind.RLLIB:
         from fovgym.rl.rllib.trainer import train_rllib
-        result = train_rllib(cfg, run_dir, resume=resume, command=command, address=getattr(args, "address", None))
+        result = train_rllib(cfg, run_dir, resume=resume, command=command, address=getattr(args, "address", None),
+                             quality_episodes=quality_episodes)
     else:
-        from fovgym.rl.train import QUALITY_EPISODES, train  # SB3 and torch
-        result = train(cfg, run_dir, resume=resume, command=command,
-                       quality_episodes=0 if getattr(args, "no_eval", False) else QUALITY_EPISODES)
+        from fovgym.rl.train import train  # SB3 and torch
+        result = train(cfg, run_dir, resume=resume, command=command, quality_episodes=quality_episodes)
     print(f"{result.run_dir}: {result.num_timesteps} steps ({result.steps_this_run} in this run, "
           f"{result.wall_time_s:.1f} s, {result.steps_per_s:.0f} steps/s)"
           + (f", resumed from {result.resumed_from}" if result.resumed_from is not None else ""))
@@ -86,8 +87,8 @@ def _quality_line(quality: dict | None, skipped: bool, run_dir: Path) -> str:
     if quality:
         return (f"quality: {quality['success_rate']:.0%} success, {quality['in_view_fraction']:.1%} of steps with "
                 f"every point in view on {quality['episodes']} validation episodes (seeds {quality['seeds']}, "
-                f"batched env); fovgym eval {run_dir} --scenario random measures it in PyBullet")
-    why = "skipped (--no-eval)" if skipped else "not run (a fixed scenario or the RLlib engine)"
+                f"{quality['env']} env); fovgym eval {run_dir} --scenario random measures it in PyBullet")
+    why = "skipped (--no-eval)" if skipped else "not run (a fixed scenario: its validation is the scenario itself)"
     return f"quality check {why}: fovgym eval {run_dir} measures the run"
 
 

@@ -18,6 +18,7 @@ import yaml
 from fovgym.envs import env_version
 from fovgym.rl.checkpoints import MODEL_FILE, STATS_FILE, STATS_SUFFIX, latest_checkpoint
 from fovgym.rl.runs import CONFIG_FILE
+from fovgym.rl.validation import act
 
 SHIPPED = Path(str(resources.files("fovgym") / "policies"))
 """Folder of the shipped policies: <name>.zip, <name>.vecnormalize.pkl, <name>.yaml."""
@@ -139,10 +140,7 @@ class PPOPolicy:
         """Nothing to forget between episodes (the MLP policy has no memory)."""
 
     def act(self, obs: Any) -> np.ndarray:
-        if self.stats is not None:
-            obs = self.stats.normalize_obs(obs)
-        action, _ = self.model.predict(obs, deterministic=True)
-        return np.asarray(action, dtype=np.float32)
+        return act(self.model, self.stats, obs)
 
 
 def shipped_display_name(name: str) -> str | None:

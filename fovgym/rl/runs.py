@@ -124,7 +124,7 @@ class TrainResult:
     iterations: list[dict] = field(default_factory=list)
     env_runner_restarts: int = 0
     quality: dict | None = None
-    """The quality check that ended the run (:func:`fovgym.rl.train.quality_check`), or None."""
+    """The quality check that ended the run (:func:`fovgym.rl.validation.quality_check`), or None."""
 
     @property
     def steps_per_s(self) -> float:

@@ -55,7 +55,13 @@ from fovgym.rl.recipe import RecipeConfig
 from fovgym.rl.runs import CHECKPOINTS, TrainResult, open_run_dir, write_summary
 from fovgym.rl.sb3_model import algorithm_class, build_model, norm_obs_keys, wrap_envs
 from fovgym.rl.training_envs import make_eval_env, make_vec_env
-from fovgym.rl.validation import VALIDATION_FIRST_SEED, VALIDATION_LAYOUT, BatchedValidation, validation_config
+from fovgym.rl.validation import (
+    QUALITY_EPISODES,
+    SB3Actor,
+    quality_check,
+    validation_config,
+    validation_episodes,
+)
 
 
 def _passed(num_timesteps: int, n_envs: int, freq: int) -> bool:
@@ -131,24 +137,6 @@ def prepare_layouts(cfg: RecipeConfig, progress: bool | None = None) -> int:
     return prepare_pool(env_cfg, workers=workers, progress=cfg.progress_bar if progress is None else progress)
 
 
-QUALITY_EPISODES = 20
-"""Validation episodes of the quality check that ends a training run (``--no-eval``: none)."""
-
-
-def quality_check(cfg: RecipeConfig, model, stats, episodes: int = QUALITY_EPISODES) -> dict:
-    """Success and steps in view of the final model on the first ``episodes`` validation
-    episodes (seeds 20000.., the validation layouts, :mod:`fovgym.rl.validation`), in the
-    batched env: a few seconds, an indication only (``fovgym eval`` measures in PyBullet)."""
-    screen = BatchedValidation(cfg.env.id, validation_config(cfg), episodes)
-    try:
-        success, in_view = screen.run(model, stats)
-    finally:
-        screen.close()
-    return {"episodes": episodes, "seeds": f"{VALIDATION_FIRST_SEED}-{VALIDATION_FIRST_SEED + episodes - 1}",
-            "layout": dict(VALIDATION_LAYOUT), "env": "batched", "success_rate": success,
-            "in_view_fraction": in_view}
-
-
 def train(cfg: RecipeConfig, run_dir: str | Path | None = None, resume: bool = False,
           command: str | None = None, quality_episodes: int = QUALITY_EPISODES) -> TrainResult:
     """Train (or, with ``resume``, continue) the run in ``run_dir``; see the module doc.
@@ -190,9 +178,10 @@ def train(cfg: RecipeConfig, run_dir: str | Path | None = None, resume: bool = F
         save_model_and_stats(model, venv, run_dir / MODEL_FILE, run_dir / STATS_FILE)
         quality = None
         if quality_episodes > 0 and cfg.env.scenario == "random":
-            with progress.task(f"quality check: {quality_episodes} validation episodes (batched env)"):
+            with progress.task(f"quality check: {quality_episodes} validation episodes"):
                 venv.training = False
-                quality = quality_check(cfg, model, venv, quality_episodes)
+                screen = validation_episodes(cfg.env.id, validation_config(cfg), quality_episodes)
+                quality = quality_check(screen, SB3Actor(model, venv))
         result = TrainResult(run_dir, int(model.num_timesteps), int(model.num_timesteps) - start_steps, wall,
                              start_steps if checkpoint is not None else None, quality=quality)
         summary = {**result.summary(), "n_envs": cfg.n_envs, "seed": cfg.seed}

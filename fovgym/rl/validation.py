@@ -11,11 +11,13 @@ the best, so the shipped policy is typical of the recipe).
 
 from __future__ import annotations
 
+import math
 from typing import TYPE_CHECKING, Any, Mapping
 
 import numpy as np
 
 if TYPE_CHECKING:
+    from fovgym.rl.policy import Policy
     from fovgym.rl.recipe import RecipeConfig
 
 VALIDATION_FIRST_SEED = 20000
@@ -64,35 +66,58 @@ def validation_config(cfg: "RecipeConfig", layout: Mapping[str, Any] = VALIDATIO
     return config
 
 
-# ---------------------------------------------------------------------------- validation
+# ---------------------------------------------------------------------------- acting
 def act(model: Any, stats: Any, obs: Any) -> np.ndarray:
     """The deterministic action of ``model`` on raw ``obs`` normalised with ``stats``."""
     action, _ = model.predict(stats.normalize_obs(obs) if stats is not None else obs, deterministic=True)
     return np.asarray(action, dtype=np.float32)
 
 
+class SB3Actor:
+    """A trained SB3 model and its normalisation statistics as a :class:`fovgym.rl.policy.Policy`
+    (``act`` takes one raw observation or a batch, as the model does)."""
+
+    def __init__(self, model: Any, stats: Any) -> None:
+        self.model, self.stats = model, stats
+
+    def reset(self) -> None:
+        """Nothing to forget between episodes (an MLP policy)."""
+
+    def act(self, obs: Any) -> np.ndarray:
+        return act(self.model, self.stats, obs)
+
+
+# ---------------------------------------------------------------------------- validation episodes
+def needs_pybullet(config: Mapping[str, Any]) -> bool:
+    """Whether an env config asks for what only the PyBullet env renders (camera images)."""
+    return bool(config.get("observation", {}).get("image", False))
+
+
 class BatchedValidation:
-    """The validation episodes in the native batched env, one sub-env per episode, all at once
+    """The validation episodes all at once in the native batched env, one sub-env per episode
     (sub-env i is reset with seed ``first_seed + i``, the start of the PyBullet env's episode
-    with that seed): the screen before ``fovgym bench train``'s PyBullet check, and the quality
-    line at the end of ``fovgym train``."""
+    with that seed): the quality check of ``fovgym train`` and ``fovgym bench train``'s screen."""
+
+    env_kind = "batched"
 
     def __init__(self, env_id: str, config: dict[str, Any], episodes: int, first_seed: int = VALIDATION_FIRST_SEED):
         import gymnasium as gym
-        self.first_seed = first_seed
+        self.first_seed, self.episodes = first_seed, episodes
         self.venv = gym.make_vec(env_id, num_envs=episodes, vectorization_mode="vector_entry_point",
                                  autoreset_mode="Disabled", scenario="random", config=config)
 
-    def run(self, model: Any, stats: Any) -> tuple[float, float]:
-        """(success rate, fraction of steps with every point in view) over the episodes."""
+    def run(self, policy: "Policy") -> tuple[float, float]:
+        """(success rate, fraction of steps with every point in view) over the episodes of
+        ``policy``, whose ``act`` takes the batch of raw observations (:class:`SB3Actor`)."""
         obs, _ = self.venv.reset(seed=self.first_seed)
+        policy.reset()
         n = self.venv.num_envs
         active = np.ones(n, dtype=bool)
         steps = np.zeros(n, dtype=np.int64)
         out_of_view = np.zeros(n, dtype=np.int64)
         success = np.zeros(n, dtype=bool)
         while active.any():
-            obs, _, terminated, truncated, info = self.venv.step(act(model, stats, obs))
+            obs, _, terminated, truncated, info = self.venv.step(policy.act(obs))
             steps += active
             out_of_view += active & (np.asarray(info["cost"]) > 0)
             ended = active & (terminated | truncated)
@@ -102,3 +127,55 @@ class BatchedValidation:
 
     def close(self) -> None:
         self.venv.close()
+
+
+class PyBulletValidation:
+    """The validation episodes one after another in the PyBullet env (episode i with seed
+    ``first_seed + i``), measured as ``fovgym eval`` measures them
+    (:func:`fovgym.rl.episode.run_episode`, :func:`fovgym.rl.summary.summarise`): for configs
+    the batched env cannot run (camera images), policies that act on one observation
+    (RLlib) and ``fovgym bench train``'s check after the batched screen."""
+
+    env_kind = "pybullet"
+
+    def __init__(self, env_id: str, config: dict[str, Any], episodes: int, first_seed: int = VALIDATION_FIRST_SEED):
+        import gymnasium as gym
+        self.first_seed, self.episodes = first_seed, episodes
+        self.env = gym.make(env_id, scenario="random", config=config)
+
+    def run(self, policy: "Policy") -> tuple[float, float]:
+        """(success rate, fraction of steps with every point in view) over the episodes of ``policy``."""
+        from fovgym.rl.episode import run_episode
+        from fovgym.rl.summary import summarise
+
+        seeds = range(self.first_seed, self.first_seed + self.episodes)
+        row = summarise([run_episode(self.env, policy, seed, "policy", "random", math.nan) for seed in seeds])[0]
+        return float(row["success_rate"]), float(row["in_view_fraction"])
+
+    def close(self) -> None:
+        self.env.close()
+
+
+def validation_episodes(env_id: str, config: dict[str, Any], episodes: int,
+                        first_seed: int = VALIDATION_FIRST_SEED) -> BatchedValidation | PyBulletValidation:
+    """The validation episodes in the batched env, or in PyBullet when ``config`` observes
+    camera images (the quality check at the end of ``fovgym train``)."""
+    kind = PyBulletValidation if needs_pybullet(config) else BatchedValidation
+    return kind(env_id, config, episodes, first_seed)
+
+
+QUALITY_EPISODES = 20
+"""Validation episodes of the quality check that ends a training run (``--no-eval``: none)."""
+
+
+def quality_check(screen: BatchedValidation | PyBulletValidation, policy: "Policy") -> dict:
+    """Success and steps in view of a trained ``policy`` on ``screen``'s validation episodes
+    (the first seeds 20000.., the validation layouts), closing ``screen``: the quality line
+    that ends ``fovgym train``, seconds, an indication only (``fovgym eval`` measures)."""
+    try:
+        success, in_view = screen.run(policy)
+    finally:
+        screen.close()
+    last = screen.first_seed + screen.episodes - 1
+    return {"episodes": screen.episodes, "seeds": f"{screen.first_seed}-{last}", "layout": dict(VALIDATION_LAYOUT),
+            "env": screen.env_kind, "success_rate": success, "in_view_fraction": in_view}

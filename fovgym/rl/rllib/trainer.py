@@ -33,10 +33,12 @@ import time
 from pathlib import Path
 from typing import Any, Callable
 
+from fovgym.core import progress
 from fovgym.rl.ray_session import ray_session, require_ray
 from fovgym.rl.recipe import EngineKind, RecipeConfig
 from fovgym.rl.rllib.checkpoints import latest_rllib_checkpoint, save_rllib_checkpoint
 from fovgym.rl.runs import TrainResult, open_run_dir, write_summary
+from fovgym.rl.validation import PyBulletValidation, quality_check, validation_config
 
 RAY_COMMAND = "fovgym train --engine rllib"
 
@@ -86,12 +88,25 @@ def _restarts(algo) -> int:
     return int(algo.env_runner_group.num_remote_worker_restarts())
 
 
+def rllib_quality_check(cfg: RecipeConfig, run_dir: Path, episodes: int) -> dict:
+    """:func:`fovgym.rl.validation.quality_check` of the run's newest checkpoint, episode by
+    episode in PyBullet (the RLlib policy acts on one observation at a time)."""
+    from fovgym.rl.rllib.policy import RLlibPolicy
+
+    policy = RLlibPolicy(run_dir)
+    screen = PyBulletValidation(cfg.env.id, validation_config(cfg), episodes)
+    policy.check_env(screen.env)
+    return quality_check(screen, policy)
+
+
 def train_rllib(cfg: RecipeConfig, run_dir: "str | Path | None" = None, resume: bool = False,
                 command: str | None = None, address: str | None = None,
-                on_iteration: IterationCallback | None = None) -> TrainResult:
+                on_iteration: IterationCallback | None = None, quality_episodes: int = 0) -> TrainResult:
     """Train (or, with ``resume``, continue) an RLlib PPO run in ``run_dir``; see the module
     doc. Starts a local Ray instance unless one is running or ``address`` names a cluster
-    (and shuts down only what it started, :func:`fovgym.rl.ray_session.ray_session`).
+    (and shuts down only what it started, :func:`fovgym.rl.ray_session.ray_session`). With
+    ``quality_episodes`` > 0 (``fovgym train``: 20) on a random-layout recipe the run ends
+    with :func:`rllib_quality_check` (``summary.json``'s ``quality``).
 
     Raises:
         ConfigError: Ray is not installed.
@@ -129,12 +144,17 @@ def train_rllib(cfg: RecipeConfig, run_dir: "str | Path | None" = None, resume: 
             wall = time.perf_counter() - t0
             if steps > start or checkpoint is None:
                 save_rllib_checkpoint(algo, run_dir, steps, len(iterations))
-            trained = TrainResult(run_dir, steps, steps - start, wall, start if checkpoint is not None else None,
-                                  iterations, _restarts(algo))
+            restarts = _restarts(algo)
             healthy = int(algo.env_runner_group.num_healthy_remote_workers())
         finally:
             if algo is not None:
                 algo.stop()
+    quality = None
+    if quality_episodes > 0 and cfg.env.scenario == "random":
+        with progress.task(f"quality check: {quality_episodes} validation episodes"):
+            quality = rllib_quality_check(cfg, run_dir, quality_episodes)
+    trained = TrainResult(run_dir, steps, steps - start, wall, start if checkpoint is not None else None,
+                          iterations, restarts, quality=quality)
     summary = {"engine": EngineKind.RLLIB.value, **trained.summary(),
                "ray_init_s": round(session.init_s, 2), "build_s": round(build_s, 2),
                "num_env_runners": cfg.rllib.num_env_runners,
