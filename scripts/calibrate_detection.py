@@ -20,7 +20,7 @@ In the PyBullet world (AprilTag 36h11 markers, :mod:`fovgym.sim.detector`), this
    disagreements by cause.
 
 Outputs (``--out``, default ``docs/``): ``detection_calibration.json`` (every number),
-``detection_calibration.md`` (the tables) and ``detection_calibration.png`` (the figure).
+``detection_calibration_tables.md`` (the tables) and ``detection_calibration.png`` (the figure).
 
 Run (needs the ``[vision]`` extra; about 5 minutes on 2 cores)::
 
@@ -65,6 +65,10 @@ SIZES = (0.15, 0.4)
 ANGLES_DEG = tuple(range(0, 90, 5))
 CANDIDATE_ANGLES_DEG = tuple(range(50, 90, 1))
 CANDIDATE_PX = tuple(float(v) for v in range(0, 61, 1))
+PLATE_EDGE_PX = 12.0
+"""A miss with the plate's outer edge this close to the image edge is put down to it: OpenCV
+drops contours within 3 px of the border, and the lit quiet zone, darker than the white sky,
+joins the tag's contour to the plate's edge there."""
 
 
 def _one_marker(size: float, obstacles: list | None = None, points: int = 5) -> Scenario:
@@ -269,7 +273,13 @@ def _marker_record(scenario: Scenario, model: DetectionModel, plate_model: Detec
             "max_angle_deg": float(angles.max()) if (along > 0).all() else 180.0, "apparent_px": apparent,
             "quiet_in_image": bool(in_image(cam, plate_uv).all()),
             "quiet_unoccluded": bool(plate_model.unoccluded(centre[None])[0, plate_cols].all()),
-            "centre_in_image": bool(in_image(cam, centre_uv).all()), "width": cam.width}
+            "centre_in_image": bool(in_image(cam, centre_uv).all()), "width": cam.width,
+            "plate_margin_px": _edge_margin(cam, plate_uv)}
+
+
+def _edge_margin(cam, uv: np.ndarray) -> float:
+    """Smallest distance of the points ``uv`` (K, 2) to the image edges, px (negative outside)."""
+    return float(np.min([uv[:, 0], cam.width - uv[:, 0], uv[:, 1], cam.height - uv[:, 1]]))
 
 
 def pair_records(scenarios: list[Scenario], views_each: int, rng: np.random.Generator) -> tuple[list[dict], dict]:
@@ -307,6 +317,8 @@ def _cause(r: dict, model_says: bool, limits: dict) -> str:
     if model_says:
         if not r["quiet_in_image"]:
             return "missed: quiet zone cut by the image edge"
+        if r.get("plate_margin_px", np.inf) < PLATE_EDGE_PX:
+            return f"missed: plate within {PLATE_EDGE_PX:g} px of the image edge"
         if not r["quiet_unoccluded"]:
             return "missed: quiet zone hidden by a box or plate"
         if r["apparent_px"] < 1.5 * p or r["max_angle_deg"] > a - 5:
@@ -484,7 +496,7 @@ def main(argv: list[str] | None = None) -> int:
     warnings.simplefilter("ignore")
     if args.from_json:
         result = json.loads((args.out / "detection_calibration.json").read_text())
-        (args.out / "detection_calibration.md").write_text(markdown(result))
+        (args.out / "detection_calibration_tables.md").write_text(markdown(result))
         figure(result["sweep"], result["occlusion_sweep"], result["limits"], args.out / "detection_calibration.png")
         return 0
     rng = np.random.default_rng(args.seed)
@@ -515,10 +527,10 @@ def main(argv: list[str] | None = None) -> int:
     result["wall_time_s"] = round(time.perf_counter() - t0, 1)
     args.out.mkdir(parents=True, exist_ok=True)
     (args.out / "detection_calibration.json").write_text(json.dumps(rounded(result)) + "\n")
-    (args.out / "detection_calibration.md").write_text(markdown(result))
+    (args.out / "detection_calibration_tables.md").write_text(markdown(result))
     figure(free, occl, limits, args.out / "detection_calibration.png")
     print(markdown(result))
-    print(f"wrote {args.out}/detection_calibration.{{json,md,png}} in {result['wall_time_s']} s")
+    print(f"wrote {args.out}/detection_calibration{{.json,_tables.md,.png}} in {result['wall_time_s']} s")
     return 0
 
 

@@ -79,7 +79,7 @@ V2_DETECTION = DetectionConfig(max_view_angle=1.5533, min_marker_px=18.0)
 """The detector limits of the v2 random family (``layout.detection`` of FovNavRandom-v2),
 calibrated against OpenCV's AprilTag 36h11 detector on PyBullet renders
 (``nice -n 10 python scripts/calibrate_detection.py``; docs/detection.md and
-docs/detection_calibration.md): of the pairs (max_view_angle 50-89 deg, min_marker_px 0-60
+docs/detection_calibration_tables.md): of the pairs (max_view_angle 50-89 deg, min_marker_px 0-60
 px), the one agreeing best with OpenCV on 600 (frame, marker) pairs of random v2 views among
 those under which OpenCV decodes at least 97% of the markers the model calls detectable.
 89 deg (1.5533 rad) and 18 px: the size limit, whose apparent size already carries the

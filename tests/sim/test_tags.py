@@ -35,6 +35,9 @@ FRONTAL_ROTATION_TOLERANCE_DEG = 8.0
 there and the rotation error grows like the square root of the corner noise (0.05 px of
 Gaussian noise on exact projections gives 1.5 degrees median, 0.3 px 3.5 degrees; measured
 on renders 1.4-5.4 degrees); the translation is well determined (0.3-3 mm)."""
+SURE_PX = 25.0
+"""Apparent size fx s cos(angle) / d, px, from which OpenCV decoded 95-100% of the sweep's tags
+(``scripts/calibrate_detection.py``)."""
 OBLIQUE_ROTATION_TOLERANCE_DEG = 1.0
 """The same tag 30 degrees off its normal, where the rotation is well determined (measured
 0.01-0.1 degrees, 0.3 mm)."""
@@ -196,7 +199,9 @@ def test_fully_occluded_marker_is_not_detected_and_the_env_agrees():
 @pytest.mark.parametrize("name", shipped_scenarios())
 def test_tags_decode_from_the_start_of_every_shipped_scenario(name):
     """``camera_image()`` of FovNav-v2 at the start pose: OpenCV decodes every marker the env
-    has in view there, with its own tag id, and no other tag."""
+    has in view there and that is at least ``SURE_PX`` large, with its own tag id, and no other
+    tag. (low_boxes' second marker, 22 px in its 320 px image at 6.2 m, is in the 10-25 px band
+    where OpenCV decodes some tags and not others: docs/detection.md.)"""
     from fovgym.sim.detector import detect_markers, detect_tags
 
     with warnings.catch_warnings():
@@ -212,7 +217,10 @@ def test_tags_decode_from_the_start_of_every_shipped_scenario(name):
         counts = [len(m.feature_points()) for m in unwrapped.scenario.markers]
         bounds = np.cumsum([0] + counts)
         in_view = [bool(info["visible"][a:b].all()) for a, b in zip(bounds[:-1], bounds[1:])]
-        assert any(in_view) and set(found) >= {i for i, v in enumerate(in_view) if v}
+        state = unwrapped.world.state()
+        sure = [camera.fx * m.size * float((state.centre - m.center) @ m.normal)
+                / float(np.sum((state.centre - m.center) ** 2)) >= SURE_PX for m in unwrapped.scenario.markers]
+        assert found and set(found) >= {i for i, (v, big) in enumerate(zip(in_view, sure)) if v and big}
         assert len(detect_tags(image)) == len(found)
         for i, detection in found.items():
             assert detection.tag_id == unwrapped.scenario.tag_ids()[i]
