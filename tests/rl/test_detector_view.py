@@ -4,6 +4,7 @@
 from __future__ import annotations
 
 import importlib.util
+import json
 import warnings
 
 import gymnasium as gym
@@ -62,3 +63,30 @@ def test_the_detector_needs_a_v2_id():
             DetectorView(v1)
     finally:
         v1.close()
+
+
+def test_fovgym_eval_with_the_detector_writes_the_usual_table(tmp_path, capsys):
+    from fovgym.cli import main
+
+    main(["eval", "rna_planner", "--env", "fovgym/FovNav-v2", "--scenario", "paper_experiment", "--seeds", "0",
+          "--visibility", "detector", "--out", str(tmp_path), "--no-figures"])
+    table = (tmp_path / "summary.md").read_text()
+    assert "| rna_planner | 1 | 100% | 100% |" in table
+    summary = json.loads((tmp_path / "summary.json").read_text())
+    assert summary["meta"]["visibility"] == "detector"
+    assert "steps all in view" in capsys.readouterr().out
+
+
+@pytest.mark.slow
+def test_the_calibration_script_runs(tmp_path):
+    """``scripts/calibrate_detection.py --quick``: a minute; the docs' run takes five."""
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    script = Path(__file__).resolve().parents[2] / "scripts" / "calibrate_detection.py"
+    subprocess.run([sys.executable, str(script), "--quick", "--out", str(tmp_path)], check=True, timeout=600)
+    result = json.loads((tmp_path / "detection_calibration.json").read_text())
+    assert 0 < result["limits"]["max_view_angle"] <= 1.5708
+    assert (tmp_path / "detection_calibration.png").stat().st_size > 10_000
+    assert result["agreement"]["held out: shipped scenarios"]["agreement"] > 0.8
