@@ -159,7 +159,8 @@ def _list_table(head: tuple[str, ...] | None, rows: list[tuple[str, ...]], width
 
 
 def _literal(text: str) -> str:
-    return f"``{text}``"
+    """``text`` as an inline literal; an em dash for a key an older version lacks."""
+    return f"``{text}``" if text != "" else "—"
 
 
 def v0_of(env_id: str) -> str:
@@ -169,7 +170,7 @@ def v0_of(env_id: str) -> str:
 def env_page(env_id: str) -> str:
     """The reference page of ``env_id`` (reStructuredText)."""
     from fovgym.envs import ENV_IDS, MAX_EPISODE_STEPS, VECTOR_ENTRY_POINTS, env_version
-    from fovgym.envs.config import default_config
+    from fovgym.envs.config import VERSIONS, default_config
 
     cls, vec = _entry(ENV_IDS[env_id]), _entry(VECTOR_ENTRY_POINTS[env_id])
     summary, _ = docstring_sections(cls.__dict__.get("__doc__"))
@@ -184,8 +185,8 @@ def env_page(env_id: str) -> str:
         ("make", _literal(f'gym.make("{env_id}")')),
         ("make batched", _literal(f'gym.make_vec("{env_id}", num_envs=N, vectorization_mode="vector_entry_point")')),
         ("time limit", f"{MAX_EPISODE_STEPS} steps"),
-        ("version", f"v{version}" + (" (Gymnasium warns that it is out of date: use the v1 id)" if version == 0
-                                      else "")),
+        ("version", f"v{version}" + (f" (Gymnasium warns that it is out of date: use the v{max(VERSIONS)} id)"
+                                      if version < max(VERSIONS) else "")),
     ], "20 80"))
     for name in SECTIONS:
         if name not in sections and name != "Changes from v0":

@@ -106,6 +106,15 @@ class BatchedValidation:
         self.venv = gym.make_vec(env_id, num_envs=episodes, vectorization_mode="vector_entry_point",
                                  autoreset_mode="Disabled", scenario="random", config=config)
 
+    @property
+    def observation_space(self) -> Any:
+        """One episode's observation space (a policy's, :meth:`fovgym.rl.policy.TrainedPolicy.check_env`)."""
+        return self.venv.single_observation_space
+
+    @property
+    def action_space(self) -> Any:
+        return self.venv.single_action_space
+
     def run(self, policy: "Policy") -> tuple[float, float]:
         """(success rate, fraction of steps with every point in view) over the episodes of
         ``policy``, whose ``act`` takes the batch of raw observations (:class:`SB3Actor`)."""
@@ -142,6 +151,15 @@ class PyBulletValidation:
         import gymnasium as gym
         self.first_seed, self.episodes = first_seed, episodes
         self.env = gym.make(env_id, scenario="random", config=config)
+
+    @property
+    def observation_space(self) -> Any:
+        """The env's observation space (a policy's, :meth:`fovgym.rl.policy.TrainedPolicy.check_env`)."""
+        return self.env.observation_space
+
+    @property
+    def action_space(self) -> Any:
+        return self.env.action_space
 
     def run(self, policy: "Policy") -> tuple[float, float]:
         """(success rate, fraction of steps with every point in view) over the episodes of ``policy``."""

@@ -23,7 +23,7 @@ def test_readme_quick_start_runs():
 
 
 SET_UP = ('python3 -m venv .venv && . .venv/bin/activate && pip install -e ".[train]" && fovgym demo',
-          'python3 -m venv .venv && . .venv/bin/activate && pip install -e ".[dev]" && python -m pytest -q')
+          'python3 -m venv .venv && . .venv/bin/activate && pip install -e ".[dev]" && python -m pytest -q -n auto')
 """The README's two set-up lines: install and run the main job; install and run the tests."""
 
 
@@ -32,7 +32,7 @@ def test_readme_commands_match_ci():
     ci = (README.parent / ".ci" / "run").read_text().splitlines()
     for line in SET_UP:
         assert f"```bash\n{line}\n```" in text, line
-    assert 'pip install -e ".[dev]"' in ci and "python -m pytest -q" in ci    # the second line, as CI runs it
+    assert 'pip install -e ".[dev]"' in ci and "python -m pytest -q -n auto" in ci    # the second line, as CI runs it
 
 
 def test_readme_quick_start_shows_the_v2_ids():

@@ -79,7 +79,8 @@ def test_rllib_trains_survives_a_killed_runner_resumes_and_evaluates(tmp_path, l
     assert json.loads((run / "summary.json").read_text())["commands"] == ["first", "resume"]
 
     policies = [f"rllib={run}", "rna_planner"] + [f"sb3=shipped:{n}" for n in shipped_policies()[:1]]
-    result = evaluate(policies, seeds=[0], out=tmp_path / "eval", env_config=FAST_ENV, figures=False, verbose=False)
+    result = evaluate(policies, seeds=[0], out=tmp_path / "eval", env_id="fovgym/FovNav-v0", env_config=FAST_ENV,
+                      figures=False, verbose=False)
     rows = {r["policy"]: r for r in result.rows}
     assert set(rows) == {"rllib", "rna_planner", *(["sb3"] if shipped_policies() else [])}
     assert rows["rllib"]["episodes"] == 1 and rows["rllib"]["mean_path_length_m"] > 0   # it drove
@@ -97,6 +98,20 @@ def test_fovgym_train_engine_rllib_and_eval_commands(tmp_path, local_ray, capsys
     assert "steps/s" in capsys.readouterr().out
     assert is_rllib_run(run)
     assert main(["eval", f"rl={run}", "straight", "--seeds", "0", "--out", str(tmp_path / "eval"), "--no-figures",
-                 "--env-config", "{rna: {resolution: 0.1}}"]) == 0
+                 "--env", "fovgym/FovNav-v0", "--env-config", "{rna: {resolution: 0.1}}"]) == 0
     out = capsys.readouterr().out
     assert "| rl | 1 |" in out and "| straight | 1 |" in out
+
+
+def test_default_recipe_trains_with_rllib_and_ends_with_a_quality_line(tmp_path, local_ray, capsys):
+    """configs/ppo.yaml (FovNavRandom-v2) with --engine rllib on a tiny budget: the docs'
+    command (docs/scaling.md) with a smaller batch; the quality check runs the RLlib policy."""
+    run = tmp_path / "v2"
+    assert main(["train", "--config", "ppo", "--engine", "rllib", "--steps", "256", "--n-envs", "2", "--set",
+                 "ppo.n_steps=128", "--set", "ppo.batch_size=64", "--set", "env.config.layout.pool_size=2", "--set",
+                 "rllib.num_env_runners=1", "--no-progress", "--run-dir", str(run)]) == 0
+    last = capsys.readouterr().out.strip().splitlines()[-1]
+    summary = json.loads((run / "summary.json").read_text())
+    assert summary["engine"] == "rllib" and summary["num_timesteps"] >= 256
+    assert summary["quality"]["env"] == "pybullet" and summary["quality"]["episodes"] == 20
+    assert last.startswith("quality: ") and "on 20 validation episodes" in last

@@ -107,6 +107,7 @@ def test_tiny_study_retries_a_killed_trial_and_resumes_without_rerunning(tmp_pat
         run_study(study, study_dir, verbose=0)
 
 
+@pytest.mark.slow       # ~170 s: CI runs the retry/resume test above; run this with -m "ray and slow"
 def test_killed_driver_resumes_where_it_stopped(tmp_path):
     config = _study_yaml(tmp_path, 4096)
     study_dir = tmp_path / "study"

@@ -90,12 +90,14 @@ def _restarts(algo) -> int:
 
 def rllib_quality_check(cfg: RecipeConfig, run_dir: Path, episodes: int) -> dict:
     """:func:`fovgym.rl.validation.quality_check` of the run's newest checkpoint, episode by
-    episode in PyBullet (the RLlib policy acts on one observation at a time)."""
+    episode in PyBullet. RLlib's connectors cost ~2 ms per observation and episode, so the
+    batched env saves nothing here (measured on 6 validation episodes: 13 s batched, 3.2 s
+    one after another in PyBullet)."""
     from fovgym.rl.rllib.policy import RLlibPolicy
 
     policy = RLlibPolicy(run_dir)
     screen = PyBulletValidation(cfg.env.id, validation_config(cfg), episodes)
-    policy.check_env(screen.env)
+    policy.check_env(screen)
     return quality_check(screen, policy)
 
 

@@ -103,7 +103,8 @@ def run_trial_dir(study: StudyConfig, variant: str, seed: int, study_dir: Path, 
     worker = {"host": socket.gethostname(), "node": node, "pid": os.getpid(), "started": time.time(),
               "resume": resume}
     write_json_atomic(run / WORKER_FILE, worker)     # where the trial runs now (provenance, tests)
-    trained = train(cfg, run, resume=resume, command=f"fovgym study: {variant} seed {seed}")
+    # no quality check: the trial is measured on the whole validation set below
+    trained = train(cfg, run, resume=resume, command=f"fovgym study: {variant} seed {seed}", quality_episodes=0)
     sets = {VALIDATION: study.evaluation.validation, **study.evaluation.sets}
     metrics = {}
     for name, ev in sets.items():
