@@ -15,3 +15,9 @@ start: [-2.4, -1.8, 0.0]
 goal: [2.4, -1.6]
 goal_tolerance: 0.15
 workspace: [-3.0, -3.0, 3.0, 3.0]
+
+# the v2 family's detector limits (fovgym.geometry.detection.V2_DETECTION, calibrated against
+# OpenCV's AprilTag 36h11 detector on PyBullet renders: docs/detection.md)
+detection:
+  max_view_angle: 1.5533   # rad, 89 deg
+  min_marker_px: 18.0      # px, the apparent side of the tag

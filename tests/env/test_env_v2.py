@@ -12,6 +12,8 @@ import pytest
 import fovgym  # noqa: F401
 from fovgym.envs import DEFAULT_ENV_ID, FOVNAV_PANTILT_V2_ID, FOVNAV_RANDOM_V2_ID, FOVNAV_V2_ID
 from fovgym.envs.common import CAMERA_CHANNEL
+from fovgym.envs.config import config_for
+from fovgym.layouts import layout_scenario, pool_layout
 from fovgym.planners import RNAPlanner
 
 V2_IDS = (FOVNAV_V2_ID, FOVNAV_PANTILT_V2_ID, FOVNAV_RANDOM_V2_ID)
@@ -57,19 +59,17 @@ def test_v2_is_the_default_id_and_scan_can_be_switched_off():
 
 
 def test_the_random_family_varies_cameras_markers_and_obstacles():
-    env = gym.make(FOVNAV_RANDOM_V2_ID, config={"layout": {"pool_size": None}})
+    """The first 40 layouts of FovNavRandom-v2's default pool (the draws alone: the regions
+    are not needed to see the variety)."""
+    settings = config_for(FOVNAV_RANDOM_V2_ID, "random", {}).layout
     h_fov, mounts, markers, boxes, points = set(), set(), set(), [], set()
-    try:
-        for seed in range(40):
-            env.reset(seed=seed)
-            sc = env.unwrapped.scenario
-            h_fov.add(round(sc.camera.h_fov, 6))
-            mounts.add(round(sc.camera.mount_height, 6))
-            markers.add(len(sc.markers))
-            boxes.append(len(sc.obstacles))
-            points.update(int(m.points) for m in sc.markers)
-    finally:
-        env.close()
+    for index in range(40):
+        sc = layout_scenario(settings, pool_layout(settings, index), f"pool-{index}")
+        h_fov.add(round(sc.camera.h_fov, 6))
+        mounts.add(round(sc.camera.mount_height, 6))
+        markers.add(len(sc.markers))
+        boxes.append(len(sc.obstacles))
+        points.update(int(m.points) for m in sc.markers)
     assert len(h_fov) >= 5 and len(mounts) >= 3
     assert markers == {1, 2, 3} and points == {4, 5, 9}
     assert min(boxes) == 0 and max(boxes) >= 4

@@ -136,7 +136,8 @@ def test_image_recipe_trains_on_pybullet_and_evaluates_channel_first_policy(tmp_
                                            "ppo.batch_size=64", "ppo.n_epochs=1", "checkpoint_freq=128",
                                            "progress_bar=false", "env.config.layout.pool_size=2",
                                            "env.max_episode_steps=40"])
-    train(cfg, tmp_path / "img")
+    trained = train(cfg, tmp_path / "img", quality_episodes=2)
+    assert trained.quality["env"] == "pybullet" and trained.quality["episodes"] == 2   # no renderer in the batched env
     with open(tmp_path / "img" / "vecnormalize.pkl", "rb") as fh:
         assert pickle.load(fh).norm_obs_keys == ["state"]
     res = evaluate.evaluate([str(tmp_path / "img")], scenarios=["random"], seeds=[10000], out=tmp_path / "ev",
