@@ -1,11 +1,24 @@
-"""Shared test settings: a private region cache per test session."""
+"""Shared test settings: a private region cache per test session, one for all the workers
+of a pytest-xdist run (cache entries are written atomically: tests/geometry/test_rna_exact.py
+races two processes on one key), so that no worker recomputes what another has stored."""
 
 import os
 import tempfile
+from pathlib import Path
 
 import pytest
 
-_CACHE = tempfile.mkdtemp(prefix="fovgym-test-cache-")
+
+def _session_cache() -> str:
+    run = os.environ.get("PYTEST_XDIST_TESTRUNUID")        # the same in every worker of one run
+    if run is None:
+        return tempfile.mkdtemp(prefix="fovgym-test-cache-")
+    folder = Path(tempfile.gettempdir()) / f"fovgym-test-cache-{run}"
+    folder.mkdir(exist_ok=True)
+    return str(folder)
+
+
+_CACHE = _session_cache()
 os.environ["FOVGYM_CACHE"] = _CACHE
 
 

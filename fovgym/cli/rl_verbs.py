@@ -42,9 +42,21 @@ def add_train_arguments(parser: argparse.ArgumentParser) -> None:
                         help="training library (default: the recipe's engine, sb3); rllib needs the [ray] extra")
     parser.add_argument("--address", default=None,
                         help="engine rllib: Ray cluster address (HEAD:6379 or auto; default a local Ray instance)")
-    parser.add_argument("--no-eval", action="store_true",
-                        help="skip the quality check that ends a run (success and steps in view of the final model "
-                             "on 20 validation episodes in the batched env)")
+    parser.add_argument("--eval-episodes", type=_episodes, default=QUALITY_EPISODES, metavar="N",
+                        help="validation episodes of the quality check that ends a run (success and steps in view "
+                             "of the final model; in the batched env, in PyBullet for image and RLlib runs)")
+    parser.add_argument("--no-eval", action="store_true", help="no quality check (the same as --eval-episodes 0)")
+
+
+def _episodes(text: str) -> int:
+    """``--eval-episodes``: an integer >= 0."""
+    try:
+        value = int(text)
+    except ValueError:
+        value = -1
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"expected an integer >= 0, got {text!r}")
+    return value
 
 
 def run_train(args: argparse.Namespace, prog: str = "fovgym"):
@@ -67,7 +79,7 @@ def run_train(args: argparse.Namespace, prog: str = "fovgym"):
         cfg, run_dir, resume = load_recipe(run_dir / CONFIG_FILE, overrides), run_dir, True
     else:
         cfg, run_dir, resume = load_recipe(args.config, overrides), args.run_dir, False
-    quality_episodes = 0 if getattr(args, "no_eval", False) else QUALITY_EPISODES
+    quality_episodes = 0 if getattr(args, "no_eval", False) else getattr(args, "eval_episodes", QUALITY_EPISODES)
     if cfg.engine is EngineKind.RLLIB:
         from fovgym.rl.rllib.trainer import train_rllib
         result = train_rllib(cfg, run_dir, resume=resume, command=command, address=getattr(args, "address", None),
@@ -78,7 +90,7 @@ def run_train(args: argparse.Namespace, prog: str = "fovgym"):
     print(f"{result.run_dir}: {result.num_timesteps} steps ({result.steps_this_run} in this run, "
           f"{result.wall_time_s:.1f} s, {result.steps_per_s:.0f} steps/s)"
           + (f", resumed from {result.resumed_from}" if result.resumed_from is not None else ""))
-    print(_quality_line(result.quality, getattr(args, "no_eval", False), result.run_dir))
+    print(_quality_line(result.quality, quality_episodes == 0, result.run_dir))
     return result
 
 
@@ -88,7 +100,8 @@ def _quality_line(quality: dict | None, skipped: bool, run_dir: Path) -> str:
         return (f"quality: {quality['success_rate']:.0%} success, {quality['in_view_fraction']:.1%} of steps with "
                 f"every point in view on {quality['episodes']} validation episodes (seeds {quality['seeds']}, "
                 f"{quality['env']} env); fovgym eval {run_dir} --scenario random measures it in PyBullet")
-    why = "skipped (--no-eval)" if skipped else "not run (a fixed scenario: its validation is the scenario itself)"
+    why = ("skipped (--no-eval or --eval-episodes 0)" if skipped
+           else "not run (a fixed scenario: its validation is the scenario itself)")
     return f"quality check {why}: fovgym eval {run_dir} measures the run"
 
 

@@ -5,6 +5,8 @@ from __future__ import annotations
 
 import json
 
+import pytest
+
 from fovgym.cli import main
 from fovgym.rl.policy import PPOPolicy, find_policy_files
 from fovgym.rl.recipe import load_recipe
@@ -42,8 +44,14 @@ def test_no_eval_skips_the_check_and_says_how_to_measure(tmp_path, capsys):
     run = tmp_path / "run"
     assert main(["train", *TINY, "--no-eval", "--run-dir", str(run)]) == 0
     last = capsys.readouterr().out.strip().splitlines()[-1]
-    assert last.startswith("quality check skipped (--no-eval)") and f"fovgym eval {run}" in last
+    assert last.startswith("quality check skipped (--no-eval") and f"fovgym eval {run}" in last
     assert "quality" not in json.loads((run / "summary.json").read_text())
+
+
+def test_eval_episodes_must_be_a_count(capsys):
+    with pytest.raises(SystemExit):
+        main(["train", "--eval-episodes", "-1"])
+    assert "--eval-episodes: expected an integer >= 0, got '-1'" in capsys.readouterr().err
 
 
 def test_pybullet_and_batched_validation_agree_on_a_policy_that_drives_straight():

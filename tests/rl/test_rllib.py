@@ -109,9 +109,9 @@ def test_default_recipe_trains_with_rllib_and_ends_with_a_quality_line(tmp_path,
     run = tmp_path / "v2"
     assert main(["train", "--config", "ppo", "--engine", "rllib", "--steps", "256", "--n-envs", "2", "--set",
                  "ppo.n_steps=128", "--set", "ppo.batch_size=64", "--set", "env.config.layout.pool_size=2", "--set",
-                 "rllib.num_env_runners=1", "--no-progress", "--run-dir", str(run)]) == 0
+                 "rllib.num_env_runners=1", "--eval-episodes", "4", "--no-progress", "--run-dir", str(run)]) == 0
     last = capsys.readouterr().out.strip().splitlines()[-1]
     summary = json.loads((run / "summary.json").read_text())
     assert summary["engine"] == "rllib" and summary["num_timesteps"] >= 256
-    assert summary["quality"]["env"] == "pybullet" and summary["quality"]["episodes"] == 20
-    assert last.startswith("quality: ") and "on 20 validation episodes" in last
+    assert summary["quality"]["env"] == "pybullet" and summary["quality"]["episodes"] == 4
+    assert last.startswith("quality: ") and "on 4 validation episodes" in last
