@@ -123,3 +123,9 @@ def random_occluded_scenario(rng: np.random.Generator, detection: dict | None = 
             return fovgym.load_scenario(doc, warn_infeasible=False)
         except fovgym.ScenarioError:          # a box over the start or goal: draw again
             continue
+
+
+TINY_RECIPE = ["env.config.layout.pool_size=2"]
+"""The v2 recipe (configs/ppo.yaml) on two layouts of its training pool: small datasets."""
+TINY_DATASET = "fovgym/tiny-planner-v0"
+"""The dataset of the ``tiny_dataset`` fixture (tests/rl/conftest.py)."""

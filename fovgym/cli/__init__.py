@@ -1,4 +1,4 @@
-"""The ``fovgym`` command: demo, rna, bench, train, eval, pick, ship, study, report.
+"""The ``fovgym`` command: demo, rna, bench, train, eval, pick, ship, dataset, imitate, study, report.
 
 Each verb lives in a module of this package (:mod:`fovgym.cli.geometry_verbs`,
 :mod:`fovgym.cli.bench_verb`, :mod:`fovgym.cli.rl_verbs`) as a

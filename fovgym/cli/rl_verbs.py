@@ -1,4 +1,4 @@
-"""The RL verbs: ``fovgym train|eval|pick|ship|study|report``.
+"""The RL verbs: ``fovgym train|eval|pick|ship|dataset|imitate|study|report``.
 
 Each verb is a :class:`fovgym.cli.parsing.Command`: its help, its description, how it adds
 its arguments and how it runs parsed arguments. The modules behind a verb are imported when
@@ -182,6 +182,80 @@ def run_ship(args: argparse.Namespace, prog: str = "fovgym"):
     return info
 
 
+# ---------------------------------------------------------------------------- dataset
+def add_dataset_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--config", default="ppo",
+                        help="training recipe whose env the episodes run in (a shipped name or a YAML path)")
+    parser.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
+                        help="override a recipe key, e.g. env.config.layout.pool_size=64 (repeatable)")
+    parser.add_argument("--policy", default="rna_planner",
+                        help="the policy whose episodes are stored: a policy spec of fovgym eval (default rna_planner)")
+    parser.add_argument("--seeds", default="0-199", help="episode seeds, training seeds only (default 0-199)")
+    parser.add_argument("--id", dest="dataset_id", default=None,
+                        help="Minari dataset id (default fovgym/<recipe name>-<policy>-v0)")
+    parser.add_argument("--out", default=None,
+                        help="Minari's datasets folder (default $MINARI_DATASETS_PATH or ~/.minari/datasets)")
+    parser.add_argument("--no-progress", action="store_true", help="no progress line")
+
+
+def run_dataset(args: argparse.Namespace, prog: str = "fovgym"):
+    from fovgym.rl.dataset import write_dataset  # Minari, PyBullet, the planners
+    from fovgym.rl.recipe import load_recipe
+
+    cfg = load_recipe(args.config, list(args.overrides))
+    result = write_dataset(cfg, parse_seeds(args.seeds), policy=args.policy, dataset_id=args.dataset_id,
+                           out=args.out, progress=not args.no_progress)
+    print(f"wrote {result.path}: {result.episodes} episodes, {result.steps} steps, {result.successes} successes "
+          f"({result.wall_time_s:.1f} s); read it with minari.load_dataset({result.dataset_id!r})")
+    return result
+
+
+def add_imitate_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("dataset", help="Minari dataset id (written by fovgym dataset)")
+    parser.add_argument("--datasets", default=None,
+                        help="Minari's datasets folder (default $MINARI_DATASETS_PATH or ~/.minari/datasets)")
+    parser.add_argument("--config", default="ppo",
+                        help="training recipe of the learner: its env, observation and network (default ppo)")
+    parser.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
+                        help="override a recipe key (repeatable)")
+    parser.add_argument("--run-dir", default=None, help="run directory (default runs/ppo/bc_<recipe name>)")
+    parser.add_argument("--seed", type=int, default=None, help="override the recipe's seed")
+    parser.add_argument("--epochs", type=_positive, default=30, help="passes over the data per fit (default 30)")
+    parser.add_argument("--dagger", type=_episodes, default=0, metavar="ROUNDS",
+                        help="DAgger rounds after behaviour cloning (default 0: behaviour cloning only)")
+    parser.add_argument("--dagger-episodes", type=_positive, default=20,
+                        help="learner episodes per DAgger round (default 20; training seeds 5000 on)")
+    parser.add_argument("--eval-episodes", type=_episodes, default=QUALITY_EPISODES, metavar="N",
+                        help="validation episodes of the quality check that ends the run (default: %(default)s)")
+    parser.add_argument("--no-progress", action="store_true", help="no progress lines")
+
+
+def _positive(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        value = 0
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"expected an integer >= 1, got {text!r}")
+    return value
+
+
+def run_imitate(args: argparse.Namespace, prog: str = "fovgym"):
+    from fovgym.rl.imitation import ImitationConfig, imitate  # SB3, torch, Minari
+    from fovgym.rl.recipe import load_recipe
+
+    overrides = list(args.overrides) + ([f"seed={args.seed}"] if args.seed is not None else [])
+    cfg = load_recipe(args.config, overrides)
+    settings = ImitationConfig(epochs=args.epochs, dagger_iterations=args.dagger, dagger_episodes=args.dagger_episodes)
+    result = imitate(cfg, args.dataset, datasets=args.datasets, run_dir=args.run_dir, settings=settings,
+                     command=command_line(prog), quality_episodes=args.eval_episodes,
+                     show_progress=not args.no_progress)
+    print(f"{result.run_dir}: trained on {result.num_timesteps} expert-labelled steps ({result.wall_time_s:.1f} s, "
+          f"{len(result.iterations)} fit(s))")
+    print(_quality_line(result.quality, args.eval_episodes == 0, result.run_dir))
+    return result
+
+
 # ---------------------------------------------------------------------------- study, report
 def add_study_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--config", default="study",
@@ -264,6 +338,16 @@ COMMANDS: dict[str, Command] = {
     "ship": Command("copy a trained policy into fovgym/policies/", add_ship_arguments, run_ship,
                     "Copy a training run's model, normalisation statistics and env settings into "
                     "fovgym/policies/ (or --out) as NAME.zip, NAME.vecnormalize.pkl and NAME.yaml."),
+    "dataset": Command("write a policy's episodes as a Minari dataset (needs the [minari] extra)",
+                       add_dataset_arguments, run_dataset,
+                       "Run a policy (the RNA planner by default) for one episode per seed in a training recipe's "
+                       "PyBullet env and write the episodes as a Minari dataset: observations, actions, rewards, "
+                       "terminations, truncations and infos (the cost among them)."),
+    "imitate": Command("behaviour cloning (and DAgger) of the RNA planner from a Minari dataset",
+                       add_imitate_arguments, run_imitate,
+                       "Fit the recipe's policy network to the actions of a Minari dataset (fovgym dataset), "
+                       "optionally followed by DAgger rounds in which the RNA planner labels the states the "
+                       "learner visits. The run directory is a training run's: fovgym eval, pick and ship take it."),
     "study": Command("variants x training seeds as Ray Tune trials (needs the [ray] extra)",
                      add_study_arguments, run_study_command,
                      "Train every variant of a study config for each of its seeds as Ray Tune trials, evaluate "
