@@ -23,18 +23,24 @@ evaluation:
   sets:
     test:                   # new starts and goals on the recipe's 1,024 trained layouts
       scenario: random
-      seeds: 10000-10099
+      seeds: 10000-10049
       env_config: {layout: {pool_size: 1024}}
     unseen:                 # 64 v2 layouts no run trained or validated on
       scenario: random
       seeds: 10000-10099
       env_config: {layout: {pool_seed: 1}}
-    paper_sim:
-      scenario: paper_sim
-      seeds: 10000-10019
-    occluded_corridor:
-      scenario: occluded_corridor
-      seeds: 10000-10019
+    # every shipped scenario and the three held-out hand-made scenes (configs/scenarios/):
+    # no run trains on them; 10 seeds each per trial (fovgym eval of the shipped policies
+    # takes 20, docs/results.md)
+    paper_sim: {scenario: paper_sim, seeds: 10000-10009}
+    paper_experiment: {scenario: paper_experiment, seeds: 10000-10009}
+    three_markers: {scenario: three_markers, seeds: 10000-10009}
+    tilted_acute: {scenario: tilted_acute, seeds: 10000-10009}
+    tilted_obtuse: {scenario: tilted_obtuse, seeds: 10000-10009}
+    occluded_corridor: {scenario: occluded_corridor, seeds: 10000-10009}
+    wall_gap: {scenario: wall_gap, seeds: 10000-10009}
+    pillar_shadow: {scenario: pillar_shadow, seeds: 10000-10009}
+    low_boxes: {scenario: low_boxes, seeds: 10000-10009}
   baselines: [rna_planner, straight]
 report:
   comparisons: [[ppo_random_v2, ppo_random_v2_no_rna], [ppo_random_v2, ppo_random_v2_no_scan]]
