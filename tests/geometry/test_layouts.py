@@ -88,11 +88,15 @@ def test_start_and_goal_outside_rna_with_clearance_inside_the_workspace():
         assert -math.pi <= sc.start[2] < math.pi
 
 
-def test_exact_region_at_a_coarse_resolution(cache_folder):
+def test_exact_region_at_a_coarse_resolution(tmp_path, monkeypatch):
     from fovgym.geometry.rna import exact
 
+    # a cache folder of its own: the session's is shared by the pytest-xdist workers, which
+    # add files to it while this test counts
+    monkeypatch.setenv("FOVGYM_CACHE", str(tmp_path))
+
     def files():
-        return sorted(str(p) for p in Path(cache_folder).rglob("*.npz"))
+        return sorted(str(p) for p in Path(tmp_path).rglob("*.npz"))
 
     before = len(exact._MEMORY), files()
     s = LayoutConfig(resolution=0.25)

@@ -205,7 +205,11 @@ def test_study_config_is_checked():
     assert shipped.seeds == (0, 1, 2, 3, 4)
     assert shipped.variants["ppo_random_v2_no_rna"] == ("env.config.observation.rna=none",)
     assert shipped.evaluation.sets["unseen"].env_config == {"layout": {"pool_seed": 1}}
-    assert len(shipped.evaluation.sets["test"].seed_list()) == 100
+    assert len(shipped.evaluation.sets["test"].seed_list()) == 50
+    held_out = {"paper_sim", "paper_experiment", "three_markers", "tilted_acute", "tilted_obtuse",
+                "occluded_corridor", "wall_gap", "pillar_shadow", "low_boxes"}
+    assert held_out <= set(shipped.evaluation.sets)
+    assert all(shipped.evaluation.sets[name].scenario == name for name in held_out)
     for bad, key in ((["seedz=[1]"], "seedz"), (["evaluation.sets.test.seedz=1"], "evaluation.sets.test.seedz"),
                      (["seeds=[1, 1]"], "seeds"), (["variants.x=[nope]"], "variants.x"),
                      (["report.comparisons=[[ppo_random_v2, other]]"], "report.comparisons[0]"),

@@ -22,18 +22,25 @@ TINY = ["--steps", "256", "--n-envs", "2", "--set", "ppo.n_steps=64", "--set", "
         "env.config.layout.pool_size=2", "--no-progress"]
 
 
+def test_the_quality_check_has_twenty_episodes_by_default():
+    from fovgym.cli import build_parsers
+
+    _, verbs = build_parsers()
+    assert verbs["train"].parse_args([]).eval_episodes == QUALITY_EPISODES == 20
+
+
 def test_train_ends_with_a_quality_line_that_the_saved_policy_reproduces(tmp_path, capsys):
-    run = tmp_path / "run"
-    assert main(["train", *TINY, "--run-dir", str(run)]) == 0
+    run, n = tmp_path / "run", 6           # 6 of the 20 default episodes: the same check, a third of the layouts
+    assert main(["train", *TINY, "--eval-episodes", str(n), "--run-dir", str(run)]) == 0
     last = capsys.readouterr().out.strip().splitlines()[-1]
     quality = json.loads((run / "summary.json").read_text())["quality"]
-    assert last.startswith("quality: ") and f"on {QUALITY_EPISODES} validation episodes" in last
-    assert quality["episodes"] == QUALITY_EPISODES and quality["env"] == "batched"
-    assert quality["seeds"] == f"{VALIDATION_FIRST_SEED}-{VALIDATION_FIRST_SEED + QUALITY_EPISODES - 1}"
+    assert last.startswith("quality: ") and f"on {n} validation episodes" in last
+    assert quality["episodes"] == n and quality["env"] == "batched"
+    assert quality["seeds"] == f"{VALIDATION_FIRST_SEED}-{VALIDATION_FIRST_SEED + n - 1}"
     assert f"{quality['success_rate']:.0%} success" in last
     # the saved policy on the same episodes gives the same numbers (the check measured the final model)
     policy, cfg = PPOPolicy(find_policy_files(str(run))), load_recipe(run / "config.yaml")
-    screen = BatchedValidation(cfg.env.id, validation_config(cfg), QUALITY_EPISODES)
+    screen = BatchedValidation(cfg.env.id, validation_config(cfg), n)
     try:
         assert screen.run(policy) == (quality["success_rate"], quality["in_view_fraction"])
     finally:
