@@ -41,6 +41,7 @@ from pathlib import Path
 
 import numpy as np
 
+from fovgym.core.atomic_files import json_safe
 from fovgym.envs.config import config_for
 from fovgym.geometry.camera import in_image, project
 from fovgym.geometry.detection import DetectionModel
@@ -466,21 +467,6 @@ def markdown(result: dict) -> str:
     return "\n".join(lines) + "\n"
 
 
-def rounded(value):
-    """``value`` with every float rounded to 4 decimals (a smaller JSON file)."""
-    if isinstance(value, dict):
-        return {k: rounded(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [rounded(v) for v in value]
-    if isinstance(value, (float, np.floating)):
-        return round(float(value), 4)
-    if isinstance(value, np.integer):
-        return int(value)
-    if isinstance(value, np.bool_):
-        return bool(value)
-    return value
-
-
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", type=Path, default=ROOT / "docs")
@@ -526,7 +512,7 @@ def main(argv: list[str] | None = None) -> int:
                                                                    "shipped": shipped}}
     result["wall_time_s"] = round(time.perf_counter() - t0, 1)
     args.out.mkdir(parents=True, exist_ok=True)
-    (args.out / "detection_calibration.json").write_text(json.dumps(rounded(result)) + "\n")
+    (args.out / "detection_calibration.json").write_text(json.dumps(json_safe(result, digits=4)) + "\n")
     (args.out / "detection_calibration_tables.md").write_text(markdown(result))
     figure(free, occl, limits, args.out / "detection_calibration.png")
     print(markdown(result))

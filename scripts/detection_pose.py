@@ -34,6 +34,7 @@ import gymnasium as gym
 import numpy as np
 
 import fovgym  # noqa: F401  (registers the ids)
+from fovgym.core.atomic_files import json_safe
 from fovgym.geometry.camera import in_image, project
 from fovgym.geometry.detection import V2_DETECTION, DetectionModel
 from fovgym.geometry.scenario import shipped_scenarios
@@ -272,21 +273,6 @@ def markdown(result: dict) -> str:
     return "\n".join(lines) + "\n"
 
 
-def rounded(value):
-    """``value`` with every float rounded to 4 decimals (a smaller JSON file)."""
-    if isinstance(value, dict):
-        return {k: rounded(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [rounded(v) for v in value]
-    if isinstance(value, (float, np.floating)):
-        return round(float(value), 4)
-    if isinstance(value, np.integer):
-        return int(value)
-    if isinstance(value, np.bool_):
-        return bool(value)
-    return value
-
-
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", type=Path, default=ROOT / "docs")
@@ -300,7 +286,7 @@ def main(argv: list[str] | None = None) -> int:
         result = json.loads((args.out / "detection_pose.json").read_text())
         rows = unpack(result["rows"]) if "columns" in result["rows"] else result["rows"]
         result["summary"], result["rows"] = summary(rows, result["episode_rows"]), pack(rows)
-        (args.out / "detection_pose.json").write_text(json.dumps(rounded(result)) + "\n")
+        (args.out / "detection_pose.json").write_text(json.dumps(json_safe(result, digits=4)) + "\n")
         (args.out / "detection_pose_tables.md").write_text(markdown(result))
         figure(rows, args.out / "detection_pose.png")
         return 0
@@ -310,7 +296,7 @@ def main(argv: list[str] | None = None) -> int:
               "episodes": len(eps), "seconds_per_step": per_step, "v2_detection": vars(V2_DETECTION),
               "summary": summary(rows, eps), "episode_rows": eps, "rows": pack(rows)}
     args.out.mkdir(parents=True, exist_ok=True)
-    (args.out / "detection_pose.json").write_text(json.dumps(rounded(result)) + "\n")
+    (args.out / "detection_pose.json").write_text(json.dumps(json_safe(result, digits=4)) + "\n")
     (args.out / "detection_pose_tables.md").write_text(markdown(result))
     figure(rows, args.out / "detection_pose.png")
     print(markdown(result))

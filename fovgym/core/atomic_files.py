@@ -53,19 +53,22 @@ def write_text_atomic(path: "str | Path", text: str) -> Path:
     return write_bytes_atomic(path, text.encode("utf-8"))
 
 
-def json_safe(value: Any) -> Any:
+def json_safe(value: Any, digits: int | None = None) -> Any:
     """``value`` with numpy scalars and arrays as Python numbers and lists, tuples as lists
-    and non-finite floats as None (strict JSON)."""
+    and non-finite floats as None (strict JSON); with ``digits``, every float rounded to that
+    many decimals (a smaller file)."""
     if isinstance(value, np.ndarray):
-        return json_safe(value.tolist())
+        return json_safe(value.tolist(), digits)
     if isinstance(value, (np.floating, np.integer, np.bool_)):
-        return json_safe(value.item())
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
+        return json_safe(value.item(), digits)
+    if isinstance(value, float):
+        if not math.isfinite(value):
+            return None
+        return value if digits is None else round(value, digits)
     if isinstance(value, dict):
-        return {str(k): json_safe(v) for k, v in value.items()}
+        return {str(k): json_safe(v, digits) for k, v in value.items()}
     if isinstance(value, (list, tuple)):
-        return [json_safe(v) for v in value]
+        return [json_safe(v, digits) for v in value]
     return value
 
 

@@ -345,3 +345,14 @@ def test_atomic_writes_get_the_usual_file_mode(tmp_path):
     mask = os.umask(0)
     os.umask(mask)
     assert stat.S_IMODE(path.stat().st_mode) == 0o666 & ~mask
+
+
+def test_json_safe_gives_strict_json_and_rounds_on_request():
+    import json
+
+    from fovgym.core.atomic_files import json_safe
+
+    value = {"a": np.float64(1.234567), "b": [np.nan, np.int64(3), np.bool_(True)], "c": (0.5, float("inf"))}
+    assert json_safe(value) == {"a": 1.234567, "b": [None, 3, True], "c": [0.5, None]}
+    assert json_safe(value, digits=2) == {"a": 1.23, "b": [None, 3, True], "c": [0.5, None]}
+    json.loads(json.dumps(json_safe(value, digits=2), allow_nan=False))
