@@ -166,10 +166,9 @@ def run_one(settings: TrainBenchConfig, name: str, seed: int, path: Path) -> dic
     process (the bench's parent does)."""
     start = time.perf_counter()
     import torch
-    from stable_baselines3.common.vec_env import VecNormalize
 
     import fovgym  # noqa: F401  (registers the envs)
-    from fovgym.rl.sb3_model import build_model, norm_obs_keys, wrap_envs
+    from fovgym.rl.sb3_model import build_model, normalize_envs, wrap_envs
     from fovgym.rl.training_envs import make_vec_env
 
     cfg = settings.config(name, seed)
@@ -180,9 +179,7 @@ def run_one(settings: TrainBenchConfig, name: str, seed: int, path: Path) -> dic
         torch.set_num_threads(cfg.torch_threads)
     venv = make_vec_env(cfg)
     venv, _ = wrap_envs(cfg, venv, None)
-    n = cfg.normalize
-    venv = VecNormalize(venv, norm_obs=n.norm_obs, norm_reward=n.norm_reward, clip_obs=n.clip_obs,
-                        clip_reward=n.clip_reward, gamma=cfg.ppo.gamma, norm_obs_keys=norm_obs_keys(cfg, venv))
+    venv = normalize_envs(cfg, venv)
     model = build_model(cfg, venv, path.parent / "tb")
     model.tensorboard_log = None                     # no TensorBoard files: not part of what is timed
     record["setup_s"] = round(time.perf_counter() - clock0, 2)

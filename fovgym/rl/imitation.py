@@ -29,7 +29,6 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-import gymnasium as gym
 import numpy as np
 import torch
 from stable_baselines3.common.vec_env import VecNormalize
@@ -40,10 +39,10 @@ from fovgym.rl.checkpoints import MODEL_FILE, STATS_FILE, latest_checkpoint, sav
 from fovgym.rl.dataset import check_training_seeds, load_dataset
 from fovgym.rl.recipe import RecipeConfig
 from fovgym.rl.runs import TrainResult, open_run_dir, write_summary
-from fovgym.rl.sb3_model import build_model, norm_obs_keys
+from fovgym.rl.sb3_model import build_model, normalize_envs
 from fovgym.rl.train import prepare_layouts
-from fovgym.rl.training_envs import make_vec_env
-from fovgym.rl.validation import QUALITY_EPISODES, SB3Actor, quality_check, validation_config, validation_episodes
+from fovgym.rl.training_envs import make_env_fn, make_vec_env
+from fovgym.rl.validation import QUALITY_EPISODES, SB3Actor, final_quality
 
 
 @dataclass(frozen=True)
@@ -137,7 +136,7 @@ def dagger_round(cfg: RecipeConfig, actor: SB3Actor, seeds: list[int], beta: flo
     action. Returns (observations, expert actions, the round's success rate and steps)."""
     from fovgym.planners import RNAPlanner
 
-    env = gym.make(cfg.env.id, **cfg.env.make_kwargs())
+    env = make_env_fn(cfg.env, monitor=False)()
     obs_rows: dict[str, list[np.ndarray]] = {}
     labels, successes, steps = [], 0, 0
     try:
@@ -191,15 +190,13 @@ def imitate(cfg: RecipeConfig, dataset_id: str, datasets: str | Path | None = No
     prepare_layouts(cfg, progress=show_progress)
     venv = make_vec_env(cfg, n_envs=1)
     try:
-        n = cfg.normalize
-        stats = VecNormalize(venv, norm_obs=n.norm_obs, norm_reward=n.norm_reward, clip_obs=n.clip_obs,
-                             clip_reward=n.clip_reward, gamma=cfg.ppo.gamma, norm_obs_keys=norm_obs_keys(cfg, venv))
+        stats = normalize_envs(cfg, venv)
         stats.training = False
         with warnings.catch_warnings():       # one env: SB3 warns about PPO's minibatches, unused here
             warnings.filterwarnings("ignore", message=".*mini-batch size", category=UserWarning)
             model = build_model(cfg, stats, run_dir / "tb")
         obs, actions = dataset_transitions(dataset)
-        if n.norm_obs:
+        if cfg.normalize.norm_obs:
             set_obs_stats(stats, obs)
         records = []
         with progress.task(f"behaviour cloning on {len(actions)} planner steps ({settings.epochs} epochs)",
@@ -221,10 +218,7 @@ def imitate(cfg: RecipeConfig, dataset_id: str, datasets: str | Path | None = No
         wall = time.perf_counter() - t0
         save_checkpoint(run_dir, model, stats)
         save_model_and_stats(model, stats, run_dir / MODEL_FILE, run_dir / STATS_FILE)
-        quality = None
-        if quality_episodes > 0 and cfg.env.scenario == "random":
-            screen = validation_episodes(cfg.env.id, validation_config(cfg), quality_episodes)
-            quality = quality_check(screen, actor)
+        quality = final_quality(cfg, actor, quality_episodes)
         result = TrainResult(run_dir, int(len(actions)), int(len(actions)), wall, None, iterations=records,
                              quality=quality)
         write_summary(run_dir, {**result.summary(), "dataset": dataset_id, "imitation": dataclasses.asdict(settings),

@@ -13,6 +13,7 @@ from typing import Any
 
 from stable_baselines3 import PPO
 from stable_baselines3.common.running_mean_std import RunningMeanStd
+from stable_baselines3.common.vec_env import VecNormalize
 
 from fovgym.core.errors import ConfigError
 from fovgym.rl.extractors import RasterCNN
@@ -80,6 +81,14 @@ def norm_obs_keys(cfg: RecipeConfig, venv: Any) -> list[str] | None:
         raise ConfigError(SOURCE, "agent.raw_obs_keys", f"{sorted(missing)} are not observation keys "
                           f"(have {keys})")
     return [k for k in keys if k not in raw]
+
+
+def normalize_envs(cfg: RecipeConfig, venv: Any) -> VecNormalize:
+    """``venv`` inside a new VecNormalize of the recipe's ``normalize`` section (the keys of
+    :func:`norm_obs_keys`, rewards discounted with ``ppo.gamma``)."""
+    n = cfg.normalize
+    return VecNormalize(venv, norm_obs=n.norm_obs, norm_reward=n.norm_reward, clip_obs=n.clip_obs,
+                        clip_reward=n.clip_reward, gamma=cfg.ppo.gamma, norm_obs_keys=norm_obs_keys(cfg, venv))
 
 
 def wrap_envs(cfg: RecipeConfig, venv: Any, eval_env: Any) -> tuple[Any, Any]:

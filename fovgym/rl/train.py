@@ -36,7 +36,6 @@ from stable_baselines3.common.callbacks import BaseCallback, CheckpointCallback,
 from stable_baselines3.common.vec_env import VecNormalize
 
 import fovgym  # noqa: F401  (registers the envs)
-from fovgym.core import progress
 from fovgym.envs.config import config_for
 from fovgym.envs.layout_source import prepare_pool
 from fovgym.rl.checkpoints import (
@@ -53,15 +52,9 @@ from fovgym.rl.checkpoints import (
 )
 from fovgym.rl.recipe import RecipeConfig
 from fovgym.rl.runs import CHECKPOINTS, TrainResult, open_run_dir, write_summary
-from fovgym.rl.sb3_model import algorithm_class, build_model, norm_obs_keys, wrap_envs
+from fovgym.rl.sb3_model import algorithm_class, build_model, normalize_envs, wrap_envs
 from fovgym.rl.training_envs import make_eval_env, make_vec_env
-from fovgym.rl.validation import (
-    QUALITY_EPISODES,
-    SB3Actor,
-    quality_check,
-    validation_config,
-    validation_episodes,
-)
+from fovgym.rl.validation import QUALITY_EPISODES, SB3Actor, final_quality
 
 
 def _passed(num_timesteps: int, n_envs: int, freq: int) -> bool:
@@ -163,9 +156,7 @@ def train(cfg: RecipeConfig, run_dir: str | Path | None = None, resume: bool = F
             model = algorithm_class(cfg).load(str(checkpoint.model), env=venv, device=cfg.device,
                              tensorboard_log=str(run_dir / "tb"))
         else:
-            n = cfg.normalize
-            venv = VecNormalize(venv, norm_obs=n.norm_obs, norm_reward=n.norm_reward, clip_obs=n.clip_obs,
-                                clip_reward=n.clip_reward, gamma=cfg.ppo.gamma, norm_obs_keys=norm_obs_keys(cfg, venv))
+            venv = normalize_envs(cfg, venv)
             model = build_model(cfg, venv, run_dir / "tb")
         start_steps = int(model.num_timesteps)
         remaining = cfg.total_timesteps - start_steps
@@ -176,12 +167,8 @@ def train(cfg: RecipeConfig, run_dir: str | Path | None = None, resume: bool = F
         wall = time.perf_counter() - t0
         save_checkpoint(run_dir, model, venv)
         save_model_and_stats(model, venv, run_dir / MODEL_FILE, run_dir / STATS_FILE)
-        quality = None
-        if quality_episodes > 0 and cfg.env.scenario == "random":
-            with progress.task(f"quality check: {quality_episodes} validation episodes"):
-                venv.training = False
-                screen = validation_episodes(cfg.env.id, validation_config(cfg), quality_episodes)
-                quality = quality_check(screen, SB3Actor(model, venv))
+        venv.training = False
+        quality = final_quality(cfg, SB3Actor(model, venv), quality_episodes)
         result = TrainResult(run_dir, int(model.num_timesteps), int(model.num_timesteps) - start_steps, wall,
                              start_steps if checkpoint is not None else None, quality=quality)
         summary = {**result.summary(), "n_envs": cfg.n_envs, "seed": cfg.seed}

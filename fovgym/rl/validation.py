@@ -186,6 +186,18 @@ QUALITY_EPISODES = 20
 """Validation episodes of the quality check that ends a training run (``--no-eval``: none)."""
 
 
+def final_quality(cfg: "RecipeConfig", policy: "Policy", episodes: int = QUALITY_EPISODES) -> dict | None:
+    """The quality check that ends a training run of ``cfg`` (:func:`quality_check` on the first
+    ``episodes`` validation episodes, with a progress line), or None: no episodes, or a recipe
+    on a fixed scenario (its validation is the scenario itself)."""
+    if episodes <= 0 or cfg.env.scenario != "random":
+        return None
+    from fovgym.core import progress
+
+    with progress.task(f"quality check: {episodes} validation episodes"):
+        return quality_check(validation_episodes(cfg.env.id, validation_config(cfg), episodes), policy)
+
+
 def quality_check(screen: BatchedValidation | PyBulletValidation, policy: "Policy") -> dict:
     """Success and steps in view of a trained ``policy`` on ``screen``'s validation episodes
     (the first seeds 20000.., the validation layouts), closing ``screen``: the quality line
