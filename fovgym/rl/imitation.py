@@ -107,7 +107,7 @@ def fit(model: Any, stats: VecNormalize, obs: dict[str, np.ndarray], actions: np
     policy = model.policy
     policy.set_training_mode(True)
     optimiser = torch.optim.Adam(policy.parameters(), lr=settings.learning_rate)
-    normed = stats.normalize_obs({k: v for k, v in obs.items()})
+    normed = stats.normalize_obs(obs)           # a normalised copy
     tensors = {k: torch.as_tensor(np.asarray(v, dtype=np.float32)) for k, v in normed.items()}
     target = torch.as_tensor(np.clip(actions, -1.0, 1.0))
     n = len(target)
