@@ -110,6 +110,8 @@ class PurePursuit:
         self._k = 0
         self._turning = False
         self.done = False
+        self.target = self.path[0].copy()
+        """The point pursued by the last :meth:`command`, world m (the goal near the end)."""
 
     # ------------------------------------------------------------------------------ API
     def command(self, x: float, y: float, yaw: float) -> tuple[float, float]:
@@ -124,6 +126,7 @@ class PurePursuit:
             return 0.0, 0.0
         s = self._project(x, y)
         target = self._point_at(s + self.lookahead) if d_goal > self.lookahead else goal
+        self.target = target
         dx, dy = target[0] - x, target[1] - y
         dist = max(math.hypot(dx, dy), 1e-9)
         alpha = wrap_angle(math.atan2(dy, dx) - yaw)

@@ -41,6 +41,7 @@ from fovgym.geometry.rna.region import RNARegion
 from fovgym.geometry.scenario import Marker, Obstacle, Scenario
 from fovgym.geometry.scenario import plate_footprint as marker_footprint
 from fovgym.geometry.visibility import best_view
+from fovgym.planners.contact_guard import ContactGuard, ContactGuardConfig
 from fovgym.sim.motion import MotionConfig
 from fovgym.sim.world import RobotState
 
@@ -67,6 +68,7 @@ class RNAPlannerConfig:
             tolerance (the env counts success at the full tolerance), in (0, 1].
         path: technical settings of the visibility-graph planner.
         pursuit: technical settings of the path follower.
+        guard: the contact guard on the follower's commands (:mod:`fovgym.planners.contact_guard`).
     """
 
     safety_margin: float = 0.15
@@ -77,6 +79,7 @@ class RNAPlannerConfig:
     avoid_behind_markers: bool = True
     path: PathConfig = field(default_factory=PathConfig)
     pursuit: PursuitConfig = field(default_factory=PursuitConfig)
+    guard: ContactGuardConfig = field(default_factory=ContactGuardConfig)
 
     def __post_init__(self) -> None:
         def fail(name: str, problem: str) -> None:
@@ -202,7 +205,9 @@ class RNAPlanner(EnvPlanner):
     goal on the env's own region (``env.region``: exact or analytic, whatever the env's
     ``rna.method`` says), inside the workspace and around the obstacles, then follows the
     path within the robot's speed limits. A start or goal in the inflation zone is joined
-    to the free space by its shortest way out (see :mod:`fovgym.control.paths`).
+    to the free space by its shortest way out (see :mod:`fovgym.control.paths`). A contact
+    guard (:mod:`fovgym.planners.contact_guard`) replaces a follower command that would swing
+    the chassis into a box; from then on the episode's follower tracks the path tightly.
 
     Args:
         env: the FovNav env (wrapped or not).
@@ -229,6 +234,9 @@ class RNAPlanner(EnvPlanner):
         self.plan: PathPlan | None = None
         """The current episode's plan (waypoints, length, connectors, notes)."""
         self.follower: PurePursuit | None = None
+        self.guard: ContactGuard | None = None
+        """The current layout's contact guard (rebuilt when the scenario changes)."""
+        self._guard_scenario: Scenario | None = None
 
     @property
     def region(self) -> RNARegion:
@@ -267,9 +275,20 @@ class RNAPlanner(EnvPlanner):
                                     lookahead=self.settings.lookahead,
                                     goal_tolerance=self.settings.goal_fraction * scenario.goal_tolerance,
                                     settings=self.settings.pursuit)
+        if self.guard is None or self._guard_scenario is not scenario:
+            self.guard = ContactGuard(scenario, limits, self.settings.guard)
+            self._guard_scenario = scenario
 
     def _drive(self, state: RobotState) -> tuple[float, float]:
-        return self.follower.command(state.x, state.y, state.yaw)
+        v, omega = self.follower.command(state.x, state.y, state.yaw)
+        if self.follower.done:
+            return v, omega
+        before = self.guard.interventions
+        v, omega = self.guard.command(state, v, omega, self.follower.target)
+        if self.guard.interventions > before and self.follower.settings is not CAREFUL_PURSUIT:
+            # close to a box: from now on track the path tightly (turn on the spot, short lookahead)
+            self.follower.settings, self.follower.lookahead = CAREFUL_PURSUIT, CAREFUL_LOOKAHEAD
+        return v, omega
 
 
 def planner_free_space(scenario: Scenario, region: RNARegion, settings: RNAPlannerConfig) -> FreeSpace:
@@ -345,6 +364,10 @@ def with_behind_markers(region: RNARegion, scenario: Scenario) -> RNARegion:
                      method=f"{region.method}+behind_markers")
 
 
+CAREFUL_PURSUIT = PursuitConfig(turn_in_place_angle=0.3, resume_angle=0.1)
+"""The follower's tuning after the contact guard stepped in once in an episode."""
+CAREFUL_LOOKAHEAD = 0.15
+"""m, the follower's lookahead after the contact guard stepped in once in an episode."""
 STRAIGHT_PURSUIT = PursuitConfig(turn_in_place_angle=0.15, resume_angle=0.05)
 """Follower settings of the straight line: turn in place until facing the goal, then drive."""
 

@@ -4,6 +4,7 @@ RNA planner reaches with every point in view."""
 from __future__ import annotations
 
 import warnings
+from collections.abc import Iterable
 
 import gymnasium as gym
 import numpy as np
@@ -75,7 +76,7 @@ def test_the_random_family_varies_cameras_markers_and_obstacles():
     assert min(boxes) == 0 and max(boxes) >= 4
 
 
-def _planner_episodes(seeds: range) -> list[tuple[int, bool, int]]:
+def _planner_episodes(seeds: Iterable[int]) -> list[tuple[int, bool, int]]:
     """(seed, reached the goal, steps with a point out of view) of the RNA planner on fresh
     FovNavRandom-v2 layouts (one per seed)."""
     env = gym.make(FOVNAV_RANDOM_V2_ID, config={"layout": {"pool_size": None}})
@@ -97,7 +98,9 @@ def _planner_episodes(seeds: range) -> list[tuple[int, bool, int]]:
 
 
 def test_the_rna_planner_solves_sampled_v2_layouts():
-    episodes = _planner_episodes(range(1000, 1006))
+    """Six layouts, plus seeds 142 and 174: their starts lie close enough to a box for the
+    chassis to touch it while turning onto the path unless the contact guard steps in."""
+    episodes = _planner_episodes([*range(1000, 1006), 142, 174])
     assert all(ok and lost == 0 for _, ok, lost in episodes), episodes
 
 
