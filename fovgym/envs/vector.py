@@ -239,7 +239,7 @@ class FovNavVectorEnv(VectorEnv):
         info = self._info(view, rewards, outcome)
         done = terminated | truncated
         if self.autoreset_mode is AutoresetMode.SAME_STEP and done.any():
-            obs, info = self._same_step_reset(done, obs, info)
+            obs, info = self._same_step_reset(done, obs, view, info)
         self._needs_reset = done
         return obs, reward.astype(np.float64), terminated, truncated, info
 
@@ -297,17 +297,25 @@ class FovNavVectorEnv(VectorEnv):
         self.scenarios[i] = scenario
         self._regions[i] = region
 
-    def _same_step_reset(self, done: np.ndarray, obs: dict, info: dict) -> tuple[dict, dict]:
-        """SAME_STEP: keep the terminal observation and info, then reset the finished sub-envs."""
+    def _same_step_reset(self, done: np.ndarray, obs: dict, view: dict, info: dict) -> tuple[dict, dict]:
+        """SAME_STEP: keep the terminal observation and info, then reset the finished sub-envs
+        and observe those only (the others keep this step's observation and view)."""
         final_obs = {k: v.copy() for k, v in obs.items()}
         final_info = info
-        for i in np.flatnonzero(done):
+        rows = np.flatnonzero(done)
+        for i in rows:
             self._reset_one(int(i))
-        new_obs, view = self._observe()
+        fresh_obs, fresh_view = self._observe(rows)
+        new_obs = obs                                   # this step's arrays: final_obs holds copies
+        for k, v in fresh_obs.items():
+            new_obs[k][rows] = v
+        new_view = {k: v.copy() for k, v in view.items()}
+        for k, v in fresh_view.items():
+            new_view[k][rows] = v
         kept = common.Outcome(info["is_success"], info["collision"], info["out_of_workspace"],
                               info["lost_view"]).only(~done)
-        new_info = self._info(view, {k: np.where(done, 0.0, v) for k, v in info["rewards"].items()
-                                     if not k.startswith("_")}, kept)
+        new_info = self._info(new_view, {k: np.where(done, 0.0, v) for k, v in info["rewards"].items()
+                                         if not k.startswith("_")}, kept)
         new_info["final_obs"], new_info["_final_obs"] = final_obs, done.copy()
         new_info["final_info"], new_info["_final_info"] = final_info, done.copy()
         return new_obs, new_info
@@ -346,44 +354,47 @@ class FovNavVectorEnv(VectorEnv):
         cams = self._bank.camera[self._slot]
         return cams[:, CAMERA_FIELDS.index("tilt_lo")], cams[:, CAMERA_FIELDS.index("tilt_hi")]
 
-    def _observe(self) -> tuple[dict[str, np.ndarray], dict[str, np.ndarray]]:
-        """The batched observation and the per-step quantities behind it (as FovNavEnv._observe)."""
-        n = self.num_envs
+    def _observe(self, rows: np.ndarray | None = None) -> tuple[dict[str, np.ndarray], dict[str, np.ndarray]]:
+        """The batched observation and the per-step quantities behind it (as FovNavEnv._observe),
+        of every sub-env or of the sub-envs ``rows`` (an index array; each row's values are
+        those of the full observation)."""
+        sel = slice(None) if rows is None else rows
+        slot, x, y, yaw, tilt = self._slot[sel], self._x[sel], self._y[sel], self._yaw[sel], self._tilt[sel]
+        n = len(slot)
         if self._cameras_vary:
-            cam = self._bank.cameras(self._slot)
-            mount = self._bank.camera[self._slot, CAMERA_FIELDS.index("mount_height")]
+            cam = self._bank.cameras(slot)
+            mount = self._bank.camera[slot, CAMERA_FIELDS.index("mount_height")]
         else:
             cam, mount = self.camera, np.full(n, self.camera.mount_height)
-        pan = wrap_angle(self._yaw + self._pan_joint)
-        centre = np.stack([self._x, self._y, mount], axis=1)
-        uv = project(cam, self._bank.points[self._slot], centre, pan, self._tilt)      # (N, P, 2)
+        pan = wrap_angle(yaw + self._pan_joint[sel])
+        centre = np.stack([x, y, mount], axis=1)
+        uv = project(cam, self._bank.points[slot], centre, pan, tilt)                 # (N, P, 2)
         if self._camera_model:                                  # margins over the detectable points
-            seen = self._bank.detectable(self._slot, self._x, self._y)
+            seen = self._bank.detectable(slot, x, y)
             margins = np.stack(camera_margins(cam, uv, over=seen), axis=1)
         else:                                                   # padded points repeat a real one
-            seen = self._bank.point_valid[self._slot]
+            seen = self._bank.point_valid[slot]
             margins = np.stack(camera_margins(cam, uv), axis=1)
         in_view = in_image(cam, uv) & seen
-        visible, cost = common.view_summary(margins, in_view, self._bank.point_count[self._slot])
+        visible, cost = common.view_summary(margins, in_view, self._bank.point_count[slot])
 
-        state, distance = common.state_vector(self._goal, self._x, self._y, self._yaw, self._v, self._omega, pan,
-                                              self._tilt, margins, visible, cam, self.single_observation_space["state"])
+        state, distance = common.state_vector(self._goal[sel], x, y, yaw, self._v[sel], self._omega[sel], pan,
+                                              tilt, margins, visible, cam, self.single_observation_space["state"])
         obs = {"state": state}
-        inside, sdf, ddx, ddy = self._bank.region_at(self._slot, self._x, self._y)
+        inside, sdf, ddx, ddy = self._bank.region_at(slot, x, y)
         rna_obs = self.config.observation.rna
         if rna_obs.raster:
-            obs["rna"] = self._bank.raster(self._slot, self._x, self._y, self._yaw,
+            obs["rna"] = self._bank.raster(slot, x, y, yaw,
                                            np.empty((n, self._offsets.shape[0] * self._offsets.shape[1]), np.float32))
         if rna_obs.sdf:
-            obs["rna_sdf"] = common.rna_sdf_channel(sdf, ddx, ddy, self._yaw)
+            obs["rna_sdf"] = common.rna_sdf_channel(sdf, ddx, ddy, yaw)
         obs_cfg = self.config.observation
         if obs_cfg.scan is not None:
-            obs["scan"] = scan(self._x, self._y, self._yaw, self._bank.segments[self._slot],
-                               self._bank.segment_valid[self._slot], self._workspace, self._beams,
-                               obs_cfg.scan.max_range)
+            obs["scan"] = scan(x, y, yaw, self._bank.segments[slot], self._bank.segment_valid[slot], self._workspace,
+                               self._beams, obs_cfg.scan.max_range)
         if obs_cfg.camera:
             columns = [CAMERA_FIELDS.index(k) for k in common.CAMERA_CHANNEL]
-            obs["camera"] = common.camera_channel(*self._bank.camera[self._slot][:, columns].T)
+            obs["camera"] = common.camera_channel(*self._bank.camera[slot][:, columns].T)
         view = {"margins": margins, "visible_fraction": visible, "visible": in_view, "in_rna": inside,
                 "distance": distance, "cost": cost, "pan": pan, "centre": centre}
         return obs, view

@@ -11,7 +11,7 @@ import math
 from collections import OrderedDict
 from dataclasses import dataclass, replace
 from functools import partial
-from typing import Any, Callable
+from typing import TYPE_CHECKING, Any, Callable
 
 import numpy as np
 import shapely
@@ -22,10 +22,13 @@ from fovgym.geometry.scenario import Obstacle, Scenario, camera_to_dict, load_sc
 from fovgym.layouts.config import LayoutConfig
 from fovgym.layouts.draw import Layout, draw_layout
 
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+
 RegionFn = Callable[[Scenario], RNARegion]
 
 _POOL_SALT = 0x5EED_F0F
-_PAIR_ROUNDS = 8          # batches of candidate points per layout
+_PAIR_GROUPS = (1, 7)     # batches of candidate points per layout: the first alone, then the other 7 at once
 _PAIR_BATCH = 256         # candidate points per batch (half as many start-goal pairs)
 _POOL_CACHE_SIZE = 1024   # (settings, index, region_fn) entries kept in memory
 
@@ -73,25 +76,46 @@ class _Failures:
     no_path: int = 0
 
 
-def distance_to_boxes(points: np.ndarray, boxes: "list[Obstacle] | tuple[Obstacle, ...]") -> np.ndarray:
+@dataclass(frozen=True)
+class BoxFootprints:
+    """Box footprints as arrays, for many distance queries against the same boxes: (B, 2)
+    centres, world m; (B, 2) half sizes, m; (B, 2) cos and sin of each yaw."""
+
+    centres: np.ndarray
+    halves: np.ndarray
+    axes: np.ndarray
+
+    @classmethod
+    def of(cls, boxes: "Sequence[Obstacle]") -> "BoxFootprints":
+        return cls(centres=np.array([b.center for b in boxes], dtype=np.float64).reshape(-1, 2),
+                   halves=np.array([np.asarray(b.size) / 2 for b in boxes], dtype=np.float64).reshape(-1, 2),
+                   axes=np.array([[math.cos(b.yaw), math.sin(b.yaw)] for b in boxes]).reshape(-1, 2))
+
+    def __len__(self) -> int:
+        return len(self.centres)
+
+    def distance(self, points: np.ndarray) -> np.ndarray:
+        """(K, 2) world points, m -> (K,) distance to the nearest footprint, m (0 inside; +inf
+        with no boxes). All boxes at once; each box's numbers as for it alone."""
+        if len(self) == 0:
+            return np.full(len(points), np.inf)
+        dx = points[:, None, 0] - self.centres[None, :, 0]
+        dy = points[:, None, 1] - self.centres[None, :, 1]
+        c, s = self.axes[None, :, 0], self.axes[None, :, 1]
+        gap_x = np.maximum(np.abs(c * dx + s * dy) - self.halves[None, :, 0], 0.0)
+        gap_y = np.maximum(np.abs(-s * dx + c * dy) - self.halves[None, :, 1], 0.0)
+        return np.hypot(gap_x, gap_y).min(axis=1)
+
+
+def distance_to_boxes(points: np.ndarray, boxes: "Sequence[Obstacle]") -> np.ndarray:
     """(K, 2) world points, m -> (K,) distance to the nearest box footprint, m (0 inside;
-    +inf with no boxes). All boxes at once; each box's numbers as for it alone."""
-    if not boxes:
-        return np.full(len(points), np.inf)
-    cs = np.array([[math.cos(b.yaw), math.sin(b.yaw)] for b in boxes])           # (B, 2)
-    centres = np.array([b.center for b in boxes], dtype=np.float64)              # (B, 2)
-    halves = np.array([np.asarray(b.size) / 2 for b in boxes], dtype=np.float64)  # (B, 2)
-    dx = points[:, None, 0] - centres[None, :, 0]
-    dy = points[:, None, 1] - centres[None, :, 1]
-    c, s = cs[None, :, 0], cs[None, :, 1]
-    gap_x = np.maximum(np.abs(c * dx + s * dy) - halves[None, :, 0], 0.0)
-    gap_y = np.maximum(np.abs(-s * dx + c * dy) - halves[None, :, 1], 0.0)
-    return np.hypot(gap_x, gap_y).min(axis=1)
+    +inf with no boxes); see :class:`BoxFootprints`."""
+    return BoxFootprints.of(boxes).distance(points)
 
 
 def draw_start_goal(rng: np.random.Generator, settings: LayoutConfig, region: RNARegion, cross: bool,
                     failures: _Failures | None = None,
-                    keep_out: "tuple[Obstacle, ...]" = ()) -> tuple[np.ndarray, np.ndarray] | None:
+                    keep_out: "Sequence[Obstacle] | BoxFootprints" = ()) -> tuple[np.ndarray, np.ndarray] | None:
     """Start (x, y, yaw) and goal (x, y), world frame, m and rad, for ``region``.
 
     Both lie in the workspace shrunk by ``edge_margin``, with ``signed_distance > clearance``
@@ -104,27 +128,48 @@ def draw_start_goal(rng: np.random.Generator, settings: LayoutConfig, region: RN
     xmin, ymin, xmax, ymax = settings.workspace
     m = settings.edge_margin
     lo, hi = np.array([xmin + m, ymin + m]), np.array([xmax - m, ymax - m])
+    if not isinstance(keep_out, BoxFootprints):
+        keep_out = BoxFootprints.of(keep_out)
     stage = 0      # how far the best batch got: 0 no free point, 1 none far apart, 2 wrong kind
-    for _ in range(_PAIR_ROUNDS):
-        pts = rng.uniform(lo, hi, size=(_PAIR_BATCH, 2))
-        free = pts[region.clear_of(pts, settings.clearance)]
-        if keep_out:
-            free = free[distance_to_boxes(free, keep_out) >= settings.plate_clearance]
-        k = len(free) // 2
-        if k == 0:
-            continue
-        starts, goals = free[:k], free[k:2 * k]
-        far = np.linalg.norm(goals - starts, axis=1) >= settings.min_start_goal_distance
-        if not far.any():
-            stage = max(stage, 1)
-            continue
-        stage = 2
-        hits = np.flatnonzero(far)[crosses(region, starts[far], goals[far]) == cross]
-        if len(hits) == 0:
-            continue
-        i = int(hits[0])
-        yaw = rng.uniform(-math.pi, math.pi)
-        return np.array([starts[i, 0], starts[i, 1], yaw]), goals[i]
+    for group in _PAIR_GROUPS:
+        # the group's batches drawn at once (the same numbers as batch by batch) and tested
+        # together; the batches are then read in order, as if drawn one at a time
+        before = rng.bit_generator.state
+        pts = rng.uniform(lo, hi, size=(group * _PAIR_BATCH, 2))
+        batch = np.repeat(np.arange(group), _PAIR_BATCH)
+        if len(keep_out):                       # the cheap test first: the same points, in order
+            kept = keep_out.distance(pts) >= settings.plate_clearance
+            pts, batch = pts[kept], batch[kept]
+        kept = region.clear_of(pts, settings.clearance)
+        pts, batch = pts[kept], batch[kept]
+        rounds = []                             # per batch: (starts, goals, indices of the far pairs)
+        for b in range(group):
+            free = pts[batch == b]
+            k = len(free) // 2
+            starts, goals = free[:k], free[k:2 * k]
+            far = np.flatnonzero(np.linalg.norm(goals - starts, axis=1) >= settings.min_start_goal_distance)
+            rounds.append((starts, goals, far))
+        tested = np.concatenate([r[2] for r in rounds]).size
+        kinds = crosses(region, np.concatenate([r[0][r[2]] for r in rounds]).reshape(tested, 2),
+                        np.concatenate([r[1][r[2]] for r in rounds]).reshape(tested, 2)) == cross
+        offset = 0
+        for b, (starts, _, far) in enumerate(rounds):
+            right = far[kinds[offset:offset + far.size]]
+            offset += far.size
+            if len(starts) == 0:
+                continue
+            if far.size == 0:
+                stage = max(stage, 1)
+                continue
+            stage = 2
+            if right.size == 0:
+                continue
+            i = int(right[0])
+            if b + 1 < group:                   # rewind the generator to the end of batch b
+                rng.bit_generator.state = before
+                rng.uniform(lo, hi, size=((b + 1) * _PAIR_BATCH, 2))
+            yaw = rng.uniform(-math.pi, math.pi)
+            return np.array([starts[i, 0], starts[i, 1], yaw]), rounds[b][1][i]
     if failures is not None:
         reason = ("no_free_space", "too_close", "no_crossing" if cross else "no_straight")[stage]
         setattr(failures, reason, getattr(failures, reason) + 1)
@@ -189,13 +234,13 @@ def path_exists(scenario: Scenario, region: RNARegion) -> bool:
     return True
 
 
-def _placed(settings: LayoutConfig, layout: Layout, name: str) -> tuple[Scenario, tuple[Obstacle, ...]]:
+def _placed(settings: LayoutConfig, layout: Layout, name: str) -> tuple[Scenario, BoxFootprints]:
     """The layout's scenario (checked once) and what start and goal keep ``plate_clearance``
     from: its plates' footprints and its boxes (nothing with a clearance of 0)."""
     placed = layout_scenario(settings, layout, name)
     if settings.plate_clearance <= 0:
-        return placed, ()
-    return placed, tuple(plate_footprint(m) for m in placed.markers) + tuple(placed.obstacles)
+        return placed, BoxFootprints.of(())
+    return placed, BoxFootprints.of(tuple(plate_footprint(m) for m in placed.markers) + tuple(placed.obstacles))
 
 
 def random_scenario(rng: np.random.Generator, settings: LayoutConfig | None = None,

@@ -13,7 +13,14 @@ from gymnasium.vector import AutoresetMode
 
 import fovgym
 from fovgym.core.errors import ConfigError
-from fovgym.envs import ENV_IDS, FOVNAV_ID, FOVNAV_PANTILT_ID, FOVNAV_RANDOM_ID, FOVNAV_RANDOM_V1_ID
+from fovgym.envs import (
+    ENV_IDS,
+    FOVNAV_ID,
+    FOVNAV_PANTILT_ID,
+    FOVNAV_RANDOM_ID,
+    FOVNAV_RANDOM_V1_ID,
+    FOVNAV_RANDOM_V2_ID,
+)
 from fovgym.envs.vector import FovNavVectorEnv
 from fovgym.geometry.camera import margins, project
 
@@ -161,6 +168,26 @@ def test_same_step_autoreset_keeps_the_final_observation():
     assert not np.allclose(info["final_obs"]["state"], obs["state"])     # obs is the new episode's first
     assert info["final_info"]["pose"].shape == (2, 3) and np.all(info["rewards"]["time"] == 0.0)
     assert np.allclose(obs["state"][:, 4:6], 0.0) and not np.allclose(first["state"], obs["state"])
+
+
+def test_same_step_autoreset_observes_the_reset_sub_envs_as_a_full_observation_would():
+    """The step re-observes only the sub-envs it reset; every row, obs and info, is what a full
+    observation of the new state gives (v2: the scan, the camera channel, cameras per layout)."""
+    venv = make_native(FOVNAV_RANDOM_V2_ID, 8, max_episode_steps=5, autoreset_mode="SameStep",
+                       config={"layout": {"pool_size": 4}})
+    venv.reset(seed=3)
+    actions = np.random.default_rng(0).uniform(-1.0, 1.0, (12, 8, 2))
+    resets = 0
+    for a in actions:
+        obs, _, terminated, truncated, info = venv.step(a)
+        resets += int((terminated | truncated).sum())
+        full, view = venv.unwrapped._observe()
+        assert obs.keys() == full.keys() and "scan" in obs
+        for key in obs:
+            np.testing.assert_array_equal(obs[key], full[key], err_msg=key)
+        np.testing.assert_array_equal(info["margins"], view["margins"])
+        np.testing.assert_array_equal(info["visible"], view["visible"])
+    assert resets >= 8
 
 
 def test_bad_input_is_named():
