@@ -23,13 +23,12 @@ trained:
   - 'fovgym study: ppo_random_v2_no_scan seed 0'
   wall_time_total_s: 582.31
   steps_per_s: 5163.0
-  notes: 'seed 0 of seeds 0-1 of the study configs/study.yaml (variant ppo_random_v2_no_scan:
-    env.config.observation.scan=false; fovgym study --config study, 2026-12-25, stopped
-    after 2 of this variant''s 5 seeds): the lower middle of the validation scores
-    (successes with every point in view on seeds 20000-20099, pool_seed 2: 78% and
-    81% for seeds 0 and 1), not the best; final model of the 3M-step run on the native
-    batched env (observation: state, rna_sdf, camera), beside another trial on the
-    2-core machine'
+  notes: 'seed 0 of seeds 0-4 of the study configs/study.yaml (variant ppo_random_v2_no_scan:
+    env.config.observation.scan=false; fovgym study --config study, 2026-12-25, seeds 2-4
+    with fovgym study --resume): a median of the validation scores (successes with every
+    point in view on seeds 20000-20099, pool_seed 2: 78%, 81%, 81%, 78%, 75% for seeds 0-4;
+    seeds 0 and 3 tie), not the best; final model of the 3M-step run on the native batched
+    env (observation: state, rna_sdf, camera), beside another trial on the 2-core machine'
 ppo:
   learning_rate: 0.001
   n_steps: 32
