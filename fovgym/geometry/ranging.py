@@ -114,19 +114,22 @@ def segment_ranges(x: np.ndarray, y: np.ndarray, yaw: np.ndarray, segments: np.n
     out = np.full(n * b, float(max_range))
     if segments.shape[1] == 0:
         return out.reshape(n, b)
-    # which edges face the robot and come within range: rotation-free tests, world frame (N, S)
-    sx, sy = segments[..., 0], segments[..., 1]
-    wx, wy = segments[..., 2] - sx, segments[..., 3] - sy
-    rx, ry = sx - x[:, None], sy - y[:, None]
+    # the real (unpadded) edges, then those that face the robot and come within range:
+    # rotation-free tests, world frame (M,)
+    rows, cols = np.nonzero(valid)
+    seg = segments[rows, cols]
+    sx, sy = seg[:, 0], seg[:, 1]
+    wx, wy = seg[:, 2] - sx, seg[:, 3] - sy
+    rx, ry = sx - x[rows], sy - y[rows]
     along = np.clip(-(rx * wx + ry * wy) / np.maximum(wx * wx + wy * wy, _EPS), 0.0, 1.0)
     gx, gy = rx + along * wx, ry + along * wy
-    keep = valid & (rx * wy - ry * wx < 0.0) & (gx * gx + gy * gy < max_range * max_range)
-    rows, cols = np.nonzero(keep)
-    if rows.size == 0:
+    keep = np.flatnonzero((rx * wy - ry * wx < 0.0) & (gx * gx + gy * gy < max_range * max_range))
+    if keep.size == 0:
         return out.reshape(n, b)
     # the kept edges in their robot's frame (M,)
+    rows = rows[keep]
     c, s = np.cos(yaw)[rows], np.sin(yaw)[rows]
-    rx, ry, wx, wy = rx[rows, cols], ry[rows, cols], wx[rows, cols], wy[rows, cols]
+    rx, ry, wx, wy = rx[keep], ry[keep], wx[keep], wy[keep]
     ax, ay = c * rx + s * ry, -s * rx + c * ry
     ex, ey = c * wx + s * wy, -s * wx + c * wy
     # the beams inside the angle the edge subtends (an edge of a counter-clockwise polygon

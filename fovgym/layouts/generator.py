@@ -106,6 +106,23 @@ class BoxFootprints:
         gap_y = np.maximum(np.abs(-s * dx + c * dy) - self.halves[None, :, 1], 0.0)
         return np.hypot(gap_x, gap_y).min(axis=1)
 
+    def clear_of(self, points: np.ndarray, clearance: float) -> np.ndarray:
+        """(K, 2) world points, m -> (K,) bool: ``distance(points) >= clearance``, the same
+        answer; the distance is computed only for the (point, box) pairs whose gaps along
+        both box axes are below ``clearance`` (the others are clear of that box)."""
+        out = np.ones(len(points), dtype=bool)
+        if len(self) == 0:
+            return out
+        dx = points[:, None, 0] - self.centres[None, :, 0]
+        dy = points[:, None, 1] - self.centres[None, :, 1]
+        c, s = self.axes[None, :, 0], self.axes[None, :, 1]
+        gap_x = np.abs(c * dx + s * dy) - self.halves[None, :, 0]
+        gap_y = np.abs(-s * dx + c * dy) - self.halves[None, :, 1]
+        rows, cols = np.nonzero((gap_x < clearance) & (gap_y < clearance))
+        near = np.hypot(np.maximum(gap_x[rows, cols], 0.0), np.maximum(gap_y[rows, cols], 0.0)) < clearance
+        out[rows[near]] = False
+        return out
+
 
 def distance_to_boxes(points: np.ndarray, boxes: "Sequence[Obstacle]") -> np.ndarray:
     """(K, 2) world points, m -> (K,) distance to the nearest box footprint, m (0 inside;
@@ -138,7 +155,7 @@ def draw_start_goal(rng: np.random.Generator, settings: LayoutConfig, region: RN
         pts = rng.uniform(lo, hi, size=(group * _PAIR_BATCH, 2))
         batch = np.repeat(np.arange(group), _PAIR_BATCH)
         if len(keep_out):                       # the cheap test first: the same points, in order
-            kept = keep_out.distance(pts) >= settings.plate_clearance
+            kept = keep_out.clear_of(pts, settings.plate_clearance)
             pts, batch = pts[kept], batch[kept]
         kept = region.clear_of(pts, settings.clearance)
         pts, batch = pts[kept], batch[kept]

@@ -78,3 +78,22 @@ def _keep_out_obstacles(settings, layout, name):
         return ()
     placed = layout_scenario(settings, layout, name)
     return tuple(plate_footprint(mk) for mk in placed.markers) + tuple(placed.obstacles)
+
+
+def test_box_clearance_test_equals_the_distance_test():
+    from fovgym.geometry.scenario import Obstacle
+    from fovgym.layouts.generator import BoxFootprints
+    rng = np.random.default_rng(7)
+    boxes = [Obstacle(center=rng.uniform(-3, 3, 2), size=rng.uniform(0.1, 1.0, 2), yaw=float(rng.uniform(-3, 3)),
+                      height=1.0) for _ in range(10)]
+    footprints = BoxFootprints.of(boxes)
+    points = rng.uniform(-3.5, 3.5, (4000, 2))
+    # points at exactly the clearance off a box side (the boundary of the test)
+    b = boxes[0]
+    c, s = math.cos(b.yaw), math.sin(b.yaw)
+    edge = b.center + (b.size[0] / 2 + 0.45) * np.array([c, s])
+    points = np.vstack([points, edge, b.center])
+    for clearance in (0.0, 0.3, 0.45, 1.2):
+        np.testing.assert_array_equal(footprints.clear_of(points, clearance),
+                                      footprints.distance(points) >= clearance)
+    assert BoxFootprints.of(()).clear_of(points, 0.45).all()
