@@ -56,10 +56,11 @@ from fovgym.envs.contact import RobotFootprint, touching
 from fovgym.envs.head import AgentHead, HeadControl, TrackerHead, layout_field
 from fovgym.envs.layout_bank import CAMERA_FIELDS, LayoutBank
 from fovgym.envs.layout_source import RANDOM, LayoutSource, draw_start
+from fovgym.envs.scan_kernel import scan
 from fovgym.geometry.camera import in_image, project
 from fovgym.geometry.camera import margins as camera_margins
 from fovgym.geometry.detection import VisibilityModel
-from fovgym.geometry.ranging import beam_directions, scan
+from fovgym.geometry.ranging import beam_directions
 from fovgym.geometry.rna import raster_offsets
 from fovgym.geometry.rna.hidden import detectability_grid
 from fovgym.geometry.scenario import Scenario

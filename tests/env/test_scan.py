@@ -72,6 +72,24 @@ def test_the_batched_scan_is_the_single_envs():
     env.close()
 
 
+@pytest.mark.parametrize("env_id, kwargs", [("fovgym/FovNavRandom-v2", {"config": {"layout": {"pool_size": 4}}}),
+                                             ("fovgym/FovNav-v2", {"scenario": "occluded_corridor"})])
+def test_the_compiled_scan_is_the_numpy_scan(env_id, kwargs):
+    """fovgym.envs.scan_kernel (the batched env's) against fovgym.geometry.ranging.scan, on the
+    batched env's padded segments at random poses across its workspace (inside boxes too)."""
+    from fovgym.envs.scan_kernel import scan as compiled_scan
+    venv = gym.make_vec(env_id, num_envs=16, vectorization_mode="vector_entry_point", **kwargs)
+    venv.reset(seed=0)
+    e = venv.unwrapped
+    rng = np.random.default_rng(1)
+    xmin, ymin, xmax, ymax = e._workspace
+    for _ in range(20):
+        x, y = rng.uniform(xmin - 0.5, xmax + 0.5, 16), rng.uniform(ymin - 0.5, ymax + 0.5, 16)
+        yaw = rng.uniform(-math.pi, math.pi, 16)
+        args = (x, y, yaw, e._bank.segments[e._slot], e._bank.segment_valid[e._slot], e._workspace, e._beams, 3.0)
+        np.testing.assert_allclose(compiled_scan(*args), scan(*args), rtol=0, atol=1e-6)
+
+
 def _brute(x, y, yaw, segments, beams, max_range):
     out = np.full(len(beams), max_range)
     for k, (bx, by) in enumerate(beams):
