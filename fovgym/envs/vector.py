@@ -244,6 +244,22 @@ class FovNavVectorEnv(VectorEnv):
         self._needs_reset = done
         return obs, reward.astype(np.float64), terminated, truncated, info
 
+    # ------------------------------------------------------------------ read-only state
+    @property
+    def robot_poses(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(x m, y m, yaw rad) of every sub-env's robot, (N,) each, world frame (read-only)."""
+        return tuple(_read_only(a) for a in (self._x, self._y, self._yaw))
+
+    @property
+    def episode_steps(self) -> np.ndarray:
+        """(N,) steps since each sub-env's episode began (0 on its first observation; read-only)."""
+        return _read_only(self._elapsed)
+
+    @property
+    def regions(self) -> tuple:
+        """Each sub-env's region (:class:`fovgym.geometry.rna.RNARegion`) of its current layout."""
+        return tuple(self._regions)
+
     def close_extras(self, **kwargs: Any) -> None:
         """Nothing to release: no PyBullet client, no processes."""
 
@@ -412,6 +428,12 @@ class FovNavVectorEnv(VectorEnv):
         info["rewards"].update({f"_{k}": mask for k in list(info["rewards"])})
         info.update({f"_{k}": mask for k in list(info)})
         return info
+
+
+def _read_only(a: np.ndarray) -> np.ndarray:
+    view = a.view()
+    view.flags.writeable = False
+    return view
 
 
 class FovNavPanTiltVectorEnv(FovNavVectorEnv):
