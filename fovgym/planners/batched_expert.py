@@ -8,7 +8,7 @@ layout and kept with the layout's region (:meth:`fovgym.geometry.rna.RNARegion.m
 new episode costs one graph query. A goal inside the region raises (tested on the region's
 polygon, not by the PyBullet planner's exact best view: the layouts draw goals a clearance
 outside it). Frames and units: world, m, rad, s. The PyBullet planner's
-contact guard is not applied here (the batched env has no physics to drift from the plan).
+contact guard is not applied here, so an episode that starts beside a box can end on it.
 """
 
 from __future__ import annotations
