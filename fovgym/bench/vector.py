@@ -29,6 +29,10 @@ PER_CALL_SIZES = (1, 32)
 """Sub-env counts at which the batched step's per-call cost is reported."""
 BENCH_STEPS = 200
 """Vector steps per timed repeat of the batched rows."""
+RANDOM_VERSION_STEPS = 600
+"""Vector steps per timed repeat of the FovNavRandom-v1/-v2 rows: random-action episodes end
+within a few steps there, and 200 steps left the v2/v1 ratio varying by +-0.1 between turns
+(a sub-env's first layouts are dear)."""
 
 
 def _ppo_steps_per_second(n_envs: int, batch_size: int, n_epochs: int, fused: bool = False,
@@ -105,13 +109,13 @@ def _prepare_training_pool() -> None:
 
 def _random_versions(n: int, v0_rate: float) -> list[tuple[str, str]]:
     """FovNavRandom-v1 and -v2 beside -v0 (raw, same-step autoreset, the training config),
-    each measured in turns of :data:`BENCH_STEPS` steps, twice, medians: v2 adds the scan, a
-    camera per layout and up to 6 obstacles (target: v2 >= 80% of v1)."""
+    each measured in three turns of :data:`RANDOM_VERSION_STEPS` steps, medians: v2 adds the
+    scan, a camera per layout and up to 6 obstacles (target: v2 >= 80% of v1)."""
     ids = [TRAIN_ENV_ID.replace("-v0", f"-v{k}") for k in (1, 2)]
     rates = {i: [] for i in ids}
-    for _ in range(2):
+    for _ in range(3):
         for env_id in ids:
-            rates[env_id].append(native_steps_per_second(env_id, n, BENCH_STEPS, config=TRAIN_CONFIG,
+            rates[env_id].append(native_steps_per_second(env_id, n, RANDOM_VERSION_STEPS, config=TRAIN_CONFIG,
                                                          autoreset="SameStep"))
     v1, v2 = (statistics.median(rates[i]) for i in ids)
     return [(f"{ids[0]} raw batched env, {n} sub-envs", f"{v1:,.0f} steps/s"),

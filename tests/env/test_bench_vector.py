@@ -19,6 +19,7 @@ def test_bench_vector_has_every_row_at_tiny_sizes(monkeypatch):
                                                 "tiny fused": {"batch_size": 32, "n_epochs": 1, "fused": True}})
     monkeypatch.setattr(bench, "PER_CALL_SIZES", (1,))
     monkeypatch.setattr(bench, "BENCH_STEPS", 5)
+    monkeypatch.setattr(bench, "RANDOM_VERSION_STEPS", 5)
     monkeypatch.setattr(bench, "TRAIN_CONFIG", {"observation": {"rna": "sdf"}, "layout": {"pool_size": 8}})
     monkeypatch.setattr(bench, "ENV_STEPS", 8)
     monkeypatch.setattr(bench, "env_steps_per_second", lambda make, steps=8, repeats=1, seed=0: 100.0)
