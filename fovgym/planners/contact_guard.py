@@ -34,8 +34,9 @@ class ContactGuardConfig:
     """Tuning of :class:`ContactGuard`.
 
     Attributes:
-        clearance: every obstacle is grown by this on each side for the prediction, m (covers
-            the motion model's error against PyBullet over the horizon).
+        clearance: every obstacle is grown by this on each side for the prediction, m. The
+            default 0 tests contact as the env does; 1-3 cm made the guard step in on the
+            shipped scenes where the follower alone never touches a box.
         hold_steps: control steps a candidate command is held before braking.
         brake_steps: control steps of braking to rest after it (enough to stop from full
             speed).
