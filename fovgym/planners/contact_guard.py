@@ -21,7 +21,12 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from fovgym.envs.contact import RobotFootprint, obstacle_rectangles, touching
+from fovgym.layouts.generator import BoxFootprints
 from fovgym.sim.motion import MotionConfig, step_base
+
+_SLACK = 0.05
+"""m added to the distance beyond which no prediction can touch a box (the motion model's
+speeds never exceed the limits)."""
 
 if TYPE_CHECKING:
     from fovgym.geometry.scenario import Scenario
@@ -89,6 +94,11 @@ class ContactGuard:
         v = np.asarray(settings.speeds, dtype=np.float64) * self.motion.max_linear_speed
         w = np.linspace(-1.0, 1.0, settings.yaw_rates) * self.motion.max_yaw_rate
         self._candidates = np.stack(np.meshgrid(v, w, indexing="ij"), axis=-1).reshape(-1, 2)
+        # no part of the robot can reach a box within a prediction from farther than this
+        horizon = (settings.hold_steps + settings.brake_steps) * self.motion.control_dt
+        self._reach = self.motion.max_linear_speed * horizon + self.robot.reach + _SLACK
+        self._boxes = BoxFootprints(centres=rects[:, :2].copy(), halves=rects[:, 2:4].copy(),
+                                    axes=np.stack([np.cos(rects[:, 4]), np.sin(rects[:, 4])], axis=1))
         self.interventions = 0
         """Commands replaced so far."""
 
@@ -119,6 +129,8 @@ class ContactGuard:
         """``(v, omega)`` if its prediction is clear; else the clear candidate whose hold ends
         nearest ``target`` (x, y) m (ties: the smaller change of command; standing still only
         when nothing else is clear); with no clear candidate, the one that touches latest."""
+        if self._boxes.clear_of(np.array([[state.x, state.y]]), self._reach)[0]:
+            return v, omega                                # every box beyond any prediction's reach
         nominal = np.array([[v, omega]])
         passed, _ = self.clear(state, nominal)
         if passed[0] == self.checks:
