@@ -17,7 +17,8 @@ SCRIPTS = {
 }
 
 
-@pytest.mark.parametrize("name", sorted(SCRIPTS))
+@pytest.mark.parametrize("name", [pytest.param(n, marks=pytest.mark.slow) if n == "ppo_sb3" else n  # 22 s of training
+                                  for n in sorted(SCRIPTS)])
 def test_a_baseline_runs_and_prints_its_table(name, tmp_path):
     script = REPO / "agents" / f"{name}.py"
     assert len(script.read_text().splitlines()) <= 160, "a baseline stays short enough to read in one go"

@@ -47,6 +47,7 @@ def test_raster_cnn_sees_where_rna_is():
         RasterCNN(bad)
 
 
+@pytest.mark.slow   # 11 s of training (CI stays under 10 min); run with -m slow
 def test_cnn_recipe_trains_keeps_the_raster_raw_and_evaluates(tmp_path):
     cfg = recipe.parse_train_config({**BASE, "name": "cnn",
                                      "env": {**BASE["env"], "config": {**LAYOUTS, "observation": {"rna": "raster"}}},
@@ -126,6 +127,7 @@ def test_training_shield_and_shielded_spec(tmp_path):
     env.close()
 
 
+@pytest.mark.slow   # 8 s of training (CI stays under 10 min); run with -m slow
 def test_image_recipe_trains_on_pybullet_and_evaluates_channel_first_policy(tmp_path):
     """configs/ppo_image_v0.yaml in miniature: SB3 trains the 64x64 image channel-first (its
     VecTransposeImage), VecNormalize leaves it raw, and fovgym eval accepts the (C, H, W)

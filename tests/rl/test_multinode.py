@@ -161,6 +161,7 @@ def test_a_study_survives_losing_a_node_mid_trial(tmp_path):
     assert (study_dir / "baselines" / "paper_sim" / "summary.json").is_file()
 
 
+@pytest.mark.slow   # 38 s alone, beyond its 300 s timeout beside CI's main lane on 2026-12-25: a two-node cluster
 def test_fovgym_study_joins_a_cluster_by_address_and_leaves_it_running(tmp_path):
     config = _study_yaml(tmp_path, steps=512, seeds=(0,))
     study_dir = tmp_path / "study"
