@@ -94,17 +94,21 @@ class BoxFootprints:
     def __len__(self) -> int:
         return len(self.centres)
 
+    def _gaps(self, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(K, B) signed gaps, m, of each point beyond each box's half sizes along its axes."""
+        dx = points[:, None, 0] - self.centres[None, :, 0]
+        dy = points[:, None, 1] - self.centres[None, :, 1]
+        c, s = self.axes[None, :, 0], self.axes[None, :, 1]
+        return (np.abs(c * dx + s * dy) - self.halves[None, :, 0],
+                np.abs(-s * dx + c * dy) - self.halves[None, :, 1])
+
     def distance(self, points: np.ndarray) -> np.ndarray:
         """(K, 2) world points, m -> (K,) distance to the nearest footprint, m (0 inside; +inf
         with no boxes). All boxes at once; each box's numbers as for it alone."""
         if len(self) == 0:
             return np.full(len(points), np.inf)
-        dx = points[:, None, 0] - self.centres[None, :, 0]
-        dy = points[:, None, 1] - self.centres[None, :, 1]
-        c, s = self.axes[None, :, 0], self.axes[None, :, 1]
-        gap_x = np.maximum(np.abs(c * dx + s * dy) - self.halves[None, :, 0], 0.0)
-        gap_y = np.maximum(np.abs(-s * dx + c * dy) - self.halves[None, :, 1], 0.0)
-        return np.hypot(gap_x, gap_y).min(axis=1)
+        gap_x, gap_y = self._gaps(points)
+        return np.hypot(np.maximum(gap_x, 0.0), np.maximum(gap_y, 0.0)).min(axis=1)
 
     def clear_of(self, points: np.ndarray, clearance: float) -> np.ndarray:
         """(K, 2) world points, m -> (K,) bool: ``distance(points) >= clearance``, the same
@@ -113,11 +117,7 @@ class BoxFootprints:
         out = np.ones(len(points), dtype=bool)
         if len(self) == 0:
             return out
-        dx = points[:, None, 0] - self.centres[None, :, 0]
-        dy = points[:, None, 1] - self.centres[None, :, 1]
-        c, s = self.axes[None, :, 0], self.axes[None, :, 1]
-        gap_x = np.abs(c * dx + s * dy) - self.halves[None, :, 0]
-        gap_y = np.abs(-s * dx + c * dy) - self.halves[None, :, 1]
+        gap_x, gap_y = self._gaps(points)
         rows, cols = np.nonzero((gap_x < clearance) & (gap_y < clearance))
         near = np.hypot(np.maximum(gap_x[rows, cols], 0.0), np.maximum(gap_y[rows, cols], 0.0)) < clearance
         out[rows[near]] = False
