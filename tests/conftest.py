@@ -1,25 +1,35 @@
 """Shared test settings: a private region cache per test session, one for all the workers
 of a pytest-xdist run (cache entries are written atomically: tests/geometry/test_rna_exact.py
-races two processes on one key), so that no worker recomputes what another has stored."""
+races two processes on one key), so that no worker recomputes what another has stored. The
+process that made the folder (pytest itself, or xdist's controller, whose environment the
+workers inherit) removes it when the session ends."""
 
 import os
+import shutil
 import tempfile
-from pathlib import Path
 
 import pytest
 
-
-def _session_cache() -> str:
-    run = os.environ.get("PYTEST_XDIST_TESTRUNUID")        # the same in every worker of one run
-    if run is None:
-        return tempfile.mkdtemp(prefix="fovgym-test-cache-")
-    folder = Path(tempfile.gettempdir()) / f"fovgym-test-cache-{run}"
-    folder.mkdir(exist_ok=True)
-    return str(folder)
+_SHARED = "FOVGYM_TEST_CACHE"
 
 
-_CACHE = _session_cache()
+def _session_cache() -> tuple[str, bool]:
+    """The session's cache folder, and whether this process made it (and so removes it)."""
+    inherited = os.environ.get(_SHARED)
+    if inherited and os.path.isdir(inherited):
+        return inherited, False
+    folder = tempfile.mkdtemp(prefix="fovgym-test-cache-")
+    os.environ[_SHARED] = folder
+    return folder, True
+
+
+_CACHE, _OWNER = _session_cache()
 os.environ["FOVGYM_CACHE"] = _CACHE
+
+
+def pytest_unconfigure(config: pytest.Config) -> None:
+    if _OWNER:
+        shutil.rmtree(_CACHE, ignore_errors=True)
 
 
 @pytest.fixture(scope="session")
