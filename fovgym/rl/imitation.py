@@ -4,7 +4,7 @@ learner visits.
 
 The learner is the recipe's own SB3 model (:func:`fovgym.rl.sb3_model.build_model`: the same
 policy network, the same Dict observation), fitted by maximum likelihood of the expert's
-actions (the Gaussian policy's log-probability; its mean is the deterministic action). The
+actions (:func:`fovgym.rl.cloning.fit`). The
 observation statistics are the dataset's (VecNormalize's running mean and variance, set
 once from every stored observation and kept fixed). The run directory is the one of
 ``fovgym train`` (:mod:`fovgym.rl.runs`): ``config.yaml``, ``final_model.zip`` with
@@ -31,11 +31,11 @@ from typing import Any
 
 import numpy as np
 import torch
-from stable_baselines3.common.vec_env import VecNormalize
 
 from fovgym.core import progress
 from fovgym.core.errors import ConfigError
 from fovgym.rl.checkpoints import MODEL_FILE, STATS_FILE, latest_checkpoint, save_checkpoint, save_model_and_stats
+from fovgym.rl.cloning import fit, set_obs_stats
 from fovgym.rl.dataset import check_training_seeds, load_dataset
 from fovgym.rl.recipe import RecipeConfig
 from fovgym.rl.runs import TrainResult, open_run_dir, write_summary
@@ -91,42 +91,6 @@ def dataset_transitions(dataset: Any) -> tuple[dict[str, np.ndarray], np.ndarray
     if not actions:
         raise ValueError("the dataset holds no episodes")
     return {k: np.concatenate(v) for k, v in obs.items()}, np.concatenate(actions)
-
-
-def set_obs_stats(stats: VecNormalize, obs: dict[str, np.ndarray]) -> None:
-    """Set VecNormalize's observation statistics to the mean and variance of ``obs``."""
-    for key, rms in stats.obs_rms.items():
-        data = obs[key].astype(np.float64)
-        rms.mean, rms.var, rms.count = data.mean(axis=0), data.var(axis=0), float(len(data))
-
-
-def fit(model: Any, stats: VecNormalize, obs: dict[str, np.ndarray], actions: np.ndarray,
-        settings: ImitationConfig, rng: np.random.Generator) -> float:
-    """Fit ``model``'s policy to the expert ``actions`` (maximum likelihood); returns the
-    last epoch's mean negative log-likelihood."""
-    policy = model.policy
-    policy.set_training_mode(True)
-    optimiser = torch.optim.Adam(policy.parameters(), lr=settings.learning_rate)
-    normed = stats.normalize_obs(obs)           # a normalised copy
-    tensors = {k: torch.as_tensor(np.asarray(v, dtype=np.float32)) for k, v in normed.items()}
-    target = torch.as_tensor(np.clip(actions, -1.0, 1.0))
-    n = len(target)
-    loss_value = float("nan")
-    for _ in range(settings.epochs):
-        order = torch.as_tensor(rng.permutation(n))
-        total = 0.0
-        for start in range(0, n, settings.batch_size):
-            idx = order[start:start + settings.batch_size]
-            _, log_prob, _ = policy.evaluate_actions({k: v[idx] for k, v in tensors.items()}, target[idx])
-            loss = -log_prob.mean()
-            optimiser.zero_grad()
-            loss.backward()
-            torch.nn.utils.clip_grad_norm_(policy.parameters(), 1.0)
-            optimiser.step()
-            total += float(loss.detach()) * len(idx)
-        loss_value = total / n
-    policy.set_training_mode(False)
-    return loss_value
 
 
 def dagger_round(cfg: RecipeConfig, actor: SB3Actor, seeds: list[int], beta: float,
@@ -201,7 +165,8 @@ def imitate(cfg: RecipeConfig, dataset_id: str, datasets: str | Path | None = No
         records = []
         with progress.task(f"behaviour cloning on {len(actions)} planner steps ({settings.epochs} epochs)",
                            show=show_progress):
-            loss = fit(model, stats, obs, actions, settings, rng)
+            loss = fit(model, stats, obs, actions, epochs=settings.epochs, batch_size=settings.batch_size,
+                       learning_rate=settings.learning_rate, rng=rng)
         records.append({"round": 0, "transitions": int(len(actions)), "nll": round(loss, 4),
                         "wall_time_s": round(time.perf_counter() - t0, 2)})
         actor = SB3Actor(model, stats)
@@ -211,7 +176,8 @@ def imitate(cfg: RecipeConfig, dataset_id: str, datasets: str | Path | None = No
                 new_obs, new_actions, rollout = dagger_round(cfg, actor, seeds, settings.beta ** k, rng)
             obs = {key: np.concatenate([obs[key], new_obs[key]]) for key in obs}
             actions = np.concatenate([actions, new_actions])
-            loss = fit(model, stats, obs, actions, settings, rng)
+            loss = fit(model, stats, obs, actions, epochs=settings.epochs, batch_size=settings.batch_size,
+                       learning_rate=settings.learning_rate, rng=rng)
             records.append({"round": k, "transitions": int(len(actions)), "nll": round(loss, 4), **rollout,
                             "wall_time_s": round(time.perf_counter() - t0, 2)})
         model.num_timesteps = int(len(actions))

@@ -216,6 +216,23 @@ class ExtractorConfig:
 
 
 @dataclass(frozen=True)
+class BCStartConfig:
+    """The ``agent.bc_start:`` section: a behaviour-cloning start for PPO
+    (:mod:`fovgym.rl.bc_start`). Before the first PPO update the RNA planner drives the
+    recipe's own batched training env for ``steps`` env steps, and the new policy is fitted
+    to its actions; ``dagger_rounds`` rounds follow in which the fitted policy drives (the
+    planner with probability ``beta ** k`` in round k) and the planner labels every state.
+    ``steps: 0`` (the default) is no BC start. Needs ``vec_env: native``."""
+
+    steps: int = option(0, "planner-driven env steps over all training envs (0: no BC start)", lo=0)
+    epochs: int = option(30, "passes over the data per fit", lo=1)
+    batch_size: int = option(512, "transitions per gradient step", lo=1)
+    learning_rate: float = option(1e-3, "Adam step size of the fit", lo=0.0, lo_open=True)
+    dagger_rounds: int = option(0, "DAgger rounds after the first fit, `steps` env steps each", lo=0)
+    beta: float = option(0.5, "the planner drives with probability beta ** k in DAgger round k", lo=0.0, hi=1.0)
+
+
+@dataclass(frozen=True)
 class AgentConfig:
     """The ``agent:`` section of a recipe: the algorithm (PPO or PPO-Lagrangian), the
     features extractor, the training-time shield and which observation keys VecNormalize
@@ -229,6 +246,8 @@ class AgentConfig:
     shield: ShieldConfig = option(factory=ShieldConfig, doc="RNA shield settings (penalty: reward per "
                                     "replaced action in training)")
     raw_obs_keys: str = option("", "comma-separated observation keys VecNormalize leaves raw (e.g. rna)")
+    bc_start: BCStartConfig = option(factory=BCStartConfig, doc="behaviour-cloning start from the RNA planner "
+                                     "(default: none)")
 
     @property
     def raw_keys(self) -> list[str]:
@@ -277,6 +296,11 @@ class RecipeConfig:
                                   "(default: plain PPO)")
 
     def __post_init__(self) -> None:
+        batched_sb3 = self.engine is EngineKind.SB3 and self.vec_env is VecEnvKind.NATIVE
+        if self.agent.bc_start.steps > 0 and not batched_sb3:
+            raise ConfigError(SOURCE, "agent.bc_start.steps", "a BC start needs engine: sb3 and vec_env: native "
+                              f"(the planner drives the batched training env), got engine: {self.engine.value}, "
+                              f"vec_env: {self.vec_env.value}")
         if self.engine is EngineKind.RLLIB:
             if self.ppo.batch_size > self.rllib_batch:
                 raise ConfigError(SOURCE, "ppo.batch_size", f"expected at most rllib.train_batch_size = "

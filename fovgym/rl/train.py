@@ -14,6 +14,8 @@ Run directory (``--run-dir``, default ``runs/ppo/<name>``)::
     tb/                    TensorBoard logs (``tensorboard --logdir <run>/tb``)
     final_model.zip        the final model, with vecnormalize.pkl (the normalisation stats)
     summary.json           steps, wall time, steps/s, last evaluation, command lines
+    bc_start.json          with ``agent.bc_start``: the planner's steps and the fits
+                           (:mod:`fovgym.rl.bc_start`), written before PPO's first update
 
 Every file is written atomically (:mod:`fovgym.rl.checkpoints`; the layout shared with the
 RLlib engine: :mod:`fovgym.rl.runs`). On ``--resume RUN_DIR``
@@ -27,6 +29,7 @@ every evaluation.
 
 from __future__ import annotations
 
+import json
 import time
 from pathlib import Path
 
@@ -36,8 +39,10 @@ from stable_baselines3.common.callbacks import BaseCallback, CheckpointCallback,
 from stable_baselines3.common.vec_env import VecNormalize
 
 import fovgym  # noqa: F401  (registers the envs)
+from fovgym.core.atomic_files import write_json_atomic
 from fovgym.envs.config import config_for
 from fovgym.envs.layout_source import prepare_pool
+from fovgym.rl.bc_start import bc_start
 from fovgym.rl.checkpoints import (
     BEST_MODEL,
     BEST_STATS,
@@ -55,6 +60,10 @@ from fovgym.rl.runs import CHECKPOINTS, TrainResult, open_run_dir, write_summary
 from fovgym.rl.sb3_model import algorithm_class, build_model, normalize_envs, wrap_envs
 from fovgym.rl.training_envs import make_eval_env, make_vec_env
 from fovgym.rl.validation import QUALITY_EPISODES, SB3Actor, final_quality
+
+BC_START_FILE = "bc_start.json"
+"""The BC start's record (``agent.bc_start``: :func:`fovgym.rl.bc_start.bc_start`), kept
+across resumes and copied into ``summary.json``."""
 
 
 def _passed(num_timesteps: int, n_envs: int, freq: int) -> bool:
@@ -158,6 +167,9 @@ def train(cfg: RecipeConfig, run_dir: str | Path | None = None, resume: bool = F
         else:
             venv = normalize_envs(cfg, venv)
             model = build_model(cfg, venv, run_dir / "tb")
+            if cfg.agent.bc_start.steps > 0:
+                write_json_atomic(run_dir / BC_START_FILE, bc_start(cfg, model, venv, cfg.progress_bar))
+                save_checkpoint(run_dir, model, venv)     # a resume starts PPO from the fitted policy
         start_steps = int(model.num_timesteps)
         remaining = cfg.total_timesteps - start_steps
         t0 = time.perf_counter()
@@ -172,6 +184,8 @@ def train(cfg: RecipeConfig, run_dir: str | Path | None = None, resume: bool = F
         result = TrainResult(run_dir, int(model.num_timesteps), int(model.num_timesteps) - start_steps, wall,
                              start_steps if checkpoint is not None else None, quality=quality)
         summary = {**result.summary(), "n_envs": cfg.n_envs, "seed": cfg.seed}
+        if (run_dir / BC_START_FILE).is_file():
+            summary["bc_start"] = json.loads((run_dir / BC_START_FILE).read_text(encoding="utf-8"))
         ev = read_eval_log(run_dir / EVAL_LOG)
         if ev is not None and len(ev["timesteps"]):
             summary["last_eval"] = {"timesteps": int(ev["timesteps"][-1]),
