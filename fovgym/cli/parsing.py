@@ -49,9 +49,17 @@ class ArgumentParser(argparse.ArgumentParser):
     """argparse with :class:`HelpFormatter` and one-line errors, ``prog: message (usage:
     prog verb --help)`` with exit status 2, as every other mistake is reported."""
 
-    def __init__(self, *args: Any, **kwargs: Any) -> None:
+    def __init__(self, *args: Any, epilog_factory: Callable[[], str] | None = None, **kwargs: Any) -> None:
         kwargs.setdefault("formatter_class", HelpFormatter)
         super().__init__(*args, **kwargs)
+        self._epilog_factory = epilog_factory
+
+    def format_help(self) -> str:
+        """The help, with the epilog of ``epilog_factory`` (if any) made now: only ``--help``
+        pays for it."""
+        if self._epilog_factory is not None:
+            self.epilog = self._epilog_factory()
+        return super().format_help()
 
     def error(self, message: str):
         self.exit(2, f"{self.prog.split()[0]}: {message} (usage: {self.prog} --help)\n")
@@ -68,11 +76,13 @@ class Command:
     run: Callable[[argparse.Namespace, str], Any]
     description: str = ""
     epilog: str = ""
+    epilog_factory: Callable[[], str] | None = None
+    """Makes the epilog when ``--help`` is printed (for one read from files)."""
 
     def add_to(self, sub: "argparse._SubParsersAction", name: str) -> argparse.ArgumentParser:
         """Add this command as sub-command ``name`` of a parser's ``sub``-parsers."""
         parser = sub.add_parser(name, help=self.help, description=self.description or self.help,
-                                epilog=self.epilog or None)
+                                epilog=self.epilog or None, epilog_factory=self.epilog_factory)
         self.add_arguments(parser)
         return parser
 

@@ -48,6 +48,17 @@ def add_train_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--no-eval", action="store_true", help="no quality check (the same as --eval-episodes 0)")
 
 
+def recipe_list() -> str:
+    """The epilog of ``fovgym train --help``: the shipped recipes and their env ids."""
+    from fovgym.rl.recipe import DEFAULT_RECIPE, shipped_recipes
+
+    recipes = shipped_recipes()
+    width = max(map(len, recipes))
+    lines = [f"  {name:<{width}}  {env_id}{'  (the default)' if name == DEFAULT_RECIPE else ''}"
+             for name, env_id in recipes.items()]
+    return "shipped recipes (--config NAME) and the env each trains on:\n" + "\n".join(lines)
+
+
 def _episodes(text: str) -> int:
     """``--eval-episodes``: an integer >= 0."""
     try:
@@ -328,7 +339,7 @@ COMMANDS: dict[str, Command] = {
     "train": Command("train PPO on a recipe (default: the shipped configs/ppo.yaml)", add_train_arguments, run_train,
                      "Train PPO (SB3, or RLlib with --engine rllib) on a training recipe. The run directory gets "
                      "config.yaml, checkpoints, the final model and summary.json; a stopped run continues with "
-                     "--resume RUN_DIR."),
+                     "--resume RUN_DIR.", epilog_factory=recipe_list),
     "eval": Command("evaluate policies and planners on the same seeds", add_eval_arguments, run_eval,
                     "Run each policy for one episode per scenario and seed, print the summary table and write "
                     "summary.csv, summary.json, summary.md and the figures into --out.", POLICY_SPECS),

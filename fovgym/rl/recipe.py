@@ -20,7 +20,7 @@ import yaml
 
 from fovgym.core.deprecation import renamed
 from fovgym.core.errors import ConfigError
-from fovgym.core.resources import DataKind, resolve_yaml
+from fovgym.core.resources import DataKind, resolve_yaml, shipped_names
 from fovgym.core.schema import Section, option, plain, read_dataclass
 from fovgym.envs import DEFAULT_ENV_ID
 from fovgym.rl.multipliers import MultiplierKind
@@ -344,6 +344,17 @@ def read_config_yaml(name_or_path: "str | Path", overrides: Sequence[str] = ()) 
     except yaml.YAMLError as exc:
         raise ConfigError(str(path), "", f"not valid YAML: {exc}") from None
     return apply_overrides(data, overrides, str(path)), str(path)
+
+
+def shipped_recipes() -> dict[str, str]:
+    """The shipped training recipes (``configs/*.yaml`` that are not studies: a study has
+    ``variants``), each with the env id it trains on; read as plain YAML, not checked."""
+    out = {}
+    for name in shipped_names(DataKind.RECIPE):
+        data, _ = read_config_yaml(name)
+        if "variants" not in data:
+            out[name] = str((data.get("env") or {}).get("id", DEFAULT_ENV_ID))
+    return out
 
 
 def apply_overrides(data: Mapping[str, Any], overrides: Sequence[str], source: str = SOURCE) -> dict:
