@@ -22,6 +22,7 @@ import time
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
+import torch
 
 from fovgym.core import progress
 from fovgym.planners.batched_expert import BatchedRNAExpert
@@ -108,5 +109,8 @@ def bc_start(cfg: "RecipeConfig", model: Any, venv: "VecNormalize", show_progres
         actions = np.concatenate([actions, new_actions])
         rounds.append({"round": k, "beta": settings.beta ** k, "transitions": int(len(actions)),
                        "nll": fit_all(), "learner_episodes": ended})
+    if settings.log_std is not None:            # the fit shrinks the action noise; PPO explores from this
+        with torch.no_grad():
+            model.policy.log_std.fill_(settings.log_std)
     return {"planner_steps": int(len(actions)), "plans": expert.plans, "rounds": rounds,
             "wall_time_s": round(time.perf_counter() - t0, 2)}

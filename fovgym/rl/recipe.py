@@ -222,7 +222,9 @@ class BCStartConfig:
     recipe's own batched training env for ``steps`` env steps, and the new policy is fitted
     to its actions; ``dagger_rounds`` rounds follow in which the fitted policy drives (the
     planner with probability ``beta ** k`` in round k) and the planner labels every state.
-    ``steps: 0`` (the default) is no BC start. Needs ``vec_env: native``."""
+    The fit makes the policy as sure as the planner's actions allow (a small action noise);
+    ``log_std`` then sets the noise PPO explores with. ``steps: 0`` (the default) is no BC
+    start. Needs ``vec_env: native``."""
 
     steps: int = option(0, "planner-driven env steps over all training envs (0: no BC start)", lo=0)
     epochs: int = option(30, "passes over the data per fit", lo=1)
@@ -230,6 +232,8 @@ class BCStartConfig:
     learning_rate: float = option(1e-3, "Adam step size of the fit", lo=0.0, lo_open=True)
     dagger_rounds: int = option(0, "DAgger rounds after the first fit, `steps` env steps each", lo=0)
     beta: float = option(0.5, "the planner drives with probability beta ** k in DAgger round k", lo=0.0, hi=1.0)
+    log_std: float | None = option(None, "the policy's log std of the actions after the fit, for PPO to explore "
+                                   "from (null: the fitted one)")
 
 
 @dataclass(frozen=True)

@@ -35,7 +35,7 @@ def _action_error(model, venv, seed: int) -> float:
 
 
 def test_the_fit_reproduces_the_planner(tmp_path):
-    cfg = _recipe("agent.bc_start.steps=1600", "agent.bc_start.epochs=60")
+    cfg = _recipe("agent.bc_start.steps=1600", "agent.bc_start.epochs=60", "agent.bc_start.log_std=-1.25")
     venv = normalize_envs(cfg, make_vec_env(cfg))
     try:
         model = build_model(cfg, venv, tmp_path / "tb")
@@ -48,6 +48,7 @@ def test_the_fit_reproduces_the_planner(tmp_path):
     ended = record["rounds"][0]["planner_episodes"]
     assert ended["episodes"] >= 8 and ended["successes"] >= 0.9 * ended["episodes"], ended
     assert after < 0.5 * before, (before, after)
+    assert model.policy.log_std.detach().numpy().tolist() == [-1.25, -1.25]   # PPO explores from this
 
 
 def test_a_bc_started_run_records_its_rounds_and_resumes_from_the_fit(tmp_path):
