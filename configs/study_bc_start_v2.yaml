@@ -2,9 +2,12 @@
 # (configs/ppo.yaml) with agent.bc_start, in which the RNA planner drives the batched
 # training env for 51,200 env steps (200 steps of its 256 sub-envs, on the recipe's own
 # training pool) and the new policy is fitted to its actions before PPO's first update
-# (fovgym/rl/bc_start.py); then 1M PPO steps, a third of the recipe's budget. Seeds 0-4,
+# (fovgym/rl/bc_start.py), with the action noise reset to log std -1.4 for PPO to explore
+# from; then 1M PPO steps, a third of the recipe's budget. Seeds 0-4,
 # evaluated on the same sets as the v2 study (configs/study.yaml), whose from-scratch runs
-# are the comparison. Then fovgym report runs/study/fovnav_study_bc_start_v2.
+# are the comparison. Then fovgym report runs/study/fovnav_study_bc_start_v2. The ablation
+# that keeps the fitted noise (log std about -2.4): --set "overrides=[total_timesteps=1000000,
+# agent.bc_start.steps=51200, agent.bc_start.log_std=null]".
 name: fovnav_study_bc_start_v2
 recipe: ppo
 overrides: [total_timesteps=1000000, agent.bc_start.steps=51200]

@@ -223,8 +223,9 @@ class BCStartConfig:
     to its actions; ``dagger_rounds`` rounds follow in which the fitted policy drives (the
     planner with probability ``beta ** k`` in round k) and the planner labels every state.
     The fit makes the policy as sure as the planner's actions allow (a small action noise);
-    ``log_std`` then sets the noise PPO explores with. ``steps: 0`` (the default) is no BC
-    start. Needs ``vec_env: native``."""
+    ``log_std`` then sets the noise PPO explores with (default -1.4, std 0.25: the fitted noise
+    of the BC run whose PPO continuation reached 85% validation success at 500k steps;
+    docs/imitation.md). ``steps: 0`` (the default) is no BC start. Needs ``vec_env: native``."""
 
     steps: int = option(0, "planner-driven env steps over all training envs (0: no BC start)", lo=0)
     epochs: int = option(30, "passes over the data per fit", lo=1)
@@ -232,7 +233,7 @@ class BCStartConfig:
     learning_rate: float = option(1e-3, "Adam step size of the fit", lo=0.0, lo_open=True)
     dagger_rounds: int = option(0, "DAgger rounds after the first fit, `steps` env steps each", lo=0)
     beta: float = option(0.5, "the planner drives with probability beta ** k in DAgger round k", lo=0.0, hi=1.0)
-    log_std: float | None = option(None, "the policy's log std of the actions after the fit, for PPO to explore "
+    log_std: float | None = option(-1.4, "the policy's log std of the actions after the fit, for PPO to explore "
                                    "from (null: the fitted one)")
 
 
