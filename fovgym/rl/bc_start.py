@@ -5,7 +5,9 @@ Before the first PPO update, the RNA planner drives the recipe's own batched tra
 layout's region, followed by a vectorised pure pursuit) for ``steps`` env steps over all
 sub-envs, and the new model's policy is fitted to the planner's actions
 (:func:`fovgym.rl.cloning.fit`). The observation statistics are set to those of the
-collected observations; PPO then keeps updating them as usual. With ``dagger_rounds`` > 0,
+collected observations; PPO then keeps updating them as usual. The fit leaves the policy's
+action noise as small as the deterministic planner allows (log std about -2.3 on v2), too
+small for PPO to explore from, so it is then set to ``log_std``. With ``dagger_rounds`` > 0,
 each round lets the fitted policy drive (the planner instead, with probability ``beta ** k``
 per sub-env and step in round k), labels every visited state with the planner's action and
 fits again on all the data (DAgger, Ross et al. 2011), here at the batched env's speed.
@@ -56,6 +58,8 @@ def collect(env: "FovNavVectorEnv", expert: BatchedRNAExpert, obs: dict[str, np.
     ``beta`` per step, else by ``learner(obs)``). Returns every visited observation with the
     planner's action for it (normalised to [-1, 1]), the last observation, and the episodes
     that ended (``episodes``, ``successes``)."""
+    if learner is not None and rng is None:
+        raise ValueError("collect: a learner needs rng, the generator of the planner-or-learner draws")
     rows: dict[str, list[np.ndarray]] = {k: [] for k in obs}
     labels = []
     ended = {"episodes": 0, "successes": 0}
