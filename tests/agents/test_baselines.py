@@ -17,8 +17,8 @@ SCRIPTS = {
 }
 
 
-@pytest.mark.parametrize("name", [pytest.param(n, marks=pytest.mark.slow) if n == "ppo_sb3" else n  # 22 s of training
-                                  for n in sorted(SCRIPTS)])
+@pytest.mark.parametrize("name", [pytest.param(n, marks=pytest.mark.slow) if n in ("ppo_sb3", "ppo_torch") else n
+                                  for n in sorted(SCRIPTS)])          # the two trainers: 22 s and 18 s of training
 def test_a_baseline_runs_and_prints_its_table(name, tmp_path):
     script = REPO / "agents" / f"{name}.py"
     assert len(script.read_text().splitlines()) <= 160, "a baseline stays short enough to read in one go"
