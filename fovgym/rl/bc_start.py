@@ -83,8 +83,8 @@ def collect(env: "FovNavVectorEnv", expert: BatchedRNAExpert, obs: dict[str, np.
 def bc_start(cfg: "RecipeConfig", model: Any, venv: "VecNormalize", show_progress: bool = True) -> dict[str, Any]:
     """Fit ``model`` (a new model of ``cfg`` on the training ``venv``) to the planner's actions
     as :class:`BCStartConfig` says; returns the record that goes into ``summary.json``
-    (env steps, the fits' negative log-likelihoods, the learner's episodes in each DAgger round,
-    wall time)."""
+    (the labelled steps, the learner's among them after DAgger rounds; each fit's negative
+    log-likelihood; the episodes that ended in each round; wall time)."""
     settings: BCStartConfig = cfg.agent.bc_start
     t0 = time.perf_counter()
     env = batched_env_of(venv)
@@ -116,5 +116,5 @@ def bc_start(cfg: "RecipeConfig", model: Any, venv: "VecNormalize", show_progres
     if settings.log_std is not None:            # the fit shrinks the action noise; PPO explores from this
         with torch.no_grad():
             model.policy.log_std.fill_(settings.log_std)
-    return {"planner_steps": int(len(actions)), "plans": expert.plans, "rounds": rounds,
+    return {"labelled_steps": int(len(actions)), "plans": expert.plans, "rounds": rounds,
             "wall_time_s": round(time.perf_counter() - t0, 2)}

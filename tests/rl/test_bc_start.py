@@ -44,7 +44,7 @@ def test_the_fit_reproduces_the_planner(tmp_path):
         after = _action_error(model, venv, 50)
     finally:
         venv.close()
-    assert record["planner_steps"] == 1600 and record["rounds"][0]["transitions"] == 1600
+    assert record["labelled_steps"] == 1600 and record["rounds"][0]["transitions"] == 1600
     ended = record["rounds"][0]["planner_episodes"]
     assert ended["episodes"] >= 8 and ended["successes"] >= 0.9 * ended["episodes"], ended
     assert after < 0.5 * before, (before, after)
