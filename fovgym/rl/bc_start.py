@@ -97,8 +97,7 @@ def bc_start(cfg: "RecipeConfig", model: Any, venv: "VecNormalize", show_progres
         set_obs_stats(venv, obs)
 
     def fit_all() -> float:
-        return round(fit(model, venv, obs, actions, epochs=settings.epochs, batch_size=settings.batch_size,
-                         learning_rate=settings.learning_rate, rng=rng), 4)
+        return round(fit(model, venv, obs, actions, settings, rng), 4)
 
     rounds = [{"round": 0, "transitions": int(len(actions)), "nll": fit_all(), "planner_episodes": ended}]
 

@@ -8,7 +8,7 @@ by the run's VecNormalize statistics. Actions are the env's normalised ones, in 
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, Protocol
 
 import numpy as np
 import torch
@@ -22,14 +22,24 @@ def set_obs_stats(stats: VecNormalize, obs: dict[str, np.ndarray]) -> None:
         rms.mean, rms.var, rms.count = data.mean(axis=0), data.var(axis=0), float(len(data))
 
 
-def fit(model: Any, stats: VecNormalize, obs: dict[str, np.ndarray], actions: np.ndarray, *,
-        epochs: int, batch_size: int, learning_rate: float, rng: np.random.Generator) -> float:
-    """Fit ``model``'s policy to the expert ``actions`` (maximum likelihood, Adam with
-    ``learning_rate``, gradient norm clipped at 1); returns the last epoch's mean negative
-    log-likelihood."""
+class FitSettings(Protocol):
+    """What a fit reads of its settings (:class:`fovgym.rl.imitation.ImitationConfig` and
+    :class:`fovgym.rl.recipe.BCStartConfig` both have it)."""
+
+    epochs: int
+    batch_size: int
+    learning_rate: float
+
+
+def fit(model: Any, stats: VecNormalize, obs: dict[str, np.ndarray], actions: np.ndarray,
+        settings: FitSettings, rng: np.random.Generator) -> float:
+    """Fit ``model``'s policy to the expert ``actions`` (maximum likelihood: ``settings.epochs``
+    passes of Adam with ``settings.learning_rate`` over minibatches of ``settings.batch_size``,
+    gradient norm clipped at 1); returns the last epoch's mean negative log-likelihood."""
+    epochs, batch_size = settings.epochs, settings.batch_size
     policy = model.policy
     policy.set_training_mode(True)
-    optimiser = torch.optim.Adam(policy.parameters(), lr=learning_rate)
+    optimiser = torch.optim.Adam(policy.parameters(), lr=settings.learning_rate)
     normed = stats.normalize_obs(obs)           # a normalised copy
     tensors = {k: torch.as_tensor(np.asarray(v, dtype=np.float32)) for k, v in normed.items()}
     target = torch.as_tensor(np.clip(actions, -1.0, 1.0))

@@ -4,9 +4,9 @@ learner visits.
 
 The learner is the recipe's own SB3 model (:func:`fovgym.rl.sb3_model.build_model`: the same
 policy network, the same Dict observation), fitted by maximum likelihood of the expert's
-actions (:func:`fovgym.rl.cloning.fit`). The
-observation statistics are the dataset's (VecNormalize's running mean and variance, set
-once from every stored observation and kept fixed). The run directory is the one of
+actions (:func:`fovgym.rl.cloning.fit`). The observation statistics are the dataset's
+(VecNormalize's running mean and variance, set once from every stored observation and kept
+fixed). The run directory is the one of
 ``fovgym train`` (:mod:`fovgym.rl.runs`): ``config.yaml``, ``final_model.zip`` with
 ``vecnormalize.pkl``, ``summary.json``; so ``fovgym eval RUN_DIR``, ``fovgym ship`` and a PPO
 run that starts from it take it as they take a PPO run.
@@ -165,8 +165,7 @@ def imitate(cfg: RecipeConfig, dataset_id: str, datasets: str | Path | None = No
         records = []
         with progress.task(f"behaviour cloning on {len(actions)} planner steps ({settings.epochs} epochs)",
                            show=show_progress):
-            loss = fit(model, stats, obs, actions, epochs=settings.epochs, batch_size=settings.batch_size,
-                       learning_rate=settings.learning_rate, rng=rng)
+            loss = fit(model, stats, obs, actions, settings, rng)
         records.append({"round": 0, "transitions": int(len(actions)), "nll": round(loss, 4),
                         "wall_time_s": round(time.perf_counter() - t0, 2)})
         actor = SB3Actor(model, stats)
@@ -176,8 +175,7 @@ def imitate(cfg: RecipeConfig, dataset_id: str, datasets: str | Path | None = No
                 new_obs, new_actions, rollout = dagger_round(cfg, actor, seeds, settings.beta ** k, rng)
             obs = {key: np.concatenate([obs[key], new_obs[key]]) for key in obs}
             actions = np.concatenate([actions, new_actions])
-            loss = fit(model, stats, obs, actions, epochs=settings.epochs, batch_size=settings.batch_size,
-                       learning_rate=settings.learning_rate, rng=rng)
+            loss = fit(model, stats, obs, actions, settings, rng)
             records.append({"round": k, "transitions": int(len(actions)), "nll": round(loss, 4), **rollout,
                             "wall_time_s": round(time.perf_counter() - t0, 2)})
         model.num_timesteps = int(len(actions))
