@@ -10,32 +10,7 @@ import pytest
 from fovgym.geometry.camera import margins, project
 from fovgym.geometry.scenario import CameraConfig
 from fovgym.geometry.visibility import VERY_NEGATIVE_PX, best_view
-
-
-def brute_force_margin(cam: CameraConfig, points: np.ndarray, centre: np.ndarray) -> float:
-    """Best smallest margin by a dense pan/tilt grid, then repeated local zooms."""
-
-    def evaluate(pan: np.ndarray, tilt: np.ndarray) -> np.ndarray:
-        centres = np.repeat(centre[None], pan.size, axis=0)
-        return margins(cam, project(cam, points, centres, pan.ravel(), tilt.ravel())).smallest()
-
-    lo, hi = cam.tilt_limits
-    pans, tilts = np.meshgrid(np.linspace(-math.pi, math.pi, 361), np.linspace(lo, hi, 121))
-    values = evaluate(pans.ravel(), tilts.ravel())
-    best = float(values.max())
-    starts = np.argsort(values)[-6:]
-    for k in starts:
-        pan0, tilt0 = pans.ravel()[k], tilts.ravel()[k]
-        half_pan, half_tilt = 2 * math.pi / 360, max((hi - lo) / 120, 1e-4)
-        for _ in range(9):
-            p, t = np.meshgrid(np.linspace(pan0 - half_pan, pan0 + half_pan, 31),
-                               np.clip(np.linspace(tilt0 - half_tilt, tilt0 + half_tilt, 31), lo, hi))
-            v = evaluate(p.ravel(), t.ravel())
-            j = int(np.argmax(v))
-            pan0, tilt0 = p.ravel()[j], t.ravel()[j]
-            best = max(best, float(v[j]))
-            half_pan, half_tilt = half_pan / 4, half_tilt / 4
-    return best
+from fovgym.testing.brute_force import brute_force_margin
 
 
 def random_case(rng: np.random.Generator) -> tuple[CameraConfig, np.ndarray, np.ndarray]:
@@ -109,8 +84,9 @@ def test_vectorised_over_centres_equals_one_by_one():
     together = best_view(cam, points, centres)
     for i, c in enumerate(centres):
         alone = best_view(cam, points, c)
-        # equal up to the solver tolerance (the warm-started tilt brackets depend on the batch)
-        assert alone.margin[0] == pytest.approx(together.margin[i], abs=1e-3)
+        # each centre is solved on its own: the same pose whatever the batch
+        assert (alone.pan[0], alone.tilt[0]) == (together.pan[i], together.tilt[i])
+        assert alone.margin[0] == pytest.approx(together.margin[i], abs=1e-9)
 
 
 def test_symmetric_target_straight_ahead_is_centred():
@@ -164,23 +140,49 @@ def test_two_close_optima_in_one_scan_bracket():
     assert bv.margin[0] >= brute_force_margin(cam, points, centre) - 0.5
 
 
-def test_certified_tilts_match_plain_bisection():
-    # the Newton-polished, certified tilt optimum against 19 halvings of the admissible
-    # interval, for many pans of the random cases (cold and warm-started brackets)
-    from fovgym.geometry import visibility
+def _dense_tilt_optimum(cam: CameraConfig, points: np.ndarray, centre: np.ndarray, pan: float) -> float:
+    """The best smallest margin over the tilt at one pan: 4,001 tilts, then 4 zooms."""
+    lo, hi = cam.tilt_limits
+    best, at, half = -np.inf, 0.5 * (lo + hi), 0.5 * (hi - lo)
+    for count in (4001, 201, 201, 201, 201):
+        tilts = np.clip(np.linspace(at - half, at + half, count), lo, hi)
+        uv = project(cam, points, np.repeat(centre[None], count, 0), np.full(count, pan), tilts)
+        values = margins(cam, uv).smallest()
+        j = int(np.argmax(values))
+        best, at, half = max(best, float(values[j])), tilts[j], 4 * half / (count - 1)
+    return best
+
+
+def test_certified_tilts_match_a_dense_tilt_search():
+    # the compiled tilt solve (Newton-polished and certified; cold, warm-started and from
+    # a neighbouring pan's terms) against a dense search over the tilt at the same pan
+    from fovgym.geometry import view_kernel as vk
+    from fovgym.geometry.visibility import hull_vertices
 
     rng = np.random.default_rng(7)
+    checked = 0
     for _ in range(40):
         cam, points, centre = random_case(rng)
-        pts = visibility._PointsFromCentres(visibility.hull_vertices(points), np.repeat(centre[None], 64, 0))
-        pan = rng.uniform(-math.pi, math.pi, 64)
-        problem = visibility._TiltProblem(cam, pts, pan)
-        reference_tau, reference = problem._bisect()
-        tau, value = problem.solve()
-        warm_tau, warm = problem.solve(guess=reference_tau + rng.normal(0, 0.01, 64),
-                                       halfwidth=np.full(64, 0.02))
+        rel = hull_vertices(points) - centre
+        x, y, z = (np.ascontiguousarray(rel[:, k]) for k in range(3))
+        f, lat = np.empty(len(x)), np.empty(len(x))
+        c4 = np.array([cam.cx, cam.cy, cam.fx, cam.fy])
+        limits = np.array(cam.tilt_limits, dtype=float)
         lo, hi = cam.tilt_limits
-        for got, where in ((value, tau), (warm, warm_tau)):
-            ok = reference > VERY_NEGATIVE_PX
-            assert np.all(got[ok] >= reference[ok] - 1e-2 - 1e-6 * np.abs(reference[ok]))
-            assert np.all((where >= lo - 1e-12) & (where <= hi + 1e-12))
+        for pan in rng.uniform(-math.pi, math.pi, 4):
+            eta_lo, eta_hi = vk._set_pan(x, y, z, pan, f, lat)
+            reference = _dense_tilt_optimum(cam, points, centre, pan)
+            cold = vk._solve_tilt(f, z, lat, eta_lo, eta_hi, c4, limits, 8, False, 0.0, 0.0, True)
+            warm = vk._solve_tilt(f, z, lat, eta_lo, eta_hi, c4, limits, 8, True,
+                                  cold[0] + rng.normal(0, 0.01), 0.02, True)
+            # the terms certified at this pan, reused at a pan 1e-3 rad away
+            eta_lo2, eta_hi2 = vk._set_pan(x, y, z, pan + 1e-3, f, lat)
+            hinted = vk._solve_tilt_hinted(f, z, lat, eta_lo2, eta_hi2, c4, limits, cold[0], 0.01, *cold[2:])
+            reference2 = _dense_tilt_optimum(cam, points, centre, pan + 1e-3)
+            for (tau, value, *_), ref in ((cold, reference), (warm, reference), (hinted, reference2)):
+                assert lo - 1e-12 <= tau <= hi + 1e-12
+                if ref > -max(cam.width, cam.height):
+                    checked += 1
+                    # optimal, and the true margin at tau (never above the optimum)
+                    assert ref - 1e-2 - 1e-6 * abs(ref) <= value <= ref + 0.05, (cam, points, pan, value, ref)
+    assert checked >= 150
