@@ -13,9 +13,18 @@ so without the pin a host with AVX-512 fails every case although no code changed
 the project machine moved to such a host). A host that lacks a recorded target, or a NumPy
 that names its targets otherwise (before 2.4: AVX2, FMA3, ...), skips, naming them.
 
-Re-record (only for an intended change that comes with a new env version, or for a NumPy
-whose kernels round differently): ``FOVGYM_RECORD_GOLDEN=1 python -m pytest
-tests/env/test_vector_golden.py``.
+Re-record (only for an intended change that comes with a new env version, for a NumPy whose
+kernels round differently, or for a change of the solvers within their tolerances, as below):
+``FOVGYM_RECORD_GOLDEN=1 python -m pytest tests/env/test_vector_golden.py``.
+
+Re-recorded once for the compiled best_view (BEST_VIEW_VERSION 4): its poses are certified to
+the same 1e-3 px, but where the best view is flat (ties in the pan) it picks other poses
+within that tolerance, so the head's view field moved: over these runs, pan/tilt by up to
+2.7e-4 rad, margins by up to 1.04 px and rewards by up to 4.4e-6 (the low-margin term).
+Every outcome kept its digest: terminations, truncations, successes, collisions, lost view,
+visibility, the robot's pose, the RNA channels and the costs. ``vector_golden_outcomes_v3.json``
+holds those digests as recorded before, and a test checks them still.
+
 
 Also: sub-env i of a batch of N steps exactly as the same sub-env alone (batch size changes
 no bit), a check that holds on any platform.
@@ -142,6 +151,19 @@ def test_fixed_seed_trajectory_is_bit_identical_to_the_recorded_one(case, pinned
     assert set(got) == set(expected), f"array names changed: {sorted(set(got) ^ set(expected))}"
     changed = sorted(k for k in got if got[k] != expected[k])
     assert not changed, f"{case}: these arrays changed: {changed}"
+
+
+OUTCOMES_V3 = Path(__file__).with_name("vector_golden_outcomes_v3.json")
+
+
+@pytest.mark.parametrize("case", list(CASES))
+def test_outcomes_are_those_recorded_before_the_compiled_best_view(case, pinned_digests):
+    # the agreement of the one re-recording (module doc): every outcome array as before
+    _, computed = pinned_digests
+    before = json.loads(OUTCOMES_V3.read_text())[case]
+    assert len(before) >= 50
+    changed = sorted(k for k in before if computed[case].get(k) != before[k])
+    assert not changed, f"{case}: these outcome arrays changed: {changed}"
 
 
 @pytest.mark.parametrize("case", ["FovNavRandom-v0 sdf same-step", "FovNavPanTilt-v1 residual same-step"])
