@@ -1,0 +1,66 @@
+"""A fresh v0 random layout made ready, in two or more checkouts side by side:
+python scripts/fresh_layout_versions.py CHECKOUT [CHECKOUT ...] [--rounds R].
+
+A fresh layout as the v0 env makes one: the exact region at the layout resolution and the
+tracker's best-view field at 0.2 m, layouts 0-8 of pool seed 0 of each checkout's default
+layout family (v0 since the first round). Each checkout runs in its own child process
+(PYTHONPATH=CHECKOUT, an empty cache folder), the checkouts alternating for R rounds
+(default 3); prints each checkout's median seconds per layout and its ratio to the first.
+The first round's code is commit a27c4a8 (``git worktree add /tmp/a27 a27c4a8``).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+
+CHILD = r"""
+import json, statistics, time
+try:                                             # the package layout since the layer folders
+    from fovgym.control.tracking import BestViewField
+    from fovgym.geometry.rna import exact_rna
+    from fovgym.layouts import LayoutConfig as Settings, layout_scenario, pool_layout
+except ImportError:                              # the first round's flat modules
+    from fovgym.tracking import BestViewField
+    from fovgym.rna import exact_rna
+    from fovgym.layouts import LayoutSettings as Settings, layout_scenario, pool_layout
+settings = Settings()
+exact_rna(layout_scenario(settings, pool_layout(settings, 99)), resolution=settings.resolution, use_cache=False)
+times = []
+for index in range(9):
+    start = time.perf_counter()
+    layout = layout_scenario(settings, pool_layout(settings, index))
+    exact_rna(layout, resolution=settings.resolution, use_cache=False)
+    BestViewField.compute(layout, 0.2)
+    times.append(time.perf_counter() - start)
+print(json.dumps(statistics.median(times)))
+"""
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("checkouts", nargs="+", help="checkout folders (the first is the reference)")
+    parser.add_argument("--rounds", type=int, default=3)
+    args = parser.parse_args()
+    times: dict[str, list[float]] = {c: [] for c in args.checkouts}
+    for _ in range(args.rounds):
+        for checkout in args.checkouts:
+            with tempfile.TemporaryDirectory() as cache:
+                env = {**os.environ, "PYTHONPATH": checkout, "FOVGYM_CACHE": cache, "FOVGYM_PROGRESS": "0"}
+                out = subprocess.run([sys.executable, "-c", CHILD], env=env, check=True, capture_output=True,
+                                     text=True, cwd=cache)
+                times[checkout].append(json.loads(out.stdout.splitlines()[-1]))
+    first = statistics.median(times[args.checkouts[0]])
+    for checkout, values in times.items():
+        median = statistics.median(values)
+        print(f"{checkout}: {median:.3f} s per fresh layout (median of {args.rounds} rounds x 9 layouts), "
+              f"{first / median:.2f}x the first")
+
+
+if __name__ == "__main__":
+    main()
