@@ -65,8 +65,13 @@ def _set_pan(x, y, z, pan, f, lat):  # pragma: no cover - compiled
 def _evaluate(f, z, lat, eta_lo, eta_hi, tau, cam):  # pragma: no cover - compiled
     """(smallest margin, whether it rises with tau, active term) at tilt tau: the term is
     the point index for a horizontal term, N for T_up, N + 1 for T_down."""
+    return _evaluate_at(f, z, lat, eta_lo, eta_hi, tau, math.cos(tau), math.sin(tau), cam)
+
+
+@numba.njit(cache=True, nogil=True)
+def _evaluate_at(f, z, lat, eta_lo, eta_hi, tau, c, s, cam):  # pragma: no cover - compiled
+    """_evaluate with the tilt's cosine c and sine s given."""
     cx, cy, fx, fy = cam[0], cam[1], cam[2], cam[3]
-    c, s = math.cos(tau), math.sin(tau)
     worst, worst_ratio = 0, -1.0
     for i in range(f.shape[0]):
         ratio = lat[i] / max(f[i] * c + z[i] * s, _DEPTH_FLOOR)
@@ -119,7 +124,7 @@ def _polish(lo, hi, rise, fall, same):  # pragma: no cover - compiled
         slope = s_r - s_f
         step = (t_r - t_f) / slope if slope > 0.0 else 0.0
         tau = min(max(tau - step, lo), hi)
-        if abs(step) < 1e-13:
+        if abs(step) < 1e-10:              # converged: the error left is of order step^2
             break
     return tau
 
@@ -129,8 +134,8 @@ def _certify(f, z, lat, eta_lo, eta_hi, cam, tau, rise, fall, at_lo, at_hi, span
     """The margin at tau and whether it is the maximum within _CERT_TOL px: each term is
     concave, so it lies below its tangent line, and max(T_rise, T_fall) at tau (a slope of
     the wrong sign charged over the whole admissible span) bounds the optimum."""
-    value = _evaluate(f, z, lat, eta_lo, eta_hi, tau, cam)[0]
     c, s = math.cos(tau), math.sin(tau)
+    value = _evaluate_at(f, z, lat, eta_lo, eta_hi, tau, c, s, cam)[0]
     t_r, s_r = _term_value(rise, c, s)
     t_f, s_f = _term_value(fall, c, s)
     left = -math.inf if at_lo else t_r + max(-s_r, 0.0) * span

@@ -177,7 +177,8 @@ def test_certified_tilts_match_a_dense_tilt_search():
                                   cold[0] + rng.normal(0, 0.01), 0.02, True)
             # the terms certified at this pan, reused at a pan 1e-3 rad away
             eta_lo2, eta_hi2 = vk._set_pan(x, y, z, pan + 1e-3, f, lat)
-            hinted = vk._solve_tilt_hinted(f, z, lat, eta_lo2, eta_hi2, c4, limits, cold[0], 0.01, *cold[2:])
+            hinted = vk._solve_tilt_hinted(f, z, lat, eta_lo2, eta_hi2, c4, limits, cold[0], 0.01, *cold[2:],
+                                           8, True, True)
             reference2 = _dense_tilt_optimum(cam, points, centre, pan + 1e-3)
             for (tau, value, *_), ref in ((cold, reference), (warm, reference), (hinted, reference2)):
                 assert lo - 1e-12 <= tau <= hi + 1e-12
