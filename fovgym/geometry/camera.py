@@ -93,6 +93,9 @@ def _per_pose(value: "float | np.ndarray") -> "float | np.ndarray":
 BEHIND_PX = -1.0e6
 """Pixel coordinate given to points behind (or on) the camera plane: margins become
 very negative instead of NaN or inf."""
+VERY_NEGATIVE_PX = -1.0e6
+"""Floor of reported smallest margins, px: best_view's margin where no tilt can put every
+point in front of the camera (re-exported by :mod:`fovgym.geometry.visibility`)."""
 
 _MIN_DEPTH = 1e-9
 

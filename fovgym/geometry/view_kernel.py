@@ -20,7 +20,8 @@ import math
 import numba
 import numpy as np
 
-VERY_NEGATIVE_PX = -1.0e6          # margin where no tilt puts every point in front
+from fovgym.geometry.camera import VERY_NEGATIVE_PX
+
 _TILT_BISECTIONS = 19              # fallback bisection of the admissible tilts (~1e-6 rad)
 _COLD_BISECTIONS = 8               # halvings before the Newton polish when not warm-started
 _SCAN_BISECTIONS = 3               # the same for the coarse pan scan

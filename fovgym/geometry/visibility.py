@@ -43,12 +43,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from fovgym.geometry import view_kernel
-from fovgym.geometry.camera import CameraConfig, margins, project
+from fovgym.geometry.camera import VERY_NEGATIVE_PX, CameraConfig, margins, project
 from fovgym.geometry.detection import detectable  # noqa: F401  (which points can be seen at all: fovgym.geometry.detection)
 
-VERY_NEGATIVE_PX = view_kernel.VERY_NEGATIVE_PX
-"""Margin reported where no tilt can put every point in front of the camera."""
 BEST_VIEW_VERSION = 4
 """Bump whenever best_view's answers change: the disk caches of what is computed from it
 (exact regions, best-view fields) key on it, so older entries are recomputed, not reused.
@@ -138,6 +135,8 @@ def best_view(camera: CameraConfig, points: np.ndarray, centres: np.ndarray) -> 
     if m == 0:
         empty = np.zeros(0)
         return BestView(empty, empty, empty, np.zeros(0, dtype=bool))
+    from fovgym.geometry import view_kernel  # numba: imported on the first solve, not with fovgym
+
     hull = np.ascontiguousarray(hull_vertices(points))
     pan, tilt, solved = np.empty(m), np.empty(m), np.empty(m)
     view_kernel.best_views(hull, np.ascontiguousarray(centres),

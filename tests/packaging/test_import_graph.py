@@ -182,3 +182,18 @@ def test_geometry_imports_neither_pybullet_nor_gymnasium():
                           "pkg = importlib.util.module_from_spec(spec); sys.modules['fovgym'] = pkg\n" + code],
                          capture_output=True, text=True, check=True)
     assert out.stdout.strip() == ""
+
+
+def test_numba_loads_on_the_first_solve_not_with_the_package():
+    # numba costs ~0.3 s to import: `import fovgym` and the geometry modules leave it out,
+    # and the first best_view brings it in (the compiled solve, fovgym.geometry.view_kernel)
+    code = ("import sys\n"
+            "import fovgym, fovgym.geometry.visibility, fovgym.geometry.rna\n"
+            "before = 'numba' in sys.modules\n"
+            "import numpy as np\n"
+            "from fovgym.geometry.scenario import load_scenario\n"
+            "sc = load_scenario('paper_sim')\n"
+            "fovgym.geometry.visibility.best_view(sc.camera, sc.feature_points(), np.array([2.0, -1.0, 0.4]))\n"
+            "print(before, 'numba' in sys.modules)\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.split() == ["False", "True"]
