@@ -46,13 +46,18 @@ print(json.dumps(statistics.median(times)))
 CHILD_V2 = r"""
 import json, statistics, time
 from fovgym.envs.config import config_for
-from fovgym.envs.layout_source import _prepare_one
+try:
+    from fovgym.envs.layout_source import prepare_layout
+except ImportError:                              # before it was public (69aec95 and older)
+    from fovgym.envs.layout_source import _prepare_one
+    def prepare_layout(config, index):
+        return _prepare_one((config, index))
 config = config_for("fovgym/FovNavRandom-v2", "random", {"layout": {"pool_size": 100, "pool_seed": 7001}})
-_prepare_one((config, 99))
+prepare_layout(config, 99)
 times = []
 for index in range(9):
     start = time.perf_counter()
-    _prepare_one((config, index))
+    prepare_layout(config, index)
     times.append(time.perf_counter() - start)
 print(json.dumps(statistics.median(times)))
 """

@@ -112,7 +112,7 @@ def fresh_v2_layouts() -> tuple[float, float]:
     import tempfile
 
     from fovgym.envs.config import config_for
-    from fovgym.envs.layout_source import _prepare_one, prepare_pool
+    from fovgym.envs.layout_source import prepare_layout, prepare_pool
 
     def config(seed: int, size: int):
         return config_for("fovgym/FovNavRandom-v2", "random", {"layout": {"pool_size": size, "pool_seed": seed}})
@@ -122,8 +122,9 @@ def fresh_v2_layouts() -> tuple[float, float]:
         with tempfile.TemporaryDirectory() as folder:
             os.environ["FOVGYM_CACHE"] = folder               # cold: nothing cached (workers inherit it)
             single = config(7001, V2_LAYOUTS)
-            t_layout = statistics.median(_timed(lambda i=i: _prepare_one((single, i))) for i in range(V2_LAYOUTS))
-            t_pool = _timed(lambda: prepare_pool(config(7002, V2_POOL), workers=2, progress=False))
+            t_layout = statistics.median(median_seconds(lambda i=i: prepare_layout(single, i), 1)
+                                         for i in range(V2_LAYOUTS))
+            t_pool = median_seconds(lambda: prepare_pool(config(7002, V2_POOL), workers=2, progress=False), 1)
     finally:
         if before is None:
             os.environ.pop("FOVGYM_CACHE", None)
@@ -131,10 +132,5 @@ def fresh_v2_layouts() -> tuple[float, float]:
             os.environ["FOVGYM_CACHE"] = before
     return t_layout, V2_POOL / t_pool
 
-
-def _timed(fn) -> float:
-    start = time.perf_counter()
-    fn()
-    return time.perf_counter() - start
 
 

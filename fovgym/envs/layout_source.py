@@ -176,13 +176,13 @@ class RandomLayouts(LayoutSource):
         return random_scenario(rng, config.layout, self.region_fn(config))
 
 
-def _prepare_one(job: tuple[FovNavConfig, int]) -> int:
+def prepare_layout(config: FovNavConfig, index: int) -> int:
     """Compute (and store in the disk caches) pool layout ``index``'s region, detectability
-    grid (camera model) and tracker field."""
+    grid (camera model) and tracker field, as :func:`prepare_pool` does for each; returns
+    ``index``."""
     from fovgym.envs.head import layout_field
     from fovgym.layouts import layout_scenario, pool_layout
 
-    config, index = job
     settings = config.layout
     scenario = layout_scenario(settings, pool_layout(settings, index), f"random-pool{settings.pool_seed}-{index}")
     RegionFn.of(config)(scenario)
@@ -190,6 +190,11 @@ def _prepare_one(job: tuple[FovNavConfig, int]) -> int:
         detectability_grid(scenario)
     layout_field(scenario, random_layout=True, pooled=True)
     return index
+
+
+def _prepare_job(job: tuple[FovNavConfig, int]) -> int:
+    """prepare_layout of one (config, index) job: what the pool's worker processes map over."""
+    return prepare_layout(*job)
 
 
 def prepare_pool(config: FovNavConfig, workers: int = 1, progress: bool = True) -> int:
@@ -213,10 +218,10 @@ def prepare_pool(config: FovNavConfig, workers: int = 1, progress: bool = True) 
             import multiprocessing
             from concurrent.futures import ProcessPoolExecutor
             with ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn")) as pool:
-                for _ in pool.map(_prepare_one, jobs, chunksize=4):
+                for _ in pool.map(_prepare_job, jobs, chunksize=4):
                     bar.advance()
         else:
             for job in jobs:
-                _prepare_one(job)
+                prepare_layout(*job)
                 bar.advance()
     return len(jobs)
