@@ -29,12 +29,12 @@ _NEWTON_STEPS = 3
 _ACTIVE_ROUNDS = 3                 # bracket updates when the end terms' crossing is not the optimum
 _CERT_TOL = 1e-3                   # px: certified tilts are optimal to within this
 _WARM_HALFWIDTH = 2e-3             # rad added to the neighbours' tilt difference for a warm bracket
-PAN_SCAN = 20
+_PAN_SCAN = 20
 _PAN_TOL = 1e-5                    # rad: the pan refinement stops at this grid spacing
-_REFINE_ROUNDS = int(math.ceil(math.log(2 * math.pi / PAN_SCAN / _PAN_TOL) / math.log(2.0)))
+_REFINE_ROUNDS = int(math.ceil(math.log(2 * math.pi / _PAN_SCAN / _PAN_TOL) / math.log(2.0)))
 _DEPTH_FLOOR = 1e-200              # behind the camera: a huge ratio, no division by zero
 _NEAR = 1e-24                      # f^2 + z^2 below this: the point sits at the optical centre
-_HALF_PI = 1.5707963
+_HALF_PI = 1.5707963                # the angular spread at which tan is capped (as before)
 
 
 @numba.njit(cache=True, nogil=True)
@@ -320,9 +320,9 @@ def best_views(points, centres, cam, limits, pan_out, tilt_out, value_out):  # p
     n = points.shape[0]
     x, y, z = np.empty(n), np.empty(n), np.empty(n)
     f, lat = np.empty(n), np.empty(n)
-    scan = np.empty((PAN_SCAN, 5))             # per scan pan: tilt, margin, terms, state
+    scan = np.empty((_PAN_SCAN, 5))             # per scan pan: tilt, margin, terms, state
     nodes = np.empty((3, 5))
-    step = 2.0 * math.pi / PAN_SCAN
+    step = 2.0 * math.pi / _PAN_SCAN
     for m in range(centres.shape[0]):
         sum_x, sum_y = 0.0, 0.0
         for i in range(n):
@@ -336,7 +336,7 @@ def best_views(points, centres, cam, limits, pan_out, tilt_out, value_out):  # p
         # a coarse scan over the whole circle (under a steep tilt the pan acts almost like a
         # roll of the image, so the best pan can lie far from the points' azimuths)
         best_k = 0
-        for k in range(PAN_SCAN):
+        for k in range(_PAN_SCAN):
             eta_lo, eta_hi = _set_pan(x, y, z, azimuth - math.pi + k * step, f, lat)
             if k == 0:
                 tau, value, rise, fall, state = _solve_tilt(f, z, lat, eta_lo, eta_hi, cam, limits, _SCAN_BISECTIONS,
@@ -350,15 +350,15 @@ def best_views(points, centres, cam, limits, pan_out, tilt_out, value_out):  # p
                 best_k = k
         # the best other local maximum of the scan, more than one step from the best
         second_k, second_v = -1, -math.inf
-        for k in range(PAN_SCAN):
+        for k in range(_PAN_SCAN):
             v = scan[k, 1]
-            before, after = scan[(k - 1) % PAN_SCAN, 1], scan[(k + 1) % PAN_SCAN, 1]
-            distance = abs((k - best_k + PAN_SCAN + PAN_SCAN // 2) % PAN_SCAN - PAN_SCAN // 2)
+            before, after = scan[(k - 1) % _PAN_SCAN, 1], scan[(k + 1) % _PAN_SCAN, 1]
+            distance = abs((k - best_k + _PAN_SCAN + _PAN_SCAN // 2) % _PAN_SCAN - _PAN_SCAN // 2)
             if v >= before and v >= after and distance > 1 and v > second_v:
                 second_k, second_v = k, v
         for b in range(2 if second_k >= 0 else 1):
             k = best_k if b == 0 else second_k
-            nodes[0], nodes[1], nodes[2] = scan[(k - 1) % PAN_SCAN], scan[k], scan[(k + 1) % PAN_SCAN]
+            nodes[0], nodes[1], nodes[2] = scan[(k - 1) % _PAN_SCAN], scan[k], scan[(k + 1) % _PAN_SCAN]
             pan, tilt, value = _refine(x, y, z, f, lat, cam, limits, azimuth - math.pi + k * step, nodes, step)
             if b == 0 or value > value_out[m]:
                 pan_out[m], tilt_out[m], value_out[m] = pan, tilt, value
