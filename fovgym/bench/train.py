@@ -168,7 +168,7 @@ def run_one(settings: TrainBenchConfig, name: str, seed: int, path: Path) -> dic
     import torch
 
     import fovgym  # noqa: F401  (registers the envs)
-    from fovgym.rl.sb3_model import build_model, normalize_envs, wrap_envs
+    from fovgym.rl.sb3_model import build_model, normalize_envs, without_log_files, wrap_envs
     from fovgym.rl.training_envs import make_vec_env
 
     cfg = settings.config(name, seed)
@@ -180,8 +180,7 @@ def run_one(settings: TrainBenchConfig, name: str, seed: int, path: Path) -> dic
     venv = make_vec_env(cfg)
     venv, _ = wrap_envs(cfg, venv, None)
     venv = normalize_envs(cfg, venv)
-    model = build_model(cfg, venv, path.parent / "tb")
-    model.tensorboard_log = None                     # no TensorBoard files: not part of what is timed
+    model = without_log_files(build_model(cfg, venv, path.parent / "tb"))   # logs are not part of what is timed
     record["setup_s"] = round(time.perf_counter() - clock0, 2)
     val_config = validation_config(cfg, settings.validation_layout)
     screen = BatchedValidation(cfg.env.id, val_config, settings.episodes)

@@ -45,6 +45,7 @@ def _ppo_steps_per_second(n_envs: int, batch_size: int, n_epochs: int, fused: bo
     from stable_baselines3 import PPO
 
     import fovgym  # noqa: F401
+    from fovgym.rl.sb3_model import without_log_files
     from fovgym.rl.sb3_vec import NativeVecEnv
 
     threads = torch.get_num_threads()
@@ -54,8 +55,8 @@ def _ppo_steps_per_second(n_envs: int, batch_size: int, n_epochs: int, fused: bo
                                          autoreset_mode="SameStep", config=TRAIN_CONFIG))
         n_steps = PPO_ROLLOUT // n_envs
         policy_kwargs = {"net_arch": [64, 64], **({"optimizer_kwargs": {"fused": True}} if fused else {})}
-        model = PPO("MultiInputPolicy", venv, n_steps=n_steps, batch_size=batch_size, n_epochs=n_epochs, seed=0,
-                    device="cpu", policy_kwargs=policy_kwargs, verbose=0)
+        model = without_log_files(PPO("MultiInputPolicy", venv, n_steps=n_steps, batch_size=batch_size,
+                                      n_epochs=n_epochs, seed=0, device="cpu", policy_kwargs=policy_kwargs, verbose=0))
         model.learn(n_steps * n_envs)                       # warm-up rollout and update
         start = time.perf_counter()
         model.learn(rollouts * n_steps * n_envs, reset_num_timesteps=False)

@@ -70,6 +70,16 @@ def build_model(cfg: RecipeConfig, venv: Any, tensorboard_log: Path) -> Any:
         tensorboard_log=str(tensorboard_log), seed=cfg.seed, device=cfg.device, verbose=0, **extra_kwargs)
 
 
+def without_log_files(model: Any) -> Any:
+    """``model`` with a logger that writes nothing, returned for chaining. Without a
+    ``tensorboard_log``, SB3's default logger makes an empty ``$TMPDIR/SB3-<date>`` folder
+    on every ``learn()``; the benchmarks, which time training without logs, use this."""
+    from stable_baselines3.common.logger import Logger
+
+    model.set_logger(Logger(folder=None, output_formats=[]))
+    return model
+
+
 def norm_obs_keys(cfg: RecipeConfig, venv: Any) -> list[str] | None:
     """Keys VecNormalize normalises: all (None) unless ``agent.raw_obs_keys`` names some."""
     raw = set(cfg.agent.raw_keys)

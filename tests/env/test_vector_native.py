@@ -215,6 +215,7 @@ def test_stable_baselines3_ppo_learns_on_the_native_env_through_the_adapter():
     from stable_baselines3 import PPO
     from stable_baselines3.common.vec_env import VecNormalize
 
+    from fovgym.rl.sb3_model import without_log_files
     from fovgym.rl.sb3_vec import NativeVecEnv
 
     venv = NativeVecEnv(make_native(FOVNAV_ID, 8, max_episode_steps=20, autoreset_mode="SameStep"))
@@ -230,7 +231,7 @@ def test_stable_baselines3_ppo_learns_on_the_native_env_through_the_adapter():
     assert dones.all() and infos[0]["TimeLimit.truncated"] and "terminal_observation" in infos[0]
     assert venv.get_attr("scenario", [0])[0].name == "paper_sim"
     model = PPO("MultiInputPolicy", VecNormalize(venv), n_steps=16, batch_size=64, n_epochs=1, device="cpu", seed=0)
-    model.learn(256)
+    without_log_files(model).learn(256)
     assert model.num_timesteps == 256
     with pytest.raises(ValueError, match="SameStep"):
         NativeVecEnv(make_native(FOVNAV_ID, 2))
