@@ -146,6 +146,13 @@ def _certify(f, z, lat, eta_lo, eta_hi, cam, tau, rise, fall, at_lo, at_hi, span
 
 
 @numba.njit(cache=True, nogil=True)
+def _admissible(eta_lo, eta_hi, limits):  # pragma: no cover - compiled
+    """(lo, hi): the tilts within ``limits`` that keep every point in front of the camera
+    (empty where lo > hi), rad."""
+    return max(eta_hi - math.pi / 2 + 1e-9, limits[0]), min(eta_lo + math.pi / 2 - 1e-9, limits[1])
+
+
+@numba.njit(cache=True, nogil=True)
 def _solve_tilt(f, z, lat, eta_lo, eta_hi, cam, limits, bisections, warm, guess, halfwidth,
                 fallback):  # pragma: no cover - compiled
     """Best tilt and its margin for the pan set in f, lat (see _set_pan), with the terms
@@ -157,11 +164,9 @@ def _solve_tilt(f, z, lat, eta_lo, eta_hi, cam, limits, bisections, warm, guess,
     halfwidth where that brackets (``warm``), else from ``bisections`` halvings of the
     admissible tilts; the crossing of its end terms is polished and certified; uncertified
     answers are bisected when ``fallback`` (else kept: a valid lower bound)."""
-    lo_lim, hi_lim = limits[0], limits[1]
-    lo_adm = max(eta_hi - math.pi / 2 + 1e-9, lo_lim)
-    hi_adm = min(eta_lo + math.pi / 2 - 1e-9, hi_lim)
+    lo_adm, hi_adm = _admissible(eta_lo, eta_hi, limits)
     if lo_adm > hi_adm:                                # no tilt puts every point in front
-        tau = min(max(0.5 * (eta_lo + eta_hi), lo_lim), hi_lim)
+        tau = min(max(0.5 * (eta_lo + eta_hi), limits[0]), limits[1])
         return tau, VERY_NEGATIVE_PX * (1.0 + (eta_hi - eta_lo)), -1, -1, 3
     for attempt in range(2):
         cold = not warm or attempt == 1
@@ -239,9 +244,7 @@ def _solve_tilt_hinted(f, z, lat, eta_lo, eta_hi, cam, limits, guess, halfwidth,
     is tried first and kept if the certificate proves it here too (one evaluation); else
     _solve_tilt with the last three arguments."""
     if state != 3:
-        lo_lim, hi_lim = limits[0], limits[1]
-        lo_adm = max(eta_hi - math.pi / 2 + 1e-9, lo_lim)
-        hi_adm = min(eta_lo + math.pi / 2 - 1e-9, hi_lim)
+        lo_adm, hi_adm = _admissible(eta_lo, eta_hi, limits)
         if lo_adm <= hi_adm:
             rise = _term(f, z, lat, eta_lo, eta_hi, rise_term, cam)
             fall = _term(f, z, lat, eta_lo, eta_hi, fall_term, cam)
