@@ -110,6 +110,7 @@ def fresh_v2_layouts() -> tuple[float, float]:
     model, the detectability grid and the view field), into an empty cache folder."""
     import os
     import tempfile
+    from unittest import mock
 
     from fovgym.envs.config import config_for
     from fovgym.envs.layout_source import prepare_layout, prepare_pool
@@ -117,19 +118,12 @@ def fresh_v2_layouts() -> tuple[float, float]:
     def config(seed: int, size: int):
         return config_for("fovgym/FovNavRandom-v2", "random", {"layout": {"pool_size": size, "pool_seed": seed}})
 
-    before = os.environ.get("FOVGYM_CACHE")
-    try:
-        with tempfile.TemporaryDirectory() as folder:
-            os.environ["FOVGYM_CACHE"] = folder               # cold: nothing cached (workers inherit it)
-            single = config(7001, V2_LAYOUTS)
-            t_layout = statistics.median(median_seconds(lambda i=i: prepare_layout(single, i), 1)
-                                         for i in range(V2_LAYOUTS))
-            t_pool = median_seconds(lambda: prepare_pool(config(7002, V2_POOL), workers=2, progress=False), 1)
-    finally:
-        if before is None:
-            os.environ.pop("FOVGYM_CACHE", None)
-        else:
-            os.environ["FOVGYM_CACHE"] = before
+    # cold: an empty cache folder for this process and the pool's workers, which inherit it
+    with tempfile.TemporaryDirectory() as folder, mock.patch.dict(os.environ, {"FOVGYM_CACHE": folder}):
+        single = config(7001, V2_LAYOUTS)
+        t_layout = statistics.median(median_seconds(lambda i=i: prepare_layout(single, i), 1)
+                                     for i in range(V2_LAYOUTS))
+        t_pool = median_seconds(lambda: prepare_pool(config(7002, V2_POOL), workers=2, progress=False), 1)
     return t_layout, V2_POOL / t_pool
 
 
